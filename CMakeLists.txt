@@ -1,0 +1,38 @@
+# mstamp: programmable animation texturing with motion stamps.
+cmake_minimum_required(VERSION 3.20)
+project(mstamp VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
+option(MSTAMP_BUILD_TESTS "Build the tests" ON)
+option(MSTAMP_BUILD_BENCH "Build the benchmarks" ON)
+set(MSTAMP_SANITIZE "" CACHE STRING "Sanitizers to enable, e.g. address,undefined")
+
+# Every target links this for the project's warning flags.
+add_library(mstamp_warnings INTERFACE)
+target_compile_options(mstamp_warnings INTERFACE -Wall -Wextra -Wdouble-promotion)
+if(MSTAMP_SANITIZE)
+    target_compile_options(mstamp_warnings INTERFACE -fsanitize=${MSTAMP_SANITIZE} -fno-omit-frame-pointer)
+    target_link_options(mstamp_warnings INTERFACE -fsanitize=${MSTAMP_SANITIZE})
+endif()
+
+find_package(PkgConfig REQUIRED)
+find_package(TBB REQUIRED)
+find_package(glm REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+pkg_check_modules(LUA REQUIRED IMPORTED_TARGET lua5.4)
+
+add_subdirectory(core)
+add_subdirectory(tools)
+
+if(MSTAMP_BUILD_TESTS)
+    enable_testing()
+    add_subdirectory(tests)
+endif()

@@ -1,0 +1,31 @@
+// Extension dispatch for per-frame files.
+#include "core/frame_reader.h"
+
+#include <algorithm>
+#include <filesystem>
+
+#include "core/error.h"
+#include "core/ply_io.h"
+
+namespace mstamp::core {
+
+namespace {
+std::string lower_extension(const std::string& path) {
+    std::string ext = std::filesystem::path(path).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+    return ext;
+}
+}  // namespace
+
+bool is_frame_file(const std::string& path) {
+    const std::string ext = lower_extension(path);
+    return ext == ".ply";
+}
+
+Frame read_frame_file(const std::string& path) {
+    const std::string ext = lower_extension(path);
+    if (ext == ".ply") return read_ply(path);
+    throw Error(path, "unknown file type '" + ext + "' (expected .ply)");
+}
+
+}  // namespace mstamp::core

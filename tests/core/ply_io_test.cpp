@@ -1,0 +1,176 @@
+// PLY reader and writer: round trips, format agreement, and every malformed-input case.
+#include "core/ply_io.h"
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "tests/test_util.h"
+
+namespace mstamp::core {
+namespace {
+
+Frame sample_frame(bool mesh) {
+    Frame f;
+    for (int i = 0; i < 7; ++i) {
+        f.positions.push_back({0.5f * float(i), -1.25f + float(i * i), 3.0f / float(i + 1)});
+        f.velocities.push_back({1.0f, float(i), -2.5f});
+        f.normals.push_back({0.0f, 1.0f, 0.0f});
+        f.ids.push_back(1000 + i * 3);
+    }
+    f.set_attribute("age", {0, 1, 2, 3, 4, 5, 6});
+    f.set_attribute("temperature", {0.1f, 0.2f, 0.3f, 0.4f, 0.5f, 0.6f, 0.7f});
+    if (mesh) f.triangles = {{0, 1, 2}, {2, 3, 4}, {4, 5, 6}};
+    return f;
+}
+
+void expect_same(const Frame& a, const Frame& b) {
+    ASSERT_EQ(a.size(), b.size());
+    for (size_t i = 0; i < a.size(); ++i) {
+        EXPECT_EQ(a.positions[i], b.positions[i]) << i;
+        EXPECT_EQ(a.velocities[i], b.velocities[i]) << i;
+        EXPECT_EQ(a.normals[i], b.normals[i]) << i;
+        EXPECT_EQ(a.ids[i], b.ids[i]) << i;
+    }
+    ASSERT_EQ(a.attributes.size(), b.attributes.size());
+    for (size_t k = 0; k < a.attributes.size(); ++k) {
+        EXPECT_EQ(a.attributes[k].name, b.attributes[k].name);
+        EXPECT_EQ(a.attributes[k].values, b.attributes[k].values);
+    }
+    EXPECT_EQ(a.triangles, b.triangles);
+}
+
+class PlyRoundTrip : public ::testing::TestWithParam<PlyFormat> {};
+
+TEST_P(PlyRoundTrip, EveryChannelSurvives) {
+    const Frame f = sample_frame(true);
+    PlyWriteOptions opts;
+    opts.format = GetParam();
+    expect_same(f, parse_ply(encode_ply(f, opts), "mem.ply"));
+}
+
+INSTANTIATE_TEST_SUITE_P(Formats, PlyRoundTrip,
+                         ::testing::Values(PlyFormat::Ascii, PlyFormat::BinaryLittleEndian,
+                                           PlyFormat::BinaryBigEndian));
+
+TEST(Ply, WriteAndReadFileWithIntChannel) {
+    test::ScratchDir dir;
+    Frame f = sample_frame(false);
+    PlyWriteOptions opts;
+    opts.int_channels.push_back({"cluster", {0, 0, 1, 1, -1, 2, 2}});
+    write_ply(dir / "a.ply", f, opts);
+    const Frame r = read_ply(dir / "a.ply");
+    const Attribute* c = r.attribute("cluster");
+    ASSERT_NE(c, nullptr);
+    EXPECT_EQ(c->values, (std::vector<float>{0, 0, 1, 1, -1, 2, 2}));
+}
+
+TEST(Ply, AsciiAndBinaryAgree) {
+    const Frame f = sample_frame(true);
+    PlyWriteOptions ascii{PlyFormat::Ascii, {}};
+    PlyWriteOptions le{PlyFormat::BinaryLittleEndian, {}};
+    expect_same(parse_ply(encode_ply(f, ascii), "a.ply"), parse_ply(encode_ply(f, le), "b.ply"));
+}
+
+TEST(Ply, AnyNumericTypeAndPolygonFans) {
+    const std::string text =
+        "ply\nformat ascii 1.0\ncomment hand made\nelement vertex 4\n"
+        "property double x\nproperty double y\nproperty double z\nproperty uchar red\n"
+        "property short s\nproperty uint id\n"
+        "element face 1\nproperty uchar flags\nproperty list uchar uint vertex_index\n"
+        "element edge 1\nproperty int a\nproperty int b\nend_header\n"
+        "0 0 0 255 -3 7\n1 0 0 0 4 8\n1 1 0 10 5 9\n0 1 0 20 6 10\n"
+        "0 4 0 1 2 3\n0 1\n";
+    const Frame f = parse_ply(text, "quad.ply");
+    ASSERT_EQ(f.size(), 4u);
+    EXPECT_EQ(f.ids, (std::vector<int64_t>{7, 8, 9, 10}));
+    ASSERT_NE(f.attribute("red"), nullptr);
+    EXPECT_EQ(f.attribute("red")->values[0], 255.0f);
+    EXPECT_EQ(f.attribute("s")->values[0], -3.0f);
+    ASSERT_EQ(f.triangles.size(), 2u);
+    EXPECT_EQ(f.triangles[0], glm::uvec3(0, 1, 2));
+    EXPECT_EQ(f.triangles[1], glm::uvec3(0, 2, 3));
+    EXPECT_FALSE(f.has_velocities());
+}
+
+TEST(Ply, TruncatedBinaryNamesCounts) {
+    Frame f;
+    for (int i = 0; i < 50; ++i) f.positions.push_back({float(i), 0, 0});
+    std::string bytes = encode_ply(f);
+    bytes.resize(bytes.size() - 12 * 19 - 5);  // drop 19 whole vertices and part of one more
+    test::expect_error([&] { parse_ply(bytes, "water.0042.ply"); },
+                       {"water.0042.ply", "header declares 50 vertices, file ends after 30"});
+}
+
+TEST(Ply, TruncatedAsciiNamesCounts) {
+    const std::string text =
+        "ply\nformat ascii 1.0\nelement vertex 5\nproperty float x\nproperty float y\nproperty float z\n"
+        "end_header\n0 0 0\n1 1 1\n2 2";
+    test::expect_error([&] { parse_ply(text, "t.ply"); }, {"t.ply", "declares 5 vertices, file ends after 2"});
+}
+
+TEST(Ply, TruncatedFaces) {
+    Frame f = sample_frame(true);
+    std::string bytes = encode_ply(f);
+    bytes.resize(bytes.size() - 13);
+    test::expect_error([&] { parse_ply(bytes, "m.ply"); }, {"m.ply", "declares 3 faces, file ends after 2"});
+}
+
+TEST(Ply, HugeDeclaredCountIsAnErrorNotAnAllocation) {
+    const std::string text =
+        "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000000\nproperty float x\n"
+        "property float y\nproperty float z\nend_header\n";
+    test::expect_error([&] { parse_ply(text, "big.ply"); }, {"declares 4000000000000 vertices"});
+}
+
+TEST(Ply, MalformedHeaders) {
+    test::expect_error([] { parse_ply("PLY\n", "a.ply"); }, {"a.ply", "not a PLY file"});
+    test::expect_error([] { parse_ply("ply\nformat binary_middle_endian 1.0\nend_header\n", "b.ply"); },
+                       {"b.ply", "unknown PLY format 'binary_middle_endian'"});
+    test::expect_error(
+        [] {
+            parse_ply("ply\nformat ascii 1.0\nelement vertex 1\nproperty list uchar float x\n"
+                      "property float y\nproperty float z\nend_header\n1 0 0 0\n",
+                      "c.ply");
+        },
+        {"c.ply", "vertex property 'x' is a list; expected a scalar"});
+    test::expect_error([] { parse_ply("ply\nformat ascii 1.0\nelement vertex 1\n", "d.ply"); },
+                       {"d.ply", "no end_header"});
+    test::expect_error(
+        [] { parse_ply("ply\nformat ascii 1.0\nelement vertex 1\nproperty quux x\nend_header\n", "e.ply"); },
+        {"e.ply", "header line 4", "unknown property type 'quux'"});
+    test::expect_error(
+        [] {
+            parse_ply("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+                      "end_header\n0 0\n",
+                      "f.ply");
+        },
+        {"f.ply", "lacks x, y or z"});
+    test::expect_error(
+        [] {
+            parse_ply("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+                      "property float z\nend_header\n0 zero 0\n",
+                      "g.ply");
+        },
+        {"g.ply", "line 8", "cannot read 'zero' as a number"});
+}
+
+TEST(Ply, FaceIndexOutOfRange) {
+    const std::string text =
+        "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+        "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 5\n";
+    test::expect_error([&] { parse_ply(text, "h.ply"); }, {"h.ply", "face 0 indexes a vertex past 3"});
+}
+
+TEST(Ply, NonFinitePositionIsRejected) {
+    const std::string text =
+        "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n"
+        "end_header\nnan 0 0\n";
+    test::expect_error([&] { parse_ply(text, "n.ply"); }, {"n.ply", "point 0 has a non-finite position"});
+}
+
+TEST(Ply, MissingFileIsNamed) {
+    test::expect_error([] { read_ply("/nonexistent/x.ply"); }, {"/nonexistent/x.ply", "no such file"});
+}
+
+}  // namespace
+}  // namespace mstamp::core

@@ -1,0 +1,20 @@
+// The subcommands of the mstamp executable: one source file each.
+#pragma once
+
+#include "tools/args.h"
+
+namespace mstamp::tools {
+
+/// A subcommand: its name, a one-line summary, its help text, and the flags that take no value.
+struct Command {
+    const char* name;
+    const char* summary;
+    const char* help;
+    std::set<std::string> flags;
+    int (*run)(Args& args);
+};
+
+int run_info(Args& args);
+extern const char* const kInfoHelp;
+
+}  // namespace mstamp::tools

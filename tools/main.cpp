@@ -1,0 +1,71 @@
+// The mstamp command line: dispatches to one subcommand, maps errors to exit codes.
+#include <cstdio>
+#include <exception>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <tbb/global_control.h>
+
+#include "core/error.h"
+#include "tools/commands.h"
+
+namespace {
+
+using mstamp::tools::Command;
+
+const std::vector<Command>& commands() {
+    static const std::vector<Command> table = {
+        {"info", "describe an animation, asset, image or tracks file", mstamp::tools::kInfoHelp, {},
+         mstamp::tools::run_info},
+    };
+    return table;
+}
+
+void print_usage() {
+    std::printf("mstamp: programmable animation texturing with motion stamps\n\nusage: mstamp COMMAND [ARGS] "
+                "[--threads N] [--help]\n\ncommands:\n");
+    for (const Command& c : commands()) std::printf("  %-10s %s\n", c.name, c.summary);
+    std::printf("\nExit codes: 0 success, 1 a check failed, 2 bad input or usage, 3 internal error.\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
+        print_usage();
+        return argc < 2 ? 2 : 0;
+    }
+    const std::string name = argv[1];
+    const Command* command = nullptr;
+    for (const Command& c : commands())
+        if (name == c.name) command = &c;
+    if (!command) {
+        std::fprintf(stderr, "mstamp: unknown command '%s' (see mstamp --help)\n", name.c_str());
+        return 2;
+    }
+    std::vector<std::string> rest(argv + 2, argv + argc);
+    for (const std::string& a : rest)
+        if (a == "--help" || a == "-h") {
+            std::printf("%s", command->help);
+            return 0;
+        }
+    try {
+        std::set<std::string> flags = command->flags;
+        mstamp::tools::Args args(name, rest, flags);
+        std::unique_ptr<tbb::global_control> threads;
+        const int n = args.integer("threads", 0);
+        if (n < 0) args.fail("--threads must be >= 1");
+        if (n > 0) threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, size_t(n));
+        return command->run(args);
+    } catch (const mstamp::Error& e) {
+        std::fprintf(stderr, "%s\n", e.what());
+        return 2;
+    } catch (const std::bad_alloc&) {
+        std::fprintf(stderr, "mstamp %s: out of memory\n", name.c_str());
+        return 3;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "mstamp %s: internal error: %s\n", name.c_str(), e.what());
+        return 3;
+    }
+}

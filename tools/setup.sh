@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages mstamp needs to build and test. Idempotent and unattended.
+set -euo pipefail
+
+packages=(
+    cmake g++ make pkg-config
+    libembree-dev libopenimageio-dev openimageio-tools libopenexr-dev
+    libtinygltf-dev libstb-dev libglm-dev libflann-dev libtbb-dev liblua5.4-dev
+    nlohmann-json3-dev libopenvdb-dev libboost-iostreams-dev
+    libgtest-dev libgmock-dev libbenchmark-dev
+)
+
+missing=()
+for p in "${packages[@]}"; do
+    if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed'; then
+        missing+=("$p")
+    fi
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+
+echo "setup: installing ${missing[*]}"
+sudo_cmd=()
+[ "$(id -u)" -ne 0 ] && sudo_cmd=(sudo)
+export DEBIAN_FRONTEND=noninteractive
+"${sudo_cmd[@]}" apt-get update -qq
+"${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+echo "setup: done"
