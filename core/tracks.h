@@ -1,0 +1,69 @@
+// Cluster tracks: the result of space-time clustering (format mstamp.tracks/1).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+namespace mstamp::core {
+
+/// How a cluster's velocity is predicted: the mean of its members' velocities, or the finite
+/// difference of its successive centres (starting at zero).
+enum class VelocityMode { Points, Cluster };
+
+/// Clustering parameters. Acceptable radii are [radius(1-tolerance), radius(1+tolerance)].
+struct ClusterParams {
+    double radius = 0.1;        ///< target radius R, scene units
+    double tolerance = 0.3;     ///< t in [0, 1)
+    double max_velocity = 1.0;  ///< vmax, scene units per second
+    VelocityMode velocity = VelocityMode::Points;
+    int min_points = 1;
+
+    double min_radius() const { return radius * (1.0 - tolerance); }
+    double max_radius() const { return radius * (1.0 + tolerance); }
+};
+
+/// One frame of one cluster's life.
+struct ClusterSample {
+    int frame = 0;
+    glm::vec3 center{0.0f};            ///< mean of the members
+    float radius = 0.0f;               ///< largest member distance from the centre
+    glm::vec3 velocity{0.0f};          ///< the velocity of the chosen mode, units/s
+    glm::vec3 point_velocity{0.0f};    ///< mean member velocity, units/s
+    glm::vec3 cluster_velocity{0.0f};  ///< finite difference of centres, units/s
+    glm::vec3 normal{0.0f};            ///< normalised mean member normal (zero without normals)
+    int count = 0;                     ///< member points
+    float trajectory_curvature = 0.0f; ///< curvature of the centre path, 1/units
+    std::vector<float> features;       ///< member means, parallel to Tracks::feature_names
+};
+
+/// A cluster from birth to death, one sample per frame. Ids are never reused.
+struct ClusterTrack {
+    int id = 0;
+    int birth = 0;  ///< first frame alive
+    int death = 0;  ///< last frame alive
+    std::optional<int> split_from;  ///< id of the cluster this one split from
+    std::optional<int> merge_into;  ///< id of the cluster this one merged into
+    std::vector<ClusterSample> samples;  ///< frames birth..death in order
+
+    /// The sample of `frame`, clamped to the life.
+    const ClusterSample& at(int frame) const {
+        const int i = frame < birth ? 0 : frame > death ? death - birth : frame - birth;
+        return samples[size_t(i)];
+    }
+    bool is_alive(int frame) const { return frame >= birth && frame <= death; }
+};
+
+/// Every cluster of one clustering run.
+struct Tracks {
+    double fps = 24.0;
+    int first_frame = 0;
+    int last_frame = -1;
+    ClusterParams params;
+    std::vector<std::string> feature_names;
+    std::vector<ClusterTrack> clusters;  ///< ordered by id
+};
+
+}  // namespace mstamp::core
