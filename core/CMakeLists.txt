@@ -4,6 +4,7 @@ add_library(mstamp_core
     frame.cpp
     frame_pattern.cpp
     frame_reader.cpp
+    json_reader.cpp
     ply_io.cpp
     progress.cpp
     sequence.cpp
@@ -11,4 +12,5 @@ add_library(mstamp_core
 target_include_directories(mstamp_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mstamp_core
     PUBLIC glm::glm
-    PRIVATE mstamp_warnings TBB::tbb nlohmann_json::nlohmann_json)
+    PUBLIC nlohmann_json::nlohmann_json
+    PRIVATE mstamp_warnings TBB::tbb)

@@ -4,6 +4,7 @@ include(GoogleTest)
 # Unit tests of the core library; links mstamp_core alone.
 add_executable(core_tests
     core/frame_pattern_test.cpp
+    core/json_reader_test.cpp
     core/ply_io_test.cpp
     core/sequence_test.cpp
 )
