@@ -1,14 +1,19 @@
 add_library(mstamp_core
     atomic_file.cpp
     error.cpp
+    features.cpp
     frame.cpp
     frame_pattern.cpp
     frame_reader.cpp
+    mesh_geometry.cpp
+    obj_io.cpp
     ply_io.cpp
     progress.cpp
+    selection.cpp
     sequence.cpp
+    vdb_points.cpp
 )
 target_include_directories(mstamp_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mstamp_core
     PUBLIC glm::glm
-    PRIVATE mstamp_warnings TBB::tbb nlohmann_json::nlohmann_json)
+    PRIVATE mstamp_warnings TBB::tbb nlohmann_json::nlohmann_json OpenVDB::openvdb)

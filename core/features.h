@@ -3,6 +3,7 @@
 
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <vector>
 
 #include "core/frame.h"
@@ -23,6 +24,58 @@ struct FeatureTable {
             if (c.name == name) return &c;
         return nullptr;
     }
+};
+
+/// The standard feature names, in the order tables list them.
+const std::vector<std::string>& standard_feature_names();
+
+/// Whether `name` is a standard feature (attributes are features too, but per file).
+bool is_standard_feature(std::string_view name);
+
+/// Computes feature tables frame by frame. Frames must be fed in increasing frame order (the
+/// `age` of an id counts frames since the first frame it was fed in). Only the requested
+/// columns are computed, so selecting on `P.y` costs one copy, not normals and curvature.
+///
+/// - `P.*` positions, `V.*` velocities (units/s; the frame must carry velocities, as
+///   Sequence::frame() guarantees), `speed` = |V|.
+/// - `N.*` the frame's normals; for a mesh without normals, area-weighted vertex normals; zero
+///   for particles without normals.
+/// - `frame`, `time` = frame / fps (seconds).
+/// - `age`: the frame's own `age` attribute when it has one (in the file's units; Houdini
+///   writes seconds), else frames since the point's id was first fed (vertex index when there
+///   are no ids), 0 at its first frame.
+/// - `curvature`: signed mean curvature (1/units) by the cotangent Laplacian; meshes only.
+/// - every attribute under its own name.
+class FeatureExtractor {
+public:
+    /// `fps` converts frames to seconds. `names` restricts the columns computed (in that
+    /// order); empty means every standard feature the frame supports plus every attribute.
+    explicit FeatureExtractor(double fps = 24.0, std::vector<std::string> names = {});
+
+    /// The feature table of `frame`. `where` names the frame in errors (its file). Throws
+    /// mstamp::Error when a requested feature is neither standard nor an attribute of the frame,
+    /// when `curvature` is asked of a frame without triangles, when velocities are asked of a
+    /// frame without them, or when frames come out of order.
+    FeatureTable extract(const Frame& frame, const std::string& where = "");
+
+    /// The requested names (empty: all).
+    const std::vector<std::string>& names() const { return m_names; }
+
+private:
+    void add_column(FeatureTable& table, const Frame& frame, const std::string& name,
+                    const std::string& where);
+    const std::vector<glm::vec3>& normals(const Frame& frame);
+    std::vector<float> ages(const Frame& frame);
+
+    double m_fps;
+    std::vector<std::string> m_names;
+    bool m_has_fed = false;
+    int m_last_frame = 0;
+    int m_first_frame = 0;
+    std::unordered_map<int64_t, int> m_id_birth;  // id -> first frame it was fed in
+    // Normals computed for the frame being extracted (meshes without normals).
+    std::vector<glm::vec3> m_normals;
+    bool m_normals_ready = false;
 };
 
 }  // namespace mstamp::core

@@ -5,7 +5,9 @@
 #include <filesystem>
 
 #include "core/error.h"
+#include "core/obj_io.h"
 #include "core/ply_io.h"
+#include "core/vdb_points.h"
 
 namespace mstamp::core {
 
@@ -19,13 +21,15 @@ std::string lower_extension(const std::string& path) {
 
 bool is_frame_file(const std::string& path) {
     const std::string ext = lower_extension(path);
-    return ext == ".ply";
+    return ext == ".ply" || ext == ".obj" || ext == ".vdb";
 }
 
 Frame read_frame_file(const std::string& path) {
     const std::string ext = lower_extension(path);
     if (ext == ".ply") return read_ply(path);
-    throw Error(path, "unknown file type '" + ext + "' (expected .ply)");
+    if (ext == ".obj") return read_obj(path);
+    if (ext == ".vdb") return read_vdb_points(path);
+    throw Error(path, "unknown file type '" + ext + "' (expected .ply, .obj or .vdb)");
 }
 
 }  // namespace mstamp::core

@@ -2,12 +2,18 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # Unit tests of the core library; links mstamp_core alone.
+# OpenVDB is linked only to write .vdb fixtures in the tests (tests/vdb_writer.h).
 add_executable(core_tests
+    core/features_test.cpp
     core/frame_pattern_test.cpp
+    core/mesh_geometry_test.cpp
+    core/obj_io_test.cpp
     core/ply_io_test.cpp
+    core/selection_test.cpp
     core/sequence_test.cpp
+    core/vdb_points_test.cpp
 )
-target_link_libraries(core_tests PRIVATE mstamp_core mstamp_warnings GTest::gtest_main)
+target_link_libraries(core_tests PRIVATE mstamp_core mstamp_warnings GTest::gtest_main OpenVDB::openvdb)
 gtest_discover_tests(core_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
 
 # End-to-end tests of the command line: run the mstamp binary, check exit codes and output.

@@ -1,0 +1,147 @@
+// Feature columns: positions, velocities, normals, time, age, curvature and attributes.
+#include "core/features.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+#include "core/error.h"
+#include "core/mesh_geometry.h"
+
+namespace mstamp::core {
+
+namespace {
+
+std::vector<float> component(const std::vector<glm::vec3>& v, int k) {
+    std::vector<float> out(v.size());
+    for (size_t i = 0; i < v.size(); ++i) out[i] = v[i][k];
+    return out;
+}
+
+int axis_of(std::string_view name) { return name.back() - 'x'; }
+
+std::string known_list(const Frame& frame) {
+    std::string list;
+    for (const std::string& s : standard_feature_names()) list += (list.empty() ? "" : ", ") + s;
+    for (const Attribute& a : frame.attributes) list += ", " + a.name;
+    return list;
+}
+
+}  // namespace
+
+const std::vector<std::string>& standard_feature_names() {
+    static const std::vector<std::string> kNames = {"P.x", "P.y", "P.z", "V.x",   "V.y",  "V.z",
+                                                    "speed", "N.x", "N.y", "N.z", "frame", "time",
+                                                    "age", "curvature"};
+    return kNames;
+}
+
+bool is_standard_feature(std::string_view name) {
+    const auto& names = standard_feature_names();
+    return std::find(names.begin(), names.end(), name) != names.end();
+}
+
+FeatureExtractor::FeatureExtractor(double fps, std::vector<std::string> names)
+    : m_fps(fps), m_names(std::move(names)) {
+    if (!(fps > 0.0)) throw Error("", "fps must be > 0, got " + std::to_string(fps));
+}
+
+const std::vector<glm::vec3>& FeatureExtractor::normals(const Frame& frame) {
+    if (frame.has_normals()) return frame.normals;
+    if (!m_normals_ready) {
+        m_normals = frame.is_mesh() ? vertex_normals(frame.positions, frame.triangles)
+                                    : std::vector<glm::vec3>(frame.size(), glm::vec3(0.0f));
+        m_normals_ready = true;
+    }
+    return m_normals;
+}
+
+std::vector<float> FeatureExtractor::ages(const Frame& frame) {
+    std::vector<float> out(frame.size());
+    if (!frame.has_ids()) {
+        std::fill(out.begin(), out.end(), float(frame.frame - m_first_frame));
+        return out;
+    }
+    for (size_t i = 0; i < frame.size(); ++i) {
+        const int birth = m_id_birth.try_emplace(frame.ids[i], frame.frame).first->second;
+        out[i] = float(frame.frame - birth);
+    }
+    return out;
+}
+
+void FeatureExtractor::add_column(FeatureTable& table, const Frame& frame, const std::string& name,
+                                  const std::string& where) {
+    const size_t n = frame.size();
+    auto require_velocities = [&] {
+        if (!frame.has_velocities())
+            throw Error(where, "feature '" + name + "' needs velocities and the frame has none");
+    };
+    // Attributes shadow standard names (an `age` attribute is the age).
+    if (const Attribute* a = frame.attribute(name)) {
+        table.columns.push_back(*a);
+        return;
+    }
+    std::vector<float> values;
+    if (name == "P.x" || name == "P.y" || name == "P.z") {
+        values = component(frame.positions, axis_of(name));
+    } else if (name == "V.x" || name == "V.y" || name == "V.z") {
+        require_velocities();
+        values = component(frame.velocities, axis_of(name));
+    } else if (name == "speed") {
+        require_velocities();
+        values.resize(n);
+        for (size_t i = 0; i < n; ++i) values[i] = glm::length(frame.velocities[i]);
+    } else if (name == "N.x" || name == "N.y" || name == "N.z") {
+        values = component(normals(frame), axis_of(name));
+    } else if (name == "frame") {
+        values.assign(n, float(frame.frame));
+    } else if (name == "time") {
+        values.assign(n, float(double(frame.frame) / m_fps));
+    } else if (name == "age") {
+        values = ages(frame);
+    } else if (name == "curvature") {
+        if (!frame.is_mesh())
+            throw Error(where, "feature 'curvature' needs a mesh and the frame has no faces");
+        values = mean_curvature(frame.positions, frame.triangles, normals(frame));
+    } else {
+        throw Error(where, "unknown feature '" + name + "' (known: " + known_list(frame) + ")");
+    }
+    table.columns.push_back({name, std::move(values)});
+}
+
+FeatureTable FeatureExtractor::extract(const Frame& frame, const std::string& where) {
+    if (m_has_fed && frame.frame < m_last_frame)
+        throw Error(where, "frame " + std::to_string(frame.frame) + " fed after frame " +
+                               std::to_string(m_last_frame) + ": features need frames in order");
+    if (!m_has_fed) m_first_frame = frame.frame;
+    m_has_fed = true;
+    m_last_frame = frame.frame;
+    m_normals_ready = false;
+    m_normals.clear();
+
+    FeatureTable table;
+    table.frame = frame.frame;
+    table.time_seconds = double(frame.frame) / m_fps;
+    table.point_count = frame.size();
+    if (!m_names.empty()) {
+        for (const std::string& name : m_names) {
+            const bool is_duplicate = std::any_of(table.columns.begin(), table.columns.end(),
+                                                  [&](const Attribute& c) { return c.name == name; });
+            if (!is_duplicate) add_column(table, frame, name, where);
+        }
+    } else {
+        for (const std::string& name : standard_feature_names()) {
+            if (frame.attribute(name)) continue;  // listed with the attributes below
+            if (name == "curvature" && !frame.is_mesh()) continue;
+            if ((name[0] == 'V' || name == "speed") && !frame.has_velocities()) continue;
+            add_column(table, frame, name, where);
+        }
+        for (const Attribute& a : frame.attributes) table.columns.push_back(a);
+    }
+    m_normals.clear();
+    m_normals.shrink_to_fit();
+    return table;
+}
+
+}  // namespace mstamp::core

@@ -1,0 +1,156 @@
+// OpenVDB PointDataGrid reader: Houdini-style attributes written by OpenVDB itself, read back.
+#include "core/vdb_points.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <map>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "core/frame_reader.h"
+#include "core/sequence.h"
+#include "tests/test_util.h"
+#include "tests/vdb_writer.h"
+
+namespace mstamp::core {
+namespace {
+
+test::VdbPoints random_points(size_t n, unsigned seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> u(-2.0f, 2.0f);
+    test::VdbPoints in;
+    for (size_t i = 0; i < n; ++i) {
+        in.P.push_back({u(rng), u(rng), u(rng)});
+        in.id.push_back(int32_t(7 * i + 3));
+        in.v.push_back({u(rng), 2.0f * u(rng), -u(rng)});
+        in.age.push_back(0.125f * float(i));
+        in.pscale.push_back(0.01f * float(i % 10) + 0.05f);
+        in.Cd.push_back({float(i % 3) * 0.5f, 1.0f, 0.25f});
+        in.splash_group.push_back(int32_t(i % 2));
+    }
+    return in;
+}
+
+/// Index of each id in the frame (points come back in tree order, not input order).
+std::map<int64_t, size_t> by_id(const Frame& f) {
+    std::map<int64_t, size_t> m;
+    for (size_t i = 0; i < f.size(); ++i) m[f.ids[i]] = i;
+    return m;
+}
+
+TEST(VdbPoints, HoudiniStyleAttributesRoundTrip) {
+    test::ScratchDir dir;
+    const test::VdbPoints in = random_points(300, 1);
+    test::write_point_vdb(dir / "water.0001.vdb", in);
+
+    const Frame f = read_frame_file(dir / "water.0001.vdb");
+    ASSERT_EQ(f.size(), in.P.size());
+    ASSERT_TRUE(f.has_ids());
+    ASSERT_TRUE(f.has_velocities());
+    EXPECT_FALSE(f.has_normals());
+    std::vector<std::string> names;
+    for (const Attribute& a : f.attributes) names.push_back(a.name);
+    // Groups are not attributes; vectors split into components; P, v and id are channels.
+    EXPECT_EQ(names, (std::vector<std::string>{"age", "pscale", "Cd.x", "Cd.y", "Cd.z"}));
+
+    const auto index = by_id(f);
+    ASSERT_EQ(index.size(), in.P.size());
+    const float position_tolerance = float(in.voxel_size) / 30000.0f;  // 16-bit fixed point per voxel
+    for (size_t k = 0; k < in.P.size(); ++k) {
+        const auto it = index.find(in.id[k]);
+        ASSERT_NE(it, index.end()) << "id " << in.id[k];
+        const size_t i = it->second;
+        for (int c = 0; c < 3; ++c) {
+            EXPECT_NEAR(f.positions[i][c], in.P[k][c], position_tolerance) << k;
+            // Velocities were stored as half floats: 11 significant bits.
+            EXPECT_NEAR(f.velocities[i][c], in.v[k][c], std::abs(in.v[k][c]) / 1024.0f + 1e-6f) << k;
+        }
+        EXPECT_EQ(f.attribute("age")->values[i], in.age[k]);
+        EXPECT_NEAR(f.attribute("pscale")->values[i], in.pscale[k], in.pscale[k] / 1024.0f);
+        EXPECT_EQ(f.attribute("Cd.x")->values[i], in.Cd[k].x());
+        EXPECT_EQ(f.attribute("Cd.y")->values[i], in.Cd[k].y());
+        EXPECT_EQ(f.attribute("Cd.z")->values[i], in.Cd[k].z());
+    }
+}
+
+TEST(VdbPoints, SixtyFourBitIdsStayExact) {
+    test::ScratchDir dir;
+    test::VdbPoints in;
+    in.P = {{0, 0, 0}, {1, 2, 3}, {-5, 0.5f, 9}};
+    in.id64 = {(int64_t(1) << 40) + 1, (int64_t(1) << 40) + 2, -7};
+    in.voxel_size = 1.0;
+    test::write_point_vdb(dir / "p.vdb", in);
+    const Frame f = read_vdb_points(dir / "p.vdb");
+    ASSERT_EQ(f.size(), 3u);
+    std::vector<int64_t> ids = f.ids;
+    std::sort(ids.begin(), ids.end());
+    EXPECT_EQ(ids, (std::vector<int64_t>{-7, (int64_t(1) << 40) + 1, (int64_t(1) << 40) + 2}));
+    EXPECT_FALSE(f.has_velocities());
+    EXPECT_TRUE(f.attributes.empty());
+}
+
+TEST(VdbPoints, SequenceDerivesVelocitiesThroughIds) {
+    // Two frames of the same points moving by (0.1, 0, 0) per frame, stored in different orders.
+    test::ScratchDir dir;
+    test::VdbPoints a = random_points(50, 2);
+    a.v.clear();
+    test::VdbPoints b = a;
+    for (auto& p : b.P) p += openvdb::Vec3f(0.1f, 0.0f, 0.0f);
+    test::write_point_vdb(dir / "pts.0001.vdb", a);
+    test::write_point_vdb(dir / "pts.0002.vdb", b);
+    Sequence seq = Sequence::open(dir / "pts.####.vdb", {.fps = 10.0});
+    EXPECT_EQ(seq.first_frame(), 1);
+    EXPECT_EQ(seq.last_frame(), 2);
+    const Frame f = seq.frame(2);
+    ASSERT_EQ(f.size(), 50u);
+    for (const glm::vec3& v : f.velocities) {
+        EXPECT_NEAR(v.x, 1.0f, 1e-3f);
+        EXPECT_NEAR(v.y, 0.0f, 1e-3f);
+    }
+}
+
+TEST(VdbPoints, GridListComesFromMetadata) {
+    test::ScratchDir dir;
+    test::write_vdb(dir / "both.vdb", {test::make_point_grid(random_points(5, 3)), [] {
+                                           auto g = openvdb::FloatGrid::create();
+                                           g->setName("density");
+                                           return g;
+                                       }()});
+    std::map<std::string, std::pair<std::string, bool>> grids;
+    for (const VdbGridSummary& g : list_vdb_grids(dir / "both.vdb")) grids[g.name] = {g.value_type, g.is_points};
+    EXPECT_EQ(grids, (std::map<std::string, std::pair<std::string, bool>>{{"points", {"ptdataidx32", true}},
+                                                                          {"density", {"float", false}}}));
+    EXPECT_EQ(read_vdb_points(dir / "both.vdb").size(), 5u);
+}
+
+TEST(VdbPoints, EmptyPointGridGivesAnEmptyFrame) {
+    test::ScratchDir dir;
+    test::write_point_vdb(dir / "empty.vdb", {});
+    EXPECT_EQ(read_vdb_points(dir / "empty.vdb").size(), 0u);
+}
+
+TEST(VdbPoints, BadInputNamesTheFile) {
+    test::ScratchDir dir;
+    test::write_density_vdb(dir / "smoke.vdb");
+    test::expect_error([&] { read_frame_file(dir / "smoke.vdb"); },
+                       {"smoke.vdb: no PointDataGrid in the file (grids: density (float))"});
+    test::expect_error([&] { read_frame_file(dir / "missing.vdb"); }, {"missing.vdb: no such file"});
+    test::write_text(dir / "junk.vdb", "this is not a vdb file at all, just text\n");
+    test::expect_error([&] { read_frame_file(dir / "junk.vdb"); }, {"junk.vdb: cannot read VDB file"});
+    test::expect_error([&] { list_vdb_grids(dir / "junk.vdb"); }, {"junk.vdb: cannot read VDB file"});
+
+    // Truncated in the middle of the point data.
+    test::write_point_vdb(dir / "full.vdb", random_points(2000, 4));
+    const std::string bytes = [&] {
+        std::ifstream in(dir / "full.vdb", std::ios::binary);
+        return std::string(std::istreambuf_iterator<char>(in), {});
+    }();
+    for (const double fraction : {0.1, 0.5, 0.9}) {
+        test::write_text(dir / "cut.vdb", bytes.substr(0, size_t(double(bytes.size()) * fraction)));
+        test::expect_error([&] { read_frame_file(dir / "cut.vdb"); }, {"cut.vdb: "});
+    }
+}
+
+}  // namespace
+}  // namespace mstamp::core
