@@ -3,8 +3,10 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <mutex>
 
+#include <openvdb/io/Stream.h>
 #include <openvdb/openvdb.h>
 #include <openvdb/points/AttributeArrayString.h>
 #include <openvdb/points/AttributeGroup.h>
@@ -23,20 +25,33 @@ void initialize_openvdb() {
     std::call_once(once, [] { openvdb::initialize(); });
 }
 
-/// Opens a .vdb file and returns its grids (metadata only when `metadata_only`).
+/// Reads every grid of a .vdb file (only their metadata when `metadata_only`).
 openvdb::GridPtrVecPtr open_grids(const std::string& path, bool metadata_only) {
     initialize_openvdb();
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec)) throw Error(path, "no such file");
     try {
-        openvdb::io::File file(path);
-        // No delayed loading: the frame is decoded at once and the file closed right after.
-        file.open(/*delayLoad=*/false);
-        openvdb::GridPtrVecPtr grids = metadata_only ? file.readAllGridMetadata() : file.getGrids();
-        file.close();
+        if (metadata_only) {
+            openvdb::io::File file(path);
+            file.open(/*delayLoad=*/false);
+            openvdb::GridPtrVecPtr grids = file.readAllGridMetadata();
+            file.close();
+            return grids;
+        }
+        // Read through our own stream: OpenVDB can stop early on a truncated file without
+        // throwing, and only the stream's state tells.
+        std::ifstream in(path, std::ios::binary);
+        if (!in) throw Error(path, "cannot open the file");
+        openvdb::io::Stream stream(in, /*delayLoad=*/false);
+        openvdb::GridPtrVecPtr grids = stream.getGrids();
+        if (in.fail()) throw Error(path, "the file ends inside its grid data (truncated?)");
         return grids;
     } catch (const openvdb::Exception& e) {
         throw Error(path, std::string("cannot read VDB file: ") + e.what());
+    } catch (const std::bad_alloc&) {
+        throw Error(path, "cannot read VDB file: corrupt sizes (allocation failed)");
+    } catch (const Error&) {
+        throw;
     } catch (const std::exception& e) {
         throw Error(path, std::string("cannot read VDB file: ") + e.what());
     }

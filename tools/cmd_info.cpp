@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "core/frame_pattern.h"
 #include "core/sequence.h"
+#include "core/vdb_points.h"
 #include "tools/commands.h"
 
 namespace mstamp::tools {
@@ -17,7 +18,8 @@ const char* const kInfoHelp =
     "usage: mstamp info FILE|PATTERN\n\n"
     "Describes a PLY/OBJ/VDB frame or a sequence named by a pattern (water.####.ply or\n"
     "water.%04d.ply): frame range, missing frames, point and face counts, channels and\n"
-    "attributes with their ranges over the sequence, and bounds.\n";
+    "attributes with their ranges over the sequence, and bounds. For .vdb files, also the\n"
+    "grids the first file holds (points are read from its first PointDataGrid).\n";
 
 namespace {
 
@@ -75,6 +77,17 @@ int info_sequence(const std::string& path) {
     if (max_faces > 0) {
         if (min_faces == max_faces) std::printf("  triangles  %zu\n", max_faces);
         else std::printf("  triangles  %zu..%zu per frame\n", min_faces, max_faces);
+    }
+    const std::string first_file = seq.where(seq.first_frame());
+    std::string ext = std::filesystem::path(first_file).extension().string();
+    for (char& c : ext) c = char(std::tolower((unsigned char)c));
+    if (ext == ".vdb") {
+        // Which grid the points came from, and what else the file holds.
+        std::string grids;
+        for (const core::VdbGridSummary& g : core::list_vdb_grids(first_file))
+            grids += (grids.empty() ? "" : ", ") + (g.name.empty() ? std::string("(unnamed)") : g.name) + " (" +
+                     (g.is_points ? std::string("points") : g.value_type) + ")";
+        std::printf("  grids      %s\n", grids.c_str());
     }
     std::printf("  channels   position%s%s%s\n", first.has_velocities() ? ", velocity" : "",
                 first.has_normals() ? ", normal" : "", first.has_ids() ? ", id" : "");

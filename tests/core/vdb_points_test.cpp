@@ -146,8 +146,11 @@ TEST(VdbPoints, BadInputNamesTheFile) {
         std::ifstream in(dir / "full.vdb", std::ios::binary);
         return std::string(std::istreambuf_iterator<char>(in), {});
     }();
-    for (const double fraction : {0.1, 0.5, 0.9}) {
-        test::write_text(dir / "cut.vdb", bytes.substr(0, size_t(double(bytes.size()) * fraction)));
+    // Every cut must fail loudly: some only show as the stream ending early, never as a
+    // silently shorter frame.
+    for (int percent = 2; percent < 100; percent += 4) {
+        test::write_text(dir / "cut.vdb", bytes.substr(0, bytes.size() * size_t(percent) / 100));
+        SCOPED_TRACE(percent);
         test::expect_error([&] { read_frame_file(dir / "cut.vdb"); }, {"cut.vdb: "});
     }
 }
