@@ -1,5 +1,6 @@
 add_library(mstamp_core
     atomic_file.cpp
+    centre_grid.cpp
     error.cpp
     frame.cpp
     frame_pattern.cpp
@@ -7,6 +8,9 @@ add_library(mstamp_core
     ply_io.cpp
     progress.cpp
     sequence.cpp
+    spatial_clustering.cpp
+    tracking.cpp
+    tracks_io.cpp
 )
 target_include_directories(mstamp_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mstamp_core

@@ -6,6 +6,8 @@ add_executable(core_tests
     core/frame_pattern_test.cpp
     core/ply_io_test.cpp
     core/sequence_test.cpp
+    core/spatial_clustering_test.cpp
+    core/tracking_test.cpp
 )
 target_link_libraries(core_tests PRIVATE mstamp_core mstamp_warnings GTest::gtest_main)
 gtest_discover_tests(core_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)

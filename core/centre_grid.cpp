@@ -1,0 +1,76 @@
+// Dense centre grid with per-cell candidate lists.
+#include "core/centre_grid.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/common.hpp>
+
+namespace mstamp::core {
+
+namespace {
+constexpr double kMaxCells = 4.0e6;
+}
+
+CentreGrid::CentreGrid(const std::vector<glm::dvec3>& centres, double reach) {
+    if (centres.empty()) return;
+    glm::dvec3 lo = centres[0], hi = centres[0];
+    for (const glm::dvec3& c : centres) {
+        lo = glm::min(lo, c);
+        hi = glm::max(hi, c);
+    }
+    lo -= glm::dvec3(reach);
+    hi += glm::dvec3(reach);
+    const glm::dvec3 extent = hi - lo;
+    // Cells of reach/2 keep each list short; coarser when the centres spread far.
+    double cell = reach * 0.5;
+    const double volume_cells = (extent.x / cell + 1) * (extent.y / cell + 1) * (extent.z / cell + 1);
+    if (volume_cells > kMaxCells) cell *= std::cbrt(volume_cells / kMaxCells) * 1.01;
+    m_origin = lo;
+    m_inv_cell = 1.0 / cell;
+    for (int a = 0; a < 3; ++a) m_dims[a] = std::max<int64_t>(1, int64_t(std::floor(extent[a] * m_inv_cell)) + 1);
+    const size_t cells = size_t(m_dims[0] * m_dims[1] * m_dims[2]);
+    m_start.assign(cells + 1, 0);
+    const double reach2 = reach * reach;
+    // Visits the cells a centre's ball touches (box test refined by the sphere-box distance).
+    auto visit = [&](const glm::dvec3& c, auto&& fn) {
+        int64_t b0[3], b1[3];
+        for (int a = 0; a < 3; ++a) {
+            b0[a] = std::clamp<int64_t>(int64_t(std::floor((c[a] - reach - m_origin[a]) * m_inv_cell)), 0, m_dims[a] - 1);
+            b1[a] = std::clamp<int64_t>(int64_t(std::floor((c[a] + reach - m_origin[a]) * m_inv_cell)), 0, m_dims[a] - 1);
+        }
+        for (int64_t z = b0[2]; z <= b1[2]; ++z)
+            for (int64_t y = b0[1]; y <= b1[1]; ++y)
+                for (int64_t x = b0[0]; x <= b1[0]; ++x) {
+                    const int64_t idx[3] = {x, y, z};
+                    double d2 = 0.0;
+                    for (int a = 0; a < 3; ++a) {
+                        const double cmin = m_origin[a] + double(idx[a]) * cell;
+                        const double cmax = cmin + cell;
+                        const double d = c[a] < cmin ? cmin - c[a] : c[a] > cmax ? c[a] - cmax : 0.0;
+                        d2 += d * d;
+                    }
+                    if (d2 <= reach2) fn(size_t((z * m_dims[1] + y) * m_dims[0] + x));
+                }
+    };
+    for (const glm::dvec3& c : centres) visit(c, [&](size_t cell_index) { ++m_start[cell_index + 1]; });
+    for (size_t i = 0; i < cells; ++i) m_start[i + 1] += m_start[i];
+    m_items.resize(m_start[cells]);
+    std::vector<uint32_t> fill(m_start.begin(), m_start.end() - 1);
+    for (size_t i = 0; i < centres.size(); ++i)
+        visit(centres[i], [&](size_t cell_index) { m_items[fill[cell_index]++] = uint32_t(i); });
+}
+
+std::span<const uint32_t> CentreGrid::near(const glm::dvec3& x) const {
+    if (m_items.empty()) return {};
+    int64_t idx[3];
+    for (int a = 0; a < 3; ++a) {
+        const double f = std::floor((x[a] - m_origin[a]) * m_inv_cell);
+        if (!(f >= 0.0 && f < double(m_dims[a]))) return {};
+        idx[a] = int64_t(f);
+    }
+    const size_t cell = size_t((idx[2] * m_dims[1] + idx[1]) * m_dims[0] + idx[0]);
+    return {m_items.data() + m_start[cell], m_items.data() + m_start[cell + 1]};
+}
+
+}  // namespace mstamp::core

@@ -1,0 +1,31 @@
+// A uniform grid answering "which centres lie within r of this point" in one cell lookup.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+namespace mstamp::core {
+
+/// A dense uniform grid over a set of centres where each cell lists every centre whose ball
+/// of radius `reach` touches the cell, in increasing centre index. `near(x)` therefore holds
+/// every centre within `reach` of x (and a few more). The cell size adapts so that the grid
+/// never exceeds a few million cells, however far apart the centres are.
+class CentreGrid {
+public:
+    CentreGrid(const std::vector<glm::dvec3>& centres, double reach);
+
+    /// Candidate centres for a point: a superset of those within `reach`.
+    std::span<const uint32_t> near(const glm::dvec3& x) const;
+
+private:
+    glm::dvec3 m_origin{0.0};
+    double m_inv_cell = 1.0;
+    int64_t m_dims[3] = {0, 0, 0};
+    std::vector<uint32_t> m_start;  // per cell, into m_items; one more than the cells
+    std::vector<uint32_t> m_items;
+};
+
+}  // namespace mstamp::core

@@ -1,0 +1,529 @@
+// Radius-bounded agglomerative clustering over a k-nearest-neighbour graph, region-parallel.
+#include "core/spatial_clustering.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <queue>
+
+#include <glm/common.hpp>
+#include <glm/geometric.hpp>
+#include <glm/vec3.hpp>
+#include <tbb/parallel_for.h>
+
+#include "core/error.h"
+
+namespace mstamp::core {
+
+namespace {
+
+using dvec3 = glm::dvec3;
+
+constexpr int kNeighbours = 8;  // k of the neighbour graph
+constexpr int64_t kCellBias = int64_t(1) << 20;
+
+/// Packs integer cell coordinates into one sortable key (coordinates clamped to ±2^20;
+/// clamping can only put far points into one cell, never separate near ones).
+uint64_t cell_key(int64_t x, int64_t y, int64_t z) {
+    auto c = [](int64_t v) { return uint64_t(std::clamp<int64_t>(v + kCellBias, 0, 2 * kCellBias - 1)); };
+    return (c(x) << 42) | (c(y) << 21) | c(z);
+}
+
+glm::i64vec3 cell_of(const glm::vec3& p, double inv_h) {
+    return {int64_t(std::floor(double(p.x) * inv_h)), int64_t(std::floor(double(p.y) * inv_h)),
+            int64_t(std::floor(double(p.z) * inv_h))};
+}
+
+/// Points sorted by cell: cell i holds order[start[i] .. start[i+1]) and has key keys[i].
+struct CellIndex {
+    std::vector<uint64_t> keys;
+    std::vector<uint32_t> start;
+    std::vector<uint32_t> order;  // positions into the input list
+
+    /// The cell with this key, or -1.
+    int64_t find(uint64_t key) const {
+        auto it = std::lower_bound(keys.begin(), keys.end(), key);
+        return it != keys.end() && *it == key ? int64_t(it - keys.begin()) : -1;
+    }
+};
+
+CellIndex build_cells(const std::vector<glm::vec3>& positions, const std::vector<uint32_t>& indices,
+                      double h) {
+    const double inv_h = 1.0 / h;
+    std::vector<std::pair<uint64_t, uint32_t>> keyed(indices.size());
+    for (size_t i = 0; i < indices.size(); ++i) {
+        const glm::i64vec3 c = cell_of(positions[indices[i]], inv_h);
+        keyed[i] = {cell_key(c.x, c.y, c.z), uint32_t(i)};
+    }
+    std::sort(keyed.begin(), keyed.end());
+    CellIndex cells;
+    cells.order.resize(keyed.size());
+    for (size_t i = 0; i < keyed.size(); ++i) {
+        cells.order[i] = keyed[i].second;
+        if (i == 0 || keyed[i].first != keyed[i - 1].first) {
+            cells.keys.push_back(keyed[i].first);
+            cells.start.push_back(uint32_t(i));
+        }
+    }
+    cells.start.push_back(uint32_t(keyed.size()));
+    return cells;
+}
+
+glm::i64vec3 key_coords(uint64_t key) {
+    const uint64_t mask = (uint64_t(1) << 21) - 1;
+    return {int64_t((key >> 42) & mask) - kCellBias, int64_t((key >> 21) & mask) - kCellBias,
+            int64_t(key & mask) - kCellBias};
+}
+
+/// Groups the points into regions that cannot interact: connected components of the occupied
+/// cells of size 2·rmax under 26-adjacency. Regions are ordered by their smallest index and
+/// hold their indices in increasing order.
+std::vector<std::vector<uint32_t>> split_regions(const std::vector<glm::vec3>& positions,
+                                                 const std::vector<uint32_t>& indices, double rmax) {
+    const CellIndex cells = build_cells(positions, indices, 2.0 * rmax);
+    const size_t n_cells = cells.keys.size();
+    std::vector<uint32_t> parent(n_cells);
+    std::iota(parent.begin(), parent.end(), 0u);
+    auto root = [&](uint32_t x) {
+        while (parent[x] != x) x = parent[x] = parent[parent[x]];
+        return x;
+    };
+    for (size_t i = 0; i < n_cells; ++i) {
+        const glm::i64vec3 c = key_coords(cells.keys[i]);
+        for (int dx = -1; dx <= 1; ++dx)
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dz = -1; dz <= 1; ++dz) {
+                    const int64_t j = cells.find(cell_key(c.x + dx, c.y + dy, c.z + dz));
+                    if (j < 0 || size_t(j) <= i) continue;
+                    const uint32_t a = root(uint32_t(i)), b = root(uint32_t(j));
+                    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+                }
+    }
+    // Label each component by the smallest point index it holds.
+    std::vector<uint32_t> smallest(n_cells, UINT32_MAX);
+    for (size_t i = 0; i < n_cells; ++i)
+        for (uint32_t k = cells.start[i]; k < cells.start[i + 1]; ++k) {
+            uint32_t& s = smallest[root(uint32_t(i))];
+            s = std::min(s, indices[cells.order[k]]);
+        }
+    std::vector<std::pair<uint32_t, uint32_t>> labelled(indices.size());  // (region smallest, index)
+    for (size_t i = 0; i < n_cells; ++i)
+        for (uint32_t k = cells.start[i]; k < cells.start[i + 1]; ++k)
+            labelled[k] = {smallest[root(uint32_t(i))], indices[cells.order[k]]};
+    std::sort(labelled.begin(), labelled.end());
+    std::vector<std::vector<uint32_t>> regions;
+    for (size_t k = 0; k < labelled.size(); ++k) {
+        if (k == 0 || labelled[k].first != labelled[k - 1].first) regions.emplace_back();
+        regions.back().push_back(labelled[k].second);
+    }
+    return regions;
+}
+
+/// Symmetric k-nearest-neighbour graph of one region (edges no longer than 2·rmax), as
+/// adjacency lists over local indices.
+/// Fine cells of one region: about four points per occupied cell where the region is
+/// three-dimensional; `s` cells span 2·rmax.
+struct FineCells {
+    std::vector<glm::vec3> pts;  // region points, local order
+    CellIndex cells;
+    double h = 1.0;
+    int s = 1;
+};
+
+FineCells build_fine_cells(const std::vector<glm::vec3>& positions, const std::vector<uint32_t>& region,
+                           double rmax, size_t coarse_cells) {
+    FineCells f;
+    const size_t m = region.size();
+    const double per_coarse = double(m) / double(std::max<size_t>(coarse_cells, 1));
+    f.s = std::clamp(int(std::lround(std::cbrt(per_coarse / 4.0))), 1, 16);
+    f.h = 2.0 * rmax / f.s;
+    std::vector<uint32_t> local(m);
+    std::iota(local.begin(), local.end(), 0u);
+    f.pts.resize(m);
+    for (size_t i = 0; i < m; ++i) f.pts[i] = positions[region[i]];
+    f.cells = build_cells(f.pts, local, f.h);
+    return f;
+}
+
+std::vector<std::vector<uint32_t>> neighbour_graph(const FineCells& fine, double rmax) {
+    const std::vector<glm::vec3>& pts = fine.pts;
+    const CellIndex& cells = fine.cells;
+    const int s = fine.s;
+    const size_t m = pts.size();
+    const double reach2 = 4.0 * rmax * rmax;
+
+    std::vector<std::pair<uint32_t, uint32_t>> edges;
+    edges.reserve(m * kNeighbours * 2);
+    std::vector<std::pair<float, uint32_t>> best;
+    std::vector<std::pair<uint32_t, uint32_t>> ranges;
+    auto gather = [&](const glm::i64vec3& c, int shell_lo, int shell_hi) {
+        ranges.clear();
+        for (int dx = -shell_hi; dx <= shell_hi; ++dx)
+            for (int dy = -shell_hi; dy <= shell_hi; ++dy)
+                for (int dz = -shell_hi; dz <= shell_hi; ++dz) {
+                    if (std::max({std::abs(dx), std::abs(dy), std::abs(dz)}) < shell_lo) continue;
+                    const int64_t j = cells.find(cell_key(c.x + dx, c.y + dy, c.z + dz));
+                    if (j >= 0) ranges.push_back({cells.start[size_t(j)], cells.start[size_t(j) + 1]});
+                }
+    };
+    auto scan = [&](uint32_t self) {
+        const glm::vec3 p = pts[self];
+        for (const auto& [lo, hi] : ranges)
+            for (uint32_t k = lo; k < hi; ++k) {
+                const uint32_t o = cells.order[k];
+                if (o == self) continue;
+                const glm::vec3 d = pts[o] - p;
+                const float d2 = glm::dot(d, d);
+                if (double(d2) > reach2) continue;
+                const std::pair<float, uint32_t> e{d2, o};
+                if (best.size() < size_t(kNeighbours)) {
+                    best.push_back(e);
+                    std::push_heap(best.begin(), best.end());
+                } else if (e < best.front()) {
+                    std::pop_heap(best.begin(), best.end());
+                    best.back() = e;
+                    std::push_heap(best.begin(), best.end());
+                }
+            }
+    };
+    for (size_t ci = 0; ci < cells.keys.size(); ++ci) {
+        const glm::i64vec3 c = key_coords(cells.keys[ci]);
+        gather(c, 0, 1);
+        const std::vector<std::pair<uint32_t, uint32_t>> near = ranges;
+        for (uint32_t k = cells.start[ci]; k < cells.start[ci + 1]; ++k) {
+            const uint32_t self = cells.order[k];
+            best.clear();
+            ranges = near;
+            scan(self);
+            // A point with almost no close neighbour looks further, up to 2·rmax.
+            if (best.size() < 2 && s > 1) {
+                gather(c, 2, s);
+                scan(self);
+            }
+            for (const auto& e : best) {
+                edges.push_back({self, e.second});
+                edges.push_back({e.second, self});
+            }
+        }
+    }
+    std::sort(edges.begin(), edges.end());
+    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+    std::vector<std::vector<uint32_t>> adj(m);
+    for (const auto& [a, b] : edges) adj[a].push_back(b);
+    return adj;
+}
+
+/// The agglomeration of one region; appends the emitted clusters (as input indices).
+class Agglomeration {
+public:
+    Agglomeration(const std::vector<glm::vec3>& positions, const std::vector<uint32_t>& region,
+                  const ClusterParams& params, size_t coarse_cells)
+        : m_region(region),
+          m_rmin(params.min_radius()),
+          m_rmax(params.max_radius()),
+          m_min_points(uint32_t(std::max(1, params.min_points))) {
+        const size_t m = region.size();
+        m_points.resize(m);
+        for (size_t i = 0; i < m; ++i) m_points[i] = dvec3(positions[region[i]]);
+        const size_t slots = 2 * m;
+        m_center.resize(slots);
+        m_count.assign(slots, 0);
+        m_radius.assign(slots, 0.0);
+        m_head.assign(slots, -1);
+        m_tail.assign(slots, -1);
+        m_next.assign(m, -1);
+        m_active.assign(slots, 0);
+        m_best.assign(slots, -1);
+        m_best_key.assign(slots, 0.0);
+        m_stamp.assign(slots, 0);
+        m_fine = build_fine_cells(positions, region, m_rmax, coarse_cells);
+        m_adj = neighbour_graph(m_fine, m_rmax);
+        m_adj.resize(slots);
+        m_rejected.resize(slots);
+        m_parent.resize(slots);
+        std::iota(m_parent.begin(), m_parent.end(), 0u);
+        for (size_t i = 0; i < m; ++i) {
+            m_center[i] = m_points[i];
+            m_count[i] = 1;
+            m_head[i] = m_tail[i] = int32_t(i);
+            m_active[i] = 1;
+        }
+        m_slots = uint32_t(m);
+    }
+
+    void run(std::vector<std::vector<uint32_t>>& out) {
+        for (uint32_t i = 0; i < m_slots; ++i) find_best(i);
+        while (!m_queue.empty()) {
+            const Entry e = m_queue.top();
+            m_queue.pop();
+            if (!m_active[e.a] || m_stamp[e.a] != e.stamp) continue;
+            if (!m_active[e.b]) {
+                find_best(e.a);
+                continue;
+            }
+            double merged_radius = 0.0;
+            if (e.key <= m_rmax || exact_merged_radius(e.a, e.b, &merged_radius))
+                merge(e.a, e.b);
+            else
+                reject(e.a, e.b);
+        }
+        for (uint32_t i = 0; i < m_slots; ++i)
+            if (m_active[i]) finalize(i);
+        for (auto& c : m_emitted) out.push_back(std::move(c));
+    }
+
+private:
+    struct Entry {
+        double key;
+        uint32_t a, b, stamp;
+        bool operator>(const Entry& o) const {
+            if (key != o.key) return key > o.key;
+            if (a != o.a) return a > o.a;
+            return b > o.b;
+        }
+    };
+
+    /// Bounding-sphere radius of the union of two clusters around their joint mean.
+    double merged_key(uint32_t a, uint32_t b) const {
+        const double na = m_count[a], nb = m_count[b];
+        const dvec3 d = m_center[b] - m_center[a];
+        const double len = glm::length(d);
+        return std::max(len * nb / (na + nb) + m_radius[a], len * na / (na + nb) + m_radius[b]);
+    }
+
+    dvec3 merged_center(uint32_t a, uint32_t b) const {
+        const double na = m_count[a], nb = m_count[b];
+        return (m_center[a] * na + m_center[b] * nb) / (na + nb);
+    }
+
+    /// Exact radius of the union; false (and stops early) when it exceeds rmax.
+    bool exact_merged_radius(uint32_t a, uint32_t b, double* radius) const {
+        const dvec3 c = merged_center(a, b);
+        const double limit2 = m_rmax * m_rmax;
+        double r2 = 0.0;
+        for (uint32_t s : {a, b})
+            for (int32_t p = m_head[s]; p >= 0; p = m_next[size_t(p)]) {
+                const dvec3 d = m_points[size_t(p)] - c;
+                r2 = std::max(r2, glm::dot(d, d));
+                if (r2 > limit2) return false;
+            }
+        *radius = std::sqrt(r2);
+        return true;
+    }
+
+    void find_best(uint32_t a) {
+        std::vector<uint32_t>& adj = m_adj[a];
+        size_t kept = 0;
+        int32_t best = -1;
+        double best_key = 0.0;
+        for (uint32_t b : adj) {
+            if (!m_active[b]) continue;
+            adj[kept++] = b;
+            const double k = merged_key(a, b);
+            if (best < 0 || k < best_key || (k == best_key && b < uint32_t(best))) {
+                best = int32_t(b);
+                best_key = k;
+            }
+        }
+        adj.resize(kept);
+        if (best < 0 && rescue(a)) {
+            for (uint32_t b : adj) {
+                const double k = merged_key(a, b);
+                if (best < 0 || k < best_key || (k == best_key && b < uint32_t(best))) {
+                    best = int32_t(b);
+                    best_key = k;
+                }
+            }
+        }
+        ++m_stamp[a];
+        m_best[a] = best;
+        m_best_key[a] = best_key;
+        if (best >= 0) m_queue.push({best_key, a, uint32_t(best), m_stamp[a]});
+        else finalize(a);
+    }
+
+    /// The slot currently holding a point.
+    uint32_t owner(uint32_t point) {
+        uint32_t x = point;
+        while (m_parent[x] != x) x = m_parent[x] = m_parent[m_parent[x]];
+        return x;
+    }
+
+    /// The neighbour graph ran out for `a`: looks through the points within 2·rmax of its
+    /// centre (the farthest a member of any cluster it could merge with can lie) for active
+    /// clusters it has not been rejected by, and adopts them as neighbours.
+    bool rescue(uint32_t a) {
+        const CellIndex& cells = m_fine.cells;
+        const double reach = 2.0 * m_rmax;
+        const dvec3 c = m_center[a];
+        const double inv_h = 1.0 / m_fine.h;
+        const glm::i64vec3 lo(glm::floor((c - dvec3(reach)) * inv_h)), hi(glm::floor((c + dvec3(reach)) * inv_h));
+        std::vector<uint32_t>& adj = m_adj[a];
+        for (int64_t x = lo.x; x <= hi.x; ++x)
+            for (int64_t y = lo.y; y <= hi.y; ++y)
+                for (int64_t z = lo.z; z <= hi.z; ++z) {
+                    const int64_t ci = cells.find(cell_key(x, y, z));
+                    if (ci < 0) continue;
+                    for (uint32_t k = cells.start[size_t(ci)]; k < cells.start[size_t(ci) + 1]; ++k) {
+                        const uint32_t p = cells.order[k];
+                        if (glm::length(m_points[p] - c) > reach) continue;
+                        const uint32_t o = owner(p);
+                        if (o == a || !m_active[o]) continue;
+                        adj.push_back(o);
+                    }
+                }
+        std::sort(adj.begin(), adj.end());
+        adj.erase(std::unique(adj.begin(), adj.end()), adj.end());
+        const std::vector<uint32_t>& rej = m_rejected[a];
+        adj.erase(std::remove_if(adj.begin(), adj.end(),
+                                 [&](uint32_t b) { return std::find(rej.begin(), rej.end(), b) != rej.end(); }),
+                  adj.end());
+        for (uint32_t b : adj) {
+            m_adj[b].push_back(a);
+            const double k = merged_key(b, a);
+            if (m_best[b] < 0 || k < m_best_key[b]) {
+                ++m_stamp[b];
+                m_best[b] = int32_t(a);
+                m_best_key[b] = k;
+                m_queue.push({k, b, a, m_stamp[b]});
+            }
+        }
+        return !adj.empty();
+    }
+
+    void merge(uint32_t a, uint32_t b) {
+        const uint32_t c = m_slots++;
+        m_parent[a] = m_parent[b] = c;
+        m_center[c] = merged_center(a, b);
+        m_count[c] = m_count[a] + m_count[b];
+        m_head[c] = m_head[a];
+        m_next[size_t(m_tail[a])] = m_head[b];
+        m_tail[c] = m_tail[b];
+        double r2 = 0.0;
+        for (int32_t p = m_head[c]; p >= 0; p = m_next[size_t(p)]) {
+            const dvec3 d = m_points[size_t(p)] - m_center[c];
+            r2 = std::max(r2, glm::dot(d, d));
+        }
+        m_radius[c] = std::sqrt(r2);
+        m_active[a] = m_active[b] = 0;
+        m_active[c] = 1;
+        std::vector<uint32_t>& adj = m_adj[c];
+        for (uint32_t s : {a, b})
+            for (uint32_t x : m_adj[s])
+                if (m_active[x]) adj.push_back(x);
+        std::sort(adj.begin(), adj.end());
+        adj.erase(std::unique(adj.begin(), adj.end()), adj.end());
+        std::vector<uint32_t>().swap(m_adj[a]);
+        std::vector<uint32_t>().swap(m_adj[b]);
+        std::vector<uint32_t>().swap(m_rejected[a]);
+        std::vector<uint32_t>().swap(m_rejected[b]);
+        for (uint32_t x : adj) {
+            m_adj[x].push_back(c);
+            // The new cluster may be a better partner for x than the one x remembers.
+            const double k = merged_key(x, c);
+            if (m_best[x] < 0 || k < m_best_key[x]) {
+                ++m_stamp[x];
+                m_best[x] = int32_t(c);
+                m_best_key[x] = k;
+                m_queue.push({k, x, c, m_stamp[x]});
+            }
+        }
+        find_best(c);
+    }
+
+    /// The closest pair cannot merge: emit those big enough, let small ones look elsewhere.
+    void reject(uint32_t a, uint32_t b) {
+        auto drop_edge = [&](uint32_t from, uint32_t to) {
+            std::vector<uint32_t>& adj = m_adj[from];
+            adj.erase(std::remove(adj.begin(), adj.end(), to), adj.end());
+        };
+        drop_edge(a, b);
+        drop_edge(b, a);
+        m_rejected[a].push_back(b);
+        m_rejected[b].push_back(a);
+        for (uint32_t s : {a, b}) {
+            if (!m_active[s]) continue;
+            if (is_valid(s)) emit(s);
+            else find_best(s);
+        }
+    }
+
+    bool is_valid(uint32_t s) const { return m_radius[s] >= m_rmin && m_count[s] >= m_min_points; }
+
+    /// No partner is left: emit the cluster when it is valid, otherwise leave its points out.
+    void finalize(uint32_t s) {
+        if (!m_active[s]) return;
+        if (is_valid(s)) emit(s);
+        else m_active[s] = 0;
+    }
+
+    void emit(uint32_t s) {
+        m_active[s] = 0;
+        std::vector<uint32_t> members;
+        members.reserve(m_count[s]);
+        for (int32_t p = m_head[s]; p >= 0; p = m_next[size_t(p)]) members.push_back(m_region[size_t(p)]);
+        std::sort(members.begin(), members.end());
+        m_emitted.push_back(std::move(members));
+    }
+
+    const std::vector<uint32_t>& m_region;
+    double m_rmin, m_rmax;
+    uint32_t m_min_points;
+    std::vector<dvec3> m_points;
+    std::vector<dvec3> m_center;
+    std::vector<uint32_t> m_count;
+    std::vector<double> m_radius;
+    std::vector<int32_t> m_head, m_tail, m_next;
+    std::vector<uint8_t> m_active;
+    std::vector<int32_t> m_best;
+    std::vector<double> m_best_key;
+    std::vector<uint32_t> m_stamp;
+    std::vector<std::vector<uint32_t>> m_adj;
+    std::vector<std::vector<uint32_t>> m_rejected;  // partners this slot was rejected by
+    std::vector<uint32_t> m_parent;                 // slot union-find: point -> current slot
+    FineCells m_fine;
+    uint32_t m_slots = 0;
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> m_queue;
+    std::vector<std::vector<uint32_t>> m_emitted;
+};
+
+size_t count_coarse_cells(const std::vector<glm::vec3>& positions, const std::vector<uint32_t>& region,
+                          double rmax) {
+    const double inv_h = 1.0 / (2.0 * rmax);
+    std::vector<uint64_t> keys(region.size());
+    for (size_t i = 0; i < region.size(); ++i) {
+        const glm::i64vec3 c = cell_of(positions[region[i]], inv_h);
+        keys[i] = cell_key(c.x, c.y, c.z);
+    }
+    std::sort(keys.begin(), keys.end());
+    return size_t(std::unique(keys.begin(), keys.end()) - keys.begin());
+}
+
+}  // namespace
+
+PointClusters cluster_spatially(const std::vector<glm::vec3>& positions,
+                                const std::vector<uint32_t>& indices, const ClusterParams& params) {
+    MSTAMP_CHECK(params.radius > 0.0 && params.tolerance >= 0.0 && params.tolerance < 1.0);
+    PointClusters result;
+    if (indices.empty()) return result;
+    const double rmax = params.max_radius();
+    const std::vector<std::vector<uint32_t>> regions = split_regions(positions, indices, rmax);
+    std::vector<std::vector<std::vector<uint32_t>>> per_region(regions.size());
+    tbb::parallel_for(size_t(0), regions.size(), [&](size_t r) {
+        const std::vector<uint32_t>& region = regions[r];
+        if (region.size() < 2) {
+            // A lone point has radius 0 < rmin: it is never a cluster.
+            return;
+        }
+        Agglomeration agg(positions, region, params, count_coarse_cells(positions, region, rmax));
+        agg.run(per_region[r]);
+    });
+    for (const auto& clusters : per_region)
+        for (const auto& c : clusters) {
+            result.members.insert(result.members.end(), c.begin(), c.end());
+            result.offsets.push_back(uint32_t(result.members.size()));
+        }
+    return result;
+}
+
+}  // namespace mstamp::core

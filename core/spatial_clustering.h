@@ -1,0 +1,42 @@
+// Spatial clustering of one frame: radius-bounded agglomeration (paper §4.1).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "core/tracks.h"
+
+namespace mstamp::core {
+
+/// Clusters as lists of point indices: cluster c holds members[offsets[c] .. offsets[c+1]),
+/// each list in increasing point index.
+struct PointClusters {
+    std::vector<uint32_t> members;
+    std::vector<uint32_t> offsets{0};
+
+    size_t size() const { return offsets.size() - 1; }
+    size_t count(size_t c) const { return offsets[c + 1] - offsets[c]; }
+    const uint32_t* begin(size_t c) const { return members.data() + offsets[c]; }
+    const uint32_t* end(size_t c) const { return members.data() + offsets[c + 1]; }
+};
+
+/// Agglomerative clustering of `positions[indices]`: every point starts as a cluster of
+/// radius 0; the active pair with the smallest merged radius merges until the closest pair
+/// cannot merge without exceeding `params.max_radius()`; then each of the two with radius at
+/// least `params.min_radius()` (and `params.min_points` members) is emitted, while a smaller
+/// one stays active as long as a neighbour can still take it. Points left in clusters that
+/// never reach `min_radius` stay unclustered.
+///
+/// Guarantees: every returned cluster's radius (largest distance from its mean to a member)
+/// lies in [min_radius, max_radius]. Neighbours come from a k-nearest-neighbour graph built on
+/// a uniform grid (never all pairs); the merge order uses the bounding-sphere radius of the
+/// merged pair (exact for two points, an upper bound otherwise) while the decision to merge
+/// uses the exact radius. Regions farther apart than 2·max_radius are clustered in parallel;
+/// the result does not depend on the thread count (clusters are ordered by region, regions
+/// by their smallest index, and by emission order inside a region).
+PointClusters cluster_spatially(const std::vector<glm::vec3>& positions,
+                                const std::vector<uint32_t>& indices, const ClusterParams& params);
+
+}  // namespace mstamp::core

@@ -1,0 +1,403 @@
+// Space-time clustering: per-frame advection, deferred-acceptance assignment, births and events.
+#include "core/tracking.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+#include <tbb/parallel_for.h>
+
+#include "core/centre_grid.h"
+#include "core/error.h"
+#include "core/spatial_clustering.h"
+
+namespace mstamp::core {
+
+namespace {
+
+using dvec3 = glm::dvec3;
+
+std::string number(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", v);
+    return buf;
+}
+
+/// Candidate clusters of each selected point, nearest first: point j's candidates are
+/// items[start[j] .. start[j+1]).
+struct Candidates {
+    std::vector<uint32_t> start;
+    std::vector<uint32_t> items;
+};
+
+Candidates find_candidates(const std::vector<glm::vec3>& positions, const std::vector<uint32_t>& selected,
+                           const std::vector<dvec3>& predicted, double rmax) {
+    const CentreGrid grid(predicted, rmax);
+    const double rmax2 = rmax * rmax;
+    constexpr size_t kBlock = 4096;
+    const size_t n = selected.size();
+    const size_t blocks = (n + kBlock - 1) / kBlock;
+    std::vector<std::vector<std::pair<float, uint32_t>>> block_items(blocks);
+    std::vector<uint32_t> counts(n, 0);
+    tbb::parallel_for(size_t(0), blocks, [&](size_t b) {
+        std::vector<std::pair<float, uint32_t>>& out = block_items[b];
+        std::vector<std::pair<float, uint32_t>> local;
+        for (size_t j = b * kBlock; j < std::min(n, (b + 1) * kBlock); ++j) {
+            const dvec3 x(positions[selected[j]]);
+            local.clear();
+            for (uint32_t c : grid.near(x)) {
+                const dvec3 d = x - predicted[c];
+                const double d2 = glm::dot(d, d);
+                if (d2 <= rmax2) local.push_back({float(d2), c});
+            }
+            std::sort(local.begin(), local.end());
+            counts[j] = uint32_t(local.size());
+            out.insert(out.end(), local.begin(), local.end());
+        }
+    });
+    Candidates c;
+    c.start.resize(n + 1);
+    c.start[0] = 0;
+    for (size_t j = 0; j < n; ++j) c.start[j + 1] = c.start[j] + counts[j];
+    c.items.resize(c.start[n]);
+    tbb::parallel_for(size_t(0), blocks, [&](size_t b) {
+        uint32_t at = c.start[b * kBlock];
+        for (const auto& item : block_items[b]) c.items[at++] = item.second;
+    });
+    return c;
+}
+
+}  // namespace
+
+void validate_cluster_params(const ClusterParams& params, const std::string& where) {
+    if (!(std::isfinite(params.radius) && params.radius > 0.0))
+        throw Error(where, "radius must be > 0, got " + number(params.radius));
+    if (!(std::isfinite(params.tolerance) && params.tolerance >= 0.0 && params.tolerance < 1.0))
+        throw Error(where, "tolerance must be in [0, 1), got " + number(params.tolerance));
+    if (!(std::isfinite(params.max_velocity) && params.max_velocity > 0.0))
+        throw Error(where, "max velocity must be > 0, got " + number(params.max_velocity));
+    if (params.min_points < 1) throw Error(where, "min points must be >= 1, got " + std::to_string(params.min_points));
+}
+
+SpaceTimeClustering::SpaceTimeClustering(const ClusterParams& params, double fps)
+    : m_params(params), m_fps(fps) {
+    validate_cluster_params(params, "clustering");
+    if (!(std::isfinite(fps) && fps > 0.0)) throw Error("clustering", "fps must be > 0, got " + number(fps));
+}
+
+std::vector<const float*> SpaceTimeClustering::feature_columns(const FeatureTable& features,
+                                                               const Frame& frame) {
+    const std::string where = "frame " + std::to_string(frame.frame);
+    if (features.point_count != frame.size() && !(features.columns.empty() && features.point_count == 0))
+        throw Error(where, "feature table has " + std::to_string(features.point_count) + " points, frame has " +
+                               std::to_string(frame.size()));
+    for (const Attribute& c : features.columns)
+        if (c.values.size() != frame.size())
+            throw Error(where, "feature column '" + c.name + "' has " + std::to_string(c.values.size()) +
+                                   " values, frame has " + std::to_string(frame.size()) + " points");
+    if (!m_started) {
+        m_feature_names.clear();
+        for (const Attribute& c : features.columns) {
+            if (std::find(m_feature_names.begin(), m_feature_names.end(), c.name) != m_feature_names.end())
+                throw Error(where, "feature column '" + c.name + "' appears twice");
+            m_feature_names.push_back(c.name);
+        }
+    }
+    if (features.columns.size() != m_feature_names.size())
+        throw Error(where, "feature table has " + std::to_string(features.columns.size()) +
+                               " columns, the first frame had " + std::to_string(m_feature_names.size()));
+    std::vector<const float*> columns;
+    for (const std::string& name : m_feature_names) {
+        const Attribute* a = features.find(name);
+        if (!a) throw Error(where, "feature column '" + name + "' is missing (the first frame had it)");
+        columns.push_back(a->values.data());
+    }
+    return columns;
+}
+
+ClusterSample SpaceTimeClustering::make_sample(const Frame& frame, const std::vector<uint32_t>& members,
+                                               const std::vector<const float*>& columns) const {
+    ClusterSample s;
+    s.frame = frame.frame;
+    s.count = int(members.size());
+    const double inv_n = 1.0 / double(members.size());
+    dvec3 center(0.0), velocity(0.0), normal(0.0);
+    for (uint32_t p : members) {
+        center += dvec3(frame.positions[p]);
+        velocity += dvec3(frame.velocities[p]);
+    }
+    center *= inv_n;
+    double r2 = 0.0;
+    for (uint32_t p : members) {
+        const dvec3 d = dvec3(frame.positions[p]) - center;
+        r2 = std::max(r2, glm::dot(d, d));
+    }
+    if (frame.has_normals()) {
+        for (uint32_t p : members) normal += dvec3(frame.normals[p]);
+        const double len = glm::length(normal);
+        normal = len > 0.0 ? normal / len : dvec3(0.0);
+    }
+    s.center = glm::vec3(center);
+    s.radius = float(std::sqrt(r2));
+    s.point_velocity = glm::vec3(velocity * inv_n);
+    s.normal = glm::vec3(normal);
+    s.features.resize(columns.size());
+    for (size_t f = 0; f < columns.size(); ++f) {
+        double sum = 0.0;
+        for (uint32_t p : members) sum += double(columns[f][p]);
+        s.features[f] = float(sum * inv_n);
+    }
+    return s;
+}
+
+std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame, const std::vector<uint8_t>& selected,
+                                                    const FeatureTable& features) {
+    const std::string where = "frame " + std::to_string(frame.frame);
+    if (m_started && frame.frame != m_last_frame + 1)
+        throw Error(where, "frames must follow each other, the previous one was " + std::to_string(m_last_frame));
+    if (!selected.empty() && selected.size() != frame.size())
+        throw Error(where, "selection has " + std::to_string(selected.size()) + " entries, frame has " +
+                               std::to_string(frame.size()) + " points");
+    if (!frame.has_velocities() && frame.size() > 0) throw Error(where, "the frame has no velocities");
+    if (frame.has_normals() && frame.normals.size() != frame.size())
+        throw Error(where, "the frame has " + std::to_string(frame.normals.size()) + " normals for " +
+                               std::to_string(frame.size()) + " points");
+    const std::vector<const float*> columns = feature_columns(features, frame);
+    if (!m_started) {
+        m_started = true;
+        m_first_frame = frame.frame;
+    }
+    m_last_frame = frame.frame;
+
+    const double rmin = m_params.min_radius(), rmax = m_params.max_radius();
+    const double step = m_params.max_velocity / m_fps;  // largest centre displacement per frame
+    const size_t min_points = size_t(std::max(1, m_params.min_points));
+    std::vector<uint32_t> sel;
+    sel.reserve(frame.size());
+    for (size_t i = 0; i < frame.size(); ++i)
+        if (selected.empty() || selected[i]) sel.push_back(uint32_t(i));
+
+    // 1. Predict every live centre by its velocity, never farther than max_velocity allows.
+    const size_t n_live = m_live.size();
+    std::vector<dvec3> predicted(n_live);
+    for (size_t c = 0; c < n_live; ++c) {
+        dvec3 d = m_live[c].velocity / m_fps;
+        const double len = glm::length(d);
+        if (len > step) d *= step / len;
+        predicted[c] = m_live[c].center + d;
+    }
+
+    // 2. Deferred acceptance: points propose nearest first; each cluster keeps its nearest
+    //    proposers while radius and displacement stay within bounds.
+    const Candidates cand = find_candidates(frame.positions, sel, predicted, rmax);
+    std::vector<uint32_t> next(sel.size());
+    std::vector<std::vector<uint32_t>> holdings(n_live);
+    std::vector<uint8_t> reordered(n_live, 0);
+    std::vector<uint32_t> dirty;
+    for (size_t j = 0; j < sel.size(); ++j) {
+        next[j] = cand.start[j];
+        if (next[j] < cand.start[j + 1]) holdings[cand.items[next[j]++]].push_back(uint32_t(j));
+    }
+    for (size_t c = 0; c < n_live; ++c)
+        if (!holdings[c].empty()) dirty.push_back(uint32_t(c));
+    std::vector<std::vector<uint32_t>> rejected(n_live);
+    auto dist2 = [&](uint32_t c, uint32_t j) {
+        const dvec3 d = dvec3(frame.positions[sel[j]]) - predicted[c];
+        return glm::dot(d, d);
+    };
+    auto settle = [&](uint32_t c) {
+        std::vector<uint32_t>& h = holdings[c];
+        rejected[c].clear();
+        const dvec3 prev = m_live[c].center;
+        dvec3 sum(0.0);
+        for (uint32_t j : h) sum += dvec3(frame.positions[sel[j]]);
+        dvec3 center = sum / double(h.size());
+        if (glm::length(center - prev) <= step) {
+            double r2 = 0.0;
+            for (uint32_t j : h) {
+                const dvec3 d = dvec3(frame.positions[sel[j]]) - center;
+                r2 = std::max(r2, glm::dot(d, d));
+            }
+            if (r2 <= rmax * rmax) return;
+        }
+        // Reject the farthest proposers until both bounds hold.
+        std::vector<std::pair<double, uint32_t>> order(h.size());
+        for (size_t i = 0; i < h.size(); ++i) order[i] = {dist2(c, h[i]), h[i]};
+        std::sort(order.begin(), order.end());
+        size_t m = order.size();
+        int exact_checks = 3;
+        while (m > 0) {
+            center = sum / double(m);
+            if (glm::length(center - prev) <= step) {
+                // Every kept point lies within sqrt(d2) of the prediction, hence within
+                // sqrt(d2) + |center - prediction| of the centre.
+                if (std::sqrt(order[m - 1].first) + glm::length(center - predicted[c]) <= rmax) break;
+                if (exact_checks-- > 0) {
+                    double r2 = 0.0;
+                    for (size_t i = 0; i < m; ++i) {
+                        const dvec3 d = dvec3(frame.positions[sel[order[i].second]]) - center;
+                        r2 = std::max(r2, glm::dot(d, d));
+                    }
+                    if (r2 <= rmax * rmax) break;
+                }
+            }
+            --m;
+            sum -= dvec3(frame.positions[sel[order[m].second]]);
+        }
+        h.resize(m);
+        for (size_t i = 0; i < m; ++i) h[i] = order[i].second;
+        for (size_t i = m; i < order.size(); ++i) rejected[c].push_back(order[i].second);
+        reordered[c] = 1;
+    };
+    while (!dirty.empty()) {
+        tbb::parallel_for(size_t(0), dirty.size(), [&](size_t i) { settle(dirty[i]); });
+        std::vector<uint32_t> touched;
+        for (uint32_t c : dirty)
+            for (uint32_t j : rejected[c])
+                if (next[j] < cand.start[j + 1]) {
+                    const uint32_t to = cand.items[next[j]++];
+                    holdings[to].push_back(j);
+                    reordered[to] = 1;
+                    touched.push_back(to);
+                }
+        std::sort(touched.begin(), touched.end());
+        touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
+        dirty.swap(touched);
+    }
+
+    // 3. Survivors record a sample; clusters left too small end.
+    std::vector<int32_t> labels(frame.size(), -1);
+    std::vector<uint8_t> survives(n_live, 0);
+    std::vector<ClusterSample> samples(n_live);
+    std::vector<std::vector<uint32_t>> members(n_live);
+    tbb::parallel_for(size_t(0), n_live, [&](size_t c) {
+        std::vector<uint32_t>& h = holdings[c];
+        if (reordered[c]) std::sort(h.begin(), h.end());
+        if (h.size() < min_points) return;
+        members[c].resize(h.size());
+        for (size_t i = 0; i < h.size(); ++i) members[c][i] = sel[h[i]];
+        samples[c] = make_sample(frame, members[c], columns);
+        if (double(samples[c].radius) >= rmin) survives[c] = 1;
+    });
+    std::vector<Live> live;
+    std::vector<int> ended;
+    std::vector<uint8_t> taken(sel.size(), 0);
+    for (size_t c = 0; c < n_live; ++c) {
+        const Live& old = m_live[c];
+        if (!survives[c]) {
+            ended.push_back(old.id);
+            continue;
+        }
+        ClusterSample& s = samples[c];
+        s.cluster_velocity = glm::vec3((dvec3(s.center) - old.center) * m_fps);
+        s.velocity = m_params.velocity == VelocityMode::Points ? s.point_velocity : s.cluster_velocity;
+        for (uint32_t j : holdings[c]) taken[j] = 1;
+        for (uint32_t p : members[c]) labels[p] = old.id;
+        m_tracks[size_t(old.id)].samples.push_back(s);
+        m_tracks[size_t(old.id)].death = frame.frame;
+        live.push_back({old.id, dvec3(s.center), dvec3(s.velocity)});
+    }
+
+    // 4. Leftover points are clustered spatially and born.
+    std::vector<uint32_t> leftover;
+    for (size_t j = 0; j < sel.size(); ++j)
+        if (!taken[j]) leftover.push_back(sel[j]);
+    const PointClusters born_clusters = cluster_spatially(frame.positions, leftover, m_params);
+    std::vector<ClusterSample> born_samples(born_clusters.size());
+    tbb::parallel_for(size_t(0), born_clusters.size(), [&](size_t b) {
+        const std::vector<uint32_t> m(born_clusters.begin(b), born_clusters.end(b));
+        born_samples[b] = make_sample(frame, m, columns);
+        ClusterSample& s = born_samples[b];
+        s.cluster_velocity = glm::vec3(0.0f);
+        s.velocity = m_params.velocity == VelocityMode::Points ? s.point_velocity : s.cluster_velocity;
+    });
+    std::vector<int> born;
+    for (size_t b = 0; b < born_clusters.size(); ++b) {
+        ClusterTrack t;
+        t.id = int(m_tracks.size());
+        t.birth = t.death = frame.frame;
+        t.samples.push_back(born_samples[b]);
+        for (const uint32_t* p = born_clusters.begin(b); p != born_clusters.end(b); ++p) labels[*p] = t.id;
+        live.push_back({t.id, dvec3(born_samples[b].center), dvec3(born_samples[b].velocity)});
+        born.push_back(t.id);
+        m_tracks.push_back(std::move(t));
+    }
+
+    // 5. Events against the previous and the current frame.
+    if (frame.frame != m_first_frame) detect_splits(born, frame.frame);
+    m_live.swap(live);
+    detect_merges(ended, frame.frame);
+    return labels;
+}
+
+void SpaceTimeClustering::detect_splits(const std::vector<int>& born, int frame) {
+    // m_live still holds the clusters of the previous frame.
+    const double step = m_params.max_velocity / m_fps;
+    for (int id : born) {
+        const ClusterSample& s = m_tracks[size_t(id)].samples.front();
+        const dvec3 back = dvec3(s.center) - dvec3(s.velocity) / m_fps;
+        int best = -1;
+        double best_d = step;
+        for (const Live& l : m_live) {
+            const double d = glm::length(l.center - back);
+            if (d < best_d || (d == best_d && (best < 0 || l.id < best))) {
+                best = l.id;
+                best_d = d;
+            }
+        }
+        if (best >= 0) m_tracks[size_t(id)].split_from = best;
+    }
+    (void)frame;
+}
+
+void SpaceTimeClustering::detect_merges(const std::vector<int>& ended, int frame) {
+    // m_live now holds the clusters of `frame`; the ended ones died at frame - 1.
+    const double step = m_params.max_velocity / m_fps;
+    for (int id : ended) {
+        const ClusterSample& s = m_tracks[size_t(id)].samples.back();
+        const dvec3 ahead = dvec3(s.center) + dvec3(s.velocity) / m_fps;
+        int best = -1;
+        double best_d = step;
+        for (const Live& l : m_live) {
+            const double d = glm::length(l.center - ahead);
+            if (d < best_d || (d == best_d && (best < 0 || l.id < best))) {
+                best = l.id;
+                best_d = d;
+            }
+        }
+        if (best >= 0) m_tracks[size_t(id)].merge_into = best;
+    }
+    (void)frame;
+}
+
+Tracks SpaceTimeClustering::finish() {
+    Tracks tracks;
+    tracks.fps = m_fps;
+    tracks.first_frame = m_started ? m_first_frame : 0;
+    tracks.last_frame = m_started ? m_last_frame : -1;
+    tracks.params = m_params;
+    tracks.feature_names = m_feature_names;
+    for (ClusterTrack& t : m_tracks) compute_trajectory_curvature(t);
+    tracks.clusters = std::move(m_tracks);
+    m_tracks.clear();
+    m_live.clear();
+    return tracks;
+}
+
+void compute_trajectory_curvature(ClusterTrack& track) {
+    std::vector<ClusterSample>& s = track.samples;
+    for (ClusterSample& x : s) x.trajectory_curvature = 0.0f;
+    if (s.size() < 3) return;
+    for (size_t i = 1; i + 1 < s.size(); ++i) {
+        const dvec3 a(s[i - 1].center), b(s[i].center), c(s[i + 1].center);
+        const double ab = glm::length(b - a), bc = glm::length(c - b), ca = glm::length(a - c);
+        const double twice_area = glm::length(glm::cross(b - a, c - a));
+        const double denom = ab * bc * ca;
+        // Menger curvature: 4·area / (product of the sides) = 2·|cross| / product.
+        s[i].trajectory_curvature = denom > 0.0 ? float(2.0 * twice_area / denom) : 0.0f;
+    }
+    s.front().trajectory_curvature = s[1].trajectory_curvature;
+    s.back().trajectory_curvature = s[s.size() - 2].trajectory_curvature;
+}
+
+}  // namespace mstamp::core

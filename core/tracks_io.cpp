@@ -1,0 +1,331 @@
+// mstamp.tracks/1 JSON: a deterministic writer and a validating reader.
+#include "core/tracks_io.h"
+
+#include <charconv>
+#include <cmath>
+#include <map>
+#include <set>
+
+#include <nlohmann/json.hpp>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/tracking.h"
+
+namespace mstamp::core {
+
+namespace {
+
+constexpr const char* kFormat = "mstamp.tracks/1";
+
+// ---- writing ----------------------------------------------------------------------------
+
+class Writer {
+public:
+    explicit Writer(std::string& out) : m_out(out) {}
+
+    void raw(const char* s) { m_out += s; }
+    void string(const std::string& s) {
+        m_out += '"';
+        for (char c : s) {
+            if (c == '"' || c == '\\') {
+                m_out += '\\';
+                m_out += c;
+            } else if (static_cast<unsigned char>(c) < 0x20) {
+                char buf[8];
+                std::snprintf(buf, sizeof buf, "\\u%04x", c);
+                m_out += buf;
+            } else {
+                m_out += c;
+            }
+        }
+        m_out += '"';
+    }
+    template <typename T>
+    void number(T v, const std::string& what) {
+        if (!std::isfinite(v)) throw Error(what, "value is not finite and cannot be written as JSON");
+        if (v == T(0)) v = T(0);  // no "-0"
+        char buf[40];
+        const auto r = std::to_chars(buf, buf + sizeof buf, v);
+        m_out.append(buf, r.ptr);
+    }
+    void integer(long long v) { m_out += std::to_string(v); }
+    void vec3(const glm::vec3& v, const std::string& what) {
+        m_out += '[';
+        for (int i = 0; i < 3; ++i) {
+            if (i) m_out += ", ";
+            number(v[i], what);
+        }
+        m_out += ']';
+    }
+
+private:
+    std::string& m_out;
+};
+
+// ---- reading ----------------------------------------------------------------------------
+
+using Json = nlohmann::ordered_json;
+
+/// A JSON object whose keys must each be read exactly once; `done()` rejects the rest.
+class Reader {
+public:
+    Reader(const Json& j, std::string where, std::string pointer)
+        : m_json(j), m_where(std::move(where)), m_pointer(std::move(pointer)) {
+        if (!j.is_object()) fail(m_pointer, "expected an object");
+    }
+
+    [[noreturn]] void fail(const std::string& pointer, const std::string& message) const {
+        throw Error(m_where + ":" + (pointer.empty() ? "/" : pointer), message);
+    }
+    std::string at(const std::string& key) const { return m_pointer + "/" + key; }
+
+    const Json& get(const std::string& key) {
+        auto it = m_json.find(key);
+        if (it == m_json.end()) fail(m_pointer.empty() ? "/" : m_pointer, "missing key \"" + key + "\"");
+        m_used.insert(key);
+        return *it;
+    }
+    bool has(const std::string& key) const { return m_json.contains(key); }
+
+    double number(const std::string& key) {
+        const Json& v = get(key);
+        if (!v.is_number()) fail(at(key), "expected a number");
+        return v.get<double>();
+    }
+    long long integer(const std::string& key) {
+        const Json& v = get(key);
+        if (!v.is_number_integer()) fail(at(key), "expected an integer");
+        return v.get<long long>();
+    }
+    std::string text(const std::string& key) {
+        const Json& v = get(key);
+        if (!v.is_string()) fail(at(key), "expected a string");
+        return v.get<std::string>();
+    }
+    glm::vec3 vec3(const std::string& key) {
+        const Json& v = get(key);
+        if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() || !v[2].is_number())
+            fail(at(key), "expected an array of 3 numbers");
+        return {v[0].get<float>(), v[1].get<float>(), v[2].get<float>()};
+    }
+    std::optional<int> optional_id(const std::string& key) {
+        const Json& v = get(key);
+        if (v.is_null()) return std::nullopt;
+        if (!v.is_number_integer()) fail(at(key), "expected a cluster id or null");
+        return int(v.get<long long>());
+    }
+
+    void done() const {
+        for (auto it = m_json.begin(); it != m_json.end(); ++it)
+            if (!m_used.count(it.key())) fail(at(it.key()), "unknown key");
+    }
+
+private:
+    const Json& m_json;
+    std::string m_where;
+    std::string m_pointer;
+    std::set<std::string> m_used;
+};
+
+ClusterSample read_sample(const Json& j, const std::string& where, const std::string& pointer,
+                          std::vector<std::string>& feature_names, bool& names_known) {
+    Reader r(j, where, pointer);
+    ClusterSample s;
+    s.frame = int(r.integer("frame"));
+    s.center = r.vec3("center");
+    s.radius = float(r.number("radius"));
+    if (!(s.radius >= 0.0f)) r.fail(r.at("radius"), "must be >= 0");
+    s.velocity = r.vec3("velocity");
+    s.point_velocity = r.vec3("point_velocity");
+    s.cluster_velocity = r.vec3("cluster_velocity");
+    s.normal = r.vec3("normal");
+    const long long count = r.integer("count");
+    if (count < 1) r.fail(r.at("count"), "must be >= 1");
+    s.count = int(count);
+    s.trajectory_curvature = float(r.number("trajectory_curvature"));
+    const Json& f = r.get("features");
+    if (!f.is_object()) r.fail(r.at("features"), "expected an object");
+    if (!names_known) {
+        for (auto it = f.begin(); it != f.end(); ++it) feature_names.push_back(it.key());
+        names_known = true;
+    }
+    if (f.size() != feature_names.size())
+        r.fail(r.at("features"), "expected " + std::to_string(feature_names.size()) +
+                                     " features like the first sample, got " + std::to_string(f.size()));
+    size_t i = 0;
+    for (auto it = f.begin(); it != f.end(); ++it, ++i) {
+        if (it.key() != feature_names[i])
+            r.fail(r.at("features") + "/" + it.key(),
+                   "expected feature \"" + feature_names[i] + "\" here (features follow the first sample)");
+        if (!it->is_number()) r.fail(r.at("features") + "/" + it.key(), "expected a number");
+        s.features.push_back(it->get<float>());
+    }
+    r.done();
+    return s;
+}
+
+}  // namespace
+
+std::string encode_tracks(const Tracks& tracks) {
+    std::string out;
+    Writer w(out);
+    w.raw("{\"format\": ");
+    w.string(kFormat);
+    w.raw(", \"fps\": ");
+    w.number(tracks.fps, "fps");
+    w.raw(", \"frames\": [");
+    w.integer(tracks.first_frame);
+    w.raw(", ");
+    w.integer(tracks.last_frame);
+    w.raw("],\n \"params\": {\"radius\": ");
+    w.number(tracks.params.radius, "params");
+    w.raw(", \"tolerance\": ");
+    w.number(tracks.params.tolerance, "params");
+    w.raw(", \"max_velocity\": ");
+    w.number(tracks.params.max_velocity, "params");
+    w.raw(", \"velocity\": ");
+    w.string(tracks.params.velocity == VelocityMode::Points ? "points" : "cluster");
+    w.raw(", \"min_points\": ");
+    w.integer(tracks.params.min_points);
+    w.raw("},\n \"clusters\": [");
+    for (size_t c = 0; c < tracks.clusters.size(); ++c) {
+        const ClusterTrack& t = tracks.clusters[c];
+        w.raw(c ? ",\n  {\"id\": " : "\n  {\"id\": ");
+        w.integer(t.id);
+        w.raw(", \"birth\": ");
+        w.integer(t.birth);
+        w.raw(", \"death\": ");
+        w.integer(t.death);
+        w.raw(", \"split_from\": ");
+        if (t.split_from) w.integer(*t.split_from);
+        else w.raw("null");
+        w.raw(", \"merge_into\": ");
+        if (t.merge_into) w.integer(*t.merge_into);
+        else w.raw("null");
+        w.raw(",\n   \"samples\": [");
+        for (size_t i = 0; i < t.samples.size(); ++i) {
+            const ClusterSample& s = t.samples[i];
+            const std::string what = "cluster " + std::to_string(t.id) + " frame " + std::to_string(s.frame);
+            w.raw(i ? ",\n    {\"frame\": " : "\n    {\"frame\": ");
+            w.integer(s.frame);
+            w.raw(", \"center\": ");
+            w.vec3(s.center, what);
+            w.raw(", \"radius\": ");
+            w.number(s.radius, what);
+            w.raw(", \"velocity\": ");
+            w.vec3(s.velocity, what);
+            w.raw(", \"point_velocity\": ");
+            w.vec3(s.point_velocity, what);
+            w.raw(", \"cluster_velocity\": ");
+            w.vec3(s.cluster_velocity, what);
+            w.raw(", \"normal\": ");
+            w.vec3(s.normal, what);
+            w.raw(", \"count\": ");
+            w.integer(s.count);
+            w.raw(", \"trajectory_curvature\": ");
+            w.number(s.trajectory_curvature, what);
+            w.raw(", \"features\": {");
+            MSTAMP_CHECK(s.features.size() == tracks.feature_names.size());
+            for (size_t f = 0; f < s.features.size(); ++f) {
+                if (f) w.raw(", ");
+                w.string(tracks.feature_names[f]);
+                w.raw(": ");
+                w.number(s.features[f], what + " feature " + tracks.feature_names[f]);
+            }
+            w.raw("}}");
+        }
+        w.raw("]}");
+    }
+    w.raw(tracks.clusters.empty() ? "]}\n" : "\n ]}\n");
+    return out;
+}
+
+void write_tracks(const std::string& path, const Tracks& tracks) {
+    const std::string text = encode_tracks(tracks);
+    write_file_atomically(path, [&](std::ostream& os) { os << text; });
+}
+
+Tracks parse_tracks(const std::string& text, const std::string& where) {
+    Json root;
+    try {
+        root = Json::parse(text);
+    } catch (const nlohmann::json::parse_error& e) {
+        throw Error(where, std::string("invalid JSON: ") + e.what());
+    }
+    Reader r(root, where, "");
+    Tracks tracks;
+    if (r.text("format") != kFormat) r.fail("/format", std::string("expected \"") + kFormat + "\"");
+    tracks.fps = r.number("fps");
+    if (!(tracks.fps > 0.0)) r.fail("/fps", "must be > 0");
+    const Json& frames = r.get("frames");
+    if (!frames.is_array() || frames.size() != 2 || !frames[0].is_number_integer() || !frames[1].is_number_integer())
+        r.fail("/frames", "expected [first, last] frame numbers");
+    tracks.first_frame = frames[0].get<int>();
+    tracks.last_frame = frames[1].get<int>();
+    if (tracks.last_frame < tracks.first_frame - 1) r.fail("/frames", "last frame is before the first");
+
+    Reader p(r.get("params"), where, "/params");
+    tracks.params.radius = p.number("radius");
+    tracks.params.tolerance = p.number("tolerance");
+    tracks.params.max_velocity = p.number("max_velocity");
+    const std::string mode = p.text("velocity");
+    if (mode == "points") tracks.params.velocity = VelocityMode::Points;
+    else if (mode == "cluster") tracks.params.velocity = VelocityMode::Cluster;
+    else p.fail("/params/velocity", "expected \"points\" or \"cluster\", got \"" + mode + "\"");
+    tracks.params.min_points = int(p.integer("min_points"));
+    p.done();
+    validate_cluster_params(tracks.params, where + ":/params");
+
+    const Json& clusters = r.get("clusters");
+    if (!clusters.is_array()) r.fail("/clusters", "expected an array");
+    bool names_known = false;
+    std::set<int> ids;
+    std::vector<std::pair<std::string, int>> references;  // (pointer, id)
+    for (size_t c = 0; c < clusters.size(); ++c) {
+        const std::string ptr = "/clusters/" + std::to_string(c);
+        Reader cr(clusters[c], where, ptr);
+        ClusterTrack t;
+        t.id = int(cr.integer("id"));
+        if (t.id < 0) cr.fail(ptr + "/id", "must be >= 0");
+        if (!tracks.clusters.empty() && t.id <= tracks.clusters.back().id)
+            cr.fail(ptr + "/id", "ids must increase, got " + std::to_string(t.id) + " after " +
+                                     std::to_string(tracks.clusters.back().id));
+        t.birth = int(cr.integer("birth"));
+        t.death = int(cr.integer("death"));
+        if (t.birth < tracks.first_frame || t.birth > tracks.last_frame)
+            cr.fail(ptr + "/birth", "outside the frames [" + std::to_string(tracks.first_frame) + ", " +
+                                        std::to_string(tracks.last_frame) + "]");
+        if (t.death < t.birth || t.death > tracks.last_frame)
+            cr.fail(ptr + "/death", "must lie in [birth, last frame]");
+        t.split_from = cr.optional_id("split_from");
+        t.merge_into = cr.optional_id("merge_into");
+        if (t.split_from) references.push_back({ptr + "/split_from", *t.split_from});
+        if (t.merge_into) references.push_back({ptr + "/merge_into", *t.merge_into});
+        const Json& samples = cr.get("samples");
+        if (!samples.is_array()) cr.fail(ptr + "/samples", "expected an array");
+        if (samples.size() != size_t(t.death - t.birth + 1))
+            cr.fail(ptr + "/samples", "expected " + std::to_string(t.death - t.birth + 1) +
+                                          " samples (one per frame of the life), got " +
+                                          std::to_string(samples.size()));
+        for (size_t i = 0; i < samples.size(); ++i) {
+            const std::string sp = ptr + "/samples/" + std::to_string(i);
+            ClusterSample s = read_sample(samples[i], where, sp, tracks.feature_names, names_known);
+            if (s.frame != t.birth + int(i))
+                cr.fail(sp + "/frame", "expected frame " + std::to_string(t.birth + int(i)) + ", got " +
+                                           std::to_string(s.frame));
+            t.samples.push_back(std::move(s));
+        }
+        cr.done();
+        ids.insert(t.id);
+        tracks.clusters.push_back(std::move(t));
+    }
+    for (const auto& [ptr, id] : references)
+        if (!ids.count(id)) r.fail(ptr, "no cluster has id " + std::to_string(id));
+    r.done();
+    return tracks;
+}
+
+Tracks read_tracks(const std::string& path) { return parse_tracks(read_file(path), path); }
+
+}  // namespace mstamp::core
