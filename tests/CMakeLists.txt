@@ -8,6 +8,7 @@ add_executable(core_tests
     core/sequence_test.cpp
     core/spatial_clustering_test.cpp
     core/tracking_test.cpp
+    core/tracks_io_test.cpp
 )
 target_link_libraries(core_tests PRIVATE mstamp_core mstamp_warnings GTest::gtest_main)
 gtest_discover_tests(core_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
@@ -15,6 +16,7 @@ gtest_discover_tests(core_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DI
 # End-to-end tests of the command line: run the mstamp binary, check exit codes and output.
 add_executable(cli_tests
     cli/cli_test.cpp
+    cli/cluster_cli_test.cpp
 )
 target_compile_definitions(cli_tests PRIVATE
     MSTAMP_BINARY="$<TARGET_FILE:mstamp>"

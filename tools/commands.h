@@ -14,6 +14,9 @@ struct Command {
     int (*run)(Args& args);
 };
 
+int run_cluster(Args& args);
+extern const char* const kClusterHelp;
+
 int run_info(Args& args);
 extern const char* const kInfoHelp;
 

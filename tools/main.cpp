@@ -16,6 +16,8 @@ using mstamp::tools::Command;
 
 const std::vector<Command>& commands() {
     static const std::vector<Command> table = {
+        {"cluster", "cluster a point or mesh sequence into tracks", mstamp::tools::kClusterHelp, {},
+         mstamp::tools::run_cluster},
         {"info", "describe an animation, asset, image or tracks file", mstamp::tools::kInfoHelp, {},
          mstamp::tools::run_info},
     };

@@ -1,0 +1,112 @@
+// mstamp.tracks/1 round trips and located errors.
+#include "core/tracks_io.h"
+
+#include <gtest/gtest.h>
+
+#include "tests/test_util.h"
+
+namespace mstamp {
+namespace {
+
+core::Tracks sample_tracks() {
+    core::Tracks t;
+    t.fps = 24;
+    t.first_frame = 1;
+    t.last_frame = 3;
+    t.params.radius = 0.1;
+    t.params.tolerance = 0.3;
+    t.params.max_velocity = 3.0;
+    t.params.velocity = core::VelocityMode::Cluster;
+    t.params.min_points = 4;
+    t.feature_names = {"curvature", "speed"};
+    for (int id = 0; id < 2; ++id) {
+        core::ClusterTrack c;
+        c.id = id;
+        c.birth = 1 + id;
+        c.death = 3;
+        if (id == 1) c.split_from = 0;
+        for (int f = c.birth; f <= c.death; ++f) {
+            core::ClusterSample s;
+            s.frame = f;
+            s.center = {0.1f * float(f), -2.5f, 1e-7f};
+            s.radius = 0.09f;
+            s.velocity = s.point_velocity = {1.0f / 3.0f, 0, 0};
+            s.cluster_velocity = {0, 0.25f, 0};
+            s.normal = {0, 1, 0};
+            s.count = 412 + f;
+            s.trajectory_curvature = 1.5f;
+            s.features = {1.2f, float(f)};
+            c.samples.push_back(s);
+        }
+        t.clusters.push_back(c);
+    }
+    return t;
+}
+
+TEST(TracksIo, RoundTripIsExact) {
+    const core::Tracks t = sample_tracks();
+    const std::string text = core::encode_tracks(t);
+    EXPECT_EQ(text.rfind("{\"format\": \"mstamp.tracks/1\", \"fps\": 24, \"frames\": [1, 3],", 0), 0u) << text;
+    EXPECT_NE(text.find("\"params\": {\"radius\": 0.1, \"tolerance\": 0.3, \"max_velocity\": 3, \"velocity\": "
+                        "\"cluster\", \"min_points\": 4}"),
+              std::string::npos)
+        << text;
+    EXPECT_NE(text.find("\"split_from\": null, \"merge_into\": null"), std::string::npos);
+    EXPECT_NE(text.find("\"features\": {\"curvature\": 1.2, \"speed\": 2}"), std::string::npos);
+    const core::Tracks back = core::parse_tracks(text, "t.json");
+    EXPECT_EQ(core::encode_tracks(back), text);
+    ASSERT_EQ(back.clusters.size(), 2u);
+    EXPECT_EQ(back.feature_names, t.feature_names);
+    EXPECT_EQ(*back.clusters[1].split_from, 0);
+    EXPECT_EQ(back.clusters[1].samples[0].center, t.clusters[1].samples[0].center);
+    EXPECT_EQ(back.clusters[0].samples[2].velocity.x, 1.0f / 3.0f);
+    EXPECT_EQ(back.params.velocity, core::VelocityMode::Cluster);
+
+    test::ScratchDir dir;
+    core::write_tracks(dir / "tracks.json", t);
+    EXPECT_EQ(core::encode_tracks(core::read_tracks(dir / "tracks.json")), text);
+}
+
+TEST(TracksIo, EmptyTracks) {
+    core::Tracks t;
+    const std::string text = core::encode_tracks(t);
+    EXPECT_EQ(core::encode_tracks(core::parse_tracks(text, "e.json")), text);
+}
+
+void expect_bad(const std::string& from, const std::string& to, std::initializer_list<std::string> fragments) {
+    std::string text = core::encode_tracks(sample_tracks());
+    const size_t at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+    test::expect_error([&] { core::parse_tracks(text, "t.json"); }, fragments);
+}
+
+TEST(TracksIo, ErrorsNameTheFileAndPointer) {
+    expect_bad("mstamp.tracks/1", "mstamp.tracks/9", {"t.json:/format: expected \"mstamp.tracks/1\""});
+    expect_bad("\"radius\": 0.1", "\"radius\": -1", {"t.json:/params", "radius must be > 0, got -1"});
+    expect_bad("\"velocity\": \"cluster\"", "\"velocity\": \"fast\"", {"t.json:/params/velocity", "\"fast\""});
+    expect_bad("\"radius\": 0.09", "\"radius\": -0.09", {"t.json:/clusters/0/samples/0/radius: must be >= 0"});
+    expect_bad("\"center\": [0.1, -2.5, 1e-07]", "\"center\": [0.1, -2.5]",
+               {"t.json:/clusters/0/samples/0/center: expected an array of 3 numbers"});
+    expect_bad("\"split_from\": 0", "\"split_from\": 7", {"t.json:/clusters/1/split_from: no cluster has id 7"});
+    expect_bad("\"death\": 3, \"split_from\": null", "\"death\": 2, \"split_from\": null",
+               {"t.json:/clusters/0/samples: expected 2 samples"});
+    expect_bad("\"count\": 413,", "\"count\": 413, \"colour\": 1,", {"t.json:/clusters/0/samples/0/colour: unknown key"});
+    expect_bad("{\"frame\": 2, \"center\": [0.2", "{\"frame\": 5, \"center\": [0.2",
+               {"t.json:/clusters/0/samples/1/frame: expected frame 2, got 5"});
+    expect_bad("\"features\": {\"curvature\": 1.2, \"speed\": 2}", "\"features\": {\"speed\": 2, \"curvature\": 1.2}",
+               {"t.json:/clusters/0/samples/1/features/speed", "expected feature \"curvature\""});
+    expect_bad("\"id\": 1", "\"id\": 0", {"t.json:/clusters/1/id: ids must increase"});
+    expect_bad("\"fps\": 24,", "", {"t.json:/: missing key \"fps\""});
+    test::expect_error([] { core::parse_tracks("{\"format\": ", "broken.json"); }, {"broken.json: invalid JSON"});
+    test::expect_error([] { core::read_tracks("/nonexistent/tracks.json"); }, {"/nonexistent/tracks.json"});
+}
+
+TEST(TracksIo, NonFiniteValuesAreRefused) {
+    core::Tracks t = sample_tracks();
+    t.clusters[1].samples[0].features[1] = std::nanf("");
+    test::expect_error([&] { core::encode_tracks(t); }, {"cluster 1 frame 2 feature speed", "not finite"});
+}
+
+}  // namespace
+}  // namespace mstamp
