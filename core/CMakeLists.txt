@@ -1,5 +1,6 @@
 add_library(mstamp_core
     atomic_file.cpp
+    centre_grid.cpp
     error.cpp
     features.cpp
     frame.cpp
@@ -13,6 +14,9 @@ add_library(mstamp_core
     selection.cpp
     sequence.cpp
     vdb_points.cpp
+    spatial_clustering.cpp
+    tracking.cpp
+    tracks_io.cpp
 )
 target_include_directories(mstamp_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mstamp_core
