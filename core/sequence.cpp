@@ -8,6 +8,7 @@
 #include "core/error.h"
 #include "core/frame_pattern.h"
 #include "core/frame_reader.h"
+#include "core/gltf_source.h"
 
 namespace mstamp::core {
 
@@ -65,6 +66,18 @@ private:
 
 Sequence Sequence::open(const std::string& path, const SequenceOptions& options) {
     if (options.fps <= 0) throw Error(path, "fps must be > 0");
+    if (is_gltf_path(path)) {
+        Sequence seq(open_gltf_source(path, options.clip, options.fps), options.fps);
+        if (options.first <= options.last) {
+            if (options.first < seq.m_first || options.last > seq.m_last)
+                throw Error(path, "frames " + std::to_string(options.first) + "-" + std::to_string(options.last) +
+                                      " are outside the animation's " + std::to_string(seq.m_first) + "-" +
+                                      std::to_string(seq.m_last));
+            seq.m_first = options.first;
+            seq.m_last = options.last;
+        }
+        return seq;
+    }
     return Sequence(std::make_unique<PatternSource>(FramePattern(path), options), options.fps);
 }
 

@@ -30,6 +30,7 @@ struct SequenceOptions {
     double fps = 24.0;  ///< frames per second (for velocities and glTF evaluation)
     int first = 0;      ///< optional frame range restriction (inclusive); ignored when first > last
     int last = -1;
+    std::string clip{};  ///< glTF input: the animation to evaluate (empty: the first)
 };
 
 /// A streamed animation: at most a few frames are held in memory at once, never the sequence.

@@ -4,9 +4,11 @@ include(GoogleTest)
 # Unit tests of the core library; links mstamp_core alone.
 add_executable(core_tests
     core/frame_pattern_test.cpp
+    core/gltf_test.cpp
     core/ply_io_test.cpp
     core/sequence_test.cpp
 )
+target_compile_definitions(core_tests PRIVATE MSTAMP_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 target_link_libraries(core_tests PRIVATE mstamp_core mstamp_warnings GTest::gtest_main)
 gtest_discover_tests(core_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
 
