@@ -14,6 +14,7 @@ gtest_discover_tests(core_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DI
 
 # End-to-end tests of the command line: run the mstamp binary, check exit codes and output.
 add_executable(cli_tests
+    cli/brush_cli_test.cpp
     cli/cli_test.cpp
 )
 target_compile_definitions(cli_tests PRIVATE
@@ -26,3 +27,12 @@ gtest_discover_tests(cli_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DIS
 if(MSTAMP_BUILD_BENCH)
     add_subdirectory(bench)
 endif()
+
+# Unit tests of the stamps library (brushes, pose cache); links mstamp_stamps alone.
+add_executable(stamps_tests
+    stamps/brush_test.cpp
+    stamps/pose_cache_test.cpp
+)
+target_compile_definitions(stamps_tests PRIVATE MSTAMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(stamps_tests PRIVATE mstamp_stamps mstamp_warnings GTest::gtest_main)
+gtest_discover_tests(stamps_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)

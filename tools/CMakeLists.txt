@@ -1,6 +1,9 @@
 add_executable(mstamp
     main.cpp
     args.cpp
+    brush_models.cpp
     cmd_info.cpp
+    cmd_make_brushes.cpp
+    cmd_pose.cpp
 )
-target_link_libraries(mstamp PRIVATE mstamp_core mstamp_warnings TBB::tbb)
+target_link_libraries(mstamp PRIVATE mstamp_stamps mstamp_core mstamp_warnings TBB::tbb)

@@ -8,7 +8,10 @@
 
 #include "core/error.h"
 #include "core/frame_pattern.h"
+#include "core/gltf_asset.h"
+#include "core/gltf_source.h"
 #include "core/sequence.h"
+#include "stamps/gltf_brush.h"
 #include "tools/commands.h"
 
 namespace mstamp::tools {
@@ -17,7 +20,9 @@ const char* const kInfoHelp =
     "usage: mstamp info FILE|PATTERN\n\n"
     "Describes a PLY/OBJ/VDB frame or a sequence named by a pattern (water.####.ply or\n"
     "water.%04d.ply): frame range, missing frames, point and face counts, channels and\n"
-    "attributes with their ranges over the sequence, and bounds.\n";
+    "attributes with their ranges over the sequence, and bounds. For a glTF asset (.gltf/.glb):\n"
+    "meshes, skins, morph targets, materials, animation clips with their durations, and the\n"
+    "brush frame (rest-pose bounding centre and radius, forward and up axes).\n";
 
 namespace {
 
@@ -88,11 +93,72 @@ int info_sequence(const std::string& path) {
     return 0;
 }
 
+const char* interpolation_name(core::GltfInterpolation i) {
+    switch (i) {
+        case core::GltfInterpolation::Linear: return "LINEAR";
+        case core::GltfInterpolation::Step: return "STEP";
+        case core::GltfInterpolation::CubicSpline: return "CUBICSPLINE";
+    }
+    return "?";
+}
+
+int info_gltf(const std::string& path) {
+    const auto asset = std::make_shared<const core::GltfAsset>(core::load_gltf(path));
+    const stamps::GltfBrush brush(asset, std::filesystem::path(path).filename().string());
+    const core::GltfAsset& a = *asset;
+    std::printf("%s (glTF 2.0)\n", path.c_str());
+    std::printf("  nodes      %zu\n", a.nodes.size());
+    std::printf("  meshes     %zu\n", a.meshes.size());
+    for (size_t i = 0; i < a.meshes.size(); ++i) {
+        const core::GltfMesh& m = a.meshes[i];
+        size_t verts = 0, tris = 0;
+        for (const core::GltfPrimitive& p : m.primitives) {
+            verts += p.positions.size();
+            tris += p.triangles.size();
+        }
+        std::printf("    %zu '%s': %zu primitive(s), %zu vertices, %zu triangles, %zu morph target(s)", i,
+                    m.name.c_str(), m.primitives.size(), verts, tris, m.target_count());
+        if (!m.target_names.empty()) {
+            std::string names;
+            for (const std::string& n : m.target_names) names += (names.empty() ? "" : ", ") + n;
+            std::printf(" (%s)", names.c_str());
+        }
+        std::printf("\n");
+    }
+    std::printf("  skins      %zu\n", a.skins.size());
+    for (size_t i = 0; i < a.skins.size(); ++i)
+        std::printf("    %zu '%s': %zu joints\n", i, a.skins[i].name.c_str(), a.skins[i].joints.size());
+    std::printf("  materials  %zu, images %zu\n", a.materials.size(), a.images.size());
+    for (size_t i = 0; i < a.materials.size(); ++i) {
+        const core::GltfMaterial& m = a.materials[i];
+        std::printf("    %zu '%s': base colour (%g, %g, %g, %g), metallic %g, roughness %g%s%s\n", i, m.name.c_str(),
+                    double(m.base_color.r), double(m.base_color.g), double(m.base_color.b), double(m.base_color.a),
+                    double(m.metallic), double(m.roughness), m.base_color_texture.is_present() ? ", textured" : "",
+                    m.is_double_sided ? ", double-sided" : "");
+    }
+    std::printf("  clips      %zu\n", a.animations.size());
+    for (const core::GltfAnimation& anim : a.animations) {
+        std::string kinds;
+        for (const core::GltfSampler& s : anim.samplers) {
+            const std::string k = interpolation_name(s.interpolation);
+            if (kinds.find(k) == std::string::npos) kinds += (kinds.empty() ? "" : "/") + k;
+        }
+        std::printf("    %-12s %8.4g s  %zu channel(s), %s\n", anim.name.c_str(), double(anim.duration),
+                    anim.channels.size(), kinds.c_str());
+    }
+    const stamps::BrushFrame& f = brush.frame();
+    std::printf("  brush      radius %.6g about (%g, %g, %g); forward (%g, %g, %g), up (%g, %g, %g)\n",
+                double(f.radius), double(f.center.x), double(f.center.y), double(f.center.z), double(f.forward.x),
+                double(f.forward.y), double(f.forward.z), double(f.up.x), double(f.up.y), double(f.up.z));
+    return 0;
+}
+
 }  // namespace
 
 int run_info(Args& args) {
     const std::string path = args.positional(0, "FILE");
     args.finish(1);
+    if (core::is_gltf_path(path)) return info_gltf(path);
     return info_sequence(path);
 }
 

@@ -16,5 +16,9 @@ struct Command {
 
 int run_info(Args& args);
 extern const char* const kInfoHelp;
+int run_pose(Args& args);
+extern const char* const kPoseHelp;
+int run_make_brushes(Args& args);
+extern const char* const kMakeBrushesHelp;
 
 }  // namespace mstamp::tools

@@ -18,6 +18,10 @@ const std::vector<Command>& commands() {
     static const std::vector<Command> table = {
         {"info", "describe an animation, asset, image or tracks file", mstamp::tools::kInfoHelp, {},
          mstamp::tools::run_info},
+        {"pose", "write one posed brush mesh (PLY/OBJ) for inspection", mstamp::tools::kPoseHelp, {},
+         mstamp::tools::run_pose},
+        {"make-brushes", "write the shipped glTF brushes (fish, butterfly, bird)", mstamp::tools::kMakeBrushesHelp, {},
+         mstamp::tools::run_make_brushes},
     };
     return table;
 }
@@ -25,7 +29,7 @@ const std::vector<Command>& commands() {
 void print_usage() {
     std::printf("mstamp: programmable animation texturing with motion stamps\n\nusage: mstamp COMMAND [ARGS] "
                 "[--threads N] [--help]\n\ncommands:\n");
-    for (const Command& c : commands()) std::printf("  %-10s %s\n", c.name, c.summary);
+    for (const Command& c : commands()) std::printf("  %-13s %s\n", c.name, c.summary);
     std::printf("\nExit codes: 0 success, 1 a check failed, 2 bad input or usage, 3 internal error.\n");
 }
 

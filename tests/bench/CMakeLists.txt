@@ -1,1 +1,6 @@
 find_package(benchmark REQUIRED)
+
+# Brush posing and pose-cache speed: run build/tests/bench/brush_bench.
+add_executable(brush_bench brush_bench.cpp)
+target_compile_definitions(brush_bench PRIVATE MSTAMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(brush_bench PRIVATE mstamp_stamps mstamp_warnings benchmark::benchmark)

@@ -1,0 +1,105 @@
+// Pose keys (time and parameter quantisation), brush frames, and opening brushes by name.
+#include "stamps/brush.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+#include "core/error.h"
+#include "core/frame.h"
+#include "core/gltf_source.h"
+#include "stamps/gltf_brush.h"
+#include "stamps/leaf_brush.h"
+#include "stamps/spring_brush.h"
+
+namespace mstamp::stamps {
+
+namespace {
+std::atomic<uint64_t> g_next_brush_id{1};
+}
+
+Brush::Brush(std::string name, std::vector<ParamInfo> params)
+    : m_name(std::move(name)), m_id(g_next_brush_id.fetch_add(1)), m_params(std::move(params)) {
+    MSTAMP_CHECK(m_params.size() <= kMaxBrushParams);
+    for (const ParamInfo& p : m_params) MSTAMP_CHECK(p.step > 0.0 && p.min <= p.max);
+}
+
+int Brush::clip_index(const std::string& clip) const {
+    const std::vector<ClipInfo> list = clips();
+    std::string names;
+    for (size_t i = 0; i < list.size(); ++i) {
+        if (list[i].name == clip) return int(i);
+        names += (i ? ", " : "") + list[i].name;
+    }
+    throw Error(m_name, "animation '" + clip + "' not found; clips: " + (names.empty() ? "(none)" : names));
+}
+
+void Brush::set_pose_rate(double poses_per_second) {
+    if (!(poses_per_second > 0.0) || !std::isfinite(poses_per_second))
+        throw Error(m_name, "pose rate must be > 0, got " + std::to_string(poses_per_second));
+    m_pose_rate = poses_per_second;
+}
+
+double Brush::clip_duration(int) const { return 0.0; }
+
+PoseKey Brush::key(int clip, double time_seconds, const core::Playback& playback,
+                   const std::vector<double>& values) const {
+    PoseKey k;
+    k.clip = clip;
+    if (clip >= 0) {
+        const double t = core::clip_time(time_seconds, clip_duration(clip), playback);
+        k.time_step = std::llround(t * m_pose_rate);
+    }
+    MSTAMP_CHECK(values.size() <= m_params.size());
+    for (size_t i = 0; i < m_params.size(); ++i) {
+        const ParamInfo& p = m_params[i];
+        double v = i < values.size() ? values[i] : p.default_value;
+        if (!std::isfinite(v)) v = p.default_value;
+        v = std::clamp(v, p.min, p.max);
+        k.params[i] = int32_t(std::lround(v / p.step));
+    }
+    return k;
+}
+
+double Brush::key_param(const PoseKey& key, size_t i) const {
+    MSTAMP_CHECK(i < m_params.size());
+    return double(key.params[i]) * m_params[i].step;
+}
+
+std::vector<double> Brush::param_values(const std::map<std::string, double>& named) const {
+    std::vector<double> values;
+    for (const ParamInfo& p : m_params) values.push_back(p.default_value);
+    for (const auto& [name, value] : named) {
+        auto it = std::find_if(m_params.begin(), m_params.end(), [&](const ParamInfo& p) { return p.name == name; });
+        if (it == m_params.end()) {
+            std::string list;
+            for (const ParamInfo& p : m_params) list += (list.empty() ? "" : ", ") + p.name;
+            throw Error(m_name, "unknown parameter '" + name + "'; parameters: " + (list.empty() ? "(none)" : list));
+        }
+        values[size_t(it - m_params.begin())] = value;
+    }
+    return values;
+}
+
+void Brush::fit_frame(const core::Mesh& rest) {
+    const core::Bounds b = core::bounds_of(rest.positions);
+    m_frame.center = b.is_empty ? glm::vec3(0.0f) : 0.5f * (b.min + b.max);
+    float r2 = 0.0f;
+    for (const glm::vec3& p : rest.positions) {
+        const glm::vec3 d = p - m_frame.center;
+        r2 = std::max(r2, glm::dot(d, d));
+    }
+    m_frame.radius = std::sqrt(r2);
+}
+
+std::unique_ptr<Brush> open_brush(const std::string& spec) {
+    if (spec == "spring") return std::make_unique<SpringBrush>();
+    if (spec == "petal") return std::make_unique<LeafBrush>(LeafBrush::Shape::Petal);
+    if (spec == "leaf") return std::make_unique<LeafBrush>(LeafBrush::Shape::Leaf);
+    if (core::is_gltf_path(spec)) return std::make_unique<GltfBrush>(spec);
+    throw Error(spec, "not a brush: expected a .gltf/.glb file or one of spring, petal, leaf");
+}
+
+}  // namespace mstamp::stamps

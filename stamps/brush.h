@@ -1,0 +1,117 @@
+// The motion-brush interface: an animated or parameterised asset posed by a quantised key.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "core/gltf_pose.h"
+#include "core/mesh.h"
+
+namespace mstamp::stamps {
+
+/// The most procedural parameters a brush may have (the size of a pose key).
+constexpr size_t kMaxBrushParams = 6;
+
+/// Where a brush sits in its own space: what shaders need to place and scale it.
+struct BrushFrame {
+    glm::vec3 center{0.0f};  ///< centre of the rest-pose bounding box
+    float radius = 0.0f;     ///< distance from `center` to the farthest rest-pose vertex
+    glm::vec3 forward{0.0f, 0.0f, 1.0f};  ///< unit; glTF's +Z unless the asset says otherwise
+    glm::vec3 up{0.0f, 1.0f, 0.0f};       ///< unit, orthogonal to forward
+    glm::vec3 pivot{0.0f};             ///< the point that follows the stamp's position
+};
+
+/// A named clip and its length.
+struct ClipInfo {
+    std::string name;
+    double duration_seconds = 0.0;
+};
+
+/// A procedural parameter: its default, its valid range and its quantisation step.
+struct ParamInfo {
+    std::string name;
+    double default_value = 0.0;
+    double min = 0.0;
+    double max = 1.0;
+    double step = 1.0 / 64.0;
+};
+
+/// A quantised pose request; equal keys of one brush always give the same mesh.
+struct PoseKey {
+    int32_t clip = -1;      ///< clip index, -1 for none (rest pose, or a procedural brush)
+    int64_t time_step = 0;  ///< clip time × the brush's pose rate, rounded
+    std::array<int32_t, kMaxBrushParams> params{};  ///< parameter value / step, rounded
+
+    bool operator==(const PoseKey& o) const {
+        return clip == o.clip && time_step == o.time_step && params == o.params;
+    }
+};
+
+/// A motion brush. Implementations are immutable after construction, so a brush can be
+/// posed from several threads at once. Every brush has a process-unique `id()` for caches.
+class Brush {
+public:
+    virtual ~Brush() = default;
+    Brush(const Brush&) = delete;
+    Brush& operator=(const Brush&) = delete;
+
+    /// The brush's name ("fish", "spring"), used in messages.
+    const std::string& name() const { return m_name; }
+    uint64_t id() const { return m_id; }
+    const BrushFrame& frame() const { return m_frame; }
+
+    /// The clips (empty for a purely procedural brush).
+    virtual std::vector<ClipInfo> clips() const { return {}; }
+    /// The procedural parameters, in key order (empty for an asset brush).
+    const std::vector<ParamInfo>& params() const { return m_params; }
+    /// The index of clip `name`; throws mstamp::Error "fish.glb: animation 'swimm' not found;
+    /// clips: swim, turn" when there is none.
+    virtual int clip_index(const std::string& name) const;
+
+    /// Clip times are quantised to this many poses per second (default 48).
+    double pose_rate() const { return m_pose_rate; }
+    void set_pose_rate(double poses_per_second);
+
+    /// The key for clip `clip` (-1: none) at `time_seconds` under `playback`, with parameter
+    /// values in `params()` order (missing trailing values take their defaults; values are
+    /// clamped to their range).
+    PoseKey key(int clip, double time_seconds, const core::Playback& playback = {},
+                const std::vector<double>& param_values = {}) const;
+    /// Parameter values in key order from a name → value map; throws mstamp::Error naming the
+    /// brush and the unknown parameter.
+    std::vector<double> param_values(const std::map<std::string, double>& named) const;
+
+    /// The posed mesh for `key`, in the brush's space: a pure function of the key.
+    virtual core::Mesh pose(const PoseKey& key) const = 0;
+
+    /// The clip time (seconds) and parameter values a key stands for.
+    double key_time(const PoseKey& key) const { return double(key.time_step) / m_pose_rate; }
+    double key_param(const PoseKey& key, size_t i) const;
+
+protected:
+    explicit Brush(std::string name, std::vector<ParamInfo> params = {});
+    /// Sets the frame's centre and radius from the rest mesh (axes and pivot are kept).
+    void fit_frame(const core::Mesh& rest);
+    /// Duration of clip `clip` in seconds (0 when there is none); used by key().
+    virtual double clip_duration(int clip) const;
+
+    BrushFrame m_frame;
+
+private:
+    std::string m_name;
+    uint64_t m_id;
+    double m_pose_rate = 48.0;
+    std::vector<ParamInfo> m_params;
+};
+
+/// Opens a brush by name or path: "spring", "petal", "leaf", or a .gltf/.glb file.
+/// Throws mstamp::Error naming the spec for anything else.
+std::unique_ptr<Brush> open_brush(const std::string& spec);
+
+}  // namespace mstamp::stamps

@@ -1,0 +1,128 @@
+// mstamp pose: writes one posed brush mesh (PLY or OBJ) for inspection.
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <sstream>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/frame.h"
+#include "core/ply_io.h"
+#include "stamps/brush.h"
+#include "tools/commands.h"
+
+namespace mstamp::tools {
+
+const char* const kPoseHelp =
+    "usage: mstamp pose BRUSH CLIP TIME --out pose.ply|pose.obj [--mode loop|once|pingpong]\n"
+    "                   [--params name=value,...] [--rate POSES_PER_SECOND]\n\n"
+    "Poses BRUSH (a .gltf/.glb file, or spring, petal, leaf) with clip CLIP ('-' for none: the\n"
+    "rest pose, or a procedural brush) at TIME seconds, quantised to the pose rate (default\n"
+    "48 per second) as the pose cache does, and writes the mesh in the brush's space.\n"
+    "--params sets procedural parameters (spring: coils, stretch, bend, twist; petal/leaf: curl).\n";
+
+namespace {
+
+core::PlayMode play_mode(Args& args) {
+    const std::string mode = args.get("mode").value_or("loop");
+    if (mode == "loop") return core::PlayMode::Loop;
+    if (mode == "once") return core::PlayMode::Once;
+    if (mode == "pingpong") return core::PlayMode::PingPong;
+    args.fail("--mode must be loop, once or pingpong, got '" + mode + "'");
+}
+
+std::map<std::string, double> parse_params(Args& args) {
+    std::map<std::string, double> out;
+    const std::optional<std::string> text = args.get("params");
+    if (!text) return out;
+    std::stringstream ss(*text);
+    std::string item;
+    while (std::getline(ss, item, ',')) {
+        const size_t eq = item.find('=');
+        if (eq == std::string::npos || eq == 0) args.fail("--params expects name=value,..., got '" + item + "'");
+        try {
+            size_t used = 0;
+            const double v = std::stod(item.substr(eq + 1), &used);
+            if (used != item.size() - eq - 1) throw std::invalid_argument(item);
+            out[item.substr(0, eq)] = v;
+        } catch (const std::logic_error&) {
+            args.fail("--params: '" + item + "' is not name=number");
+        }
+    }
+    return out;
+}
+
+std::string encode_obj(const core::Mesh& m, const std::string& title) {
+    std::string s = "# " + title + "\n";
+    char line[160];
+    for (const glm::vec3& p : m.positions) {
+        std::snprintf(line, sizeof line, "v %.9g %.9g %.9g\n", double(p.x), double(p.y), double(p.z));
+        s += line;
+    }
+    for (const glm::vec2& t : m.uvs) {
+        std::snprintf(line, sizeof line, "vt %.9g %.9g\n", double(t.x), double(1.0f - t.y));  // OBJ's v points up
+        s += line;
+    }
+    for (const glm::vec3& n : m.normals) {
+        std::snprintf(line, sizeof line, "vn %.9g %.9g %.9g\n", double(n.x), double(n.y), double(n.z));
+        s += line;
+    }
+    const bool has_uv = !m.uvs.empty(), has_n = !m.normals.empty();
+    for (const glm::uvec3& t : m.triangles) {
+        s += "f";
+        for (int k = 0; k < 3; ++k) {
+            const unsigned i = t[k] + 1;
+            if (has_uv && has_n) std::snprintf(line, sizeof line, " %u/%u/%u", i, i, i);
+            else if (has_n) std::snprintf(line, sizeof line, " %u//%u", i, i);
+            else if (has_uv) std::snprintf(line, sizeof line, " %u/%u", i, i);
+            else std::snprintf(line, sizeof line, " %u", i);
+            s += line;
+        }
+        s += "\n";
+    }
+    return s;
+}
+
+}  // namespace
+
+int run_pose(Args& args) {
+    const std::string spec = args.positional(0, "BRUSH");
+    const std::string clip = args.positional(1, "CLIP");
+    const std::string time_text = args.positional(2, "TIME");
+    const std::string out = args.require("out");
+    const core::PlayMode mode = play_mode(args);
+    const std::map<std::string, double> named = parse_params(args);
+    const std::optional<double> rate = args.number("rate");
+    args.finish(3);
+    double time = 0;
+    try {
+        size_t used = 0;
+        time = std::stod(time_text, &used);
+        if (used != time_text.size() || !std::isfinite(time)) throw std::invalid_argument(time_text);
+    } catch (const std::logic_error&) {
+        args.fail("TIME must be a number of seconds, got '" + time_text + "'");
+    }
+    const std::string ext = std::filesystem::path(out).extension().string();
+    if (ext != ".ply" && ext != ".obj") args.fail("--out must end in .ply or .obj, got '" + out + "'");
+
+    std::unique_ptr<stamps::Brush> brush = stamps::open_brush(spec);
+    if (rate) brush->set_pose_rate(*rate);
+    const int clip_index = clip == "-" ? -1 : brush->clip_index(clip);
+    const stamps::PoseKey key = brush->key(clip_index, time, {mode}, brush->param_values(named));
+    const core::Mesh mesh = brush->pose(key);
+    if (ext == ".ply") {
+        core::Frame f;
+        f.positions = mesh.positions;
+        f.normals = mesh.normals;
+        f.triangles = mesh.triangles;
+        core::write_ply(out, f);
+    } else {
+        const std::string text = encode_obj(mesh, "mstamp pose " + brush->name() + " " + clip + " " + time_text);
+        core::write_file_atomically(out, [&](std::ostream& os) { os << text; });
+    }
+    std::printf("%s %s at %.6g s (clip time %.6g s): %zu vertices, %zu triangles -> %s\n", brush->name().c_str(),
+                clip.c_str(), time, brush->key_time(key), mesh.positions.size(), mesh.triangles.size(), out.c_str());
+    return 0;
+}
+
+}  // namespace mstamp::tools
