@@ -17,10 +17,14 @@ std::string object(const char* kind, size_t index, const std::string& name) {
 
 const char* path_name(GltfPath p) {
     switch (p) {
-        case GltfPath::Translation: return "translation";
-        case GltfPath::Rotation: return "rotation";
-        case GltfPath::Scale: return "scale";
-        case GltfPath::Weights: return "weights";
+        case GltfPath::Translation:
+            return "translation";
+        case GltfPath::Rotation:
+            return "rotation";
+        case GltfPath::Scale:
+            return "scale";
+        case GltfPath::Weights:
+            return "weights";
     }
     return "?";
 }
@@ -64,21 +68,31 @@ void finalize_hierarchy(GltfAsset& asset) {
             throw Error(asset.path, object("node", r, asset.nodes[r].name) +
                                         " is a scene root but also a child");
     }
-    // Breadth-first from the roots: parents come before their children. Since every node has
-    // at most one parent and roots have none, a cycle can only be unreachable; it is skipped.
+    // Breadth-first from the scene roots, then from the other parentless nodes (joints may
+    // live outside the scene): parents come before their children. Every node has at most one
+    // parent and roots have none, so a cycle is never reached from a root; it is left out.
     asset.order.clear();
     std::vector<char> seen(n, 0);
-    for (int r : asset.roots) {
-        if (seen[r]) continue;
-        seen[r] = 1;
-        asset.order.push_back(r);
-    }
-    for (size_t k = 0; k < asset.order.size(); ++k)
-        for (int c : asset.nodes[asset.order[k]].children)
-            if (!seen[c]) {
-                seen[c] = 1;
-                asset.order.push_back(c);
+    auto visit_from = [&](const std::vector<int>& starts) {
+        const size_t begin = asset.order.size();
+        for (int r : starts)
+            if (!seen[r]) {
+                seen[r] = 1;
+                asset.order.push_back(r);
             }
+        for (size_t k = begin; k < asset.order.size(); ++k)
+            for (int c : asset.nodes[asset.order[k]].children)
+                if (!seen[c]) {
+                    seen[c] = 1;
+                    asset.order.push_back(c);
+                }
+    };
+    visit_from(asset.roots);
+    asset.scene_node_count = asset.order.size();
+    std::vector<int> others;
+    for (int i = 0; i < n; ++i)
+        if (asset.nodes[i].parent < 0) others.push_back(i);
+    visit_from(others);
 }
 
 void validate(const GltfAsset& a) {
@@ -87,9 +101,9 @@ void validate(const GltfAsset& a) {
     for (size_t i = 0; i < nodes; ++i) {
         const GltfNode& node = a.nodes[i];
         const std::string what = object("node", i, node.name);
-        if (node.mesh >= int(a.meshes.size()))
+        if (node.mesh < -1 || node.mesh >= int(a.meshes.size()))
             throw Error(f, what + ": mesh " + std::to_string(node.mesh) + " is out of range");
-        if (node.skin >= int(a.skins.size()))
+        if (node.skin < -1 || node.skin >= int(a.skins.size()))
             throw Error(f, what + ": skin " + std::to_string(node.skin) + " is out of range");
         if (node.skin >= 0 && node.mesh < 0) throw Error(f, what + " has a skin but no mesh");
         if (!node.weights.empty() && node.mesh >= 0 &&
@@ -102,11 +116,13 @@ void validate(const GltfAsset& a) {
         const GltfMesh& mesh = a.meshes[m];
         const size_t targets = mesh.target_count();
         if (!mesh.weights.empty() && mesh.weights.size() != targets)
-            throw Error(f, object("mesh", m, mesh.name) + ": " + std::to_string(mesh.weights.size()) +
-                               " default weights for " + std::to_string(targets) + " targets");
+            throw Error(f, object("mesh", m, mesh.name) + ": " +
+                               std::to_string(mesh.weights.size()) + " default weights for " +
+                               std::to_string(targets) + " targets");
         for (size_t p = 0; p < mesh.primitives.size(); ++p) {
             const GltfPrimitive& prim = mesh.primitives[p];
-            const std::string what = object("mesh", m, mesh.name) + " primitive " + std::to_string(p);
+            const std::string what =
+                object("mesh", m, mesh.name) + " primitive " + std::to_string(p);
             const size_t n = prim.positions.size();
             auto check_len = [&](size_t len, const char* channel) {
                 if (len != 0 && len != n)
@@ -134,9 +150,9 @@ void validate(const GltfAsset& a) {
                 if (t.x >= n || t.y >= n || t.z >= n)
                     throw Error(f, what + ": triangle index out of range (" + std::to_string(n) +
                                        " vertices)");
-            if (prim.material >= int(a.materials.size()))
-                throw Error(f, what + ": material " + std::to_string(prim.material) +
-                                   " is out of range");
+            if (prim.material < -1 || prim.material >= int(a.materials.size()))
+                throw Error(
+                    f, what + ": material " + std::to_string(prim.material) + " is out of range");
             for (const glm::vec3& v : prim.positions)
                 if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z))
                     throw Error(f, what + ": POSITION holds NaN or Inf");
@@ -185,13 +201,14 @@ void validate(const GltfAsset& a) {
             if (s.times.empty()) throw Error(f, sw + " has no keyframes");
             for (size_t k = 0; k < s.times.size(); ++k) {
                 if (!std::isfinite(s.times[k]) || s.times[k] < 0.0f)
-                    throw Error(f, sw + ": keyframe time " + std::to_string(k) + " is negative or not finite");
+                    throw Error(f, sw + ": keyframe time " + std::to_string(k) +
+                                       " is negative or not finite");
                 if (k > 0 && !(s.times[k] > s.times[k - 1]))
                     throw Error(f, sw + ": keyframe times must strictly increase (key " +
                                        std::to_string(k) + ")");
             }
-            const size_t per_key = size_t(s.components) *
-                                   (s.interpolation == GltfInterpolation::CubicSpline ? 3 : 1);
+            const size_t per_key =
+                size_t(s.components) * (s.interpolation == GltfInterpolation::CubicSpline ? 3 : 1);
             if (s.components <= 0 || s.values.size() != per_key * s.times.size())
                 throw Error(f, sw + ": " + std::to_string(s.values.size()) + " output values for " +
                                    std::to_string(s.times.size()) + " keyframes");
@@ -224,7 +241,7 @@ void validate(const GltfAsset& a) {
         const GltfMaterial& mat = a.materials[m];
         for (const GltfTextureRef* t : {&mat.base_color_texture, &mat.metallic_roughness_texture,
                                         &mat.normal_texture, &mat.emissive_texture})
-            if (t->image >= int(a.images.size()))
+            if (t->image < -1 || t->image >= int(a.images.size()))
                 throw Error(f, object("material", m, mat.name) + ": texture image " +
                                    std::to_string(t->image) + " is out of range");
     }

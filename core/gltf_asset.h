@@ -2,16 +2,15 @@
 #pragma once
 
 #include <cstdint>
-#include <optional>
-#include <string>
-#include <vector>
-
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_precision.hpp>
 #include <glm/mat4x4.hpp>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
+#include <optional>
+#include <string>
+#include <vector>
 
 namespace mstamp::core {
 
@@ -45,10 +44,10 @@ struct GltfMorphTarget {
 /// One triangle list of a mesh (strips and fans are converted to lists on load).
 struct GltfPrimitive {
     std::vector<glm::vec3> positions;
-    std::vector<glm::vec3> normals;   ///< empty when absent: computed on posing
+    std::vector<glm::vec3> normals;  ///< empty when absent: computed on posing
     std::vector<glm::vec4> tangents;
-    std::vector<glm::vec2> uvs;       ///< TEXCOORD_0
-    std::vector<glm::vec4> colors;    ///< COLOR_0 as linear RGBA
+    std::vector<glm::vec2> uvs;        ///< TEXCOORD_0
+    std::vector<glm::vec4> colors;     ///< COLOR_0 as linear RGBA
     std::vector<glm::u16vec4> joints;  ///< JOINTS_0, indices into the skin's joints
     std::vector<glm::vec4> weights;    ///< WEIGHTS_0, normalised to sum 1 on load
     std::vector<glm::uvec3> triangles;
@@ -62,7 +61,9 @@ struct GltfMesh {
     std::vector<GltfPrimitive> primitives;
     std::vector<float> weights;  ///< default morph weights, one per target
     std::vector<std::string> target_names;
-    size_t target_count() const { return primitives.empty() ? 0 : primitives.front().targets.size(); }
+    size_t target_count() const {
+        return primitives.empty() ? 0 : primitives.front().targets.size();
+    }
 };
 
 /// A skin: joints (node indices) and one inverse bind matrix each.
@@ -135,7 +136,8 @@ struct GltfMaterial {
 };
 
 /// A whole glTF asset. Node indices in `roots` are the default scene's roots; `order` lists
-/// every node parents-first (the evaluation order).
+/// every node reachable from a parentless node, parents first (the evaluation order), and its
+/// first `scene_node_count` entries are the nodes of the default scene (the ones drawn).
 struct GltfAsset {
     std::string path;  ///< the file it came from (for messages)
     std::vector<GltfNode> nodes;
@@ -146,6 +148,7 @@ struct GltfAsset {
     std::vector<GltfImage> images;
     std::vector<int> roots;
     std::vector<int> order;
+    size_t scene_node_count = 0;
     /// Optional brush frame from the default scene's extras ({"forward", "up", "pivot"}).
     std::optional<glm::vec3> forward;
     std::optional<glm::vec3> up;
@@ -158,8 +161,9 @@ struct GltfAsset {
     std::string clip_list() const;
 };
 
-/// Recomputes `roots`-reachable parents-first `order` and every node's `parent` from the
-/// children lists; throws mstamp::Error naming `asset.path` for a cycle or a node with two parents.
+/// Recomputes every node's `parent`, `order` and `scene_node_count` from the children lists (and
+/// `roots` when empty: all parentless nodes); throws mstamp::Error naming `asset.path` for a node
+/// with two parents or a root that is somebody's child.
 void finalize_hierarchy(GltfAsset& asset);
 
 /// Checks the cross references (mesh, skin, material, joint, channel, image indices; channel

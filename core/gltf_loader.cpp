@@ -47,13 +47,20 @@ bool decode_image(tg::Image* image, const int index, std::string* err, std::stri
 
 int component_count(int type) {
     switch (type) {
-        case TINYGLTF_TYPE_SCALAR: return 1;
-        case TINYGLTF_TYPE_VEC2: return 2;
-        case TINYGLTF_TYPE_VEC3: return 3;
-        case TINYGLTF_TYPE_VEC4: return 4;
-        case TINYGLTF_TYPE_MAT2: return 4;
-        case TINYGLTF_TYPE_MAT3: return 9;
-        case TINYGLTF_TYPE_MAT4: return 16;
+        case TINYGLTF_TYPE_SCALAR:
+            return 1;
+        case TINYGLTF_TYPE_VEC2:
+            return 2;
+        case TINYGLTF_TYPE_VEC3:
+            return 3;
+        case TINYGLTF_TYPE_VEC4:
+            return 4;
+        case TINYGLTF_TYPE_MAT2:
+            return 4;
+        case TINYGLTF_TYPE_MAT3:
+            return 9;
+        case TINYGLTF_TYPE_MAT4:
+            return 16;
     }
     return 0;
 }
@@ -61,11 +68,14 @@ int component_count(int type) {
 int component_size(int type) {
     switch (type) {
         case TINYGLTF_COMPONENT_TYPE_BYTE:
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+            return 1;
         case TINYGLTF_COMPONENT_TYPE_SHORT:
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+            return 2;
         case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
-        case TINYGLTF_COMPONENT_TYPE_FLOAT: return 4;
+        case TINYGLTF_COMPONENT_TYPE_FLOAT:
+            return 4;
     }
     return 0;
 }
@@ -78,7 +88,8 @@ double component(const unsigned char* p, int type, bool normalized) {
             std::memcpy(&v, p, 1);
             return normalized ? std::max(v / 127.0, -1.0) : v;
         }
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return normalized ? *p / 255.0 : *p;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+            return normalized ? *p / 255.0 : *p;
         case TINYGLTF_COMPONENT_TYPE_SHORT: {
             int16_t v;
             std::memcpy(&v, p, 2);
@@ -105,12 +116,12 @@ double component(const unsigned char* p, int type, bool normalized) {
 
 /// Converts one tinygltf model, checking every index and byte range before touching data.
 class Converter {
-public:
+  public:
     Converter(const tg::Model& model, std::string path) : m(model), m_path(std::move(path)) {}
 
     GltfAsset convert();
 
-private:
+  private:
     [[noreturn]] void fail(const std::string& what) const { throw Error(m_path, what); }
 
     /// A byte range of a buffer view, checked against the view and its buffer.
@@ -153,7 +164,8 @@ private:
         if (nc == 0 || cs == 0) fail(aw + ": unknown type or component type");
         if ((a.type == TINYGLTF_TYPE_MAT2 || a.type == TINYGLTF_TYPE_MAT3) && cs < 4)
             fail(aw + ": padded 8/16-bit matrices are not supported");
-        if (a.count > kMaxAccessorCount) fail(aw + ": count " + std::to_string(a.count) + " is too large");
+        if (a.count > kMaxAccessorCount)
+            fail(aw + ": count " + std::to_string(a.count) + " is too large");
         const size_t element = size_t(nc) * size_t(cs);
         std::vector<double> out(a.count * size_t(nc), 0.0);
         if (a.bufferView >= 0) {
@@ -161,7 +173,8 @@ private:
             const tg::BufferView* bv =
                 a.bufferView < int(m.bufferViews.size()) ? &m.bufferViews[a.bufferView] : nullptr;
             if (bv && bv->byteStride != 0) {
-                if (bv->byteStride > 252) fail(aw + ": byteStride " + std::to_string(bv->byteStride) + " exceeds 252");
+                if (bv->byteStride > 252)
+                    fail(aw + ": byteStride " + std::to_string(bv->byteStride) + " exceeds 252");
                 if (bv->byteStride < element)
                     fail(aw + ": byteStride " + std::to_string(bv->byteStride) +
                          " is smaller than the element size " + std::to_string(element));
@@ -171,31 +184,35 @@ private:
                 view_bytes(a.bufferView, a.byteOffset, stride, a.count, element, aw);
             for (size_t i = 0; i < a.count; ++i)
                 for (int c = 0; c < nc; ++c)
-                    out[i * nc + c] =
-                        component(base + a.byteOffset + i * stride + size_t(c) * cs, a.componentType, a.normalized);
+                    out[i * nc + c] = component(base + a.byteOffset + i * stride + size_t(c) * cs,
+                                                a.componentType, a.normalized);
         }
         if (a.sparse.isSparse) {
             const size_t sc = size_t(std::max(a.sparse.count, 0));
-            if (a.sparse.count < 0 || sc > a.count) fail(aw + ": sparse count exceeds the accessor count");
+            if (a.sparse.count < 0 || sc > a.count)
+                fail(aw + ": sparse count exceeds the accessor count");
             const int ict = a.sparse.indices.componentType;
             const int ics = component_size(ict);
-            if (ics == 0 || ict == TINYGLTF_COMPONENT_TYPE_FLOAT || ict == TINYGLTF_COMPONENT_TYPE_BYTE ||
-                ict == TINYGLTF_COMPONENT_TYPE_SHORT)
+            if (ics == 0 || ict == TINYGLTF_COMPONENT_TYPE_FLOAT ||
+                ict == TINYGLTF_COMPONENT_TYPE_BYTE || ict == TINYGLTF_COMPONENT_TYPE_SHORT)
                 fail(aw + ": sparse indices must be unsigned integers");
             if (a.sparse.indices.byteOffset < 0 || a.sparse.values.byteOffset < 0)
                 fail(aw + ": negative sparse byteOffset");
-            const unsigned char* ib = view_bytes(a.sparse.indices.bufferView, size_t(a.sparse.indices.byteOffset),
-                                                 size_t(ics), sc, size_t(ics), aw + " sparse indices");
-            const unsigned char* vb = view_bytes(a.sparse.values.bufferView, size_t(a.sparse.values.byteOffset),
-                                                 element, sc, element, aw + " sparse values");
+            const unsigned char* ib =
+                view_bytes(a.sparse.indices.bufferView, size_t(a.sparse.indices.byteOffset),
+                           size_t(ics), sc, size_t(ics), aw + " sparse indices");
+            const unsigned char* vb =
+                view_bytes(a.sparse.values.bufferView, size_t(a.sparse.values.byteOffset), element,
+                           sc, element, aw + " sparse values");
             for (size_t k = 0; k < sc; ++k) {
                 const size_t target =
                     size_t(component(ib + a.sparse.indices.byteOffset + k * ics, ict, false));
                 if (target >= a.count)
                     fail(aw + ": sparse index " + std::to_string(target) + " is out of range");
                 for (int c = 0; c < nc; ++c)
-                    out[target * nc + c] = component(vb + a.sparse.values.byteOffset + k * element + size_t(c) * cs,
-                                                     a.componentType, a.normalized);
+                    out[target * nc + c] =
+                        component(vb + a.sparse.values.byteOffset + k * element + size_t(c) * cs,
+                                  a.componentType, a.normalized);
             }
         }
         if (components_out) *components_out = nc;
@@ -208,8 +225,8 @@ private:
         int got = 0;
         std::vector<double> v = read(index, what, &got);
         if (got != nc)
-            fail(what + " (accessor " + std::to_string(index) + "): expected " + std::to_string(nc) +
-                 " components per element, found " + std::to_string(got));
+            fail(what + " (accessor " + std::to_string(index) + "): expected " +
+                 std::to_string(nc) + " components per element, found " + std::to_string(got));
         return v;
     }
 
@@ -218,7 +235,8 @@ private:
         const std::vector<double> v = read_exact(index, N, what);
         std::vector<Vec> out(v.size() / N);
         for (size_t i = 0; i < out.size(); ++i)
-            for (int c = 0; c < N; ++c) out[i][c] = static_cast<typename Vec::value_type>(v[i * N + c]);
+            for (int c = 0; c < N; ++c)
+                out[i][c] = static_cast<typename Vec::value_type>(v[i * N + c]);
         return out;
     }
 
@@ -257,9 +275,12 @@ GltfPrimitive Converter::convert_primitive(const tg::Primitive& p, const std::st
         fail(what + ": more than four joint influences (JOINTS_1/WEIGHTS_1) are not supported");
     out.positions = read_vectors<glm::vec3, 3>(attr("POSITION"), what + " POSITION");
     const size_t n = out.positions.size();
-    if (attr("NORMAL") >= 0) out.normals = read_vectors<glm::vec3, 3>(attr("NORMAL"), what + " NORMAL");
-    if (attr("TANGENT") >= 0) out.tangents = read_vectors<glm::vec4, 4>(attr("TANGENT"), what + " TANGENT");
-    if (attr("TEXCOORD_0") >= 0) out.uvs = read_vectors<glm::vec2, 2>(attr("TEXCOORD_0"), what + " TEXCOORD_0");
+    if (attr("NORMAL") >= 0)
+        out.normals = read_vectors<glm::vec3, 3>(attr("NORMAL"), what + " NORMAL");
+    if (attr("TANGENT") >= 0)
+        out.tangents = read_vectors<glm::vec4, 4>(attr("TANGENT"), what + " TANGENT");
+    if (attr("TEXCOORD_0") >= 0)
+        out.uvs = read_vectors<glm::vec2, 2>(attr("TEXCOORD_0"), what + " TEXCOORD_0");
     if (attr("COLOR_0") >= 0) {
         int nc = 0;
         const std::vector<double> c = read(attr("COLOR_0"), what + " COLOR_0", &nc);
@@ -293,7 +314,8 @@ GltfPrimitive Converter::convert_primitive(const tg::Primitive& p, const std::st
         const std::vector<double> idx = read(p.indices, what + " indices", &nc);
         const tg::Accessor& a = m.accessors[p.indices];
         if (nc != 1 || a.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT ||
-            a.componentType == TINYGLTF_COMPONENT_TYPE_BYTE || a.componentType == TINYGLTF_COMPONENT_TYPE_SHORT)
+            a.componentType == TINYGLTF_COMPONENT_TYPE_BYTE ||
+            a.componentType == TINYGLTF_COMPONENT_TYPE_SHORT)
             fail(what + " indices: must be unsigned integer scalars");
         std::vector<uint32_t> list(idx.begin(), idx.end());
         for (uint32_t i : list)
@@ -304,21 +326,26 @@ GltfPrimitive Converter::convert_primitive(const tg::Primitive& p, const std::st
             out.triangles.push_back({list[a0], list[a1], list[a2]});
         };
         if (mode == TINYGLTF_MODE_TRIANGLES) {
-            if (list.size() % 3) fail(what + ": index count " + std::to_string(list.size()) + " is not a multiple of 3");
+            if (list.size() % 3)
+                fail(what + ": index count " + std::to_string(list.size()) +
+                     " is not a multiple of 3");
             for (size_t i = 0; i + 2 < list.size(); i += 3) tri(i, i + 1, i + 2);
         } else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
-            for (size_t i = 0; i + 2 < list.size(); ++i) i % 2 ? tri(i + 1, i, i + 2) : tri(i, i + 1, i + 2);
+            for (size_t i = 0; i + 2 < list.size(); ++i)
+                i % 2 ? tri(i + 1, i, i + 2) : tri(i, i + 1, i + 2);
         } else {
             for (size_t i = 1; i + 1 < list.size(); ++i) tri(0, i, i + 1);
         }
     } else {
         const uint32_t nv = uint32_t(n);
         if (mode == TINYGLTF_MODE_TRIANGLES) {
-            if (nv % 3) fail(what + ": vertex count " + std::to_string(nv) + " is not a multiple of 3");
+            if (nv % 3)
+                fail(what + ": vertex count " + std::to_string(nv) + " is not a multiple of 3");
             for (uint32_t i = 0; i + 2 < nv; i += 3) out.triangles.push_back({i, i + 1, i + 2});
         } else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
             for (uint32_t i = 0; i + 2 < nv; ++i)
-                out.triangles.push_back(i % 2 ? glm::uvec3(i + 1, i, i + 2) : glm::uvec3(i, i + 1, i + 2));
+                out.triangles.push_back(i % 2 ? glm::uvec3(i + 1, i, i + 2)
+                                              : glm::uvec3(i, i + 1, i + 2));
         } else {
             for (uint32_t i = 1; i + 1 < nv; ++i) out.triangles.push_back({0, i, i + 1});
         }
@@ -327,9 +354,12 @@ GltfPrimitive Converter::convert_primitive(const tg::Primitive& p, const std::st
         GltfMorphTarget target;
         const std::string tw = what + " morph target " + std::to_string(t);
         for (const auto& [name, accessor] : p.targets[t]) {
-            if (name == "POSITION") target.positions = read_vectors<glm::vec3, 3>(accessor, tw + " POSITION");
-            else if (name == "NORMAL") target.normals = read_vectors<glm::vec3, 3>(accessor, tw + " NORMAL");
-            else if (name == "TANGENT") target.tangents = read_vectors<glm::vec3, 3>(accessor, tw + " TANGENT");
+            if (name == "POSITION")
+                target.positions = read_vectors<glm::vec3, 3>(accessor, tw + " POSITION");
+            else if (name == "NORMAL")
+                target.normals = read_vectors<glm::vec3, 3>(accessor, tw + " NORMAL");
+            else if (name == "TANGENT")
+                target.tangents = read_vectors<glm::vec3, 3>(accessor, tw + " TANGENT");
         }
         out.targets.push_back(std::move(target));
     }
@@ -345,17 +375,22 @@ void Converter::convert_animation(const tg::Animation& a, size_t index, GltfAsse
         const tg::AnimationSampler& as = a.samplers[s];
         const std::string sw = what + " sampler " + std::to_string(s);
         GltfSampler sampler;
-        if (as.interpolation.empty() || as.interpolation == "LINEAR") sampler.interpolation = GltfInterpolation::Linear;
-        else if (as.interpolation == "STEP") sampler.interpolation = GltfInterpolation::Step;
-        else if (as.interpolation == "CUBICSPLINE") sampler.interpolation = GltfInterpolation::CubicSpline;
-        else fail(sw + ": unknown interpolation '" + as.interpolation + "'");
+        if (as.interpolation.empty() || as.interpolation == "LINEAR")
+            sampler.interpolation = GltfInterpolation::Linear;
+        else if (as.interpolation == "STEP")
+            sampler.interpolation = GltfInterpolation::Step;
+        else if (as.interpolation == "CUBICSPLINE")
+            sampler.interpolation = GltfInterpolation::CubicSpline;
+        else
+            fail(sw + ": unknown interpolation '" + as.interpolation + "'");
         const std::vector<double> t = read_exact(as.input, 1, sw + " input");
         sampler.times.assign(t.begin(), t.end());
         int nc = 0;
         size_t count = 0;
         const std::vector<double> v = read(as.output, sw + " output", &nc, &count);
         sampler.values.assign(v.begin(), v.end());
-        const size_t groups = sampler.times.size() * (sampler.interpolation == GltfInterpolation::CubicSpline ? 3 : 1);
+        const size_t groups = sampler.times.size() *
+                              (sampler.interpolation == GltfInterpolation::CubicSpline ? 3 : 1);
         if (groups == 0 || v.size() % groups != 0)
             fail(sw + ": " + std::to_string(count) + " output elements do not match " +
                  std::to_string(sampler.times.size()) + " keyframes");
@@ -368,13 +403,19 @@ void Converter::convert_animation(const tg::Animation& a, size_t index, GltfAsse
         GltfChannel ch;
         ch.sampler = ac.sampler;
         ch.node = ac.target_node;
-        if (ac.target_path == "translation") ch.path = GltfPath::Translation;
-        else if (ac.target_path == "rotation") ch.path = GltfPath::Rotation;
-        else if (ac.target_path == "scale") ch.path = GltfPath::Scale;
-        else if (ac.target_path == "weights") ch.path = GltfPath::Weights;
-        else fail(cw + ": unknown target path '" + ac.target_path + "'");
+        if (ac.target_path == "translation")
+            ch.path = GltfPath::Translation;
+        else if (ac.target_path == "rotation")
+            ch.path = GltfPath::Rotation;
+        else if (ac.target_path == "scale")
+            ch.path = GltfPath::Scale;
+        else if (ac.target_path == "weights")
+            ch.path = GltfPath::Weights;
+        else
+            fail(cw + ": unknown target path '" + ac.target_path + "'");
         if (ch.sampler < 0 || ch.sampler >= int(anim.samplers.size()))
             fail(cw + ": sampler " + std::to_string(ch.sampler) + " is out of range");
+        if (anim.samplers[ch.sampler].times.empty()) fail(cw + ": its sampler has no keyframes");
         anim.duration = std::max(anim.duration, anim.samplers[ch.sampler].times.back());
         anim.channels.push_back(ch);
     }
@@ -406,18 +447,26 @@ GltfAsset Converter::convert() {
         node.skin = n.skin;
         if (n.matrix.size() == 16) {
             node.has_matrix = true;
-            for (int k = 0; k < 16; ++k) node.matrix[k / 4][k % 4] = float(n.matrix[k]);  // column-major
+            for (int k = 0; k < 16; ++k)
+                node.matrix[k / 4][k % 4] = float(n.matrix[k]);  // column-major
         } else if (!n.matrix.empty()) {
             fail(what + ": matrix must have 16 numbers");
         }
-        if (n.translation.size() == 3) node.translation = {float(n.translation[0]), float(n.translation[1]), float(n.translation[2])};
-        else if (!n.translation.empty()) fail(what + ": translation must have 3 numbers");
-        if (n.scale.size() == 3) node.scale = {float(n.scale[0]), float(n.scale[1]), float(n.scale[2])};
-        else if (!n.scale.empty()) fail(what + ": scale must have 3 numbers");
+        if (n.translation.size() == 3)
+            node.translation = {float(n.translation[0]), float(n.translation[1]),
+                                float(n.translation[2])};
+        else if (!n.translation.empty())
+            fail(what + ": translation must have 3 numbers");
+        if (n.scale.size() == 3)
+            node.scale = {float(n.scale[0]), float(n.scale[1]), float(n.scale[2])};
+        else if (!n.scale.empty())
+            fail(what + ": scale must have 3 numbers");
         if (n.rotation.size() == 4) {
-            const glm::quat q(float(n.rotation[3]), float(n.rotation[0]), float(n.rotation[1]), float(n.rotation[2]));
+            const glm::quat q(float(n.rotation[3]), float(n.rotation[0]), float(n.rotation[1]),
+                              float(n.rotation[2]));
             const float len = glm::length(q);
-            if (!(len > 0.0f) || !std::isfinite(len)) fail(what + ": rotation is not a unit quaternion");
+            if (!(len > 0.0f) || !std::isfinite(len))
+                fail(what + ": rotation is not a unit quaternion");
             node.rotation = q / len;
         } else if (!n.rotation.empty()) {
             fail(what + ": rotation must have 4 numbers");
@@ -438,7 +487,8 @@ GltfAsset Converter::convert() {
             const tg::Value& names = tm.extras.Get("targetNames");
             if (names.IsArray())
                 for (size_t k = 0; k < names.ArrayLen(); ++k)
-                    mesh.target_names.push_back(names.Get(int(k)).IsString() ? names.Get(int(k)).Get<std::string>() : "");
+                    mesh.target_names.push_back(
+                        names.Get(int(k)).IsString() ? names.Get(int(k)).Get<std::string>() : "");
         }
         out.meshes.push_back(std::move(mesh));
     }
@@ -452,8 +502,8 @@ GltfAsset Converter::convert() {
             fail("skin " + std::to_string(i) + " has " + std::to_string(skin.joints.size()) +
                  " joints, more than the " + std::to_string(kGltfMaxJoints) + " allowed");
         if (ts.inverseBindMatrices >= 0) {
-            const std::vector<double> v =
-                read_exact(ts.inverseBindMatrices, 16, "skin " + std::to_string(i) + " inverseBindMatrices");
+            const std::vector<double> v = read_exact(
+                ts.inverseBindMatrices, 16, "skin " + std::to_string(i) + " inverseBindMatrices");
             for (size_t k = 0; k + 15 < v.size(); k += 16) {
                 glm::mat4 mat;
                 for (int e = 0; e < 16; ++e) mat[e / 4][e % 4] = float(v[k + e]);
@@ -477,17 +527,23 @@ GltfAsset Converter::convert() {
         mat.metallic = float(pbr.metallicFactor);
         mat.roughness = float(pbr.roughnessFactor);
         if (tm.emissiveFactor.size() == 3)
-            mat.emissive = {float(tm.emissiveFactor[0]), float(tm.emissiveFactor[1]), float(tm.emissiveFactor[2])};
-        mat.base_color_texture = texture(pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord, what);
-        mat.metallic_roughness_texture =
-            texture(pbr.metallicRoughnessTexture.index, pbr.metallicRoughnessTexture.texCoord, what);
+            mat.emissive = {float(tm.emissiveFactor[0]), float(tm.emissiveFactor[1]),
+                            float(tm.emissiveFactor[2])};
+        mat.base_color_texture =
+            texture(pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord, what);
+        mat.metallic_roughness_texture = texture(pbr.metallicRoughnessTexture.index,
+                                                 pbr.metallicRoughnessTexture.texCoord, what);
         mat.normal_texture = texture(tm.normalTexture.index, tm.normalTexture.texCoord, what);
         mat.normal_texture.scale = float(tm.normalTexture.scale);
         mat.emissive_texture = texture(tm.emissiveTexture.index, tm.emissiveTexture.texCoord, what);
-        if (tm.alphaMode == "OPAQUE") mat.alpha_mode = GltfAlphaMode::Opaque;
-        else if (tm.alphaMode == "MASK") mat.alpha_mode = GltfAlphaMode::Mask;
-        else if (tm.alphaMode == "BLEND") mat.alpha_mode = GltfAlphaMode::Blend;
-        else fail(what + ": unknown alphaMode '" + tm.alphaMode + "'");
+        if (tm.alphaMode == "OPAQUE")
+            mat.alpha_mode = GltfAlphaMode::Opaque;
+        else if (tm.alphaMode == "MASK")
+            mat.alpha_mode = GltfAlphaMode::Mask;
+        else if (tm.alphaMode == "BLEND")
+            mat.alpha_mode = GltfAlphaMode::Blend;
+        else
+            fail(what + ": unknown alphaMode '" + tm.alphaMode + "'");
         mat.alpha_cutoff = float(tm.alphaCutoff);
         mat.is_double_sided = tm.doubleSided;
         out.materials.push_back(std::move(mat));
@@ -505,7 +561,8 @@ GltfAsset Converter::convert() {
         out.images.push_back(std::move(image));
     }
     const int scene = m.defaultScene >= 0 ? m.defaultScene : (m.scenes.empty() ? -1 : 0);
-    if (scene >= int(m.scenes.size())) fail("default scene " + std::to_string(scene) + " is out of range");
+    if (scene >= int(m.scenes.size()))
+        fail("default scene " + std::to_string(scene) + " is out of range");
     if (scene >= 0) {
         out.roots = m.scenes[scene].nodes;
         out.forward = extras_vec3(m.scenes[scene].extras, "forward");
@@ -533,7 +590,8 @@ GltfAsset parse_gltf(const std::string& bytes, const std::string& path) {
     std::string err, warn;
     const std::string base = std::filesystem::path(path).parent_path().string();
     const bool is_binary = bytes.size() >= 4 && bytes.compare(0, 4, "glTF") == 0;
-    if (bytes.size() > std::numeric_limits<unsigned int>::max()) throw Error(path, "file is too large");
+    if (bytes.size() > std::numeric_limits<unsigned int>::max())
+        throw Error(path, "file is too large");
     bool ok = false;
     if (is_binary)
         ok = loader.LoadBinaryFromMemory(&model, &err, &warn,
@@ -543,7 +601,8 @@ GltfAsset parse_gltf(const std::string& bytes, const std::string& path) {
         ok = loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(),
                                         static_cast<unsigned int>(bytes.size()), base);
     if (!ok || !err.empty())
-        throw Error(path, "cannot parse glTF: " + (err.empty() ? std::string("unknown error") : trim(err)));
+        throw Error(
+            path, "cannot parse glTF: " + (err.empty() ? std::string("unknown error") : trim(err)));
     return Converter(model, path).convert();
 }
 

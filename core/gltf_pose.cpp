@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -18,13 +17,15 @@ double clip_time(double t, double duration, const Playback& playback) {
             double u = std::fmod(t, duration);
             return u < 0.0 ? u + duration : u;
         }
-        case PlayMode::Once: return std::clamp(t, 0.0, duration);
+        case PlayMode::Once:
+            return std::clamp(t, 0.0, duration);
         case PlayMode::PingPong: {
             double u = std::fmod(t, 2.0 * duration);
             if (u < 0.0) u += 2.0 * duration;
             return u > duration ? 2.0 * duration - u : u;
         }
-        case PlayMode::Hold: return std::clamp(playback.hold_time, 0.0, duration);
+        case PlayMode::Hold:
+            return std::clamp(playback.hold_time, 0.0, duration);
     }
     return 0.0;
 }
@@ -73,7 +74,6 @@ void slerp(const float* a_in, const float* b_in, float s, float* out) {
     for (int c = 0; c < 4; ++c) out[c] *= inv_len;
 }
 
-
 /// A matrix's normal transform up to a positive scale: the cofactor matrix, sign-corrected.
 glm::mat3 normal_matrix(const glm::mat3& m) {
     glm::mat3 cof(glm::cross(m[1], m[2]), glm::cross(m[2], m[0]), glm::cross(m[0], m[1]));
@@ -100,27 +100,30 @@ void sample(const GltfSampler& s, float t, bool is_rotation, float* out) {
     };
     if (keys == 1 || t <= s.times.front()) return copy_key(0);
     if (t >= s.times.back()) return copy_key(keys - 1);
-    const size_t k = size_t(std::upper_bound(s.times.begin(), s.times.end(), t) - s.times.begin()) - 1;
+    const size_t k =
+        size_t(std::upper_bound(s.times.begin(), s.times.end(), t) - s.times.begin()) - 1;
     const float t0 = s.times[k], t1 = s.times[k + 1];
     const float dt = t1 - t0;
     const float u = (t - t0) / dt;
     const float* v0 = s.values.data() + k * stride + value;
     const float* v1 = s.values.data() + (k + 1) * stride + value;
     switch (s.interpolation) {
-        case GltfInterpolation::Step: return copy_key(k);
+        case GltfInterpolation::Step:
+            return copy_key(k);
         case GltfInterpolation::Linear:
             if (is_rotation) return slerp(v0, v1, u, out);
             for (int c = 0; c < nc; ++c) out[c] = v0[c] + u * (v1[c] - v0[c]);
             return;
         case GltfInterpolation::CubicSpline: {
-            // glTF 2.0 Appendix C: p(u) = (2u³-3u²+1)v0 + (u³-2u²+u)·dt·b0 + (-2u³+3u²)v1 + (u³-u²)·dt·a1,
-            // with b0 the out-tangent of key k and a1 the in-tangent of key k+1.
+            // glTF 2.0 Appendix C: p(u) = (2u³-3u²+1)v0 + (u³-2u²+u)·dt·b0 + (-2u³+3u²)v1 +
+            // (u³-u²)·dt·a1, with b0 the out-tangent of key k and a1 the in-tangent of key k+1.
             const float* b0 = v0 + nc;
             const float* a1 = v1 - nc;
             const float u2 = u * u, u3 = u2 * u;
             const float h00 = 2 * u3 - 3 * u2 + 1, h10 = u3 - 2 * u2 + u;
             const float h01 = -2 * u3 + 3 * u2, h11 = u3 - u2;
-            for (int c = 0; c < nc; ++c) out[c] = h00 * v0[c] + h10 * dt * b0[c] + h01 * v1[c] + h11 * dt * a1[c];
+            for (int c = 0; c < nc; ++c)
+                out[c] = h00 * v0[c] + h10 * dt * b0[c] + h01 * v1[c] + h11 * dt * a1[c];
             if (is_rotation) normalize4(out);
             return;
         }
@@ -138,7 +141,8 @@ GltfPoser::GltfPoser(std::shared_ptr<const GltfAsset> asset) : m_asset(std::move
         return std::any_of(m.primitives.begin(), m.primitives.end(),
                            [](const GltfPrimitive& q) { return !q.colors.empty(); });
     });
-    for (int n : a.order) {
+    for (size_t k = 0; k < a.scene_node_count; ++k) {
+        const int n = a.order[k];
         const GltfNode& node = a.nodes[n];
         if (node.mesh < 0) continue;
         m_items.push_back({n, uint32_t(m_vertex_count)});
@@ -148,19 +152,25 @@ GltfPoser::GltfPoser(std::shared_ptr<const GltfAsset> asset) : m_asset(std::move
             if (!p.tangents.empty()) m_has_tangents = true;
             // Channels present on some primitives only are filled with neutral values elsewhere.
             if (any_uv) {
-                if (p.uvs.empty()) m_static.uvs.resize(m_static.uvs.size() + p.positions.size(), glm::vec2(0.0f));
-                else m_static.uvs.insert(m_static.uvs.end(), p.uvs.begin(), p.uvs.end());
+                if (p.uvs.empty())
+                    m_static.uvs.resize(m_static.uvs.size() + p.positions.size(), glm::vec2(0.0f));
+                else
+                    m_static.uvs.insert(m_static.uvs.end(), p.uvs.begin(), p.uvs.end());
             }
             if (any_color) {
-                if (p.colors.empty()) m_static.colors.resize(m_static.colors.size() + p.positions.size(), glm::vec4(1.0f));
-                else m_static.colors.insert(m_static.colors.end(), p.colors.begin(), p.colors.end());
+                if (p.colors.empty())
+                    m_static.colors.resize(m_static.colors.size() + p.positions.size(),
+                                           glm::vec4(1.0f));
+                else
+                    m_static.colors.insert(m_static.colors.end(), p.colors.begin(), p.colors.end());
             }
             MeshPart part;
             part.first_triangle = uint32_t(m_static.triangles.size());
             part.triangle_count = uint32_t(p.triangles.size());
             part.material = p.material;
             m_static.parts.push_back(part);
-            for (const glm::uvec3& t : p.triangles) m_static.triangles.push_back(t + glm::uvec3(base));
+            for (const glm::uvec3& t : p.triangles)
+                m_static.triangles.push_back(t + glm::uvec3(base));
             m_vertex_count += p.positions.size();
         }
     }
@@ -180,7 +190,8 @@ GltfNodePose GltfPoser::node_pose(int animation, double time_seconds) const {
         p.translation[i] = node.translation;
         p.rotation[i] = node.rotation;
         p.scale[i] = node.scale;
-        if (node.mesh >= 0) p.weights[i] = node.weights.empty() ? a.meshes[node.mesh].weights : node.weights;
+        if (node.mesh >= 0)
+            p.weights[i] = node.weights.empty() ? a.meshes[node.mesh].weights : node.weights;
     }
     if (animation >= 0) {
         MSTAMP_CHECK(animation < int(a.animations.size()));
@@ -217,8 +228,9 @@ GltfNodePose GltfPoser::node_pose(int animation, double time_seconds) const {
         } else {
             // T·R·S built directly: the rotation's columns scaled, then the translation.
             const glm::mat3 r = glm::mat3_cast(p.rotation[i]);
-            local = glm::mat4(glm::vec4(r[0] * p.scale[i].x, 0.0f), glm::vec4(r[1] * p.scale[i].y, 0.0f),
-                              glm::vec4(r[2] * p.scale[i].z, 0.0f), glm::vec4(p.translation[i], 1.0f));
+            local = glm::mat4(
+                glm::vec4(r[0] * p.scale[i].x, 0.0f), glm::vec4(r[1] * p.scale[i].y, 0.0f),
+                glm::vec4(r[2] * p.scale[i].z, 0.0f), glm::vec4(p.translation[i], 1.0f));
         }
         p.world[i] = node.parent >= 0 ? p.world[node.parent] * local : local;
     }
@@ -243,8 +255,10 @@ void GltfPoser::pose_into(int animation, double time_seconds, Mesh& out) const {
     const GltfNodePose np = node_pose(animation, time_seconds);
     out.positions.resize(m_vertex_count);
     out.normals.resize(m_vertex_count);
-    if (m_has_tangents) out.tangents.resize(m_vertex_count, glm::vec4(1.0f, 0.0f, 0.0f, 1.0f));
-    else out.tangents.clear();
+    if (m_has_tangents)
+        out.tangents.resize(m_vertex_count, glm::vec4(1.0f, 0.0f, 0.0f, 1.0f));
+    else
+        out.tangents.clear();
     out.uvs = m_static.uvs;
     out.colors = m_static.colors;
     out.triangles = m_static.triangles;
@@ -282,11 +296,14 @@ void GltfPoser::pose_into(int animation, double time_seconds, Mesh& out) const {
                 const float w = weights[t];
                 if (w == 0.0f) continue;
                 const GltfMorphTarget& target = prim.targets[t];
-                for (size_t i = 0; i < target.positions.size(); ++i) pos[i] += w * target.positions[i];
+                for (size_t i = 0; i < target.positions.size(); ++i)
+                    pos[i] += w * target.positions[i];
                 if (has_normals)
-                    for (size_t i = 0; i < target.normals.size(); ++i) nrm[i] += w * target.normals[i];
+                    for (size_t i = 0; i < target.normals.size(); ++i)
+                        nrm[i] += w * target.normals[i];
                 if (has_tangents)
-                    for (size_t i = 0; i < target.tangents.size(); ++i) tan[i] += w * target.tangents[i];
+                    for (size_t i = 0; i < target.tangents.size(); ++i)
+                        tan[i] += w * target.tangents[i];
             }
             if (skinned) {
                 for (size_t i = 0; i < n; ++i) {
@@ -297,9 +314,11 @@ void GltfPoser::pose_into(int animation, double time_seconds, Mesh& out) const {
                     out.positions[base + i] = glm::vec3(m * glm::vec4(pos[i], 1.0f));
                     if (has_normals || has_tangents) {
                         const glm::mat3 m3(m);
-                        if (has_normals) out.normals[base + i] = safe_normalize(normal_matrix(m3) * nrm[i]);
+                        if (has_normals)
+                            out.normals[base + i] = safe_normalize(normal_matrix(m3) * nrm[i]);
                         if (has_tangents)
-                            out.tangents[base + i] = glm::vec4(safe_normalize(m3 * tan[i]), prim.tangents[i].w);
+                            out.tangents[base + i] =
+                                glm::vec4(safe_normalize(m3 * tan[i]), prim.tangents[i].w);
                     }
                 }
             } else {
@@ -307,12 +326,15 @@ void GltfPoser::pose_into(int animation, double time_seconds, Mesh& out) const {
                 for (size_t i = 0; i < n; ++i) {
                     out.positions[base + i] = glm::vec3(world * glm::vec4(pos[i], 1.0f));
                     if (has_normals) out.normals[base + i] = safe_normalize(world_normal * nrm[i]);
-                    if (has_tangents) out.tangents[base + i] = glm::vec4(safe_normalize(w3 * tan[i]), prim.tangents[i].w);
+                    if (has_tangents)
+                        out.tangents[base + i] =
+                            glm::vec4(safe_normalize(w3 * tan[i]), prim.tangents[i].w);
                 }
             }
             if (!has_normals) {
                 // Flat-free smooth normals from the posed triangles of this primitive.
-                std::vector<glm::vec3> local(out.positions.begin() + base, out.positions.begin() + base + n);
+                std::vector<glm::vec3> local(out.positions.begin() + base,
+                                             out.positions.begin() + base + n);
                 const std::vector<glm::vec3> computed = vertex_normals(local, prim.triangles);
                 std::copy(computed.begin(), computed.end(), out.normals.begin() + base);
             }

@@ -46,7 +46,7 @@ struct GltfNodePose {
 /// Poses one asset. The asset is shared and never modified; a poser is safe to use from
 /// several threads at once (every call keeps its state on the stack).
 class GltfPoser {
-public:
+  public:
     explicit GltfPoser(std::shared_ptr<const GltfAsset> asset);
 
     const GltfAsset& asset() const { return *m_asset; }
@@ -64,7 +64,7 @@ public:
     /// The node transforms and weights with animation `animation` (-1: none) at clip time `t`.
     GltfNodePose node_pose(int animation, double time_seconds) const;
 
-private:
+  private:
     /// A mesh instance of the default scene: a node with a mesh, its vertex range in the output.
     struct DrawItem {
         int node = 0;

@@ -14,12 +14,14 @@ namespace mstamp::core {
 namespace {
 
 class GltfSource final : public FrameSource {
-public:
+  public:
     GltfSource(const std::string& path, const std::string& clip, double fps)
         : m_path(path), m_fps(fps), m_poser(std::make_shared<const GltfAsset>(load_gltf(path))) {
         const GltfAsset& a = m_poser.asset();
-        if (!clip.empty()) m_animation = a.animation_index(clip);
-        else if (!a.animations.empty()) m_animation = 0;
+        if (!clip.empty())
+            m_animation = a.animation_index(clip);
+        else if (!a.animations.empty())
+            m_animation = 0;
         if (m_animation >= 0) {
             m_duration = a.animations[m_animation].duration;
             // A tiny epsilon keeps a duration that is an exact multiple of the frame time from
@@ -46,7 +48,7 @@ public:
         return m_path + " (frame " + std::to_string(frame) + ")";
     }
 
-private:
+  private:
     std::string m_path;
     double m_fps;
     GltfPoser m_poser;
@@ -59,11 +61,13 @@ private:
 
 bool is_gltf_path(const std::string& path) {
     std::string ext = std::filesystem::path(path).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return std::tolower(c); });
     return ext == ".gltf" || ext == ".glb";
 }
 
-std::unique_ptr<FrameSource> open_gltf_source(const std::string& path, const std::string& clip, double fps) {
+std::unique_ptr<FrameSource> open_gltf_source(const std::string& path, const std::string& clip,
+                                              double fps) {
     if (!(fps > 0.0)) throw Error(path, "fps must be > 0");
     return std::make_unique<GltfSource>(path, clip, fps);
 }

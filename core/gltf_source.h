@@ -12,7 +12,8 @@ namespace mstamp::core {
 /// animations gives its rest pose as one frame) at `fps`: frame f shows clip time (f-1)/fps for
 /// frames 1..ceil(duration·fps)+1, the last clamped to the duration. Each frame is the default
 /// scene's triangles in asset space, with normals. Throws mstamp::Error naming the file.
-std::unique_ptr<FrameSource> open_gltf_source(const std::string& path, const std::string& clip, double fps);
+std::unique_ptr<FrameSource> open_gltf_source(const std::string& path, const std::string& clip,
+                                              double fps);
 
 /// Whether `path` names a glTF file by its extension (.gltf or .glb, any case).
 bool is_gltf_path(const std::string& path);

@@ -17,7 +17,7 @@ namespace tg = tinygltf;
 
 /// Builds the tinygltf model, appending every array to one binary buffer.
 class ModelBuilder {
-public:
+  public:
     explicit ModelBuilder(const GltfAsset& asset) : a(asset) {
         m.asset.version = "2.0";
         m.asset.generator = "mstamp";
@@ -26,7 +26,7 @@ public:
 
     tg::Model build();
 
-private:
+  private:
     /// Appends raw bytes as a new bufferView (4-byte aligned) and returns its index.
     int add_view(const void* data, size_t bytes, int target) {
         std::vector<unsigned char>& buf = m.buffers[0].data;
@@ -66,7 +66,8 @@ private:
 
     template <typename Vec>
     int add_vectors(const std::vector<Vec>& v, int type, int target = 0, bool bounds = false) {
-        return add_floats(reinterpret_cast<const float*>(v.data()), v.size(), Vec::length(), type, target, bounds);
+        return add_floats(reinterpret_cast<const float*>(v.data()), v.size(), Vec::length(), type,
+                          target, bounds);
     }
 
     int add_indices(const std::vector<glm::uvec3>& triangles) {
@@ -82,7 +83,8 @@ private:
 
     int add_joints(const std::vector<glm::u16vec4>& joints) {
         tg::Accessor acc;
-        acc.bufferView = add_view(joints.data(), joints.size() * sizeof(glm::u16vec4), TINYGLTF_TARGET_ARRAY_BUFFER);
+        acc.bufferView = add_view(joints.data(), joints.size() * sizeof(glm::u16vec4),
+                                  TINYGLTF_TARGET_ARRAY_BUFFER);
         acc.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
         acc.count = joints.size();
         acc.type = TINYGLTF_TYPE_VEC4;
@@ -108,7 +110,8 @@ void append_png(void* context, void* data, int size) {
 }
 
 tg::Value vec3_value(const glm::vec3& v) {
-    return tg::Value(tg::Value::Array{tg::Value(double(v.x)), tg::Value(double(v.y)), tg::Value(double(v.z))});
+    return tg::Value(
+        tg::Value::Array{tg::Value(double(v.x)), tg::Value(double(v.y)), tg::Value(double(v.z))});
 }
 
 tg::Model ModelBuilder::build() {
@@ -139,21 +142,37 @@ tg::Model ModelBuilder::build() {
             tg::Primitive prim;
             prim.mode = TINYGLTF_MODE_TRIANGLES;
             prim.material = p.material;
-            prim.attributes["POSITION"] = add_vectors(p.positions, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, true);
-            if (!p.normals.empty()) prim.attributes["NORMAL"] = add_vectors(p.normals, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER);
-            if (!p.tangents.empty()) prim.attributes["TANGENT"] = add_vectors(p.tangents, TINYGLTF_TYPE_VEC4, TINYGLTF_TARGET_ARRAY_BUFFER);
-            if (!p.uvs.empty()) prim.attributes["TEXCOORD_0"] = add_vectors(p.uvs, TINYGLTF_TYPE_VEC2, TINYGLTF_TARGET_ARRAY_BUFFER);
-            if (!p.colors.empty()) prim.attributes["COLOR_0"] = add_vectors(p.colors, TINYGLTF_TYPE_VEC4, TINYGLTF_TARGET_ARRAY_BUFFER);
+            prim.attributes["POSITION"] =
+                add_vectors(p.positions, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, true);
+            if (!p.normals.empty())
+                prim.attributes["NORMAL"] =
+                    add_vectors(p.normals, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER);
+            if (!p.tangents.empty())
+                prim.attributes["TANGENT"] =
+                    add_vectors(p.tangents, TINYGLTF_TYPE_VEC4, TINYGLTF_TARGET_ARRAY_BUFFER);
+            if (!p.uvs.empty())
+                prim.attributes["TEXCOORD_0"] =
+                    add_vectors(p.uvs, TINYGLTF_TYPE_VEC2, TINYGLTF_TARGET_ARRAY_BUFFER);
+            if (!p.colors.empty())
+                prim.attributes["COLOR_0"] =
+                    add_vectors(p.colors, TINYGLTF_TYPE_VEC4, TINYGLTF_TARGET_ARRAY_BUFFER);
             if (!p.joints.empty()) {
                 prim.attributes["JOINTS_0"] = add_joints(p.joints);
-                prim.attributes["WEIGHTS_0"] = add_vectors(p.weights, TINYGLTF_TYPE_VEC4, TINYGLTF_TARGET_ARRAY_BUFFER);
+                prim.attributes["WEIGHTS_0"] =
+                    add_vectors(p.weights, TINYGLTF_TYPE_VEC4, TINYGLTF_TARGET_ARRAY_BUFFER);
             }
             prim.indices = add_indices(p.triangles);
             for (const GltfMorphTarget& t : p.targets) {
                 std::map<std::string, int> target;
-                if (!t.positions.empty()) target["POSITION"] = add_vectors(t.positions, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, true);
-                if (!t.normals.empty()) target["NORMAL"] = add_vectors(t.normals, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER);
-                if (!t.tangents.empty()) target["TANGENT"] = add_vectors(t.tangents, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER);
+                if (!t.positions.empty())
+                    target["POSITION"] = add_vectors(t.positions, TINYGLTF_TYPE_VEC3,
+                                                     TINYGLTF_TARGET_ARRAY_BUFFER, true);
+                if (!t.normals.empty())
+                    target["NORMAL"] =
+                        add_vectors(t.normals, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER);
+                if (!t.tangents.empty())
+                    target["TANGENT"] =
+                        add_vectors(t.tangents, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER);
                 prim.targets.push_back(target);
             }
             mesh.primitives.push_back(prim);
@@ -170,8 +189,9 @@ tg::Model ModelBuilder::build() {
         skin.name = s.name;
         skin.joints = s.joints;
         skin.skeleton = s.skeleton;
-        skin.inverseBindMatrices = add_floats(reinterpret_cast<const float*>(s.inverse_bind_matrices.data()),
-                                              s.inverse_bind_matrices.size(), 16, TINYGLTF_TYPE_MAT4, 0, false);
+        skin.inverseBindMatrices =
+            add_floats(reinterpret_cast<const float*>(s.inverse_bind_matrices.data()),
+                       s.inverse_bind_matrices.size(), 16, TINYGLTF_TYPE_MAT4, 0, false);
         m.skins.push_back(skin);
     }
     for (const GltfAnimation& ga : a.animations) {
@@ -183,7 +203,7 @@ tg::Model ModelBuilder::build() {
                                : s.interpolation == GltfInterpolation::Step ? "STEP"
                                                                             : "CUBICSPLINE";
             as.input = add_floats(s.times.data(), s.times.size(), 1, TINYGLTF_TYPE_SCALAR, 0, true);
-            const int type = s.components == 3 ? TINYGLTF_TYPE_VEC3
+            const int type = s.components == 3   ? TINYGLTF_TYPE_VEC3
                              : s.components == 4 ? TINYGLTF_TYPE_VEC4
                                                  : TINYGLTF_TYPE_SCALAR;
             const int nc = type == TINYGLTF_TYPE_SCALAR ? 1 : s.components;
@@ -205,18 +225,22 @@ tg::Model ModelBuilder::build() {
     for (const GltfMaterial& gm : a.materials) {
         tg::Material mat;
         mat.name = gm.name;
-        mat.pbrMetallicRoughness.baseColorFactor = {gm.base_color.r, gm.base_color.g, gm.base_color.b, gm.base_color.a};
+        mat.pbrMetallicRoughness.baseColorFactor = {gm.base_color.r, gm.base_color.g,
+                                                    gm.base_color.b, gm.base_color.a};
         mat.pbrMetallicRoughness.metallicFactor = gm.metallic;
         mat.pbrMetallicRoughness.roughnessFactor = gm.roughness;
-        if (gm.base_color_texture.is_present()) mat.pbrMetallicRoughness.baseColorTexture = texture_info(gm.base_color_texture);
+        if (gm.base_color_texture.is_present())
+            mat.pbrMetallicRoughness.baseColorTexture = texture_info(gm.base_color_texture);
         if (gm.metallic_roughness_texture.is_present())
-            mat.pbrMetallicRoughness.metallicRoughnessTexture = texture_info(gm.metallic_roughness_texture);
+            mat.pbrMetallicRoughness.metallicRoughnessTexture =
+                texture_info(gm.metallic_roughness_texture);
         if (gm.normal_texture.is_present()) {
             mat.normalTexture.index = gm.normal_texture.image;
             mat.normalTexture.texCoord = gm.normal_texture.texcoord;
             mat.normalTexture.scale = gm.normal_texture.scale;
         }
-        if (gm.emissive_texture.is_present()) mat.emissiveTexture = texture_info(gm.emissive_texture);
+        if (gm.emissive_texture.is_present())
+            mat.emissiveTexture = texture_info(gm.emissive_texture);
         mat.emissiveFactor = {gm.emissive.r, gm.emissive.g, gm.emissive.b};
         mat.alphaMode = gm.alpha_mode == GltfAlphaMode::Opaque ? "OPAQUE"
                         : gm.alpha_mode == GltfAlphaMode::Mask ? "MASK"
@@ -228,7 +252,8 @@ tg::Model ModelBuilder::build() {
     for (size_t i = 0; i < a.images.size(); ++i) {
         const GltfImage& gi = a.images[i];
         std::vector<unsigned char> png;
-        if (!stbi_write_png_to_func(append_png, &png, gi.width, gi.height, 4, gi.rgba.data(), gi.width * 4))
+        if (!stbi_write_png_to_func(append_png, &png, gi.width, gi.height, 4, gi.rgba.data(),
+                                    gi.width * 4))
             throw Error(a.path, "image " + std::to_string(i) + ": PNG encoding failed");
         tg::Image image;
         image.name = gi.name;
@@ -266,7 +291,8 @@ std::string encode_glb(const GltfAsset& asset) {
 
 void write_glb(const std::string& path, const GltfAsset& asset) {
     const std::string bytes = encode_glb(asset);
-    write_file_atomically(path, [&](std::ostream& out) { out.write(bytes.data(), std::streamsize(bytes.size())); });
+    write_file_atomically(
+        path, [&](std::ostream& out) { out.write(bytes.data(), std::streamsize(bytes.size())); });
 }
 
 }  // namespace mstamp::core

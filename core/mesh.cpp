@@ -17,7 +17,8 @@ std::vector<glm::vec3> vertex_normals(const std::vector<glm::vec3>& positions,
     std::vector<glm::vec3> n(positions.size(), glm::vec3(0.0f));
     for (const glm::uvec3& t : triangles) {
         // The cross product's length is twice the area: the sum is area weighted.
-        const glm::vec3 c = glm::cross(positions[t.y] - positions[t.x], positions[t.z] - positions[t.x]);
+        const glm::vec3 c =
+            glm::cross(positions[t.y] - positions[t.x], positions[t.z] - positions[t.x]);
         n[t.x] += c;
         n[t.y] += c;
         n[t.z] += c;

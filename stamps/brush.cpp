@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-
 #include <glm/geometric.hpp>
 
 #include "core/error.h"
@@ -33,7 +32,8 @@ int Brush::clip_index(const std::string& clip) const {
         if (list[i].name == clip) return int(i);
         names += (i ? ", " : "") + list[i].name;
     }
-    throw Error(m_name, "animation '" + clip + "' not found; clips: " + (names.empty() ? "(none)" : names));
+    throw Error(m_name,
+                "animation '" + clip + "' not found; clips: " + (names.empty() ? "(none)" : names));
 }
 
 void Brush::set_pose_rate(double poses_per_second) {
@@ -72,11 +72,13 @@ std::vector<double> Brush::param_values(const std::map<std::string, double>& nam
     std::vector<double> values;
     for (const ParamInfo& p : m_params) values.push_back(p.default_value);
     for (const auto& [name, value] : named) {
-        auto it = std::find_if(m_params.begin(), m_params.end(), [&](const ParamInfo& p) { return p.name == name; });
+        auto it = std::find_if(m_params.begin(), m_params.end(),
+                               [&](const ParamInfo& p) { return p.name == name; });
         if (it == m_params.end()) {
             std::string list;
             for (const ParamInfo& p : m_params) list += (list.empty() ? "" : ", ") + p.name;
-            throw Error(m_name, "unknown parameter '" + name + "'; parameters: " + (list.empty() ? "(none)" : list));
+            throw Error(m_name, "unknown parameter '" + name +
+                                    "'; parameters: " + (list.empty() ? "(none)" : list));
         }
         values[size_t(it - m_params.begin())] = value;
     }

@@ -3,12 +3,11 @@
 
 #include <array>
 #include <cstdint>
+#include <glm/vec3.hpp>
 #include <map>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <glm/vec3.hpp>
 
 #include "core/gltf_pose.h"
 #include "core/mesh.h"
@@ -24,7 +23,7 @@ struct BrushFrame {
     float radius = 0.0f;     ///< distance from `center` to the farthest rest-pose vertex
     glm::vec3 forward{0.0f, 0.0f, 1.0f};  ///< unit; glTF's +Z unless the asset says otherwise
     glm::vec3 up{0.0f, 1.0f, 0.0f};       ///< unit, orthogonal to forward
-    glm::vec3 pivot{0.0f};             ///< the point that follows the stamp's position
+    glm::vec3 pivot{0.0f};                ///< the point that follows the stamp's position
 };
 
 /// A named clip and its length.
@@ -56,7 +55,7 @@ struct PoseKey {
 /// A motion brush. Implementations are immutable after construction, so a brush can be
 /// posed from several threads at once. Every brush has a process-unique `id()` for caches.
 class Brush {
-public:
+  public:
     virtual ~Brush() = default;
     Brush(const Brush&) = delete;
     Brush& operator=(const Brush&) = delete;
@@ -94,7 +93,7 @@ public:
     double key_time(const PoseKey& key) const { return double(key.time_step) / m_pose_rate; }
     double key_param(const PoseKey& key, size_t i) const;
 
-protected:
+  protected:
     explicit Brush(std::string name, std::vector<ParamInfo> params = {});
     /// Sets the frame's centre and radius from the rest mesh (axes and pivot are kept).
     void fit_frame(const core::Mesh& rest);
@@ -103,7 +102,7 @@ protected:
 
     BrushFrame m_frame;
 
-private:
+  private:
     std::string m_name;
     uint64_t m_id;
     double m_pose_rate = 48.0;

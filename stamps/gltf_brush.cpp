@@ -2,7 +2,6 @@
 #include "stamps/gltf_brush.h"
 
 #include <filesystem>
-
 #include <glm/geometric.hpp>
 
 #include "core/error.h"
@@ -19,7 +18,8 @@ GltfBrush::GltfBrush(std::shared_ptr<const core::GltfAsset> asset, const std::st
     fit_frame(m_poser.rest());
     auto unit = [&](const glm::vec3& v, const char* what) {
         const float len = glm::length(v);
-        if (!(len > 0.0f)) throw Error(a.path, std::string("scene extras: ") + what + " must not be zero");
+        if (!(len > 0.0f))
+            throw Error(a.path, std::string("scene extras: ") + what + " must not be zero");
         return v / len;
     };
     if (a.forward) m_frame.forward = unit(*a.forward, "forward");
@@ -31,7 +31,8 @@ GltfBrush::GltfBrush(std::shared_ptr<const core::GltfAsset> asset, const std::st
 
 std::vector<ClipInfo> GltfBrush::clips() const {
     std::vector<ClipInfo> out;
-    for (const core::GltfAnimation& anim : asset().animations) out.push_back({anim.name, anim.duration});
+    for (const core::GltfAnimation& anim : asset().animations)
+        out.push_back({anim.name, anim.duration});
     return out;
 }
 
@@ -43,7 +44,8 @@ double GltfBrush::clip_duration(int clip) const {
 core::Mesh GltfBrush::pose(const PoseKey& key) const {
     if (key.clip >= int(asset().animations.size()))
         throw Error(name(), "clip " + std::to_string(key.clip) + " is out of range");
-    return m_poser.pose(key.clip, key.clip < 0 ? 0.0 : std::min(key_time(key), clip_duration(key.clip)));
+    return m_poser.pose(key.clip,
+                        key.clip < 0 ? 0.0 : std::min(key_time(key), clip_duration(key.clip)));
 }
 
 }  // namespace mstamp::stamps

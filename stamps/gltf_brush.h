@@ -13,7 +13,7 @@ namespace mstamp::stamps {
 /// A glTF brush. The frame comes from the rest pose; forward, up and pivot from the default
 /// scene's extras when present, otherwise +Z, +Y and the origin. Errors name the file.
 class GltfBrush final : public Brush {
-public:
+  public:
     /// Loads `path` (.gltf/.glb); the brush is named after the file ("fish.glb").
     explicit GltfBrush(const std::string& path);
     /// Wraps an asset already in memory, named `name`.
@@ -25,10 +25,10 @@ public:
     const core::GltfAsset& asset() const { return m_poser.asset(); }
     const core::GltfPoser& poser() const { return m_poser; }
 
-protected:
+  protected:
     double clip_duration(int clip) const override;
 
-private:
+  private:
     core::GltfPoser m_poser;
 };
 

@@ -2,15 +2,14 @@
 #include "stamps/leaf_brush.h"
 
 #include <cmath>
-
 #include <glm/geometric.hpp>
 
 namespace mstamp::stamps {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
-constexpr int kAlong = 24;   // rows from base to tip
-constexpr int kAcross = 8;   // columns from edge to edge
+constexpr int kAlong = 24;  // rows from base to tip
+constexpr int kAcross = 8;  // columns from edge to edge
 constexpr float kLength = 2.0f;
 
 /// Half-width of the blade at v ∈ [0,1] from base to tip.
@@ -21,7 +20,8 @@ float half_width(LeafBrush::Shape shape, float v) {
 }  // namespace
 
 LeafBrush::LeafBrush(Shape shape)
-    : Brush(shape == Shape::Petal ? "petal" : "leaf", {{"curl", 0.0, -2 * kPi, 2 * kPi, 1.0 / 64.0}}),
+    : Brush(shape == Shape::Petal ? "petal" : "leaf",
+            {{"curl", 0.0, -2 * kPi, 2 * kPi, 1.0 / 64.0}}),
       m_shape(shape) {
     fit_frame(pose(key(-1, 0.0)));
 }

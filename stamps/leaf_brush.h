@@ -9,7 +9,7 @@ namespace mstamp::stamps {
 /// +Y. A petal is widest near its tip, a leaf in its middle. Parameter `curl` (radians, -2π–2π,
 /// step 1/64) rolls the blade toward +Y along its length, as a circular arc from the base.
 class LeafBrush final : public Brush {
-public:
+  public:
     enum class Shape { Petal, Leaf };
     explicit LeafBrush(Shape shape);
     core::Mesh pose(const PoseKey& key) const override;
@@ -17,7 +17,7 @@ public:
     /// The mesh for an explicit curl (unquantised).
     static core::Mesh build(Shape shape, double curl);
 
-private:
+  private:
     Shape m_shape;
 };
 

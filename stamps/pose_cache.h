@@ -17,10 +17,10 @@ namespace mstamp::stamps {
 /// Counters of a pose cache.
 struct PoseCacheStats {
     uint64_t hits = 0;
-    uint64_t misses = 0;      ///< poses computed
+    uint64_t misses = 0;  ///< poses computed
     uint64_t evictions = 0;
     size_t entries = 0;
-    size_t bytes = 0;         ///< memory charged for the cached meshes
+    size_t bytes = 0;  ///< memory charged for the cached meshes
 };
 
 /// Shares one mesh among every stamp in the same pose. `get` returns the same object for the
@@ -28,7 +28,7 @@ struct PoseCacheStats {
 /// All methods are thread safe; poses are computed outside the lock, so two threads missing
 /// the same key at once both compute it and both receive the first one stored.
 class PoseCache {
-public:
+  public:
     /// `budget_bytes`: least recently used poses are evicted once the cached meshes exceed it
     /// (the newest pose always stays, even if it alone is larger).
     explicit PoseCache(size_t budget_bytes = size_t(256) << 20);
@@ -42,7 +42,7 @@ public:
     /// Drops every cached pose (counters are kept).
     void clear();
 
-private:
+  private:
     struct Key {
         uint64_t brush = 0;
         PoseKey pose;

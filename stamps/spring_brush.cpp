@@ -2,7 +2,6 @@
 #include "stamps/spring_brush.h"
 
 #include <cmath>
-
 #include <glm/geometric.hpp>
 
 namespace mstamp::stamps {
@@ -10,9 +9,9 @@ namespace mstamp::stamps {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr float kHeight = 1.6f;         // rest height of the axis
-constexpr float kCoilRadius = 0.3f;     // helix radius around the axis
-constexpr float kWireRadius = 0.045f;   // tube radius
+constexpr float kHeight = 1.6f;        // rest height of the axis
+constexpr float kCoilRadius = 0.3f;    // helix radius around the axis
+constexpr float kWireRadius = 0.045f;  // tube radius
 constexpr int kRingsPerCoil = 24;
 constexpr int kSides = 8;
 
@@ -25,9 +24,7 @@ std::vector<ParamInfo> spring_params() {
 
 }  // namespace
 
-SpringBrush::SpringBrush() : Brush("spring", spring_params()) {
-    fit_frame(pose(key(-1, 0.0)));
-}
+SpringBrush::SpringBrush() : Brush("spring", spring_params()) { fit_frame(pose(key(-1, 0.0))); }
 
 core::Mesh SpringBrush::pose(const PoseKey& k) const {
     return build(key_param(k, 0), key_param(k, 1), key_param(k, 2), key_param(k, 3));
@@ -42,8 +39,10 @@ core::Mesh SpringBrush::build(double coils, double stretch, double bend, double 
         tangent = {std::sin(a), std::cos(a), 0.0f};
         side = {std::cos(a), -std::sin(a), 0.0f};
         glm::vec3 p;
-        if (std::abs(beta) < 1e-6f) p = {0.0f, height * s, 0.0f};
-        else p = glm::vec3(1.0f - std::cos(a), std::sin(a), 0.0f) * (height / beta);
+        if (std::abs(beta) < 1e-6f)
+            p = {0.0f, height * s, 0.0f};
+        else
+            p = glm::vec3(1.0f - std::cos(a), std::sin(a), 0.0f) * (height / beta);
         return p + glm::vec3(0.0f, -0.5f * kHeight, 0.0f);
     };
     const float turns = float(2 * kPi * coils + twist);
@@ -78,7 +77,8 @@ core::Mesh SpringBrush::build(double coils, double stretch, double bend, double 
     }
     for (int r = 0; r + 1 < rings; ++r)
         for (int k = 0; k < kSides; ++k) {
-            const uint32_t a = uint32_t(r * kSides + k), b = uint32_t(r * kSides + (k + 1) % kSides);
+            const uint32_t a = uint32_t(r * kSides + k),
+                           b = uint32_t(r * kSides + (k + 1) % kSides);
             const uint32_t c = a + kSides, d = b + kSides;
             m.triangles.push_back({a, b, d});
             m.triangles.push_back({a, d, c});
@@ -89,14 +89,16 @@ core::Mesh SpringBrush::build(double coils, double stretch, double bend, double 
         glm::vec3 centre(0.0f);
         for (int k = 0; k < kSides; ++k) centre += m.positions[size_t(ring * kSides + k)];
         centre /= float(kSides);
-        const glm::vec3 outward = glm::normalize(end == 0 ? m.positions[0] - m.positions[kSides]
-                                                          : m.positions[size_t(ring * kSides)] -
-                                                                m.positions[size_t((ring - 1) * kSides)]);
+        const glm::vec3 outward =
+            glm::normalize(end == 0 ? m.positions[0] - m.positions[kSides]
+                                    : m.positions[size_t(ring * kSides)] -
+                                          m.positions[size_t((ring - 1) * kSides)]);
         const uint32_t ci = uint32_t(m.positions.size());
         m.positions.push_back(centre);
         m.normals.push_back(outward);
         for (int k = 0; k < kSides; ++k) {
-            const uint32_t a = uint32_t(ring * kSides + k), b = uint32_t(ring * kSides + (k + 1) % kSides);
+            const uint32_t a = uint32_t(ring * kSides + k),
+                           b = uint32_t(ring * kSides + (k + 1) % kSides);
             m.triangles.push_back(end == 0 ? glm::uvec3(ci, b, a) : glm::uvec3(ci, a, b));
         }
     }

@@ -10,7 +10,7 @@ namespace mstamp::stamps {
 /// 0.1–4), `bend` (radians the axis turns over its length, toward +X, -π–π), `twist` (extra
 /// radians of helix phase from base to top, -4π–4π).
 class SpringBrush final : public Brush {
-public:
+  public:
     SpringBrush();
     core::Mesh pose(const PoseKey& key) const override;
 

@@ -3,7 +3,6 @@
 
 #include <cmath>
 #include <functional>
-
 #include <glm/geometric.hpp>
 
 #include "core/frame.h"
@@ -78,7 +77,8 @@ void add_vec3(GltfAnimation& anim, int node, GltfPath path, const std::vector<fl
 /// A CUBICSPLINE channel from values and their time derivatives at `times` (tangents are
 /// derivatives: the sampler scales them by the keyframe interval).
 void add_cubic(GltfAnimation& anim, int node, GltfPath path, const std::vector<float>& times,
-               const std::vector<std::vector<float>>& values, const std::vector<std::vector<float>>& slopes) {
+               const std::vector<std::vector<float>>& values,
+               const std::vector<std::vector<float>>& slopes) {
     GltfSampler s;
     s.interpolation = GltfInterpolation::CubicSpline;
     s.components = int(values.front().size());
@@ -98,12 +98,14 @@ std::vector<float> quat_values(const glm::vec3& axis, float theta) {
 }
 std::vector<float> quat_slope(const glm::vec3& axis, float theta, float rate) {
     const float c = std::cos(0.5f * theta), s = std::sin(0.5f * theta);
-    return {0.5f * rate * axis.x * c, 0.5f * rate * axis.y * c, 0.5f * rate * axis.z * c, -0.5f * rate * s};
+    return {0.5f * rate * axis.x * c, 0.5f * rate * axis.y * c, 0.5f * rate * axis.z * c,
+            -0.5f * rate * s};
 }
 
 /// A closed body of revolution along Z from z0 to z1; `radii(t)` gives the X and Y semi-axes
 /// at t ∈ [0,1] (zero at both ends). UVs wrap around (u) and run along the body (v).
-GltfPrimitive body(float z0, float z1, int rings, int sides, const std::function<glm::vec2(float)>& radii) {
+GltfPrimitive body(float z0, float z1, int rings, int sides,
+                   const std::function<glm::vec2(float)>& radii) {
     GltfPrimitive p;
     const uint32_t cols = uint32_t(sides + 1);
     for (int i = 0; i <= rings; ++i) {
@@ -163,22 +165,26 @@ GltfPrimitive fan(const glm::vec3& centre, const std::vector<glm::vec3>& outline
     for (uint32_t i = 1; i + 1 < uint32_t(p.positions.size()); ++i) {
         // Choose the winding whose face normal is +Y.
         const glm::vec3 n = glm::cross(p.positions[i] - centre, p.positions[i + 1] - centre);
-        if (n.y >= 0.0f) p.triangles.push_back({0, i, i + 1});
-        else p.triangles.push_back({0, i + 1, i});
+        if (n.y >= 0.0f)
+            p.triangles.push_back({0, i, i + 1});
+        else
+            p.triangles.push_back({0, i + 1, i});
     }
     return p;
 }
 
 /// A small generated RGBA texture; `texel(x, y)` gives one grey-scale or colour value.
-core::GltfImage texture(const std::string& name, int size, const std::function<glm::vec3(int, int)>& texel) {
+core::GltfImage texture(const std::string& name, int size,
+                        const std::function<glm::vec3(int, int)>& texel) {
     core::GltfImage im;
     im.name = name;
     im.width = im.height = size;
     for (int y = 0; y < size; ++y)
         for (int x = 0; x < size; ++x) {
             const glm::vec3 c = glm::clamp(texel(x, y), 0.0f, 1.0f);
-            im.rgba.insert(im.rgba.end(), {uint8_t(std::lround(c.r * 255)), uint8_t(std::lround(c.g * 255)),
-                                           uint8_t(std::lround(c.b * 255)), 255});
+            im.rgba.insert(im.rgba.end(),
+                           {uint8_t(std::lround(c.r * 255)), uint8_t(std::lround(c.g * 255)),
+                            uint8_t(std::lround(c.b * 255)), 255});
         }
     return im;
 }
@@ -229,7 +235,8 @@ GltfAsset normalised(GltfAsset a) {
     return a;
 }
 
-GltfNode node(const std::string& name, const glm::vec3& translation = glm::vec3(0.0f), int mesh = -1) {
+GltfNode node(const std::string& name, const glm::vec3& translation = glm::vec3(0.0f),
+              int mesh = -1) {
     GltfNode n;
     n.name = name;
     n.translation = translation;
@@ -248,8 +255,11 @@ GltfAsset make_fish() {
         return glm::vec2(0.16f * f, 0.3f * f);
     });
     // A forked tail fin in the YZ plane.
-    const std::vector<glm::vec3> fin = {{0, 0.07f, -0.62f}, {0, 0.34f, -1.0f}, {0, 0.0f, -0.86f},
-                                        {0, -0.34f, -1.0f}, {0, -0.07f, -0.62f}};
+    const std::vector<glm::vec3> fin = {{0, 0.07f, -0.62f},
+                                        {0, 0.34f, -1.0f},
+                                        {0, 0.0f, -0.86f},
+                                        {0, -0.34f, -1.0f},
+                                        {0, -0.07f, -0.62f}};
     GltfPrimitive tail;
     for (const glm::vec3& v : fin) {
         tail.positions.push_back(v);
@@ -315,7 +325,8 @@ GltfAsset make_fish() {
     const glm::vec3 y(0, 1, 0);
     add_cubic(turn, 1, GltfPath::Rotation, tt,
               {quat_values(y, 0), quat_values(y, kPi / 4), quat_values(y, kPi / 2)},
-              {quat_slope(y, 0, 0), quat_slope(y, kPi / 4, 1.5f * (kPi / 2) / 1.5f), quat_slope(y, kPi / 2, 0)});
+              {quat_slope(y, 0, 0), quat_slope(y, kPi / 4, 1.5f * (kPi / 2) / 1.5f),
+               quat_slope(y, kPi / 2, 0)});
     for (int i = 1; i < 4; ++i)
         add_cubic(turn, i + 1, GltfPath::Rotation, tt,
                   {quat_values(y, 0), quat_values(y, -0.3f), quat_values(y, 0)},
@@ -358,26 +369,31 @@ GltfAsset make_butterfly() {
     a.meshes.push_back({"wing_right", {right}, {}, {}});
     GltfNode root = node("butterfly");
     root.children = {1, 2, 3};
-    a.nodes = {root, node("body", {}, 0), node("wing_left", {-0.05f, 0, 0}, 1), node("wing_right", {0.05f, 0, 0}, 2)};
+    a.nodes = {root, node("body", {}, 0), node("wing_left", {-0.05f, 0, 0}, 1),
+               node("wing_right", {0.05f, 0, 0}, 2)};
     a.roots = {0};
     const glm::vec3 z(0, 0, 1);
     // Wing angle a lifts both tips: the right wing turns by +a about Z, the left by −a.
-    auto wings = [&](GltfAnimation& anim, const std::vector<float>& times, const std::function<float(float)>& angle) {
+    auto wings = [&](GltfAnimation& anim, const std::vector<float>& times,
+                     const std::function<float(float)>& angle) {
         add_rotation(anim, 2, times, [&](float t) { return axis_angle(z, -angle(t)); });
         add_rotation(anim, 3, times, [&](float t) { return axis_angle(z, angle(t)); });
     };
     GltfAnimation spawn;
     spawn.name = "spawn";
     wings(spawn, key_times(1.0f, 11), [](float t) { return deg(80.0f - 65.0f * smoothstep(t)); });
-    add_vec3(spawn, 0, GltfPath::Scale, key_times(1.0f, 11), [](float t) { return glm::vec3(0.3f + 0.7f * smoothstep(t)); });
+    add_vec3(spawn, 0, GltfPath::Scale, key_times(1.0f, 11),
+             [](float t) { return glm::vec3(0.3f + 0.7f * smoothstep(t)); });
     a.animations.push_back(spawn);
     GltfAnimation idle;
     idle.name = "idle";
-    wings(idle, key_times(2.0f, 33), [](float t) { return deg(25.0f + 20.0f * std::sin(2 * kPi * t)); });
+    wings(idle, key_times(2.0f, 33),
+          [](float t) { return deg(25.0f + 20.0f * std::sin(2 * kPi * t)); });
     a.animations.push_back(idle);
     GltfAnimation takeoff;
     takeoff.name = "takeoff";
-    wings(takeoff, key_times(1.0f, 49), [](float t) { return deg(30.0f + 50.0f * std::sin(2 * kPi * 6 * t)); });
+    wings(takeoff, key_times(1.0f, 49),
+          [](float t) { return deg(30.0f + 50.0f * std::sin(2 * kPi * 6 * t)); });
     add_vec3(takeoff, 0, GltfPath::Translation, key_times(1.0f, 49),
              [](float t) { return glm::vec3(0.0f, 2.0f * t * t + 0.5f * t, 1.2f * t); });
     a.animations.push_back(takeoff);
@@ -436,14 +452,17 @@ GltfAsset make_bird() {
                node("wing_right", {0.12f, 0.05f, 0.1f}, 2)};
     a.roots = {0};
     const glm::vec3 z(0, 0, 1);
-    auto wings = [&](GltfAnimation& anim, const std::vector<float>& times, const std::function<float(float)>& angle) {
+    auto wings = [&](GltfAnimation& anim, const std::vector<float>& times,
+                     const std::function<float(float)>& angle) {
         add_rotation(anim, 2, times, [&](float t) { return axis_angle(z, -angle(t)); });
         add_rotation(anim, 3, times, [&](float t) { return axis_angle(z, angle(t)); });
     };
     GltfAnimation flap;
     flap.name = "flap";
-    wings(flap, key_times(0.5f, 25), [](float t) { return deg(10.0f + 45.0f * std::sin(2 * kPi * t / 0.5f)); });
-    // The body bobs against the wing beat: y = −0.04·sin(2πt/0.5), as a cubic spline with exact slopes.
+    wings(flap, key_times(0.5f, 25),
+          [](float t) { return deg(10.0f + 45.0f * std::sin(2 * kPi * t / 0.5f)); });
+    // The body bobs against the wing beat: y = −0.04·sin(2πt/0.5), as a cubic spline with exact
+    // slopes.
     std::vector<std::vector<float>> bob, bob_slope;
     const std::vector<float> bt = key_times(0.5f, 5);
     for (float t : bt) {
@@ -456,7 +475,8 @@ GltfAsset make_bird() {
     GltfAnimation glide;
     glide.name = "glide";
     wings(glide, key_times(2.0f, 9), [](float t) { return deg(4.0f + 3.0f * std::sin(kPi * t)); });
-    add_rotation(glide, 0, key_times(2.0f, 9), [&](float t) { return axis_angle(z, 0.08f * std::sin(kPi * t)); });
+    add_rotation(glide, 0, key_times(2.0f, 9),
+                 [&](float t) { return axis_angle(z, 0.08f * std::sin(kPi * t)); });
     a.animations.push_back(glide);
 
     a.images.push_back(texture("bird_feathers", 16, [](int x, int y) {

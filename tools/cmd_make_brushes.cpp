@@ -23,8 +23,10 @@ int run_make_brushes(Args& args) {
         const std::string path = out + "/" + b.file;
         const core::GltfAsset asset = b.make();
         const std::string bytes = core::encode_glb(asset);
-        core::write_file_atomically(path, [&](std::ostream& os) { os.write(bytes.data(), std::streamsize(bytes.size())); });
-        std::printf("wrote %s (%zu bytes; clips: %s)\n", path.c_str(), bytes.size(), asset.clip_list().c_str());
+        core::write_file_atomically(
+            path, [&](std::ostream& os) { os.write(bytes.data(), std::streamsize(bytes.size())); });
+        std::printf("wrote %s (%zu bytes; clips: %s)\n", path.c_str(), bytes.size(),
+                    asset.clip_list().c_str());
     }
     return 0;
 }

@@ -19,7 +19,8 @@ const char* const kPoseHelp =
     "Poses BRUSH (a .gltf/.glb file, or spring, petal, leaf) with clip CLIP ('-' for none: the\n"
     "rest pose, or a procedural brush) at TIME seconds, quantised to the pose rate (default\n"
     "48 per second) as the pose cache does, and writes the mesh in the brush's space.\n"
-    "--params sets procedural parameters (spring: coils, stretch, bend, twist; petal/leaf: curl).\n";
+    "--params sets procedural parameters (spring: coils, stretch, bend, twist; petal/leaf: "
+    "curl).\n";
 
 namespace {
 
@@ -39,7 +40,8 @@ std::map<std::string, double> parse_params(Args& args) {
     std::string item;
     while (std::getline(ss, item, ',')) {
         const size_t eq = item.find('=');
-        if (eq == std::string::npos || eq == 0) args.fail("--params expects name=value,..., got '" + item + "'");
+        if (eq == std::string::npos || eq == 0)
+            args.fail("--params expects name=value,..., got '" + item + "'");
         try {
             size_t used = 0;
             const double v = std::stod(item.substr(eq + 1), &used);
@@ -56,15 +58,18 @@ std::string encode_obj(const core::Mesh& m, const std::string& title) {
     std::string s = "# " + title + "\n";
     char line[160];
     for (const glm::vec3& p : m.positions) {
-        std::snprintf(line, sizeof line, "v %.9g %.9g %.9g\n", double(p.x), double(p.y), double(p.z));
+        std::snprintf(line, sizeof line, "v %.9g %.9g %.9g\n", double(p.x), double(p.y),
+                      double(p.z));
         s += line;
     }
     for (const glm::vec2& t : m.uvs) {
-        std::snprintf(line, sizeof line, "vt %.9g %.9g\n", double(t.x), double(1.0f - t.y));  // OBJ's v points up
+        std::snprintf(line, sizeof line, "vt %.9g %.9g\n", double(t.x),
+                      double(1.0f - t.y));  // OBJ's v points up
         s += line;
     }
     for (const glm::vec3& n : m.normals) {
-        std::snprintf(line, sizeof line, "vn %.9g %.9g %.9g\n", double(n.x), double(n.y), double(n.z));
+        std::snprintf(line, sizeof line, "vn %.9g %.9g %.9g\n", double(n.x), double(n.y),
+                      double(n.z));
         s += line;
     }
     const bool has_uv = !m.uvs.empty(), has_n = !m.normals.empty();
@@ -72,10 +77,14 @@ std::string encode_obj(const core::Mesh& m, const std::string& title) {
         s += "f";
         for (int k = 0; k < 3; ++k) {
             const unsigned i = t[k] + 1;
-            if (has_uv && has_n) std::snprintf(line, sizeof line, " %u/%u/%u", i, i, i);
-            else if (has_n) std::snprintf(line, sizeof line, " %u//%u", i, i);
-            else if (has_uv) std::snprintf(line, sizeof line, " %u/%u", i, i);
-            else std::snprintf(line, sizeof line, " %u", i);
+            if (has_uv && has_n)
+                std::snprintf(line, sizeof line, " %u/%u/%u", i, i, i);
+            else if (has_n)
+                std::snprintf(line, sizeof line, " %u//%u", i, i);
+            else if (has_uv)
+                std::snprintf(line, sizeof line, " %u/%u", i, i);
+            else
+                std::snprintf(line, sizeof line, " %u", i);
             s += line;
         }
         s += "\n";
@@ -98,12 +107,14 @@ int run_pose(Args& args) {
     try {
         size_t used = 0;
         time = std::stod(time_text, &used);
-        if (used != time_text.size() || !std::isfinite(time)) throw std::invalid_argument(time_text);
+        if (used != time_text.size() || !std::isfinite(time))
+            throw std::invalid_argument(time_text);
     } catch (const std::logic_error&) {
         args.fail("TIME must be a number of seconds, got '" + time_text + "'");
     }
     const std::string ext = std::filesystem::path(out).extension().string();
-    if (ext != ".ply" && ext != ".obj") args.fail("--out must end in .ply or .obj, got '" + out + "'");
+    if (ext != ".ply" && ext != ".obj")
+        args.fail("--out must end in .ply or .obj, got '" + out + "'");
 
     std::unique_ptr<stamps::Brush> brush = stamps::open_brush(spec);
     if (rate) brush->set_pose_rate(*rate);
@@ -117,11 +128,13 @@ int run_pose(Args& args) {
         f.triangles = mesh.triangles;
         core::write_ply(out, f);
     } else {
-        const std::string text = encode_obj(mesh, "mstamp pose " + brush->name() + " " + clip + " " + time_text);
+        const std::string text =
+            encode_obj(mesh, "mstamp pose " + brush->name() + " " + clip + " " + time_text);
         core::write_file_atomically(out, [&](std::ostream& os) { os << text; });
     }
-    std::printf("%s %s at %.6g s (clip time %.6g s): %zu vertices, %zu triangles -> %s\n", brush->name().c_str(),
-                clip.c_str(), time, brush->key_time(key), mesh.positions.size(), mesh.triangles.size(), out.c_str());
+    std::printf("%s %s at %.6g s (clip time %.6g s): %zu vertices, %zu triangles -> %s\n",
+                brush->name().c_str(), clip.c_str(), time, brush->key_time(key),
+                mesh.positions.size(), mesh.triangles.size(), out.c_str());
     return 0;
 }
 

@@ -1,8 +1,8 @@
 // The brush commands: make-brushes reproduces the shipped files, pose writes meshes, info
 // describes glTF assets, and bad input exits 2 with one line.
-#include <string>
-
 #include <gtest/gtest.h>
+
+#include <string>
 
 #include "core/atomic_file.h"
 #include "core/ply_io.h"
@@ -27,12 +27,14 @@ TEST(BrushCli, MakeBrushesReproducesTheShippedFiles) {
 
 TEST(BrushCli, PoseWritesPlyAndObj) {
     test::ScratchDir dir;
-    test::CliResult r = test::mstamp_cli("pose " + kBrushes + "fish.glb swim 0.25 --out " + (dir / "fish.ply"));
+    test::CliResult r =
+        test::mstamp_cli("pose " + kBrushes + "fish.glb swim 0.25 --out " + (dir / "fish.ply"));
     ASSERT_EQ(r.code, 0) << r.output;
     const core::Frame f = core::read_ply(dir / "fish.ply");
     EXPECT_EQ(f.size(), 278u);
     EXPECT_TRUE(f.is_mesh());
-    r = test::mstamp_cli("pose " + kBrushes + "butterfly.glb takeoff 0.5 --mode once --out " + (dir / "b.obj"));
+    r = test::mstamp_cli("pose " + kBrushes + "butterfly.glb takeoff 0.5 --mode once --out " +
+                         (dir / "b.obj"));
     ASSERT_EQ(r.code, 0) << r.output;
     const std::string obj = core::read_file(dir / "b.obj");
     EXPECT_NE(obj.find("\nv "), std::string::npos);
@@ -43,7 +45,8 @@ TEST(BrushCli, PoseWritesPlyAndObj) {
 
 TEST(BrushCli, PoseBadInputExitsTwo) {
     test::ScratchDir dir;
-    test::CliResult r = test::mstamp_cli("pose " + kBrushes + "fish.glb swimm 0.25 --out " + (dir / "p.ply"));
+    test::CliResult r =
+        test::mstamp_cli("pose " + kBrushes + "fish.glb swimm 0.25 --out " + (dir / "p.ply"));
     EXPECT_EQ(r.code, 2);
     EXPECT_EQ(r.output, "fish.glb: animation 'swimm' not found; clips: swim, turn\n");
     r = test::mstamp_cli("pose " + kBrushes + "fish.glb swim soon --out " + (dir / "p.ply"));

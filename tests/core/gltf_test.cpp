@@ -1,9 +1,9 @@
 // glTF 2.0: loading, skinning, morph targets, the three samplers, play modes, glTF input
 // sequences, and bad input. Expected positions are worked out by hand in the comments.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <filesystem>
-
-#include <gtest/gtest.h>
 
 #include "core/error.h"
 #include "core/gltf_asset.h"
@@ -26,7 +26,8 @@ void expect_near(const glm::vec3& got, const glm::vec3& want, const std::string&
     EXPECT_NEAR(got.z, want.z, kTol) << what;
 }
 
-std::shared_ptr<const GltfAsset> parse(const std::string& json, const std::string& name = "test.gltf") {
+std::shared_ptr<const GltfAsset> parse(const std::string& json,
+                                       const std::string& name = "test.gltf") {
     return std::make_shared<const GltfAsset>(parse_gltf(json, name));
 }
 
@@ -35,24 +36,34 @@ std::shared_ptr<const GltfAsset> parse(const std::string& json, const std::strin
 // y = 2 the child. The skinned node's own translation (10,0,0) must be ignored.
 std::string two_bone_skin() {
     GltfJson g;
-    const int pos = g.floats({-0.5f, 0, 0, 0.5f, 0, 0, -0.5f, 1, 0, 0.5f, 1, 0, -0.5f, 2, 0, 0.5f, 2, 0}, "VEC3", 3, true);
+    const int pos =
+        g.floats({-0.5f, 0, 0, 0.5f, 0, 0, -0.5f, 1, 0, 0.5f, 1, 0, -0.5f, 2, 0, 0.5f, 2, 0},
+                 "VEC3", 3, true);
     const int idx = g.ushorts({0, 1, 3, 0, 3, 2, 2, 3, 5, 2, 5, 4}, "SCALAR", 1);
-    const int joints = g.ushorts({0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0}, "VEC4", 4);
-    const int weights = g.floats({1, 0, 0, 0, 1, 0, 0, 0, 0.25f, 0.25f, 0, 0, 0.25f, 0.25f, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0}, "VEC4", 4);
-    const int ibm = g.floats({1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1,  //
+    const int joints = g.ushorts(
+        {0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0}, "VEC4", 4);
+    const int weights = g.floats(
+        {1, 0, 0, 0, 1, 0, 0, 0, 0.25f, 0.25f, 0, 0, 0.25f, 0.25f, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0},
+        "VEC4", 4);
+    const int ibm = g.floats({1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0,  0, 1,  //
                               1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, -1, 0, 1},
                              "MAT4", 16);
     const int times = g.floats({0, 1}, "SCALAR", 1, true);
     const int rot = g.floats({0, 0, 0, 1, 0, 0, kS45, kS45}, "VEC4", 4);
     return g.document(
         "\"scene\":0,\"scenes\":[{\"nodes\":[0,1]}],"
-        "\"nodes\":[{\"mesh\":0,\"skin\":0,\"translation\":[10,0,0]},{\"children\":[2]},{\"translation\":[0,1,0]}],"
-        "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":" + std::to_string(pos) +
-        ",\"JOINTS_0\":" + std::to_string(joints) + ",\"WEIGHTS_0\":" + std::to_string(weights) +
-        "},\"indices\":" + std::to_string(idx) + "}]}],"
-        "\"skins\":[{\"joints\":[1,2],\"inverseBindMatrices\":" + std::to_string(ibm) + "}],"
-        "\"animations\":[{\"name\":\"bend\",\"samplers\":[{\"input\":" + std::to_string(times) +
-        ",\"output\":" + std::to_string(rot) + "}],\"channels\":[{\"sampler\":0,\"target\":{\"node\":2,\"path\":\"rotation\"}}]}]");
+        "\"nodes\":[{\"mesh\":0,\"skin\":0,\"translation\":[10,0,0]},{\"children\":[2]},{"
+        "\"translation\":[0,1,0]}],"
+        "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":" +
+        std::to_string(pos) + ",\"JOINTS_0\":" + std::to_string(joints) +
+        ",\"WEIGHTS_0\":" + std::to_string(weights) + "},\"indices\":" + std::to_string(idx) +
+        "}]}],"
+        "\"skins\":[{\"joints\":[1,2],\"inverseBindMatrices\":" +
+        std::to_string(ibm) +
+        "}],"
+        "\"animations\":[{\"name\":\"bend\",\"samplers\":[{\"input\":" +
+        std::to_string(times) + ",\"output\":" + std::to_string(rot) +
+        "}],\"channels\":[{\"sampler\":0,\"target\":{\"node\":2,\"path\":\"rotation\"}}]}]");
 }
 
 // A unit cube [0,1]³ with targets "up" (+1 in y on the top face) and "wide" (+0.5 in x on the
@@ -75,13 +86,18 @@ std::string morph_cube(const std::string& node_weights = "") {
     const int times = g.floats({0, 2}, "SCALAR", 1, true);
     const int w = g.floats({0, 0, 1, 1}, "SCALAR", 1);
     return g.document(
-        "\"scenes\":[{\"nodes\":[0]}],\"nodes\":[{\"mesh\":0" + node_weights + "}],"
-        "\"meshes\":[{\"name\":\"cube\",\"weights\":[0.5,0],\"extras\":{\"targetNames\":[\"up\",\"wide\"]},"
-        "\"primitives\":[{\"attributes\":{\"POSITION\":" + std::to_string(pos) + "},\"indices\":" +
-        std::to_string(idx) + ",\"targets\":[{\"POSITION\":" + std::to_string(t0) + "},{\"POSITION\":" +
-        std::to_string(t1) + "}]}]}],"
-        "\"animations\":[{\"name\":\"grow\",\"samplers\":[{\"input\":" + std::to_string(times) +
-        ",\"output\":" + std::to_string(w) + "}],\"channels\":[{\"sampler\":0,\"target\":{\"node\":0,\"path\":\"weights\"}}]}]");
+        "\"scenes\":[{\"nodes\":[0]}],\"nodes\":[{\"mesh\":0" + node_weights +
+        "}],"
+        "\"meshes\":[{\"name\":\"cube\",\"weights\":[0.5,0],\"extras\":{\"targetNames\":[\"up\","
+        "\"wide\"]},"
+        "\"primitives\":[{\"attributes\":{\"POSITION\":" +
+        std::to_string(pos) + "},\"indices\":" + std::to_string(idx) +
+        ",\"targets\":[{\"POSITION\":" + std::to_string(t0) +
+        "},{\"POSITION\":" + std::to_string(t1) +
+        "}]}]}],"
+        "\"animations\":[{\"name\":\"grow\",\"samplers\":[{\"input\":" +
+        std::to_string(times) + ",\"output\":" + std::to_string(w) +
+        "}],\"channels\":[{\"sampler\":0,\"target\":{\"node\":0,\"path\":\"weights\"}}]}]");
 }
 
 // A triangle (1,0,0), (0,1,0), (0,0,1) on node 1, child of a matrix node translating by (0,5,0).
@@ -95,17 +111,27 @@ std::string sampler_node() {
     const int t3 = g.floats({0, 1, 2}, "SCALAR", 1, true);
     const int t1 = g.floats({0, 1}, "SCALAR", 1, true);
     const int tr = g.floats({9, 9, 9, 0, 0, 0, 1, 0, 0, 3, 0, 0, 2, 0, 0, 9, 9, 9}, "VEC3", 3);
-    const float s675 = std::sin(67.5f * float(M_PI) / 180.0f), c675 = std::cos(67.5f * float(M_PI) / 180.0f);
+    const float s675 = std::sin(67.5f * float(M_PI) / 180.0f),
+                c675 = std::cos(67.5f * float(M_PI) / 180.0f);
     const int rot = g.floats({0, 0, 0, 1, 0, kS45, 0, kS45, 0, -s675, 0, -c675}, "VEC4", 4);
     const int sc = g.floats({1, 1, 1, 2, 2, 2}, "VEC3", 3);
     return g.document(
         "\"scene\":0,\"scenes\":[{\"nodes\":[0]}],"
-        "\"nodes\":[{\"matrix\":[1,0,0,0,0,1,0,0,0,0,1,0,0,5,0,1],\"children\":[1]},{\"mesh\":0,\"name\":\"tri\"}],"
-        "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":" + std::to_string(pos) + "}}]}],"
+        "\"nodes\":[{\"matrix\":[1,0,0,0,0,1,0,0,0,0,1,0,0,5,0,1],\"children\":[1]},{\"mesh\":0,"
+        "\"name\":\"tri\"}],"
+        "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":" +
+        std::to_string(pos) +
+        "}}]}],"
         "\"animations\":[{\"name\":\"all\",\"samplers\":["
-        "{\"input\":" + std::to_string(t2) + ",\"output\":" + std::to_string(tr) + ",\"interpolation\":\"CUBICSPLINE\"},"
-        "{\"input\":" + std::to_string(t3) + ",\"output\":" + std::to_string(rot) + ",\"interpolation\":\"LINEAR\"},"
-        "{\"input\":" + std::to_string(t1) + ",\"output\":" + std::to_string(sc) + ",\"interpolation\":\"STEP\"}],"
+        "{\"input\":" +
+        std::to_string(t2) + ",\"output\":" + std::to_string(tr) +
+        ",\"interpolation\":\"CUBICSPLINE\"},"
+        "{\"input\":" +
+        std::to_string(t3) + ",\"output\":" + std::to_string(rot) +
+        ",\"interpolation\":\"LINEAR\"},"
+        "{\"input\":" +
+        std::to_string(t1) + ",\"output\":" + std::to_string(sc) +
+        ",\"interpolation\":\"STEP\"}],"
         "\"channels\":[{\"sampler\":0,\"target\":{\"node\":1,\"path\":\"translation\"}},"
         "{\"sampler\":1,\"target\":{\"node\":1,\"path\":\"rotation\"}},"
         "{\"sampler\":2,\"target\":{\"node\":1,\"path\":\"scale\"}}]}]");
@@ -124,7 +150,8 @@ TEST(Gltf, TwoBoneSkinFollowsTheJoints) {
     expect_near(m.positions[5], {0.5f * c - s, 0.5f * s + c + 1, 0}, "vertex 5");
     // Vertex 4 (-0.5,2): R45·(-0.5,1) + (0,1) = (−0.5c − s, −0.5s + c + 1).
     expect_near(m.positions[4], {-0.5f * c - s, -0.5f * s + c + 1, 0}, "vertex 4");
-    // Vertex 3 (0.5,1), half/half: ((0.5,1) + (R45·(0.5,0) + (0,1))) / 2 = ((0.5 + 0.5c)/2, (2 + 0.5s)/2).
+    // Vertex 3 (0.5,1), half/half: ((0.5,1) + (R45·(0.5,0) + (0,1))) / 2 = ((0.5 + 0.5c)/2, (2 +
+    // 0.5s)/2).
     expect_near(m.positions[3], {(0.5f + 0.5f * c) / 2, (2 + 0.5f * s) / 2, 0}, "vertex 3");
     expect_near(m.positions[0], {-0.5f, 0, 0}, "vertex 0");
     // t = 1: 90°, vertex 5 → R90·(0.5,1) + (0,1) = (−1, 1.5).
@@ -214,13 +241,15 @@ TEST(Gltf, PlayModes) {
     // By name with a play mode: "all" lasts 2 s, looping 3.0 plays 1.0.
     const GltfPoser poser(parse(sampler_node()));
     expect_near(poser.pose("all", 3.0, {PlayMode::Loop}).positions[0], {0.5f, 5, -2}, "loop");
-    test::expect_error([&] { poser.pose("al", 0.0); }, {"test.gltf: animation 'al' not found; clips: all"});
+    test::expect_error([&] { poser.pose("al", 0.0); },
+                       {"test.gltf: animation 'al' not found; clips: all"});
 }
 
 // SimpleSkin (Khronos glTF-Sample-Models, CC0): two joints, the second rotated about Z by the
 // keyframes (0,0,0.383,0.924) at 0.5 s and (0,0,0.707,0.707) at 1.0 and 1.5 s.
 TEST(Gltf, KhronosSimpleSkin) {
-    const auto asset = std::make_shared<const GltfAsset>(load_gltf(std::string(MSTAMP_TEST_DATA) + "/SimpleSkin.gltf"));
+    const auto asset = std::make_shared<const GltfAsset>(
+        load_gltf(std::string(MSTAMP_TEST_DATA) + "/SimpleSkin.gltf"));
     ASSERT_EQ(asset->animations.size(), 1u);
     EXPECT_EQ(asset->animations[0].name, "animation_0");
     EXPECT_NEAR(asset->animations[0].duration, 5.5f, kTol);
@@ -236,8 +265,10 @@ TEST(Gltf, KhronosSimpleSkin) {
     // t = 0.25: halfway from identity to the 0.5 s key, slerp is linear in angle.
     const float half = std::atan2(0.383f, 0.924f);  // half of the key's full angle 2·atan2
     const Mesh q = poser.pose(0, 0.25);
-    expect_near(q.positions[9], {0.5f * std::cos(half) - std::sin(half), 0.5f * std::sin(half) + std::cos(half) + 1, 0},
-                "vertex 9 at t=0.25");
+    expect_near(
+        q.positions[9],
+        {0.5f * std::cos(half) - std::sin(half), 0.5f * std::sin(half) + std::cos(half) + 1, 0},
+        "vertex 9 at t=0.25");
 }
 
 TEST(Gltf, EncodeGlbRoundTripsAndIsDeterministic) {
@@ -248,7 +279,8 @@ TEST(Gltf, EncodeGlbRoundTripsAndIsDeterministic) {
     const GltfPoser original(asset);
     for (double t : {0.0, 0.5, 1.0, 1.5, 2.5}) {
         const Mesh x = poser.pose(0, t), y = original.pose(0, t);
-        for (size_t i = 0; i < x.positions.size(); ++i) expect_near(x.positions[i], y.positions[i], "round trip");
+        for (size_t i = 0; i < x.positions.size(); ++i)
+            expect_near(x.positions[i], y.positions[i], "round trip");
     }
     const GltfPoser skin(parse(encode_glb(*parse(two_bone_skin())), "skin.glb"));
     expect_near(skin.pose(0, 1.0).positions[5], {-1, 1.5f, 0}, "skin round trip");
@@ -285,8 +317,10 @@ std::string with_accessor(const std::string& position_accessor_json, const std::
     GltfJson g;
     g.floats({0, 0, 0, 1, 0, 0, 0, 1, 0}, "VEC3", 3, true);
     const int bad = g.raw_accessor(position_accessor_json);
-    return g.document("\"scenes\":[{\"nodes\":[0]}],\"nodes\":[{\"mesh\":0}],\"meshes\":[{\"primitives\":[{"
-                      "\"attributes\":{\"POSITION\":" + std::to_string(bad) + "}" + mode + "}]}]");
+    return g.document(
+        "\"scenes\":[{\"nodes\":[0]}],\"nodes\":[{\"mesh\":0}],\"meshes\":[{\"primitives\":[{"
+        "\"attributes\":{\"POSITION\":" +
+        std::to_string(bad) + "}" + mode + "}]}]");
 }
 
 TEST(Gltf, BadInputNamesFileAndObject) {
@@ -294,15 +328,23 @@ TEST(Gltf, BadInputNamesFileAndObject) {
     GltfJson g;
     g.floats({0, 0, 0, 1, 0, 0, 0, 1, 0}, "VEC3", 3, true);
     const std::string out_of_range = g.document(
-        "\"nodes\":[{\"mesh\":0}],\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":7}}]}]");
+        "\"nodes\":[{\"mesh\":0}],\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":7}}]}"
+        "]");
     test::expect_error([&] { parse_gltf(out_of_range, "bad.gltf"); }, {"bad.gltf", "accessor 7"});
     // An accessor reading past its bufferView.
-    test::expect_error([&] { parse_gltf(with_accessor("{\"bufferView\":0,\"componentType\":5126,\"count\":30,\"type\":\"VEC3\"}"), "long.gltf"); },
-                       {"long.gltf: mesh 0 primitive 0 POSITION (accessor 1) is out of range"});
+    test::expect_error(
+        [&] {
+            parse_gltf(
+                with_accessor(
+                    "{\"bufferView\":0,\"componentType\":5126,\"count\":30,\"type\":\"VEC3\"}"),
+                "long.gltf");
+        },
+        {"long.gltf: mesh 0 primitive 0 POSITION (accessor 1) is out of range"});
     // A bufferView naming a buffer that does not exist.
     GltfJson h;
     const std::string missing_buffer =
-        "{\"asset\":{\"version\":\"2.0\"},\"buffers\":[{\"byteLength\":36,\"uri\":\"data:application/octet-stream;base64," +
+        "{\"asset\":{\"version\":\"2.0\"},\"buffers\":[{\"byteLength\":36,\"uri\":\"data:"
+        "application/octet-stream;base64," +
         GltfJson::base64(std::string(36, '\0')) +
         "\"}],\"bufferViews\":[{\"buffer\":3,\"byteLength\":36}],\"accessors\":[{\"bufferView\":0,"
         "\"componentType\":5126,\"count\":3,\"type\":\"VEC3\"}],\"nodes\":[{\"mesh\":0}],"
@@ -318,10 +360,18 @@ TEST(Gltf, BadInputNamesFileAndObject) {
     test::write_text(dir / "ext.gltf", external);
     test::expect_error([&] { load_gltf(dir / "ext.gltf"); }, {"ext.gltf", "gone.bin"});
     // Lines are not triangles.
-    test::expect_error([&] { parse_gltf(with_accessor("{\"bufferView\":0,\"componentType\":5126,\"count\":3,\"type\":\"VEC3\"}", ",\"mode\":1"), "lines.gltf"); },
-                       {"lines.gltf: mesh 0 primitive 0: mode 1 is not a triangle mode"});
+    test::expect_error(
+        [&] {
+            parse_gltf(
+                with_accessor(
+                    "{\"bufferView\":0,\"componentType\":5126,\"count\":3,\"type\":\"VEC3\"}",
+                    ",\"mode\":1"),
+                "lines.gltf");
+        },
+        {"lines.gltf: mesh 0 primitive 0: mode 1 is not a triangle mode"});
     // Not JSON at all, and an empty file.
-    test::expect_error([&] { parse_gltf("{\"asset\": [1, 2", "broken.gltf"); }, {"broken.gltf: cannot parse glTF"});
+    test::expect_error([&] { parse_gltf("{\"asset\": [1, 2", "broken.gltf"); },
+                       {"broken.gltf: cannot parse glTF"});
     test::expect_error([&] { parse_gltf("", "empty.gltf"); }, {"empty.gltf"});
     test::expect_error([&] { load_gltf(dir / "none.glb"); }, {"none.glb: no such file"});
 }
@@ -332,18 +382,24 @@ TEST(Gltf, SkinWithTooManyJointsIsRefused) {
     const int joints = g.ushorts({0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}, "VEC4", 4);
     const int weights = g.floats({1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0}, "VEC4", 4);
     std::vector<float> identities;
-    for (int i = 0; i < 300; ++i) identities.insert(identities.end(), {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1});
+    for (int i = 0; i < 300; ++i)
+        identities.insert(identities.end(), {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1});
     const int ibm = g.floats(identities, "MAT4", 16);
     std::string nodes = "{\"mesh\":0,\"skin\":0}", list;
     for (int i = 1; i <= 300; ++i) {
         nodes += ",{}";
         list += (i > 1 ? "," : "") + std::to_string(i);
     }
-    const std::string doc = g.document(
-        "\"nodes\":[" + nodes + "],\"skins\":[{\"name\":\"rig\",\"inverseBindMatrices\":" + std::to_string(ibm) + ",\"joints\":[" + list + "]}],"
-        "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":" + std::to_string(pos) +
-        ",\"JOINTS_0\":" + std::to_string(joints) + ",\"WEIGHTS_0\":" + std::to_string(weights) + "}}]}]");
-    test::expect_error([&] { parse_gltf(doc, "rig.gltf"); }, {"rig.gltf: skin 0 has 300 joints, more than the 256 allowed"});
+    const std::string doc =
+        g.document("\"nodes\":[" + nodes +
+                   "],\"skins\":[{\"name\":\"rig\",\"inverseBindMatrices\":" + std::to_string(ibm) +
+                   ",\"joints\":[" + list +
+                   "]}],"
+                   "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":" +
+                   std::to_string(pos) + ",\"JOINTS_0\":" + std::to_string(joints) +
+                   ",\"WEIGHTS_0\":" + std::to_string(weights) + "}}]}]");
+    test::expect_error([&] { parse_gltf(doc, "rig.gltf"); },
+                       {"rig.gltf: skin 0 has 300 joints, more than the 256 allowed"});
 }
 
 TEST(Gltf, TruncatedFilesFailCleanly) {
@@ -359,6 +415,131 @@ TEST(Gltf, TruncatedFilesFailCleanly) {
         ++failures;
     }
     EXPECT_GT(failures, 150);
+}
+
+}  // namespace
+}  // namespace mstamp::core
+
+namespace mstamp::core {
+namespace {
+
+// Every number of the JSON (outside strings) replaced in turn by hostile values: each variant
+// must load or fail with mstamp::Error, never crash (run under -DMSTAMP_SANITIZE too).
+TEST(Gltf, HostileNumbersFailCleanly) {
+    const std::vector<std::string> replacements = {"-1",         "0",    "3",   "100000",
+                                                   "4294967295", "1e30", "-2.5"};
+    size_t variants = 0, loaded = 0;
+    for (const std::string& doc : {two_bone_skin(), morph_cube(), sampler_node()}) {
+        std::vector<std::pair<size_t, size_t>> numbers;  // offset, length
+        bool in_string = false;
+        for (size_t i = 0; i < doc.size(); ++i) {
+            const char c = doc[i];
+            if (c == '"') in_string = !in_string;
+            if (in_string) continue;
+            if ((c == '-' || (c >= '0' && c <= '9')) && i > 0 &&
+                (doc[i - 1] == ':' || doc[i - 1] == ',' || doc[i - 1] == '[')) {
+                size_t j = i + 1;
+                while (j < doc.size() && (std::isdigit(uint8_t(doc[j])) || doc[j] == '.' ||
+                                          doc[j] == 'e' || doc[j] == '-' || doc[j] == '+'))
+                    ++j;
+                numbers.emplace_back(i, j - i);
+                i = j - 1;
+            }
+        }
+        ASSERT_GT(numbers.size(), 20u);
+        for (const auto& [offset, length] : numbers)
+            for (const std::string& r : replacements) {
+                std::string bad = doc;
+                bad.replace(offset, length, r);
+                ++variants;
+                try {
+                    const auto asset =
+                        std::make_shared<const GltfAsset>(parse_gltf(bad, "hostile.gltf"));
+                    const GltfPoser poser(asset);
+                    for (size_t a = 0; a < asset->animations.size(); ++a) poser.pose(int(a), 0.7);
+                    poser.rest();
+                    ++loaded;
+                } catch (const mstamp::Error& e) {
+                    EXPECT_NE(std::string(e.what()).find("hostile.gltf"), std::string::npos)
+                        << e.what();
+                }
+            }
+    }
+    EXPECT_GT(variants, 500u);
+    EXPECT_LT(loaded, variants);
+}
+
+}  // namespace
+}  // namespace mstamp::core
+
+namespace mstamp::core {
+namespace {
+
+TEST(Gltf, ExternalBufferFile) {
+    test::ScratchDir dir;
+    const std::vector<float> p = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    test::write_text(dir / "tri.bin",
+                     std::string(reinterpret_cast<const char*>(p.data()), p.size() * 4));
+    test::write_text(
+        dir / "tri.gltf",
+        "{\"asset\":{\"version\":\"2.0\"},\"buffers\":[{\"byteLength\":36,\"uri\":\"tri.bin\"}],"
+        "\"bufferViews\":[{\"buffer\":0,\"byteLength\":36}],\"accessors\":[{\"bufferView\":0,"
+        "\"componentType\":5126,\"count\":3,\"type\":\"VEC3\",\"min\":[0,0,0],\"max\":[1,1,0]}],"
+        "\"nodes\":[{\"mesh\":0,\"translation\":[0,0,2]}],"
+        "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0}}]}]}");
+    const GltfPoser poser(std::make_shared<const GltfAsset>(load_gltf(dir / "tri.gltf")));
+    const Mesh m = poser.rest();
+    ASSERT_EQ(m.positions.size(), 3u);
+    expect_near(m.positions[2], {0, 1, 2}, "external buffer");
+    ASSERT_EQ(m.triangles.size(), 1u);  // no indices: one triangle per three vertices
+}
+
+TEST(Gltf, MaterialsAndImagesRoundTrip) {
+    GltfAsset a = *parse(sampler_node());
+    GltfImage im;
+    im.name = "checker";
+    im.width = 2;
+    im.height = 2;
+    im.rgba = {255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 128, 10, 20, 30, 40};
+    a.images.push_back(im);
+    GltfMaterial mat;
+    mat.name = "paint";
+    mat.base_color = {0.5f, 0.25f, 1.0f, 0.75f};
+    mat.metallic = 0.2f;
+    mat.roughness = 0.6f;
+    mat.emissive = {1, 2, 3};
+    mat.base_color_texture.image = 0;
+    mat.normal_texture.image = 0;
+    mat.normal_texture.scale = 0.5f;
+    mat.alpha_mode = GltfAlphaMode::Mask;
+    mat.alpha_cutoff = 0.3f;
+    mat.is_double_sided = true;
+    a.materials.push_back(mat);
+    a.meshes[0].primitives[0].material = 0;
+    a.meshes[0].primitives[0].uvs = {{0, 0}, {1, 0}, {0, 1}};
+    const GltfAsset b = parse_gltf(encode_glb(a), "mat.glb");
+    ASSERT_EQ(b.images.size(), 1u);
+    EXPECT_EQ(b.images[0].width, 2);
+    EXPECT_EQ(b.images[0].rgba, im.rgba);  // PNG is lossless, alpha included
+    ASSERT_EQ(b.materials.size(), 1u);
+    const GltfMaterial& m = b.materials[0];
+    EXPECT_EQ(m.name, "paint");
+    EXPECT_FLOAT_EQ(m.base_color.a, 0.75f);
+    EXPECT_FLOAT_EQ(m.metallic, 0.2f);
+    EXPECT_FLOAT_EQ(m.roughness, 0.6f);
+    EXPECT_FLOAT_EQ(m.emissive.z, 3.0f);
+    EXPECT_EQ(m.base_color_texture.image, 0);
+    EXPECT_EQ(m.normal_texture.image, 0);
+    EXPECT_FLOAT_EQ(m.normal_texture.scale, 0.5f);
+    EXPECT_FALSE(m.emissive_texture.is_present());
+    EXPECT_EQ(m.alpha_mode, GltfAlphaMode::Mask);
+    EXPECT_FLOAT_EQ(m.alpha_cutoff, 0.3f);
+    EXPECT_TRUE(m.is_double_sided);
+    const Mesh mesh = GltfPoser(std::make_shared<const GltfAsset>(b)).rest();
+    ASSERT_EQ(mesh.parts.size(), 1u);
+    EXPECT_EQ(mesh.parts[0].material, 0);
+    ASSERT_EQ(mesh.uvs.size(), 3u);
+    EXPECT_EQ(mesh.uvs[1], glm::vec2(1, 0));
 }
 
 }  // namespace

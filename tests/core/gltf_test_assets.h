@@ -11,13 +11,15 @@ namespace mstamp::test {
 
 /// Collects binary arrays into one buffer and describes them as bufferViews and accessors.
 class GltfJson {
-public:
+  public:
     /// Appends floats as an accessor of `type` ("SCALAR", "VEC3", ...); returns its index.
-    int floats(const std::vector<float>& v, const std::string& type, size_t per_element, bool bounds = false) {
+    int floats(const std::vector<float>& v, const std::string& type, size_t per_element,
+               bool bounds = false) {
         const size_t offset = append(v.data(), v.size() * 4);
-        std::string acc = "{\"bufferView\":" + std::to_string(view(offset, v.size() * 4)) +
-                          ",\"componentType\":5126,\"count\":" + std::to_string(v.size() / per_element) +
-                          ",\"type\":\"" + type + "\"";
+        std::string acc =
+            "{\"bufferView\":" + std::to_string(view(offset, v.size() * 4)) +
+            ",\"componentType\":5126,\"count\":" + std::to_string(v.size() / per_element) +
+            ",\"type\":\"" + type + "\"";
         if (bounds) {
             std::string mn = "[", mx = "[";
             for (size_t c = 0; c < per_element; ++c) {
@@ -37,9 +39,10 @@ public:
     /// Unsigned shorts (indices or JOINTS_0) as an accessor.
     int ushorts(const std::vector<uint16_t>& v, const std::string& type, size_t per_element) {
         const size_t offset = append(v.data(), v.size() * 2);
-        m_accessors.push_back("{\"bufferView\":" + std::to_string(view(offset, v.size() * 2)) +
-                              ",\"componentType\":5123,\"count\":" + std::to_string(v.size() / per_element) +
-                              ",\"type\":\"" + type + "\"}");
+        m_accessors.push_back(
+            "{\"bufferView\":" + std::to_string(view(offset, v.size() * 2)) +
+            ",\"componentType\":5123,\"count\":" + std::to_string(v.size() / per_element) +
+            ",\"type\":\"" + type + "\"}");
         return int(m_accessors.size() - 1);
     }
     /// Adds a raw accessor description (for bad-input cases).
@@ -53,10 +56,12 @@ public:
         std::string views;
         for (size_t i = 0; i < m_views.size(); ++i) views += (i ? "," : "") + m_views[i];
         std::string accessors;
-        for (size_t i = 0; i < m_accessors.size(); ++i) accessors += (i ? "," : "") + m_accessors[i];
-        return "{\"asset\":{\"version\":\"2.0\"}," + members + ",\"buffers\":[{\"byteLength\":" +
-               std::to_string(m_bytes.size()) + ",\"uri\":\"data:application/octet-stream;base64," +
-               base64(m_bytes) + "\"}],\"bufferViews\":[" + views + "],\"accessors\":[" + accessors + "]}";
+        for (size_t i = 0; i < m_accessors.size(); ++i)
+            accessors += (i ? "," : "") + m_accessors[i];
+        return "{\"asset\":{\"version\":\"2.0\"}," + members +
+               ",\"buffers\":[{\"byteLength\":" + std::to_string(m_bytes.size()) +
+               ",\"uri\":\"data:application/octet-stream;base64," + base64(m_bytes) +
+               "\"}],\"bufferViews\":[" + views + "],\"accessors\":[" + accessors + "]}";
     }
 
     static std::string base64(const std::string& in) {
@@ -64,7 +69,8 @@ public:
         std::string out;
         size_t i = 0;
         for (; i + 2 < in.size(); i += 3) {
-            const uint32_t n = uint32_t(uint8_t(in[i])) << 16 | uint32_t(uint8_t(in[i + 1])) << 8 | uint8_t(in[i + 2]);
+            const uint32_t n = uint32_t(uint8_t(in[i])) << 16 | uint32_t(uint8_t(in[i + 1])) << 8 |
+                               uint8_t(in[i + 2]);
             out += {k[n >> 18], k[(n >> 12) & 63], k[(n >> 6) & 63], k[n & 63]};
         }
         if (i + 1 == in.size()) {
@@ -77,7 +83,7 @@ public:
         return out;
     }
 
-private:
+  private:
     size_t append(const void* data, size_t bytes) {
         while (m_bytes.size() % 4) m_bytes.push_back('\0');
         const size_t offset = m_bytes.size();

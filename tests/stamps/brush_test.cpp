@@ -1,9 +1,9 @@
 // Brushes: the shipped glTF brushes, procedural springs and leaves, pose keys, bad input.
 #include "stamps/brush.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -18,7 +18,8 @@ namespace {
 const std::string kBrushes = std::string(MSTAMP_SOURCE_DIR) + "/scenes/brushes/";
 constexpr float kTol = 1e-5f;
 
-void expect_near(const glm::vec3& got, const glm::vec3& want, const std::string& what, float tol = kTol) {
+void expect_near(const glm::vec3& got, const glm::vec3& want, const std::string& what,
+                 float tol = kTol) {
     EXPECT_NEAR(got.x, want.x, tol) << what;
     EXPECT_NEAR(got.y, want.y, tol) << what;
     EXPECT_NEAR(got.z, want.z, tol) << what;
@@ -40,9 +41,10 @@ TEST(ShippedBrushes, ClipsRadiusAndAxes) {
         const char* file;
         std::vector<std::pair<std::string, double>> clips;
     };
-    const std::vector<Expect> all = {{"fish.glb", {{"swim", 1.0}, {"turn", 1.5}}},
-                                     {"butterfly.glb", {{"spawn", 1.0}, {"idle", 2.0}, {"takeoff", 1.0}}},
-                                     {"bird.glb", {{"flap", 0.5}, {"glide", 2.0}}}};
+    const std::vector<Expect> all = {
+        {"fish.glb", {{"swim", 1.0}, {"turn", 1.5}}},
+        {"butterfly.glb", {{"spawn", 1.0}, {"idle", 2.0}, {"takeoff", 1.0}}},
+        {"bird.glb", {{"flap", 0.5}, {"glide", 2.0}}}};
     for (const Expect& e : all) {
         const GltfBrush brush(kBrushes + e.file);
         const std::vector<ClipInfo> clips = brush.clips();
@@ -62,7 +64,8 @@ TEST(ShippedBrushes, ClipsRadiusAndAxes) {
         EXPECT_GT(im.width, 0) << e.file;
     }
     const GltfBrush fish(kBrushes + "fish.glb");
-    test::expect_error([&] { fish.clip_index("swimm"); }, {"fish.glb: animation 'swimm' not found; clips: swim, turn"});
+    test::expect_error([&] { fish.clip_index("swimm"); },
+                       {"fish.glb: animation 'swimm' not found; clips: swim, turn"});
 }
 
 // The nose lies ahead of the first spine joint, so only that joint moves it: at t = 0.25 s (a
@@ -77,7 +80,8 @@ TEST(ShippedBrushes, FishSwimMovesTheNoseByTheFirstJoint) {
     expect_near(m.positions[nose], pivot + rotate_y(rest.positions[nose] - pivot, 0.04f), "nose");
     // The clip loops: its poses at t = 0 and t = 1 s agree, and both times give the same key.
     const core::Mesh a = fish.poser().pose(0, 0.0), b = fish.poser().pose(0, 1.0);
-    for (size_t i = 0; i < a.positions.size(); ++i) expect_near(a.positions[i], b.positions[i], "loop");
+    for (size_t i = 0; i < a.positions.size(); ++i)
+        expect_near(a.positions[i], b.positions[i], "loop");
     EXPECT_EQ(fish.key(0, 1.0), fish.key(0, 0.0));
 }
 
@@ -89,7 +93,8 @@ TEST(ShippedBrushes, ButterflySpawnStartsFoldedAndSmall) {
     const glm::vec3 hinge = a.nodes[3].translation;
     const glm::vec3 v = a.meshes[2].primitives[0].positions[5];  // a right-wing vertex
     const float t = 80.0f * float(M_PI) / 180.0f;
-    const glm::vec3 rotated(v.x * std::cos(t) - v.y * std::sin(t), v.x * std::sin(t) + v.y * std::cos(t), v.z);
+    const glm::vec3 rotated(v.x * std::cos(t) - v.y * std::sin(t),
+                            v.x * std::sin(t) + v.y * std::cos(t), v.z);
     const core::Mesh m = b.pose(b.key(b.clip_index("spawn"), 0.0, {core::PlayMode::Once}));
     // Right-wing vertices follow body (99) and left wing (26) in the draw order.
     expect_near(m.positions[99 + 26 + 5], 0.3f * (hinge + rotated), "folded wing");
@@ -97,7 +102,8 @@ TEST(ShippedBrushes, ButterflySpawnStartsFoldedAndSmall) {
     const float k = hinge.x / 0.05f;
     const core::Mesh end = b.pose(b.key(b.clip_index("takeoff"), 1.0, {core::PlayMode::Once}));
     const core::Mesh start = b.pose(b.key(b.clip_index("takeoff"), 0.0, {core::PlayMode::Once}));
-    expect_near(end.positions[0] - start.positions[0], {0, 2.5f * k, 1.2f * k}, "takeoff body", 1e-4f);
+    expect_near(end.positions[0] - start.positions[0], {0, 2.5f * k, 1.2f * k}, "takeoff body",
+                1e-4f);
 }
 
 TEST(ShippedBrushes, TruncatedCopiesFailCleanly) {
@@ -105,7 +111,8 @@ TEST(ShippedBrushes, TruncatedCopiesFailCleanly) {
         const std::string bytes = core::read_file(kBrushes + file);
         int cases = 0;
         for (size_t len = 0; len < bytes.size(); len += bytes.size() / 61 + 1, ++cases)
-            EXPECT_THROW(core::parse_gltf(bytes.substr(0, len), file), mstamp::Error) << file << " " << len;
+            EXPECT_THROW(core::parse_gltf(bytes.substr(0, len), file), mstamp::Error)
+                << file << " " << len;
         EXPECT_GT(cases, 60);
         // A flipped byte in the JSON chunk either parses or fails cleanly, never crashes.
         for (size_t pos = 20; pos < 400 && pos < bytes.size(); pos += 7) {
@@ -135,17 +142,21 @@ TEST(Spring, GeometryFollowsItsParameters) {
     // Stretch 2 doubles the height: the top cap centre is at y = −0.8 + 3.2 = 2.4.
     const core::Mesh tall = SpringBrush::build(5, 2, 0, 0);
     EXPECT_NEAR(tall.positions.back().y, 2.4f, 1e-4f);
-    // Bend π/2: the axis end is at (H/β)(1 − cos β, sin β) − (0, 0.8) = (1.6/(π/2), 1.6/(π/2) − 0.8);
-    // the top cap centre lies on the coil, 0.3 from it.
+    // Bend π/2: the axis end is at (H/β)(1 − cos β, sin β) − (0, 0.8) = (1.6/(π/2), 1.6/(π/2) −
+    // 0.8); the top cap centre lies on the coil, 0.3 from it.
     const float a = 1.6f / float(M_PI / 2);
     const core::Mesh bent = SpringBrush::build(5, 1, M_PI / 2, 0);
     EXPECT_NEAR(glm::length(bent.positions.back() - glm::vec3(a, a - 0.8f, 0)), 0.3f, 1e-3f);
     // Coils are quantised to quarter turns: 5.1 and 5.0 are the same pose; 5.25 is not.
     EXPECT_EQ(spring.key(-1, 0, {}, {5.1}), spring.key(-1, 0, {}, {5.0}));
     EXPECT_NE(spring.key(-1, 0, {}, {5.25}), spring.key(-1, 0, {}, {5.0}));
-    test::expect_error([&] { spring.param_values({{"coil", 3}}); },
-                       {"spring: unknown parameter 'coil'; parameters: coils, stretch, bend, twist"});
-    test::expect_error([&] { spring.clip_index("bounce"); }, {"spring: animation 'bounce' not found; clips: (none)"});
+    test::expect_error(
+        [&] {
+            spring.param_values({{"coil", 3}});
+        },
+        {"spring: unknown parameter 'coil'; parameters: coils, stretch, bend, twist"});
+    test::expect_error([&] { spring.clip_index("bounce"); },
+                       {"spring: animation 'bounce' not found; clips: (none)"});
 }
 
 TEST(Leaf, CurlRollsTheBladeOntoAnArc) {
@@ -156,9 +167,11 @@ TEST(Leaf, CurlRollsTheBladeOntoAnArc) {
     // Face normals agree with the vertex normals (+Y) on the flat blade (a mid-blade triangle:
     // the rows at base and tip have zero width).
     const glm::uvec3 t = flat.triangles[flat.triangles.size() / 2];
-    const glm::vec3 fn = glm::cross(flat.positions[t.y] - flat.positions[t.x], flat.positions[t.z] - flat.positions[t.x]);
+    const glm::vec3 fn = glm::cross(flat.positions[t.y] - flat.positions[t.x],
+                                    flat.positions[t.z] - flat.positions[t.x]);
     EXPECT_GT(fn.y, 0.0f);
-    // Curl π over length 2: curvature π/2, the tip's midline point at (0, (1 − cos π)/k, sin π/k − 1).
+    // Curl π over length 2: curvature π/2, the tip's midline point at (0, (1 − cos π)/k, sin π/k −
+    // 1).
     const core::Mesh rolled = LeafBrush::build(LeafBrush::Shape::Leaf, M_PI);
     const size_t tip_mid = 24 * 9 + 4;  // last row, middle column
     expect_near(rolled.positions[tip_mid], {0, float(4 / M_PI), -1}, "tip");
@@ -173,13 +186,15 @@ TEST(Brush, KeysQuantiseTimeAndFollowPlayModes) {
     EXPECT_EQ(fish.key(0, 0.26).time_step, 12);  // 0.26·48 = 12.48
     EXPECT_EQ(fish.key(0, 1.26).time_step, 12);  // loops after 1 s
     EXPECT_EQ(fish.key(0, 1.26, {core::PlayMode::Once}).time_step, 48);
-    EXPECT_EQ(fish.key(0, 1.25, {core::PlayMode::PingPong}).time_step, 36);  // 0.75 s on the way back
+    EXPECT_EQ(fish.key(0, 1.25, {core::PlayMode::PingPong}).time_step,
+              36);  // 0.75 s on the way back
     EXPECT_EQ(fish.key(0, 9.0, {core::PlayMode::Hold, 0.5}).time_step, 24);
     fish.set_pose_rate(10);
     EXPECT_EQ(fish.key(0, 0.26).time_step, 3);
     test::expect_error([&] { fish.set_pose_rate(0); }, {"fish.glb: pose rate must be > 0"});
     test::expect_error([&] { open_brush("cube"); }, {"cube: not a brush"});
-    test::expect_error([&] { open_brush(kBrushes + "missing.glb"); }, {"missing.glb: no such file"});
+    test::expect_error([&] { open_brush(kBrushes + "missing.glb"); },
+                       {"missing.glb: no such file"});
 }
 
 }  // namespace

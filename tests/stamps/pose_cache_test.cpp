@@ -1,9 +1,9 @@
 // The pose cache: sharing, counters, LRU eviction under a budget, and concurrent use.
 #include "stamps/pose_cache.h"
 
-#include <thread>
-
 #include <gtest/gtest.h>
+
+#include <thread>
 
 #include "stamps/spring_brush.h"
 
@@ -57,7 +57,8 @@ TEST(PoseCache, ConcurrentGetsAgreeOnOneMeshPerKey) {
     const SpringBrush spring;
     PoseCache cache;
     constexpr int kKeys = 12, kThreads = 4, kRounds = 50;
-    std::vector<std::vector<const core::Mesh*>> seen(kThreads, std::vector<const core::Mesh*>(kKeys, nullptr));
+    std::vector<std::vector<const core::Mesh*>> seen(
+        kThreads, std::vector<const core::Mesh*>(kKeys, nullptr));
     std::vector<std::thread> threads;
     for (int t = 0; t < kThreads; ++t)
         threads.emplace_back([&, t] {
