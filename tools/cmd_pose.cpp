@@ -14,22 +14,29 @@
 namespace mstamp::tools {
 
 const char* const kPoseHelp =
-    "usage: mstamp pose BRUSH CLIP TIME --out pose.ply|pose.obj [--mode loop|once|pingpong]\n"
-    "                   [--params name=value,...] [--rate POSES_PER_SECOND]\n\n"
+    "usage: mstamp pose BRUSH CLIP TIME --out pose.ply|pose.obj [--mode loop|once|pingpong|hold]\n"
+    "                   [--hold SECONDS] [--params name=value,...] [--rate POSES_PER_SECOND]\n\n"
     "Poses BRUSH (a .gltf/.glb file, or spring, petal, leaf) with clip CLIP ('-' for none: the\n"
     "rest pose, or a procedural brush) at TIME seconds, quantised to the pose rate (default\n"
     "48 per second) as the pose cache does, and writes the mesh in the brush's space.\n"
+    "--mode hold freezes the clip at --hold SECONDS whatever TIME is.\n"
     "--params sets procedural parameters (spring: coils, stretch, bend, twist; petal/leaf: "
     "curl).\n";
 
 namespace {
 
-core::PlayMode play_mode(Args& args) {
+core::Playback playback(Args& args) {
     const std::string mode = args.get("mode").value_or("loop");
-    if (mode == "loop") return core::PlayMode::Loop;
-    if (mode == "once") return core::PlayMode::Once;
-    if (mode == "pingpong") return core::PlayMode::PingPong;
-    args.fail("--mode must be loop, once or pingpong, got '" + mode + "'");
+    const std::optional<double> hold = args.number("hold");
+    if (hold && mode != "hold") args.fail("--hold needs --mode hold");
+    if (mode == "loop") return {core::PlayMode::Loop};
+    if (mode == "once") return {core::PlayMode::Once};
+    if (mode == "pingpong") return {core::PlayMode::PingPong};
+    if (mode == "hold") {
+        if (!hold) args.fail("--mode hold needs --hold SECONDS");
+        return {core::PlayMode::Hold, *hold};
+    }
+    args.fail("--mode must be loop, once, pingpong or hold, got '" + mode + "'");
 }
 
 std::map<std::string, double> parse_params(Args& args) {
@@ -99,7 +106,7 @@ int run_pose(Args& args) {
     const std::string clip = args.positional(1, "CLIP");
     const std::string time_text = args.positional(2, "TIME");
     const std::string out = args.require("out");
-    const core::PlayMode mode = play_mode(args);
+    const core::Playback play = playback(args);
     const std::map<std::string, double> named = parse_params(args);
     const std::optional<double> rate = args.number("rate");
     args.finish(3);
@@ -119,7 +126,7 @@ int run_pose(Args& args) {
     std::unique_ptr<stamps::Brush> brush = stamps::open_brush(spec);
     if (rate) brush->set_pose_rate(*rate);
     const int clip_index = clip == "-" ? -1 : brush->clip_index(clip);
-    const stamps::PoseKey key = brush->key(clip_index, time, {mode}, brush->param_values(named));
+    const stamps::PoseKey key = brush->key(clip_index, time, play, brush->param_values(named));
     const core::Mesh mesh = brush->pose(key);
     if (ext == ".ply") {
         core::Frame f;

@@ -41,6 +41,16 @@ TEST(BrushCli, PoseWritesPlyAndObj) {
     EXPECT_NE(obj.find("\nf "), std::string::npos);
     r = test::mstamp_cli("pose spring - 0 --params coils=8,bend=0.5 --out " + (dir / "s.obj"));
     ASSERT_EQ(r.code, 0) << r.output;
+    // Held at 0.5 s, any time gives the pose of 0.5 s.
+    r = test::mstamp_cli("pose " + kBrushes + "fish.glb swim 7 --mode hold --hold 0.5 --out " +
+                         (dir / "h.obj"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("clip time 0.5 s"), std::string::npos) << r.output;
+    r = test::mstamp_cli("pose " + kBrushes + "fish.glb swim 0.5 --out " + (dir / "h2.obj"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    const std::string held = core::read_file(dir / "h.obj"),
+                      direct = core::read_file(dir / "h2.obj");
+    EXPECT_EQ(held.substr(held.find('\n')), direct.substr(direct.find('\n')));  // all but the title
 }
 
 TEST(BrushCli, PoseBadInputExitsTwo) {

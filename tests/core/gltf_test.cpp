@@ -160,6 +160,16 @@ TEST(Gltf, TwoBoneSkinFollowsTheJoints) {
     EXPECT_NEAR(std::abs(m.normals[0].z), 1.0f, kTol);
 }
 
+// Joints need not be in the scene: they are evaluated all the same, only meshes are scene-bound.
+TEST(Gltf, JointsOutsideTheSceneStillDriveTheSkin) {
+    std::string doc = two_bone_skin();
+    const std::string roots = "\"scenes\":[{\"nodes\":[0,1]}]";
+    ASSERT_NE(doc.find(roots), std::string::npos);
+    doc.replace(doc.find(roots), roots.size(), "\"scenes\":[{\"nodes\":[0]}]");
+    const GltfPoser poser(parse(doc));
+    expect_near(poser.pose(0, 1.0).positions[5], {-1, 1.5f, 0}, "vertex 5 at t=1");
+}
+
 TEST(Gltf, MorphTargetCubeBlendsDefaultAndAnimatedWeights) {
     const auto asset = parse(morph_cube());
     ASSERT_EQ(asset->meshes.size(), 1u);
