@@ -9,6 +9,12 @@ add_library(mstamp_core
     json_reader.cpp
     mesh_geometry.cpp
     obj_io.cpp
+    gltf_asset.cpp
+    gltf_loader.cpp
+    gltf_pose.cpp
+    gltf_source.cpp
+    gltf_writer.cpp
+    mesh.cpp
     ply_io.cpp
     progress.cpp
     selection.cpp
@@ -23,3 +29,5 @@ target_link_libraries(mstamp_core
     PUBLIC glm::glm
     PUBLIC nlohmann_json::nlohmann_json
     PRIVATE mstamp_warnings TBB::tbb OpenVDB::openvdb)
+# tinygltf includes stb_image.h unqualified; only core/gltf_*.cpp include it.
+target_include_directories(mstamp_core PRIVATE /usr/include/stb)

@@ -9,6 +9,7 @@ add_executable(core_tests
     core/json_reader_test.cpp
     core/mesh_geometry_test.cpp
     core/obj_io_test.cpp
+    core/gltf_test.cpp
     core/ply_io_test.cpp
     core/selection_test.cpp
     core/sequence_test.cpp
@@ -18,10 +19,12 @@ add_executable(core_tests
     core/tracks_io_test.cpp
 )
 target_link_libraries(core_tests PRIVATE mstamp_core mstamp_warnings GTest::gtest_main OpenVDB::openvdb)
+target_compile_definitions(core_tests PRIVATE MSTAMP_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(core_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
 
 # End-to-end tests of the command line: run the mstamp binary, check exit codes and output.
 add_executable(cli_tests
+    cli/brush_cli_test.cpp
     cli/cli_test.cpp
     cli/input_cli_test.cpp
     cli/cluster_cli_test.cpp
@@ -36,3 +39,12 @@ gtest_discover_tests(cli_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DIS
 if(MSTAMP_BUILD_BENCH)
     add_subdirectory(bench)
 endif()
+
+# Unit tests of the stamps library (brushes, pose cache); links mstamp_stamps alone.
+add_executable(stamps_tests
+    stamps/brush_test.cpp
+    stamps/pose_cache_test.cpp
+)
+target_compile_definitions(stamps_tests PRIVATE MSTAMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(stamps_tests PRIVATE mstamp_stamps mstamp_warnings GTest::gtest_main)
+gtest_discover_tests(stamps_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
