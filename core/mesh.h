@@ -8,6 +8,8 @@
 #include <glm/vec4.hpp>
 #include <vector>
 
+#include "core/mesh_geometry.h"
+
 namespace mstamp::core {
 
 /// A run of triangles sharing one material.
@@ -32,9 +34,5 @@ struct Mesh {
     /// Bytes held by the arrays (what a cache charges for keeping this mesh).
     size_t memory_bytes() const;
 };
-
-/// Smooth vertex normals from the triangles (area weighted); zero-area neighbourhoods get +Y.
-std::vector<glm::vec3> vertex_normals(const std::vector<glm::vec3>& positions,
-                                      const std::vector<glm::uvec3>& triangles);
 
 }  // namespace mstamp::core
