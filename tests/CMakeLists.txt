@@ -36,3 +36,7 @@ add_executable(stamps_tests
 target_compile_definitions(stamps_tests PRIVATE MSTAMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(stamps_tests PRIVATE mstamp_stamps mstamp_warnings GTest::gtest_main)
 gtest_discover_tests(stamps_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
+
+# Mutation fuzzer for the glTF loader (not a test: run it by hand, ideally in a sanitizer build).
+add_executable(gltf_mutate fuzz/gltf_mutate.cpp)
+target_link_libraries(gltf_mutate PRIVATE mstamp_core mstamp_warnings)
