@@ -28,8 +28,11 @@ find_package(TBB REQUIRED)
 find_package(glm REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 pkg_check_modules(LUA REQUIRED IMPORTED_TARGET lua5.4)
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+find_package(embree 3 REQUIRED)
 
 add_subdirectory(core)
+add_subdirectory(render)
 add_subdirectory(tools)
 
 if(MSTAMP_BUILD_TESTS)

@@ -24,3 +24,11 @@ gtest_discover_tests(cli_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DIS
 if(MSTAMP_BUILD_BENCH)
     add_subdirectory(bench)
 endif()
+
+# Unit and physics tests of the renderer; links mstamp_render alone.
+add_executable(render_tests
+    render/bsdf_test.cpp
+)
+target_compile_definitions(render_tests PRIVATE MSTAMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(render_tests PRIVATE mstamp_render mstamp_warnings GTest::gtest_main TBB::tbb)
+gtest_discover_tests(render_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)

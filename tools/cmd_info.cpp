@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "core/frame_pattern.h"
 #include "core/sequence.h"
+#include "render/image_io.h"
 #include "tools/commands.h"
 
 namespace mstamp::tools {
@@ -17,7 +18,8 @@ const char* const kInfoHelp =
     "usage: mstamp info FILE|PATTERN\n\n"
     "Describes a PLY/OBJ/VDB frame or a sequence named by a pattern (water.####.ply or\n"
     "water.%04d.ply): frame range, missing frames, point and face counts, channels and\n"
-    "attributes with their ranges over the sequence, and bounds.\n";
+    "attributes with their ranges over the sequence, and bounds. For an EXR image: resolution,\n"
+    "channels with their value ranges, and metadata.\n";
 
 namespace {
 
@@ -88,11 +90,42 @@ int info_sequence(const std::string& path) {
     return 0;
 }
 
+int info_image(const std::string& path) {
+    const render::Image image = render::read_image(path);
+    std::printf("%s\n", path.c_str());
+    std::printf("  resolution %dx%d\n", image.width, image.height);
+    std::printf("  channels   %d (min .. max)\n", image.channel_count());
+    for (int c = 0; c < image.channel_count(); ++c) {
+        Range r;
+        size_t non_finite = 0;
+        for (int y = 0; y < image.height; ++y)
+            for (int x = 0; x < image.width; ++x) {
+                const float v = image.at(x, y, c);
+                if (std::isfinite(v)) r.add(double(v));
+                else ++non_finite;
+            }
+        print_range(image.channels[size_t(c)].c_str(), r);
+        if (non_finite) std::printf("    %-16s %zu non-finite values\n", "", non_finite);
+    }
+    if (!image.metadata.empty()) {
+        std::printf("  metadata\n");
+        for (const auto& [key, value] : image.metadata) std::printf("    %-24s %s\n", key.c_str(), value.c_str());
+    }
+    return 0;
+}
+
+bool has_image_extension(const std::string& path) {
+    std::string ext = std::filesystem::path(path).extension().string();
+    for (char& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
+    return ext == ".exr" || ext == ".png" || ext == ".hdr" || ext == ".jpg" || ext == ".tif" || ext == ".tiff";
+}
+
 }  // namespace
 
 int run_info(Args& args) {
     const std::string path = args.positional(0, "FILE");
     args.finish(1);
+    if (has_image_extension(path)) return info_image(path);
     return info_sequence(path);
 }
 

@@ -16,5 +16,7 @@ struct Command {
 
 int run_info(Args& args);
 extern const char* const kInfoHelp;
+int run_diff(Args& args);
+extern const char* const kDiffHelp;
 
 }  // namespace mstamp::tools

@@ -18,6 +18,8 @@ const std::vector<Command>& commands() {
     static const std::vector<Command> table = {
         {"info", "describe an animation, asset, image or tracks file", mstamp::tools::kInfoHelp, {},
          mstamp::tools::run_info},
+        {"diff", "compare two images (FLIP, RMSE, PSNR); exit 1 over --max", mstamp::tools::kDiffHelp, {},
+         mstamp::tools::run_diff},
     };
     return table;
 }

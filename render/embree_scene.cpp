@@ -1,0 +1,224 @@
+// Embree scene construction (meshes, sphere points, instances) and ray queries.
+#include "render/embree_scene.h"
+
+#include <embree3/rtcore.h>
+
+#include <cstring>
+
+#include <glm/gtc/type_ptr.hpp>
+
+#include "core/error.h"
+#include "render/embree_device.h"
+
+namespace mstamp::render {
+
+struct EmbreeScene::Impl {
+    std::shared_ptr<EmbreeDevice> device;
+    RTCScene top = nullptr;
+    std::vector<RTCScene> prototypes;
+
+    ~Impl() {
+        if (top) rtcReleaseScene(top);
+        for (RTCScene s : prototypes)
+            if (s) rtcReleaseScene(s);
+    }
+
+    void add_geometries(RTCScene scene, const GeometryList& list, const std::string& where) {
+        RTCDevice dev = device->handle();
+        unsigned id = 0;
+        for (const MeshDesc* mesh : list.meshes) {
+            RTCGeometry g = rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_TRIANGLE);
+            auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                                  3 * sizeof(float), mesh->positions.size()));
+            auto* t = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                                     3 * sizeof(unsigned), mesh->triangles.size()));
+            if (v && t) {
+                std::memcpy(v, mesh->positions.data(), mesh->positions.size() * sizeof(glm::vec3));
+                std::memcpy(t, mesh->triangles.data(), mesh->triangles.size() * sizeof(glm::uvec3));
+            }
+            rtcCommitGeometry(g);
+            rtcAttachGeometryByID(scene, g, id++);
+            rtcReleaseGeometry(g);
+            device->check(where + "mesh '" + mesh->name + "'");
+        }
+        for (const SphereSetDesc* spheres : list.spheres) {
+            RTCGeometry g = rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_SPHERE_POINT);
+            auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4,
+                                                                  4 * sizeof(float), spheres->centers.size()));
+            if (v)
+                for (size_t i = 0; i < spheres->centers.size(); ++i) {
+                    v[4 * i + 0] = spheres->centers[i].x;
+                    v[4 * i + 1] = spheres->centers[i].y;
+                    v[4 * i + 2] = spheres->centers[i].z;
+                    v[4 * i + 3] = spheres->radii[i];
+                }
+            rtcCommitGeometry(g);
+            rtcAttachGeometryByID(scene, g, id++);
+            rtcReleaseGeometry(g);
+            device->check(where + "spheres '" + spheres->name + "'");
+        }
+    }
+};
+
+EmbreeScene::EmbreeScene(std::shared_ptr<EmbreeDevice> device, const GeometryList& world,
+                         const std::vector<GeometryList>& prototypes, const std::vector<InstanceDesc>& instances)
+    : m_impl(std::make_unique<Impl>()) {
+    m_impl->device = std::move(device);
+    RTCDevice dev = m_impl->device->handle();
+    for (size_t p = 0; p < prototypes.size(); ++p) {
+        RTCScene s = rtcNewScene(dev);
+        m_impl->prototypes.push_back(s);
+        rtcSetSceneBuildQuality(s, RTC_BUILD_QUALITY_HIGH);
+        m_impl->add_geometries(s, prototypes[p], "prototype " + std::to_string(p) + ", ");
+        rtcCommitScene(s);
+        m_impl->device->check("prototype " + std::to_string(p));
+    }
+    m_impl->top = rtcNewScene(dev);
+    const bool has_instances = !instances.empty();
+    rtcSetSceneBuildQuality(m_impl->top, has_instances ? RTC_BUILD_QUALITY_LOW : RTC_BUILD_QUALITY_MEDIUM);
+    if (has_instances) rtcSetSceneFlags(m_impl->top, RTC_SCENE_FLAG_DYNAMIC);
+    m_impl->add_geometries(m_impl->top, world, "");
+    unsigned id = unsigned(world.meshes.size() + world.spheres.size());
+    for (size_t i = 0; i < instances.size(); ++i) {
+        const InstanceDesc& inst = instances[i];
+        RTCGeometry g = rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_INSTANCE);
+        rtcSetGeometryInstancedScene(g, m_impl->prototypes[size_t(inst.prototype)]);
+        rtcSetGeometryTransform(g, 0, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR, glm::value_ptr(inst.transform));
+        rtcCommitGeometry(g);
+        rtcAttachGeometryByID(m_impl->top, g, id++);
+        rtcReleaseGeometry(g);
+        m_impl->device->check("instance " + std::to_string(i));
+    }
+    rtcCommitScene(m_impl->top);
+    m_impl->device->check("scene commit");
+}
+
+EmbreeScene::~EmbreeScene() = default;
+
+namespace {
+
+void to_embree(const Ray& r, RTCRay& e) {
+    e.org_x = r.origin.x;
+    e.org_y = r.origin.y;
+    e.org_z = r.origin.z;
+    e.dir_x = r.direction.x;
+    e.dir_y = r.direction.y;
+    e.dir_z = r.direction.z;
+    e.tnear = r.tmin;
+    e.tfar = r.tmax;
+    e.time = 0;
+    e.mask = 0xffffffffu;
+    e.id = 0;
+    e.flags = 0;
+}
+
+uint32_t world_offset_fix(uint32_t inst) { return inst == RTC_INVALID_GEOMETRY_ID ? kNoId : inst; }
+
+}  // namespace
+
+bool EmbreeScene::intersect(const Ray& ray, RayHit& hit) const {
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    RTCRayHit rh;
+    to_embree(ray, rh.ray);
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(m_impl->top, &ctx, &rh);
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
+    hit.t = rh.ray.tfar;
+    hit.uv = vec2(rh.hit.u, rh.hit.v);
+    hit.ng = vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z);
+    hit.geometry = rh.hit.geomID;
+    hit.primitive = rh.hit.primID;
+    hit.instance = world_offset_fix(rh.hit.instID[0]);
+    return true;
+}
+
+bool EmbreeScene::occluded(const Ray& ray) const {
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    RTCRay r;
+    to_embree(ray, r);
+    rtcOccluded1(m_impl->top, &ctx, &r);
+    return r.tfar < 0;
+}
+
+void EmbreeScene::intersect_packets(const Ray* rays, RayHit* hits, size_t n) const {
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    for (size_t base = 0; base < n; base += 8) {
+        alignas(32) RTCRayHit8 p;
+        alignas(32) int valid[8];
+        for (int k = 0; k < 8; ++k) {
+            const size_t i = base + size_t(k);
+            valid[k] = i < n ? -1 : 0;
+            const Ray& r = rays[i < n ? i : base];
+            p.ray.org_x[k] = r.origin.x;
+            p.ray.org_y[k] = r.origin.y;
+            p.ray.org_z[k] = r.origin.z;
+            p.ray.dir_x[k] = r.direction.x;
+            p.ray.dir_y[k] = r.direction.y;
+            p.ray.dir_z[k] = r.direction.z;
+            p.ray.tnear[k] = r.tmin;
+            p.ray.tfar[k] = r.tmax;
+            p.ray.time[k] = 0;
+            p.ray.mask[k] = 0xffffffffu;
+            p.ray.id[k] = unsigned(k);
+            p.ray.flags[k] = 0;
+            p.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+            p.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+        }
+        rtcIntersect8(valid, m_impl->top, &ctx, &p);
+        for (int k = 0; k < 8 && base + size_t(k) < n; ++k) {
+            RayHit& h = hits[base + size_t(k)];
+            h.geometry = p.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID ? kNoId : p.hit.geomID[k];
+            h.t = p.ray.tfar[k];
+            h.uv = vec2(p.hit.u[k], p.hit.v[k]);
+            h.ng = vec3(p.hit.Ng_x[k], p.hit.Ng_y[k], p.hit.Ng_z[k]);
+            h.primitive = p.hit.primID[k];
+            h.instance = world_offset_fix(p.hit.instID[0][k]);
+        }
+    }
+}
+
+void EmbreeScene::intersect_stream(const Ray* rays, RayHit* hits, size_t n, bool coherent) const {
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    ctx.flags = coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+    constexpr size_t kChunk = 256;
+    RTCRayHit batch[kChunk];
+    for (size_t base = 0; base < n; base += kChunk) {
+        const size_t m = std::min(kChunk, n - base);
+        for (size_t k = 0; k < m; ++k) {
+            to_embree(rays[base + k], batch[k].ray);
+            batch[k].hit.geomID = RTC_INVALID_GEOMETRY_ID;
+            batch[k].hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+        }
+        rtcIntersect1M(m_impl->top, &ctx, batch, unsigned(m), sizeof(RTCRayHit));
+        for (size_t k = 0; k < m; ++k) {
+            RayHit& h = hits[base + k];
+            const RTCRayHit& e = batch[k];
+            h.geometry = e.hit.geomID == RTC_INVALID_GEOMETRY_ID ? kNoId : e.hit.geomID;
+            h.t = e.ray.tfar;
+            h.uv = vec2(e.hit.u, e.hit.v);
+            h.ng = vec3(e.hit.Ng_x, e.hit.Ng_y, e.hit.Ng_z);
+            h.primitive = e.hit.primID;
+            h.instance = world_offset_fix(e.hit.instID[0]);
+        }
+    }
+}
+
+vec3 EmbreeScene::bounds_min() const {
+    RTCBounds b;
+    rtcGetSceneBounds(m_impl->top, &b);
+    return vec3(b.lower_x, b.lower_y, b.lower_z);
+}
+
+vec3 EmbreeScene::bounds_max() const {
+    RTCBounds b;
+    rtcGetSceneBounds(m_impl->top, &b);
+    return vec3(b.upper_x, b.upper_y, b.upper_z);
+}
+
+}  // namespace mstamp::render

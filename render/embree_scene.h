@@ -1,0 +1,75 @@
+// Ray casting against triangle meshes, spheres and single-level instances through Embree.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <vector>
+
+#include "render/math.h"
+#include "render/scene_desc.h"
+
+namespace mstamp::render {
+
+class EmbreeDevice;
+
+inline constexpr uint32_t kNoId = 0xffffffffu;
+
+/// A ray segment [tmin, tmax] along a (not necessarily unit) direction.
+struct Ray {
+    vec3 origin{0.0f};
+    vec3 direction{0.0f, 0.0f, 1.0f};
+    float tmin = 0;
+    float tmax = std::numeric_limits<float>::infinity();
+};
+
+/// The closest hit: distance, barycentrics (u, v) of vertices 1 and 2, unnormalised geometric
+/// normal in the space of the hit geometry, and ids. `instance` is kNoId for world geometry;
+/// otherwise `geometry` indexes the instance's prototype.
+struct RayHit {
+    float t = 0;
+    vec2 uv{0.0f};
+    vec3 ng{0.0f};
+    uint32_t geometry = kNoId;
+    uint32_t primitive = kNoId;
+    uint32_t instance = kNoId;
+};
+
+/// The meshes and sphere sets of one Embree scene; geometry ids are the mesh indices followed by
+/// the sphere-set indices. Pointers must outlive the EmbreeScene.
+struct GeometryList {
+    std::vector<const MeshDesc*> meshes;
+    std::vector<const SphereSetDesc*> spheres;
+};
+
+/// A committed Embree scene: world geometry plus one instance geometry per InstanceDesc
+/// (prototypes built once at high quality, the top level at low quality as a dynamic scene).
+/// Data must be validated before (Embree drops NaN primitives silently). Thread safe queries.
+class EmbreeScene {
+public:
+    EmbreeScene(std::shared_ptr<EmbreeDevice> device, const GeometryList& world,
+                const std::vector<GeometryList>& prototypes, const std::vector<InstanceDesc>& instances);
+    ~EmbreeScene();
+    EmbreeScene(const EmbreeScene&) = delete;
+    EmbreeScene& operator=(const EmbreeScene&) = delete;
+
+    /// Closest hit along `ray`; false when it escapes.
+    bool intersect(const Ray& ray, RayHit& hit) const;
+    /// True when anything lies on the segment [tmin, tmax].
+    bool occluded(const Ray& ray) const;
+
+    /// Closest hits of `n` rays cast as 8-wide packets (coherent flag set) — for benchmarks.
+    void intersect_packets(const Ray* rays, RayHit* hits, size_t n) const;
+    /// Closest hits of `n` rays through Embree's stream API (rtcIntersect1M) — for benchmarks.
+    void intersect_stream(const Ray* rays, RayHit* hits, size_t n, bool coherent) const;
+
+    /// Scene-space bounds of everything (for distant-light sampling).
+    vec3 bounds_min() const;
+    vec3 bounds_max() const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> m_impl;
+};
+
+}  // namespace mstamp::render

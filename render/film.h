@@ -1,0 +1,44 @@
+// The rendered frame: beauty RGBA and the AOVs, and its conversion to EXR channels.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "render/image_io.h"
+#include "render/math.h"
+
+namespace mstamp::render {
+
+/// Per-pixel results. Beauty, albedo and N are means over the pixel's samples; Z is the nearest
+/// first-hit view depth (+inf where nothing was hit); stamp_id and cluster_id come from that
+/// nearest hit (-1 for none or base geometry).
+struct Film {
+    int width = 0, height = 0;
+    std::vector<float> rgba;     ///< 4 per pixel
+    std::vector<float> albedo;   ///< 3 per pixel
+    std::vector<float> normal;   ///< 3 per pixel, world space
+    std::vector<float> depth;    ///< 1 per pixel
+    std::vector<float> stamp_id;
+    std::vector<float> cluster_id;
+
+    Film(int w, int h);
+    Film() = default;
+};
+
+/// What a render did: counts and time.
+struct RenderStats {
+    uint64_t paths = 0;
+    uint64_t rays = 0;
+    uint64_t nan_samples = 0;  ///< samples whose radiance was NaN/Inf; they were left off the film
+    double seconds = 0;
+};
+
+/// The film as EXR channels R G B A, albedo.R/G/B, N.X/Y/Z, Z, stamp_id, cluster_id, with
+/// metadata (renderer, version, samples, seed, frame, seconds, NaN samples).
+Image film_to_image(const Film& film, const RenderStats& stats, int samples, uint32_t seed, int frame);
+
+/// The beauty channels only (R G B A).
+Image beauty_image(const Film& film);
+
+}  // namespace mstamp::render

@@ -1,0 +1,194 @@
+// The path tracer: BSDF sampling and light sampling combined by the power heuristic,
+// Beer–Lambert absorption inside dielectrics, stochastic opacity, Russian roulette.
+#include "render/integrator.h"
+
+namespace mstamp::render {
+
+namespace {
+
+constexpr uint32_t kCameraDimensions = 4;
+constexpr uint32_t kDimensionsPerBounce = 8;
+constexpr uint32_t kOpacityDimensionBase = 1u << 20;
+constexpr int kMaxTransparentCrossings = 64;
+
+// Ray origin pushed off the surface on the side of `dir` to avoid self-intersection.
+vec3 offset_origin(const vec3& p, const vec3& ng, const vec3& dir) {
+    const float eps = 1e-4f * (1.0f + max_component(glm::abs(p)));
+    return p + (glm::dot(dir, ng) > 0 ? eps : -eps) * ng;
+}
+
+// Radiance arriving along an escaping direction from the environment and every sun disk,
+// weighted against light sampling unless the previous bounce could not sample lights.
+vec3 escaped_radiance(const Scene& scene, const vec3& dir, bool use_mis, float bsdf_pdf) {
+    const float select = scene.light_count() > 0 ? 1.0f / float(scene.light_count()) : 0.0f;
+    vec3 L(0.0f);
+    const EnvironmentLight& env = scene.environment();
+    if (!env.is_black()) {
+        const vec3 le = env.radiance(dir);
+        L += use_mis ? le * power_heuristic(bsdf_pdf, select * env.pdf(dir)) : le;
+    }
+    for (const SunLight& sun : scene.suns()) {
+        const vec3 le = sun.radiance(dir);
+        if (max_component(le) <= 0) continue;
+        L += use_mis ? le * power_heuristic(bsdf_pdf, select * sun.pdf(dir)) : le;
+    }
+    return L;
+}
+
+// Chooses one light uniformly and samples it.
+bool sample_light(const Scene& scene, const vec3& p, float u_select, const vec2& u, LightSample& ls) {
+    const int n = scene.light_count();
+    if (n == 0) return false;
+    int i = std::min(n - 1, int(u_select * float(n)));
+    const float u_reuse = u_select * float(n) - float(i);  // the remainder picks the triangle
+    bool ok = false;
+    if (i < int(scene.suns().size())) {
+        ok = scene.suns()[size_t(i)].sample(u, ls);
+    } else {
+        i -= int(scene.suns().size());
+        if (!scene.area_lights().is_empty() && i == 0) ok = scene.area_lights().sample(p, u_reuse, u, ls);
+        else ok = scene.environment().sample(u, ls);
+    }
+    if (!ok) return false;
+    ls.pdf /= float(n);
+    return ls.pdf > 0 && max_component(ls.radiance) > 0;
+}
+
+}  // namespace
+
+PathResult trace_path(const Scene& scene, const vec2& raster, Sampler& sampler) {
+    PathResult result;
+    const RenderSettings& settings = scene.settings();
+    const vec2 jitter = sampler.get_2d();
+    const vec2 lens = sampler.get_2d();
+    const CameraRay cam = scene.camera().generate_ray(raster + jitter, lens);
+    Ray ray{cam.origin, cam.direction, 0.0f, std::numeric_limits<float>::infinity()};
+
+    vec3 L(0.0f), beta(1.0f);
+    bool specular_bounce = false;
+    float prev_pdf = 0;
+    vec3 prev_p(0.0f);
+    int depth = 0;
+    int crossings = 0;
+    const float select = scene.light_count() > 0 ? 1.0f / float(scene.light_count()) : 0.0f;
+
+    while (true) {
+        SurfacePoint sp;
+        ++result.rays;
+        if (!scene.intersect(ray, sp)) {
+            L += beta * escaped_radiance(scene, ray.direction, depth > 0 && !specular_bounce, prev_pdf);
+            break;
+        }
+        const vec3 wo = -ray.direction;
+        const Material& material = *sp.material;
+        const bool is_front = glm::dot(wo, sp.ng) > 0;
+
+        // The segment just travelled was inside a dielectric when we reach its back side.
+        if (material.has_absorption() && !is_front) {
+            const vec3 a = material.absorption() * sp.t;
+            beta *= vec3(std::exp(-a.x), std::exp(-a.y), std::exp(-a.z));
+        }
+
+        // Stochastic transparency: pass through without counting a bounce.
+        const float opacity = material.opacity(sp.uv);
+        if (opacity < 1) {
+            sampler.set_dimension(kOpacityDimensionBase + uint32_t(crossings));
+            if (sampler.get_1d() >= opacity && crossings < kMaxTransparentCrossings) {
+                ++crossings;
+                ray.origin = offset_origin(sp.p, sp.ng, ray.direction);
+                continue;
+            }
+        }
+
+        if (depth == 0) {
+            result.has_hit = true;
+            result.alpha = 1;
+            result.normal = sp.ns;
+            result.depth = scene.camera().view_depth(sp.p);
+            result.stamp_id = sp.stamp_id;
+            result.cluster_id = sp.cluster_id;
+        }
+
+        if (material.is_emissive() && is_front) {
+            const vec3 le = material.emission(sp.uv);
+            if (depth == 0 || specular_bounce || sp.light_index == kNoId) {
+                L += beta * le;
+            } else {
+                const float light_pdf = select * scene.area_lights().pdf(sp.light_index, prev_p, sp.p);
+                L += beta * le * power_heuristic(prev_pdf, light_pdf);
+            }
+        }
+        if (depth >= settings.max_depth) break;
+
+        const Bsdf bsdf = material.bsdf(sp.uv);
+        if (depth == 0) result.albedo = bsdf.albedo();
+
+        // Shading frame: reflective materials are two-sided (turned to the viewer); dielectrics
+        // keep the outward normal so that +z is outside.
+        vec3 ng = sp.ng, ns = sp.ns;
+        if (!material.is_dielectric()) {
+            if (!is_front) {
+                ng = -ng;
+                ns = -ns;
+            }
+            if (glm::dot(wo, ns) <= 0) ns = ng;
+        }
+        const ShadingFrame frame(ns);
+        const vec3 wo_local = frame.to_local(wo);
+
+        sampler.set_dimension(kCameraDimensions + kDimensionsPerBounce * uint32_t(depth));
+        const float u_light_select = sampler.get_1d();
+        const vec2 u_light = sampler.get_2d();
+        const float u_lobe = sampler.get_1d();
+        const vec2 u_bsdf = sampler.get_2d();
+        const float u_rr = sampler.get_1d();
+
+        // Next-event estimation.
+        LightSample ls;
+        if (!bsdf.is_delta() && sample_light(scene, sp.p, u_light_select, u_light, ls)) {
+            const vec3 wi_local = frame.to_local(ls.wi);
+            // Geometric and shading hemispheres must agree, or shading normals leak light.
+            if ((glm::dot(ls.wi, ng) > 0) == (wi_local.z > 0)) {
+                const vec3 f = bsdf.eval(wo_local, wi_local) * std::abs(wi_local.z);
+                if (max_component(f) > 0) {
+                    const vec3 origin = offset_origin(sp.p, ng, ls.wi);
+                    const float tmax = std::isinf(ls.distance) ? ls.distance
+                                                               : glm::length(sp.p + ls.wi * ls.distance - origin) * (1.0f - 1e-4f);
+                    ++result.rays;
+                    const float tr = scene.transmittance(Ray{origin, ls.wi, 0.0f, tmax});
+                    if (tr > 0) {
+                        const float w = ls.is_delta ? 1.0f : power_heuristic(ls.pdf, bsdf.pdf(wo_local, wi_local));
+                        L += beta * f * ls.radiance * (tr * w / ls.pdf);
+                    }
+                }
+            }
+        }
+
+        // Continue the path by sampling the BSDF.
+        BsdfSample bs;
+        if (!bsdf.sample(wo_local, u_lobe, u_bsdf, bs)) break;
+        const vec3 wi = frame.to_world(bs.wi);
+        if ((glm::dot(wi, ng) > 0) != (bs.wi.z > 0)) break;
+        beta *= bs.f * (std::abs(bs.wi.z) / bs.pdf);
+        if (max_component(beta) <= 0) break;
+        specular_bounce = bs.is_delta;
+        prev_pdf = bs.pdf;
+        prev_p = sp.p;
+        ray = Ray{offset_origin(sp.p, ng, wi), wi, 0.0f, std::numeric_limits<float>::infinity()};
+        ++depth;
+
+        if (depth >= settings.rr_depth) {
+            const float q = std::max(0.0f, 1.0f - max_component(beta));
+            if (u_rr < q) break;
+            beta /= 1.0f - q;
+        }
+    }
+    if (settings.clamp > 0) {
+        const float lum = luminance(L);
+        if (lum > settings.clamp) L *= settings.clamp / lum;
+    }
+    result.radiance = L;
+    return result;
+}
+
+}  // namespace mstamp::render

@@ -1,0 +1,94 @@
+// Light sources: emissive triangles, suns with an angular size, and the environment.
+#pragma once
+
+#include <limits>
+#include <memory>
+#include <vector>
+
+#include "render/distribution.h"
+#include "render/math.h"
+#include "render/scene_desc.h"
+#include "render/texture.h"
+
+namespace mstamp::render {
+
+class Material;
+
+/// A direction towards a light with the radiance arriving along it and the solid-angle density
+/// of the sample (for delta lights `pdf` is 1 and `is_delta` set).
+struct LightSample {
+    vec3 wi{0.0f};
+    vec3 radiance{0.0f};
+    float pdf = 0;
+    float distance = std::numeric_limits<float>::infinity();
+    bool is_delta = false;
+};
+
+/// One emitting triangle in world space.
+struct EmissiveTriangle {
+    vec3 p0, p1, p2;
+    vec2 uv0, uv1, uv2;
+    vec3 normal;  ///< unit; the emitting side
+    float area;
+    const Material* material;
+};
+
+/// All emissive triangles as one light, sampled by area × emitted luminance.
+class AreaLights {
+public:
+    explicit AreaLights(std::vector<EmissiveTriangle> triangles);
+    bool is_empty() const { return m_triangles.empty(); }
+    bool sample(const vec3& p, float u_select, const vec2& u, LightSample& out) const;
+    /// Solid-angle density at `p` of sampling point `x` on triangle `index`.
+    float pdf(size_t index, const vec3& p, const vec3& x) const;
+
+private:
+    std::vector<EmissiveTriangle> m_triangles;
+    Distribution1D m_distribution;
+};
+
+/// A distant disk light (or a delta direction when its angular diameter is 0).
+class SunLight {
+public:
+    /// Throws mstamp::Error at `where` for a zero direction, negative irradiance or a diameter
+    /// outside [0, 90) degrees.
+    SunLight(const SunDesc& desc, const std::string& where);
+    bool sample(const vec2& u, LightSample& out) const;
+    /// Radiance seen along `dir` (zero outside the disk or for a delta sun).
+    vec3 radiance(const vec3& dir) const;
+    float pdf(const vec3& dir) const;
+    bool is_delta() const { return m_cos_max >= 1; }
+
+private:
+    vec3 m_to_sun;
+    ShadingFrame m_frame;
+    float m_cos_max;
+    vec3 m_radiance;   ///< for a disk
+    vec3 m_irradiance; ///< for a delta sun
+};
+
+/// Light from infinitely far: constant, procedural sky gradient or lat-long map, sampled by
+/// luminance × sin θ over a lat-long grid (uniformly for a constant colour).
+class EnvironmentLight {
+public:
+    /// Loads the map (throws mstamp::Error naming the file) and builds the sampling distribution.
+    EnvironmentLight(const EnvironmentDesc& desc, const std::string& where);
+    bool is_black() const { return m_desc.type == EnvironmentDesc::Type::None; }
+    vec3 radiance(const vec3& dir) const;
+    bool sample(const vec2& u, LightSample& out) const;
+    float pdf(const vec3& dir) const;
+
+    /// Lat-long mapping: u along azimuth from -x through +z, v from +y (0) to -y (1).
+    static vec2 direction_to_uv(const vec3& dir);
+    static vec3 uv_to_direction(const vec2& uv);
+
+private:
+    vec3 sky(const vec3& dir) const;
+    float rotation_u() const;
+
+    EnvironmentDesc m_desc;
+    std::unique_ptr<Texture> m_map;
+    Distribution2D m_distribution;
+};
+
+}  // namespace mstamp::render

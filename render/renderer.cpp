@@ -1,0 +1,85 @@
+// Tile scheduling, sample accumulation and AOV resolution.
+#include "render/renderer.h"
+
+#include <xmmintrin.h>
+#include <pmmintrin.h>
+
+#include <atomic>
+#include <chrono>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include "core/progress.h"
+#include "render/integrator.h"
+
+namespace mstamp::render {
+
+Film render(const Scene& scene, RenderStats* stats) {
+    const RenderSettings& s = scene.settings();
+    Film film(s.width, s.height);
+    const int tiles_x = (s.width + s.tile_size - 1) / s.tile_size;
+    const int tiles_y = (s.height + s.tile_size - 1) / s.tile_size;
+    const int tile_count = tiles_x * tiles_y;
+    std::atomic<uint64_t> rays{0}, nans{0};
+    const auto start = std::chrono::steady_clock::now();
+    std::unique_ptr<core::Progress> progress;
+    if (s.show_progress) progress = std::make_unique<core::Progress>("render", int64_t(tile_count));
+
+    tbb::parallel_for(tbb::blocked_range<int>(0, tile_count, 1), [&](const tbb::blocked_range<int>& range) {
+        // Denormals cost far more than they are worth in shading; same mode on every worker.
+        _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
+        _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
+        Sampler sampler(s.seed);
+        uint64_t tile_rays = 0, tile_nans = 0;
+        for (int tile = range.begin(); tile != range.end(); ++tile) {
+            const int x0 = (tile % tiles_x) * s.tile_size, y0 = (tile / tiles_x) * s.tile_size;
+            const int x1 = std::min(s.width, x0 + s.tile_size), y1 = std::min(s.height, y0 + s.tile_size);
+            for (int y = y0; y < y1; ++y)
+                for (int x = x0; x < x1; ++x) {
+                    vec3 sum(0.0f), albedo(0.0f), normal(0.0f);
+                    float alpha = 0, nearest = std::numeric_limits<float>::infinity();
+                    int stamp = -1, cluster = -1;
+                    for (int i = 0; i < s.samples; ++i) {
+                        sampler.start(x, y, uint32_t(i));
+                        const PathResult r = trace_path(scene, vec2(float(x), float(y)), sampler);
+                        tile_rays += r.rays;
+                        if (is_finite(r.radiance)) sum += r.radiance;
+                        else ++tile_nans;
+                        alpha += r.alpha;
+                        albedo += r.albedo;
+                        normal += r.normal;
+                        if (r.has_hit && r.depth < nearest) {
+                            nearest = r.depth;
+                            stamp = r.stamp_id;
+                            cluster = r.cluster_id;
+                        }
+                    }
+                    const float inv = 1.0f / float(s.samples);
+                    const size_t p = size_t(y) * size_t(s.width) + size_t(x);
+                    for (int c = 0; c < 3; ++c) {
+                        film.rgba[4 * p + size_t(c)] = sum[c] * inv;
+                        film.albedo[3 * p + size_t(c)] = albedo[c] * inv;
+                        film.normal[3 * p + size_t(c)] = normal[c] * inv;
+                    }
+                    film.rgba[4 * p + 3] = alpha * inv;
+                    film.depth[p] = nearest;
+                    film.stamp_id[p] = float(stamp);
+                    film.cluster_id[p] = float(cluster);
+                }
+            if (progress) progress->advance(1);
+        }
+        rays += tile_rays;
+        nans += tile_nans;
+    });
+    if (progress) progress->finish();
+    if (stats) {
+        stats->paths = uint64_t(s.width) * uint64_t(s.height) * uint64_t(s.samples);
+        stats->rays = rays.load();
+        stats->nan_samples = nans.load();
+        stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    }
+    return film;
+}
+
+}  // namespace mstamp::render

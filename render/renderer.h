@@ -1,0 +1,15 @@
+// Rendering a scene into a film: tiles in parallel, deterministic for any thread count.
+#pragma once
+
+#include "render/film.h"
+#include "render/scene.h"
+
+namespace mstamp::render {
+
+/// Renders `scene` with its settings. Tiles run in parallel with TBB (as many threads as the
+/// current TBB limit allows); every pixel's samples depend only on (seed, pixel, sample), so
+/// the film is bit-identical for any thread count. NaN/Inf sample radiance is left off the film
+/// and counted in `stats`. Shows a progress bar on a terminal when settings.show_progress.
+Film render(const Scene& scene, RenderStats* stats = nullptr);
+
+}  // namespace mstamp::render

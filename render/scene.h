@@ -1,0 +1,89 @@
+// A scene ready to render: validated description, Embree geometry, materials and lights.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include <glm/mat3x3.hpp>
+
+#include "render/camera.h"
+#include "render/embree_scene.h"
+#include "render/light.h"
+#include "render/material.h"
+#include "render/scene_desc.h"
+
+namespace mstamp::render {
+
+/// What a ray hit, in world space. `ng` is the unit geometric normal (winding order, turned to
+/// agree with the vertex normals when given); `ns` the unit shading normal on the same side.
+struct SurfacePoint {
+    vec3 p{0.0f};
+    vec3 ng{0.0f, 0.0f, 1.0f};
+    vec3 ns{0.0f, 0.0f, 1.0f};
+    vec2 uv{0.0f};
+    float t = 0;
+    const Material* material = nullptr;
+    int stamp_id = -1;
+    int cluster_id = -1;
+    uint32_t light_index = kNoId;  ///< index in the area lights when this triangle is one
+};
+
+/// The built scene. Construction validates everything (bad input → mstamp::Error naming the
+/// record, e.g. "meshes/2 (floor): vertex 17 position is not finite"), loads textures and maps,
+/// and commits the Embree scene. Queries are thread safe.
+class Scene {
+public:
+    explicit Scene(SceneDesc desc);
+    ~Scene();
+
+    const RenderSettings& settings() const { return m_desc.settings; }
+    const Camera& camera() const { return *m_camera; }
+    const EmbreeScene& rays() const { return *m_rays; }
+
+    /// Closest surface along `ray`.
+    bool intersect(const Ray& ray, SurfacePoint& sp) const;
+    /// Fraction of light passing the segment: 0 or 1, or in between through partly opaque surfaces.
+    float transmittance(const Ray& ray) const;
+    bool has_transparency() const { return m_has_transparency; }
+
+    const AreaLights& area_lights() const { return *m_area_lights; }
+    const std::vector<SunLight>& suns() const { return m_suns; }
+    const EnvironmentLight& environment() const { return *m_environment; }
+    /// Number of lights chosen between uniformly by next-event estimation (area set, suns, env).
+    int light_count() const { return m_light_count; }
+
+private:
+    struct GeometryRecord {
+        const MeshDesc* mesh = nullptr;
+        const SphereSetDesc* spheres = nullptr;
+        const Material* material = nullptr;
+        uint32_t light_offset = kNoId;
+    };
+    struct InstanceRecord {
+        int prototype;
+        glm::mat4 to_world;
+        glm::mat4 to_object;
+        glm::mat3 normal_to_world;
+        int stamp_id, cluster_id;
+    };
+
+    void validate_mesh(const MeshDesc& m, const std::string& where) const;
+    void validate_spheres(const SphereSetDesc& s, const std::string& where) const;
+    void fill(const RayHit& hit, const Ray& ray, SurfacePoint& sp) const;
+
+    SceneDesc m_desc;
+    TextureCache m_textures;
+    std::vector<std::unique_ptr<Material>> m_materials;
+    std::unique_ptr<Camera> m_camera;
+    std::vector<GeometryRecord> m_world;
+    std::vector<std::vector<GeometryRecord>> m_prototypes;
+    std::vector<InstanceRecord> m_instances;
+    std::unique_ptr<EmbreeScene> m_rays;
+    std::unique_ptr<AreaLights> m_area_lights;
+    std::vector<SunLight> m_suns;
+    std::unique_ptr<EnvironmentLight> m_environment;
+    int m_light_count = 0;
+    bool m_has_transparency = false;
+};
+
+}  // namespace mstamp::render

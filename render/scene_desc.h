@@ -1,0 +1,118 @@
+// Plain records describing a scene to render: camera, geometry, materials, lights, settings.
+// Built by code (tests, benchmarks) or by the scene loader; validated when a Scene is built.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/mat4x4.hpp>
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+
+#include "render/camera.h"
+
+namespace mstamp::render {
+
+/// A surface material. `Lambert` reads base_color; `MetallicRoughness` follows glTF 2.0
+/// (base colour × texture, metallic and roughness × the texture's B and G channels);
+/// `Dielectric` reads ior, roughness and absorption. Every kind may emit and be partly opaque.
+struct MaterialDesc {
+    enum class Type { Lambert, MetallicRoughness, Dielectric };
+    std::string name;
+    Type type = Type::Lambert;
+    glm::vec3 base_color{0.8f};
+    std::string base_color_texture;          ///< sRGB image (8-bit) or linear (float); RGB(A)
+    float metallic = 0;
+    float roughness = 0.5f;
+    std::string metallic_roughness_texture;  ///< linear; G = roughness, B = metallic
+    float ior = 1.5f;                        ///< dielectric index inside (outside is 1)
+    glm::vec3 absorption{0.0f};              ///< Beer–Lambert coefficient inside, per world unit
+    glm::vec3 emission{0.0f};                ///< emitted radiance (W sr⁻¹ m⁻²), front side only
+    std::string emission_texture;            ///< multiplies emission
+    float opacity = 1;                       ///< × base-colour alpha; < 1 is stochastic transparency
+};
+
+/// A triangle mesh. Normals and uvs are optional (empty) or one per vertex.
+struct MeshDesc {
+    std::string name;
+    std::vector<glm::vec3> positions;
+    std::vector<glm::vec3> normals;
+    std::vector<glm::vec2> uvs;
+    std::vector<glm::uvec3> triangles;
+    int material = 0;
+};
+
+/// Spheres (particles), one material for the set.
+struct SphereSetDesc {
+    std::string name;
+    std::vector<glm::vec3> centers;
+    std::vector<float> radii;
+    int material = 0;
+};
+
+/// Geometry placed by instances; its meshes and spheres are in the prototype's own space.
+struct PrototypeDesc {
+    std::string name;
+    std::vector<MeshDesc> meshes;
+    std::vector<SphereSetDesc> spheres;
+};
+
+/// One placement of a prototype: object-to-world transform and the ids written to the AOVs.
+struct InstanceDesc {
+    int prototype = 0;
+    glm::mat4 transform{1.0f};
+    int stamp_id = -1;
+    int cluster_id = -1;
+};
+
+/// A distant light: `direction` is where its light travels (towards the scene), `irradiance`
+/// the irradiance (W m⁻²) on a surface facing it; angular diameter 0 is a delta light.
+struct SunDesc {
+    glm::vec3 direction{-1, -2, -1};
+    glm::vec3 color{1.0f};
+    float irradiance = 3;
+    float angular_diameter_degrees = 0.53f;
+};
+
+/// The light from infinitely far away, seen by rays that leave the scene.
+struct EnvironmentDesc {
+    enum class Type { None, Constant, Sky, Map };
+    Type type = Type::None;
+    glm::vec3 color{1.0f};             ///< Constant colour; Map multiplier
+    glm::vec3 zenith{0.25f, 0.45f, 0.9f};   ///< Sky: colour straight up
+    glm::vec3 horizon{0.8f, 0.85f, 0.95f};  ///< Sky: colour at the horizon
+    glm::vec3 ground{0.3f, 0.28f, 0.25f};   ///< Sky: colour below the horizon
+    std::string path;                  ///< Map: lat-long HDR/EXR (u along azimuth, v down from +y)
+    float intensity = 1;
+    float rotation_degrees = 0;        ///< Map: rotation about +y
+};
+
+/// How to render. Resolution and samples must be positive.
+struct RenderSettings {
+    int width = 64;
+    int height = 64;
+    int samples = 16;
+    uint32_t seed = 1;
+    int max_depth = 8;          ///< maximum number of surface scattering events on a path
+    int rr_depth = 3;           ///< Russian roulette from this depth on
+    float clamp = 0;            ///< per-sample luminance clamp; 0 is off
+    int tile_size = 16;
+    bool show_progress = false; ///< progress bar on stderr when it is a terminal
+    int frame = 0;              ///< written to the metadata
+};
+
+/// A whole scene for one frame.
+struct SceneDesc {
+    CameraDesc camera;
+    std::vector<MaterialDesc> materials;
+    std::vector<MeshDesc> meshes;
+    std::vector<SphereSetDesc> spheres;
+    std::vector<PrototypeDesc> prototypes;
+    std::vector<InstanceDesc> instances;
+    std::vector<SunDesc> suns;
+    EnvironmentDesc environment;
+    RenderSettings settings;
+};
+
+}  // namespace mstamp::render
