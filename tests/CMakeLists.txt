@@ -13,11 +13,12 @@ gtest_discover_tests(core_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DI
 # End-to-end tests of the command line: run the mstamp binary, check exit codes and output.
 add_executable(cli_tests
     cli/cli_test.cpp
+    cli/diff_cli_test.cpp
 )
 target_compile_definitions(cli_tests PRIVATE
     MSTAMP_BINARY="$<TARGET_FILE:mstamp>"
     MSTAMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(cli_tests PRIVATE mstamp_core mstamp_warnings GTest::gtest_main)
+target_link_libraries(cli_tests PRIVATE mstamp_core mstamp_render mstamp_warnings GTest::gtest_main)
 add_dependencies(cli_tests mstamp)
 gtest_discover_tests(cli_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
 
@@ -28,6 +29,10 @@ endif()
 # Unit and physics tests of the renderer; links mstamp_render alone.
 add_executable(render_tests
     render/bsdf_test.cpp
+    render/furnace_test.cpp
+    render/golden_test.cpp
+    render/errors_test.cpp
+    render/sampler_test.cpp
 )
 target_compile_definitions(render_tests PRIVATE MSTAMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(render_tests PRIVATE mstamp_render mstamp_warnings GTest::gtest_main TBB::tbb)

@@ -97,3 +97,73 @@ inline SceneDesc cornell_box(int size, int samples) {
 }
 
 }  // namespace mstamp::test
+
+namespace mstamp::test {
+
+/// A 64×64 glass sphere with coloured absorption on a two-material checker floor, under a sky
+/// and a sun.
+inline SceneDesc glass_sphere_scene(int size, int samples) {
+    SceneDesc s;
+    s.materials = {lambert({0.8f, 0.8f, 0.75f}, "light_tile"), lambert({0.15f, 0.15f, 0.2f}, "dark_tile")};
+    MaterialDesc glass;
+    glass.name = "glass";
+    glass.type = MaterialDesc::Type::Dielectric;
+    glass.ior = 1.5f;
+    glass.roughness = 0;
+    glass.absorption = {0.1f, 0.6f, 1.2f};
+    s.materials.push_back(glass);
+    for (int j = 0; j < 8; ++j)
+        for (int i = 0; i < 8; ++i)
+            s.meshes.push_back(quad_mesh({-4.0f + float(i), 0.0f, 4.0f - float(j)}, {1, 0, 0}, {0, 0, -1}, (i + j) % 2));
+    render::SphereSetDesc ball;
+    ball.name = "ball";
+    ball.centers = {{0, 1, 0}};
+    ball.radii = {1};
+    ball.material = 2;
+    s.spheres = {ball};
+    render::SunDesc sun;
+    sun.direction = {-1, -2, -0.5f};
+    sun.irradiance = 3;
+    sun.angular_diameter_degrees = 2;
+    s.suns = {sun};
+    s.environment.type = render::EnvironmentDesc::Type::Sky;
+    s.camera.position = {0, 2.5f, 5};
+    s.camera.look_at = {0, 0.8f, 0};
+    s.camera.fov_degrees = 40;
+    s.settings.width = s.settings.height = size;
+    s.settings.samples = samples;
+    s.settings.max_depth = 12;
+    return s;
+}
+
+/// A glTF-like asset: a sphere with a metallic-roughness material whose base colour and
+/// metallic/roughness come from textures (paths given), on a grey floor under an environment.
+inline SceneDesc textured_asset_scene(int size, int samples, const std::string& base_color_texture,
+                                      const std::string& metallic_roughness_texture) {
+    SceneDesc s;
+    MaterialDesc mat;
+    mat.name = "asset";
+    mat.type = MaterialDesc::Type::MetallicRoughness;
+    mat.base_color = glm::vec3(1.0f);
+    mat.metallic = 1;
+    mat.roughness = 1;
+    mat.base_color_texture = base_color_texture;
+    mat.metallic_roughness_texture = metallic_roughness_texture;
+    s.materials = {lambert({0.5f, 0.5f, 0.5f}, "floor"), mat};
+    s.meshes.push_back(quad_mesh({-5, 0, 5}, {10, 0, 0}, {0, 0, -10}, 0));
+    s.meshes.push_back(sphere_mesh({0, 1, 0}, 1, 24, 48, 1));
+    s.environment.type = render::EnvironmentDesc::Type::Sky;
+    render::SunDesc sun;
+    sun.direction = {1, -1.5f, -1};
+    sun.irradiance = 2;
+    s.suns = {sun};
+    s.camera.position = {0, 1.8f, 4};
+    s.camera.look_at = {0, 0.9f, 0};
+    s.camera.fov_degrees = 40;
+    s.settings.width = s.settings.height = size;
+    s.settings.samples = samples;
+    s.settings.max_depth = 6;
+    return s;
+}
+
+}  // namespace mstamp::test

@@ -1,0 +1,170 @@
+// Bad input gives a clear mstamp::Error naming the thing; NaN radiance never reaches the film.
+#include <cmath>
+#include <limits>
+
+#include <gtest/gtest.h>
+
+#include "render/camera.h"
+#include "render/image_io.h"
+#include "render/renderer.h"
+#include "render/scene.h"
+#include "tests/render/test_scenes.h"
+#include "tests/test_util.h"
+
+namespace mstamp::render {
+namespace {
+
+SceneDesc small_box() { return test::cornell_box(8, 2); }
+
+TEST(BadInput, MissingTextureNamesMaterialAndFile) {
+    SceneDesc s = small_box();
+    s.materials[0].type = MaterialDesc::Type::MetallicRoughness;
+    s.materials[0].base_color_texture = "/nonexistent/wood.png";
+    test::expect_error([&] { Scene scene(s); },
+                       {"materials/0 (white)/base_color_texture", "/nonexistent/wood.png", "no such file"});
+}
+
+TEST(BadInput, MissingEnvironmentMap) {
+    SceneDesc s = small_box();
+    s.environment.type = EnvironmentDesc::Type::Map;
+    s.environment.path = "/nonexistent/sky.exr";
+    test::expect_error([&] { Scene scene(s); }, {"environment/path", "/nonexistent/sky.exr", "no such file"});
+    s.environment.path.clear();
+    test::expect_error([&] { Scene scene(s); }, {"environment/path", "needs an image path"});
+}
+
+TEST(BadInput, UnreadableExr) {
+    test::ScratchDir dir;
+    test::write_text(dir / "broken.exr", "this is not an EXR file at all");
+    test::expect_error([&] { read_image(dir / "broken.exr"); }, {"broken.exr", "cannot read image"});
+    SceneDesc s = small_box();
+    s.environment.type = EnvironmentDesc::Type::Map;
+    s.environment.path = dir / "broken.exr";
+    test::expect_error([&] { Scene scene(s); }, {"environment/path", "broken.exr"});
+}
+
+TEST(BadInput, ResolutionAndSamples) {
+    for (auto [w, h] : {std::pair{0, 8}, std::pair{8, -1}}) {
+        SceneDesc s = small_box();
+        s.settings.width = w;
+        s.settings.height = h;
+        test::expect_error([&] { Scene scene(s); }, {"render/resolution", "must be positive"});
+    }
+    for (int n : {0, -4}) {
+        SceneDesc s = small_box();
+        s.settings.samples = n;
+        test::expect_error([&] { Scene scene(s); }, {"render/samples", "must be >= 1"});
+    }
+}
+
+TEST(BadInput, CameraUpParallelToView) {
+    SceneDesc s = small_box();
+    s.camera.position = {0, 5, 0};
+    s.camera.look_at = {0, 0, 0};
+    s.camera.up = {0, 1, 0};
+    test::expect_error([&] { Scene scene(s); }, {"camera", "parallel to the view direction"});
+    s.camera.up = {0, 0, 1};
+    EXPECT_NO_THROW(Scene scene(s));
+    CameraDesc c;
+    c.look_at = c.position;
+    test::expect_error([&] { Camera cam(c, 8, 8); }, {"camera", "equals position"});
+    c = CameraDesc();
+    c.fov_degrees = 180;
+    test::expect_error([&] { Camera cam(c, 8, 8); }, {"camera", "fov"});
+}
+
+TEST(BadInput, NanMeshDataNamesMeshAndVertex) {
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    SceneDesc s = small_box();
+    s.meshes[2].positions[3].y = nan;
+    test::expect_error([&] { Scene scene(s); }, {"meshes/2 (quad)", "vertex 3", "not finite"});
+    s = small_box();
+    s.meshes[6].normals[10] = glm::vec3(nan);
+    test::expect_error([&] { Scene scene(s); }, {"meshes/6 (sphere)", "vertex 10 normal"});
+    s = small_box();
+    s.meshes[0].triangles[1].z = 999;
+    test::expect_error([&] { Scene scene(s); }, {"meshes/0", "triangle 1 uses vertex 999"});
+    s = small_box();
+    s.meshes[0].material = 17;
+    test::expect_error([&] { Scene scene(s); }, {"meshes/0", "material 17 does not exist"});
+    s = small_box();
+    SphereSetDesc sph;
+    sph.name = "drops";
+    sph.centers = {{0, 0, 0}};
+    sph.radii = {-1};
+    s.spheres = {sph};
+    test::expect_error([&] { Scene scene(s); }, {"spheres/0 (drops)", "radius"});
+}
+
+TEST(BadInput, MaterialAndLightParameters) {
+    SceneDesc s = small_box();
+    s.materials[1].roughness = 2;
+    test::expect_error([&] { Scene scene(s); }, {"materials/1 (red)/roughness", "[0, 1]"});
+    s = small_box();
+    s.suns = {SunDesc{}};
+    s.suns[0].direction = glm::vec3(0.0f);
+    test::expect_error([&] { Scene scene(s); }, {"suns/0/direction"});
+    s = small_box();
+    s.instances = {InstanceDesc{}};
+    test::expect_error([&] { Scene scene(s); }, {"instances/0", "prototype 0 does not exist"});
+}
+
+TEST(Film, NonFiniteRadianceIsCountedAndNeverWritten) {
+    // Two emitters of near-float-max radiance add up to +inf on every camera path that sees
+    // one in front of the other's light: those samples must be dropped and counted.
+    SceneDesc s;
+    MaterialDesc hot = test::lambert(vec3(0.5f), "hot");
+    hot.emission = vec3(3e38f);
+    s.materials = {hot};
+    s.meshes = {test::quad_mesh({-5, -5, 0}, {10, 0, 0}, {0, 10, 0}, 0)};
+    s.environment.type = EnvironmentDesc::Type::Constant;
+    s.environment.color = vec3(3e38f);
+    s.camera.position = {0, 0, 3};
+    s.settings.width = s.settings.height = 8;
+    s.settings.samples = 4;
+    RenderStats stats;
+    const Film film = render(Scene(s), &stats);
+    EXPECT_GT(stats.nan_samples, 0u);
+    for (float v : film.rgba) EXPECT_TRUE(std::isfinite(v));
+}
+
+TEST(Instances, IdsReachTheAovsAndTransformsApply) {
+    // One prototype (a unit quad facing +z) placed twice with different ids and offsets.
+    SceneDesc s;
+    s.materials = {test::lambert(vec3(0.5f))};
+    PrototypeDesc proto;
+    proto.name = "card";
+    proto.meshes = {test::quad_mesh({-0.5f, -0.5f, 0}, {1, 0, 0}, {0, 1, 0}, 0)};
+    s.prototypes = {proto};
+    InstanceDesc left, right;
+    left.prototype = right.prototype = 0;
+    left.transform = glm::translate(glm::mat4(1.0f), {-0.6f, 0, 0});
+    right.transform = glm::rotate(glm::translate(glm::mat4(1.0f), {0.6f, 0, -1}), 0.5f, glm::vec3(0, 1, 0));
+    left.stamp_id = 7;
+    left.cluster_id = 70;
+    right.stamp_id = 8;
+    right.cluster_id = 80;
+    s.instances = {left, right};
+    s.environment.type = EnvironmentDesc::Type::Constant;
+    s.camera.position = {0, 0, 4};
+    s.camera.fov_degrees = 40;
+    s.settings.width = 32;
+    s.settings.height = 16;
+    s.settings.samples = 2;
+    const Film film = render(Scene(s));
+    auto at = [&](const std::vector<float>& v, int x, int y) { return v[size_t(y) * 32 + size_t(x)]; };
+    EXPECT_EQ(at(film.stamp_id, 12, 8), 7.0f);
+    EXPECT_EQ(at(film.cluster_id, 12, 8), 70.0f);
+    EXPECT_EQ(at(film.stamp_id, 19, 8), 8.0f);
+    EXPECT_EQ(at(film.cluster_id, 19, 8), 80.0f);
+    EXPECT_EQ(at(film.stamp_id, 1, 1), -1.0f);  // background
+    EXPECT_TRUE(std::isinf(at(film.depth, 1, 1)));
+    EXPECT_NEAR(at(film.depth, 12, 8), 4.0f, 1e-3f);  // the left card lies in the plane z = 0
+    // The rotated card's normal is the rotated +z, turned by the instance transform.
+    const size_t p = size_t(8) * 32 + 19;
+    EXPECT_NEAR(film.normal[3 * p + 0], std::sin(0.5f), 1e-3f);
+    EXPECT_NEAR(film.normal[3 * p + 2], std::cos(0.5f), 1e-3f);
+}
+
+}  // namespace
+}  // namespace mstamp::render
