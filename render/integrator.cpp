@@ -136,12 +136,14 @@ PathResult trace_path(const Scene& scene, const vec2& raster, Sampler& sampler) 
         const ShadingFrame frame(ns);
         const vec3 wo_local = frame.to_local(wo);
 
-        sampler.set_dimension(kCameraDimensions + kDimensionsPerBounce * uint32_t(depth));
-        const float u_light_select = sampler.get_1d();
+        // Fixed dimensions per bounce: (light choice, lobe choice), light point, BSDF direction,
+        // and Russian roulette (drawn only when it applies).
+        const uint32_t bounce_dimension = kCameraDimensions + kDimensionsPerBounce * uint32_t(depth);
+        sampler.set_dimension(bounce_dimension);
+        const vec2 u_choice = sampler.get_2d();
+        const float u_light_select = u_choice.x, u_lobe = u_choice.y;
         const vec2 u_light = sampler.get_2d();
-        const float u_lobe = sampler.get_1d();
         const vec2 u_bsdf = sampler.get_2d();
-        const float u_rr = sampler.get_1d();
 
         // Next-event estimation.
         LightSample ls;
@@ -179,7 +181,8 @@ PathResult trace_path(const Scene& scene, const vec2& raster, Sampler& sampler) 
 
         if (depth >= settings.rr_depth) {
             const float q = std::max(0.0f, 1.0f - max_component(beta));
-            if (u_rr < q) break;
+            sampler.set_dimension(bounce_dimension + 6);
+            if (q > 0 && sampler.get_1d() < q) break;
             beta /= 1.0f - q;
         }
     }

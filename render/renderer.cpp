@@ -16,8 +16,15 @@
 namespace mstamp::render {
 
 Film render(const Scene& scene, RenderStats* stats) {
+    Film film(scene.settings().width, scene.settings().height);
+    render(scene, film, stats);
+    return film;
+}
+
+void render(const Scene& scene, Film& film, RenderStats* stats) {
     const RenderSettings& s = scene.settings();
-    Film film(s.width, s.height);
+    if (film.width != s.width || film.height != s.height || film.rgba.size() != 4 * size_t(s.width) * size_t(s.height))
+        film = Film(s.width, s.height);
     const int tiles_x = (s.width + s.tile_size - 1) / s.tile_size;
     const int tiles_y = (s.height + s.tile_size - 1) / s.tile_size;
     const int tile_count = tiles_x * tiles_y;
@@ -79,7 +86,6 @@ Film render(const Scene& scene, RenderStats* stats) {
         stats->nan_samples = nans.load();
         stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     }
-    return film;
 }
 
 }  // namespace mstamp::render

@@ -12,4 +12,8 @@ namespace mstamp::render {
 /// and counted in `stats`. Shows a progress bar on a terminal when settings.show_progress.
 Film render(const Scene& scene, RenderStats* stats = nullptr);
 
+/// As above, into `film`, reusing its memory when it already has the scene's resolution
+/// (every pixel is overwritten).
+void render(const Scene& scene, Film& film, RenderStats* stats = nullptr);
+
 }  // namespace mstamp::render

@@ -22,7 +22,8 @@
 namespace mstamp::render {
 namespace {
 
-constexpr double kFlipThreshold = 0.02;
+// A re-seeded 32 spp render differs by about 0.027 (noise); a 5% exposure change by 0.08.
+constexpr double kFlipThreshold = 0.05;
 const std::string kGoldenDir = std::string(MSTAMP_SOURCE_DIR) + "/tests/golden/";
 
 // Writes the two textures of the textured asset: an sRGB PNG colour checker and a linear EXR
