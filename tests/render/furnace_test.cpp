@@ -4,10 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include "render/image_io.h"
 #include "render/renderer.h"
 #include "render/sampler.h"
 #include "render/scene.h"
 #include "tests/render/test_scenes.h"
+#include "tests/test_util.h"
 
 namespace mstamp::render {
 namespace {
@@ -181,6 +183,66 @@ TEST(Environment, SampleDensityMatchesPdfAndIntegratesToOne) {
         EXPECT_NEAR(ls.pdf, env.pdf(ls.wi), 1e-3f * ls.pdf);
         EXPECT_NEAR(glm::length(ls.wi), 1.0f, 1e-5f);
     }
+}
+
+// A lat-long HDR map: dim blue sky, a small very bright patch (a "sun" in the map) and ground.
+std::string write_env_map(const test::ScratchDir& dir) {
+    Image map;
+    map.width = 64;
+    map.height = 32;
+    map.channels = {"R", "G", "B"};
+    for (int y = 0; y < map.height; ++y)
+        for (int x = 0; x < map.width; ++x) {
+            vec3 c = y < 16 ? vec3(0.2f, 0.3f, 0.6f) : vec3(0.1f, 0.08f, 0.05f);
+            if (x >= 40 && x < 43 && y >= 6 && y < 9) c = vec3(400.0f, 380.0f, 300.0f);
+            map.pixels.insert(map.pixels.end(), {c.x, c.y, c.z});
+        }
+    const std::string path = dir / "env.exr";
+    write_exr(path, map);
+    return path;
+}
+
+TEST(Environment, LatLongMapIsImportanceSampledAndMatchesQuadrature) {
+    test::ScratchDir dir;
+    SceneDesc s = sun_plane(0, 0, 0.5f);
+    s.suns.clear();
+    s.environment.type = EnvironmentDesc::Type::Map;
+    s.environment.path = write_env_map(dir);
+    s.environment.rotation_degrees = 30;
+    s.settings.max_depth = 1;
+    s.settings.samples = 64;
+    const Scene scene(s);
+    const EnvironmentLight& env = scene.environment();
+    // The sampling density integrates to 1, and samples carry their own density.
+    double pdf_integral = 0, irradiance = 0;
+    const int nt = 512, np = 1024;
+    for (int a = 0; a < nt; ++a)
+        for (int b = 0; b < np; ++b) {
+            const double t = (a + 0.5) * kPiD / nt, p = (b + 0.5) * 2 * kPiD / np;
+            const vec3 d(float(std::sin(t) * std::cos(p)), float(std::cos(t)), float(std::sin(t) * std::sin(p)));
+            const double dw = std::sin(t) * (kPiD / nt) * (2 * kPiD / np);
+            pdf_integral += double(env.pdf(d)) * dw;
+            if (d.y > 0) irradiance += double(luminance(env.radiance(d))) * double(d.y) * dw;
+        }
+    EXPECT_NEAR(pdf_integral, 1.0, 0.01);
+    Sampler sampler(9);
+    int bright = 0;
+    for (uint32_t i = 0; i < 512; ++i) {
+        sampler.start(0, 0, i);
+        LightSample ls;
+        ASSERT_TRUE(env.sample(sampler.get_2d(), ls));
+        EXPECT_NEAR(ls.pdf, env.pdf(ls.wi), 2e-3f * ls.pdf);
+        if (luminance(ls.radiance) > 50) ++bright;
+    }
+    // The patch holds most of the map's power, so most samples land on it.
+    EXPECT_GT(bright, 256);
+    // A Lambert floor under the map: ρ/π × irradiance, within 1%.
+    const Film film = render(scene);
+    double mean = 0;
+    for (size_t i = 0; i < film.rgba.size(); i += 4)
+        mean += double(luminance(vec3(film.rgba[i], film.rgba[i + 1], film.rgba[i + 2])));
+    mean /= double(film.rgba.size() / 4);
+    EXPECT_NEAR(mean, 0.5 / kPiD * irradiance, 0.01 * 0.5 / kPiD * irradiance);
 }
 
 TEST(AreaLight, SmallEmitterFollowsInverseSquareLaw) {
