@@ -8,6 +8,7 @@ packages=(
     libtinygltf-dev libstb-dev libglm-dev libflann-dev libtbb-dev liblua5.4-dev
     nlohmann-json3-dev libopenvdb-dev libboost-iostreams-dev
     libgtest-dev libgmock-dev libbenchmark-dev
+    embree-tools  # pathtracer, the reference of tests/bench/render_vs_embree.sh
 )
 
 missing=()
