@@ -122,8 +122,7 @@ Scene::Scene(SceneDesc desc) : m_desc(std::move(desc)) {
         m_world.push_back(rec);
         world.spheres.push_back(&s);
     }
-    // Meshes first, then spheres: the order of Embree geometry ids.
-    std::stable_partition(m_world.begin(), m_world.end(), [](const GeometryRecord& r) { return r.mesh; });
+    // m_world now holds meshes, then spheres: the order of Embree geometry ids.
 
     std::vector<GeometryList> prototypes(m_desc.prototypes.size());
     for (size_t p = 0; p < m_desc.prototypes.size(); ++p) {
@@ -194,8 +193,8 @@ void Scene::fill(const RayHit& hit, const Ray& ray, SurfacePoint& sp) const {
         const MeshDesc& m = *rec.mesh;
         const glm::uvec3 tri = m.triangles[hit.primitive];
         const float b1 = hit.uv.x, b2 = hit.uv.y, b0 = 1.0f - b1 - b2;
-        const vec3& p0 = m.positions[tri.x];
-        ng = glm::cross(m.positions[tri.y] - p0, m.positions[tri.z] - p0);
+        // Embree's Ng is cross(p1 - p0, p2 - p0) (counter-clockwise front), in object space.
+        ng = hit.ng;
         ns = m.normals.empty() ? ng : b0 * m.normals[tri.x] + b1 * m.normals[tri.y] + b2 * m.normals[tri.z];
         sp.uv = m.uvs.empty() ? vec2(b1, b2) : b0 * m.uvs[tri.x] + b1 * m.uvs[tri.y] + b2 * m.uvs[tri.z];
         if (rec.light_offset != kNoId) sp.light_index = rec.light_offset + hit.primitive;
