@@ -268,3 +268,54 @@ TEST(AreaLight, SmallEmitterFollowsInverseSquareLaw) {
 
 }  // namespace
 }  // namespace mstamp::render
+
+namespace mstamp::render {
+namespace {
+
+TEST(Opacity, HalfOpaqueCardIsStochasticallyTransparentToCameraAndShadowRays) {
+    // Camera view: a black card of opacity 0.4 before a white environment shows 0.6 white and
+    // alpha 0.4.
+    SceneDesc s;
+    MaterialDesc card = test::lambert(vec3(0.0f), "card");
+    card.opacity = 0.4f;
+    s.materials = {card};
+    s.meshes = {test::quad_mesh({-5, -5, 0}, {10, 0, 0}, {0, 10, 0}, 0)};
+    s.environment.type = EnvironmentDesc::Type::Constant;
+    s.camera.position = {0, 0, 3};
+    s.settings.width = s.settings.height = 16;
+    s.settings.samples = 64;
+    Film film = render(Scene(s));
+    double rgb = 0, alpha = 0;
+    for (size_t i = 0; i < film.rgba.size(); i += 4) {
+        rgb += double(film.rgba[i]);
+        alpha += double(film.rgba[i + 3]);
+    }
+    const double n = double(film.rgba.size() / 4);
+    EXPECT_NEAR(rgb / n, 0.6, 0.01);
+    EXPECT_NEAR(alpha / n, 0.4, 0.01);
+
+    // Shadow view: the same card between a sun and a Lambert floor passes 60% of the sun.
+    SceneDesc lit;
+    lit.materials = {test::lambert(vec3(0.5f)), card};
+    lit.meshes = {test::quad_mesh({-50, 0, 50}, {100, 0, 0}, {0, 0, -100}, 0),
+                  test::quad_mesh({-20, 1, 20}, {40, 0, 0}, {0, 0, -40}, 1)};
+    SunDesc sun;
+    sun.direction = {0, -1, 0};
+    sun.irradiance = 3;
+    sun.angular_diameter_degrees = 0;
+    lit.suns = {sun};
+    lit.camera.position = {0, 0.5f, 0};
+    lit.camera.look_at = {0, 0, 0};
+    lit.camera.up = {0, 0, -1};
+    lit.camera.fov_degrees = 20;
+    lit.settings.width = lit.settings.height = 8;
+    lit.settings.samples = 16;
+    lit.settings.max_depth = 1;
+    film = render(Scene(lit));
+    double floor = 0;
+    for (size_t i = 0; i < film.rgba.size(); i += 4) floor += double(film.rgba[i]);
+    EXPECT_NEAR(floor / double(film.rgba.size() / 4), 0.6 * 0.5 / kPiD * 3.0, 0.005);
+}
+
+}  // namespace
+}  // namespace mstamp::render
