@@ -31,6 +31,13 @@ EmbreeDevice::EmbreeDevice(const std::string& config) {
     m_device = rtcNewDevice(config.empty() ? nullptr : config.c_str());
     if (!m_device)
         throw Error("embree", std::string("cannot create a device: ") + error_name(rtcGetDeviceError(nullptr)));
+    // Errors while parsing the configuration are only visible through the device error code.
+    const RTCError creation = rtcGetDeviceError(m_device);
+    if (creation != RTC_ERROR_NONE) {
+        rtcReleaseDevice(m_device);
+        m_device = nullptr;
+        throw Error("embree", std::string("cannot create a device with config '") + config + "': " + error_name(creation));
+    }
     rtcSetDeviceErrorFunction(m_device, error_callback, this);
 }
 

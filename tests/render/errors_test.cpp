@@ -168,3 +168,21 @@ TEST(Instances, IdsReachTheAovsAndTransformsApply) {
 
 }  // namespace
 }  // namespace mstamp::render
+
+#include "render/embree_device.h"
+
+namespace mstamp::render {
+namespace {
+
+TEST(Embree, DeviceErrorsBecomeMstampErrors) {
+    test::expect_error([] { EmbreeDevice device("verbose=x"); }, {"embree", "cannot create a device"});
+    // Errors reported through the callback surface at the next check, with the place named.
+    EmbreeDevice device;
+    device.report(2, "negative vertex count");
+    test::expect_error([&] { device.check("mesh 'floor'"); }, {"embree: mesh 'floor'", "invalid argument",
+                                                               "negative vertex count"});
+    EXPECT_NO_THROW(device.check("after"));
+}
+
+}  // namespace
+}  // namespace mstamp::render
