@@ -36,6 +36,7 @@ public:
     /// Distance along the view axis of world point `p` (the Z AOV).
     float view_depth(const vec3& p) const { return glm::dot(p - m_position, m_forward); }
     const vec3& forward() const { return m_forward; }
+    bool has_lens() const { return m_aperture > 0; }
 
 private:
     vec3 m_position, m_forward, m_right, m_up;

@@ -60,7 +60,8 @@ PathResult trace_path(const Scene& scene, const vec2& raster, Sampler& sampler) 
     PathResult result;
     const RenderSettings& settings = scene.settings();
     const vec2 jitter = sampler.get_2d();
-    const vec2 lens = sampler.get_2d();
+    // Dimensions 2–3 belong to the lens; a pinhole leaves them unused.
+    const vec2 lens = scene.camera().has_lens() ? sampler.get_2d() : vec2(0.5f);
     const CameraRay cam = scene.camera().generate_ray(raster + jitter, lens);
     Ray ray{cam.origin, cam.direction, 0.0f, std::numeric_limits<float>::infinity()};
 
