@@ -31,9 +31,12 @@ find_package(nlohmann_json 3 REQUIRED)
 list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB)
 find_package(OpenVDB REQUIRED)
 pkg_check_modules(LUA REQUIRED IMPORTED_TARGET lua5.4)
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+find_package(embree 3 REQUIRED)
 
 add_subdirectory(core)
 add_subdirectory(stamps)
+add_subdirectory(render)
 add_subdirectory(tools)
 
 if(MSTAMP_BUILD_TESTS)

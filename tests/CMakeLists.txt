@@ -28,11 +28,12 @@ add_executable(cli_tests
     cli/cli_test.cpp
     cli/input_cli_test.cpp
     cli/cluster_cli_test.cpp
+    cli/diff_cli_test.cpp
 )
 target_compile_definitions(cli_tests PRIVATE
     MSTAMP_BINARY="$<TARGET_FILE:mstamp>"
     MSTAMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(cli_tests PRIVATE mstamp_core mstamp_warnings GTest::gtest_main OpenVDB::openvdb)
+target_link_libraries(cli_tests PRIVATE mstamp_render mstamp_core mstamp_warnings GTest::gtest_main OpenVDB::openvdb)
 add_dependencies(cli_tests mstamp)
 gtest_discover_tests(cli_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
 
@@ -52,3 +53,13 @@ gtest_discover_tests(stamps_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} 
 # Mutation fuzzer for the glTF loader (not a test: run it by hand, ideally in a sanitizer build).
 add_executable(gltf_mutate fuzz/gltf_mutate.cpp)
 target_link_libraries(gltf_mutate PRIVATE mstamp_core mstamp_warnings)
+# Unit and physics tests of the renderer; links mstamp_render alone.
+add_executable(render_tests
+    render/bsdf_test.cpp
+    render/furnace_test.cpp
+    render/golden_test.cpp
+    render/errors_test.cpp
+    render/sampler_test.cpp
+target_compile_definitions(render_tests PRIVATE MSTAMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(render_tests PRIVATE mstamp_render mstamp_warnings GTest::gtest_main TBB::tbb)
+gtest_discover_tests(render_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)

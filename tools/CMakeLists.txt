@@ -3,8 +3,9 @@ add_executable(mstamp
     args.cpp
     cmd_cluster.cpp
     brush_models.cpp
+    cmd_diff.cpp
     cmd_info.cpp
     cmd_make_brushes.cpp
     cmd_pose.cpp
 )
-target_link_libraries(mstamp PRIVATE mstamp_stamps mstamp_core mstamp_warnings TBB::tbb)
+target_link_libraries(mstamp PRIVATE mstamp_render mstamp_stamps mstamp_core mstamp_warnings TBB::tbb)

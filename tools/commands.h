@@ -23,5 +23,7 @@ int run_pose(Args& args);
 extern const char* const kPoseHelp;
 int run_make_brushes(Args& args);
 extern const char* const kMakeBrushesHelp;
+int run_diff(Args& args);
+extern const char* const kDiffHelp;
 
 }  // namespace mstamp::tools

@@ -24,6 +24,8 @@ const std::vector<Command>& commands() {
          mstamp::tools::run_pose},
         {"make-brushes", "write the shipped glTF brushes (fish, butterfly, bird)", mstamp::tools::kMakeBrushesHelp, {},
          mstamp::tools::run_make_brushes},
+        {"diff", "compare two images (FLIP, RMSE, PSNR); exit 1 over --max", mstamp::tools::kDiffHelp, {},
+         mstamp::tools::run_diff},
     };
     return table;
 }
