@@ -53,6 +53,7 @@ gtest_discover_tests(stamps_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} 
 # Mutation fuzzer for the glTF loader (not a test: run it by hand, ideally in a sanitizer build).
 add_executable(gltf_mutate fuzz/gltf_mutate.cpp)
 target_link_libraries(gltf_mutate PRIVATE mstamp_core mstamp_warnings)
+
 # Unit and physics tests of the renderer; links mstamp_render alone.
 add_executable(render_tests
     render/bsdf_test.cpp
@@ -60,6 +61,7 @@ add_executable(render_tests
     render/golden_test.cpp
     render/errors_test.cpp
     render/sampler_test.cpp
+)
 target_compile_definitions(render_tests PRIVATE MSTAMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(render_tests PRIVATE mstamp_render mstamp_warnings GTest::gtest_main TBB::tbb)
 gtest_discover_tests(render_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)

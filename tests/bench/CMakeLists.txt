@@ -5,10 +5,12 @@ add_executable(core_bench
     selection_bench.cpp
 )
 target_link_libraries(core_bench PRIVATE mstamp_core mstamp_warnings benchmark::benchmark_main)
+
 # Brush posing and pose-cache speed: run build/tests/bench/brush_bench.
 add_executable(brush_bench brush_bench.cpp)
 target_compile_definitions(brush_bench PRIVATE MSTAMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(brush_bench PRIVATE mstamp_stamps mstamp_warnings benchmark::benchmark)
+
 # Renderer throughput vs Embree alone, and the plane-and-sphere reference scene.
 add_executable(render_bench render_bench.cpp)
 target_link_libraries(render_bench PRIVATE mstamp_render mstamp_warnings benchmark::benchmark TBB::tbb)
