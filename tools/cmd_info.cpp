@@ -184,13 +184,20 @@ int info_image(const std::string& path) {
             }
         print_range(image.channels[size_t(c)].c_str(), r);
         if (non_finite) std::printf("    %-16s %zu non-finite values\n", "", non_finite);
+    }
     if (!image.metadata.empty()) {
         std::printf("  metadata\n");
         for (const auto& [key, value] : image.metadata) std::printf("    %-24s %s\n", key.c_str(), value.c_str());
+    }
+    return 0;
+}
+
 bool has_image_extension(const std::string& path) {
     std::string ext = std::filesystem::path(path).extension().string();
     for (char& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
     return ext == ".exr" || ext == ".png" || ext == ".hdr" || ext == ".jpg" || ext == ".tif" || ext == ".tiff";
+}
+
 }  // namespace
 
 int run_info(Args& args) {
