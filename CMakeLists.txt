@@ -30,6 +30,7 @@ find_package(nlohmann_json 3 REQUIRED)
 pkg_check_modules(LUA REQUIRED IMPORTED_TARGET lua5.4)
 
 add_subdirectory(core)
+add_subdirectory(stamps)
 add_subdirectory(tools)
 
 if(MSTAMP_BUILD_TESTS)

@@ -1,0 +1,323 @@
+// The Lua sandbox: a capped allocator, a count hook for the instruction budget, safe
+// libraries behind read-only proxies, and errors carried back as file:line + message.
+#include "stamps/lua_sandbox.h"
+
+#include <cstdarg>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
+
+#include <lua.hpp>
+
+namespace mstamp::stamps {
+
+struct LuaSandbox::Impl {
+    size_t used = 0;
+    size_t limit = 0;
+    int64_t budget = 0;
+    lua_State* state = nullptr;
+    bool in_call = false;
+    bool memory_refused = false;
+    // Where the script was when an allocation was refused (no Lua message carries it).
+    char refused_source[LUA_IDSIZE] = {0};
+    int refused_line = 0;
+};
+
+namespace {
+
+LuaSandbox::Impl* impl_of(lua_State* L) { return *static_cast<LuaSandbox::Impl**>(lua_getextraspace(L)); }
+
+// Finds the innermost Lua function with a current line, from `level` outwards.
+bool innermost_lua_location(lua_State* L, int level, lua_Debug* ar) {
+    for (int l = level; l < 64 && lua_getstack(L, l, ar); ++l) {
+        if (lua_getinfo(L, "Sl", ar) && ar->currentline > 0) return true;
+    }
+    return false;
+}
+
+void* capped_alloc(void* ud, void* ptr, size_t osize, size_t nsize) {
+    auto* impl = static_cast<LuaSandbox::Impl*>(ud);
+    if (nsize == 0) {
+        if (ptr) impl->used -= osize;
+        std::free(ptr);
+        return nullptr;
+    }
+    const size_t old = ptr ? osize : 0;
+    if (nsize > old && impl->used + (nsize - old) > impl->limit) {
+        if (impl->in_call && impl->state) {
+            // Reading the call stack allocates nothing (lua_getinfo "Sl"), and Lua 5.4.4 keeps
+            // its stack valid while it asks for memory, so the location can be taken here.
+            lua_Debug ar;
+            if (innermost_lua_location(impl->state, 0, &ar)) {
+                std::snprintf(impl->refused_source, sizeof impl->refused_source, "%s", ar.short_src);
+                impl->refused_line = ar.currentline;
+            }
+        }
+        impl->memory_refused = true;
+        return nullptr;
+    }
+    void* p = std::realloc(ptr, nsize);
+    if (!p) return nullptr;
+    impl->used = impl->used - old + nsize;
+    return p;
+}
+
+void budget_hook(lua_State* L, lua_Debug* ar) {
+    const LuaSandbox::Impl* impl = impl_of(L);
+    // From now on fire at every instruction, so a script's own pcall cannot swallow the
+    // error and keep looping.
+    lua_sethook(L, budget_hook, LUA_MASKCOUNT, 1);
+    lua_getinfo(L, "Sl", ar);
+    if (ar->currentline > 0)
+        lua_pushfstring(L, "%s:%d: instruction budget of %I exceeded (an endless loop?)", ar->short_src,
+                        ar->currentline, lua_Integer(impl->budget));
+    else
+        lua_pushfstring(L, "instruction budget of %I exceeded (an endless loop?)", lua_Integer(impl->budget));
+    lua_error(L);
+}
+
+bool has_location(const char* msg) {
+    // "source:LINE: ..." as luaL_where writes it.
+    const char* colon = std::strchr(msg, ':');
+    while (colon) {
+        const char* p = colon + 1;
+        if (*p >= '0' && *p <= '9') {
+            while (*p >= '0' && *p <= '9') ++p;
+            if (*p == ':') return true;
+        }
+        colon = std::strchr(colon + 1, ':');
+        if (colon && colon - msg > LUA_IDSIZE + 2) return false;
+    }
+    return false;
+}
+
+// pcall message handler: turns any error value into "source:LINE: message".
+int message_handler(lua_State* L) {
+    const char* msg = lua_tostring(L, 1);
+    if (!msg) {
+        if (luaL_callmeta(L, 1, "__tostring") && lua_type(L, -1) == LUA_TSTRING)
+            msg = lua_tostring(L, -1);
+        else
+            msg = lua_pushfstring(L, "error object is a %s value", luaL_typename(L, 1));
+    }
+    lua_Debug ar;
+    if (!has_location(msg) && innermost_lua_location(L, 1, &ar))
+        lua_pushfstring(L, "%s:%d: %s", ar.short_src, ar.currentline, msg);
+    else
+        lua_pushstring(L, msg);
+    return 1;
+}
+
+int readonly_newindex(lua_State* L) {
+    return raise_script_error(L, "the %s library is read-only", lua_tostring(L, lua_upvalueindex(1)));
+}
+
+int proxy_pairs(lua_State* L) {
+    lua_pushcfunction(L, [](lua_State* S) -> int {
+        lua_settop(S, 2);
+        return lua_next(S, 1) ? 2 : (lua_pushnil(S), 1);
+    });
+    lua_pushvalue(L, lua_upvalueindex(1));
+    lua_pushnil(L);
+    return 3;
+}
+
+// Replaces the table on top of the stack with a read-only proxy of it named `name`.
+void make_readonly_proxy(lua_State* L, const char* name) {
+    const int real = lua_gettop(L);
+    lua_newtable(L);                 // proxy
+    lua_createtable(L, 0, 4);        // its metatable
+    lua_pushvalue(L, real);
+    lua_setfield(L, -2, "__index");
+    lua_pushstring(L, name);
+    lua_pushcclosure(L, readonly_newindex, 1);
+    lua_setfield(L, -2, "__newindex");
+    lua_pushvalue(L, real);
+    lua_pushcclosure(L, proxy_pairs, 1);
+    lua_setfield(L, -2, "__pairs");
+    lua_pushboolean(L, 0);
+    lua_setfield(L, -2, "__metatable");
+    lua_setmetatable(L, -2);
+    lua_replace(L, real);
+}
+
+const char* const kSafeBase[] = {"assert",  "error",  "getmetatable", "ipairs",   "next",
+                                 "pairs",   "pcall",  "rawequal",     "rawget",   "rawlen",
+                                 "rawset",  "select", "setmetatable", "tonumber", "tostring",
+                                 "type",    nullptr};
+
+}  // namespace
+
+Error to_error(const LuaFailure& failure, const std::string& context) {
+    return Error(failure.location, context.empty() ? failure.message : failure.message + " (" + context + ")");
+}
+
+int raise_script_error(lua_State* L, const char* format, ...) {
+    lua_Debug ar;
+    va_list args;
+    va_start(args, format);
+    if (innermost_lua_location(L, 1, &ar)) lua_pushfstring(L, "%s:%d: ", ar.short_src, ar.currentline);
+    else lua_pushliteral(L, "");
+    lua_pushvfstring(L, format, args);
+    va_end(args);
+    lua_concat(L, 2);
+    return lua_error(L);
+}
+
+LuaSandbox::LuaSandbox(SandboxLimits limits) : m_limits(limits), m_impl(std::make_unique<Impl>()) {
+    // The libraries themselves need some room; a cap below 1 MiB could not even open them.
+    m_impl->limit = std::max<size_t>(limits.memory_limit_bytes, size_t(1) << 20);
+    m_impl->budget = std::max<int64_t>(1, std::min<int64_t>(limits.instruction_budget, std::numeric_limits<int>::max()));
+    m_state = lua_newstate(capped_alloc, m_impl.get());
+    MSTAMP_CHECK(m_state != nullptr);
+    m_impl->state = m_state;
+    *static_cast<Impl**>(lua_getextraspace(m_state)) = m_impl.get();
+    lua_State* L = m_state;
+    lua_pushcfunction(L, message_handler);  // slot 1, for every call
+
+    // Open the libraries into a scratch global table, then copy the safe parts out.
+    luaL_requiref(L, LUA_GNAME, luaopen_base, 1);
+    luaL_requiref(L, LUA_MATHLIBNAME, luaopen_math, 1);
+    luaL_requiref(L, LUA_STRLIBNAME, luaopen_string, 1);
+    luaL_requiref(L, LUA_TABLIBNAME, luaopen_table, 1);
+    luaL_requiref(L, LUA_UTF8LIBNAME, luaopen_utf8, 1);
+    lua_settop(L, 2);  // base table at 2
+
+    lua_newtable(L);  // the library every environment reads (3)
+    for (const char* const* name = kSafeBase; *name; ++name) {
+        lua_getfield(L, 2, *name);
+        lua_setfield(L, 3, *name);
+    }
+    lua_getfield(L, 2, "_VERSION");
+    lua_setfield(L, 3, "_VERSION");
+
+    lua_getfield(L, 2, LUA_MATHLIBNAME);
+    lua_pushnil(L);
+    lua_setfield(L, -2, "random");
+    lua_pushnil(L);
+    lua_setfield(L, -2, "randomseed");
+    make_readonly_proxy(L, LUA_MATHLIBNAME);
+    lua_setfield(L, 3, LUA_MATHLIBNAME);
+
+    lua_getfield(L, 2, LUA_STRLIBNAME);
+    lua_pushnil(L);
+    lua_setfield(L, -2, "dump");
+    // Strings index the real string table through their metatable; hide that metatable.
+    lua_pushliteral(L, "");
+    lua_getmetatable(L, -1);
+    lua_pushboolean(L, 0);
+    lua_setfield(L, -2, "__metatable");
+    lua_pop(L, 2);
+    make_readonly_proxy(L, LUA_STRLIBNAME);
+    lua_setfield(L, 3, LUA_STRLIBNAME);
+
+    lua_getfield(L, 2, LUA_TABLIBNAME);
+    make_readonly_proxy(L, LUA_TABLIBNAME);
+    lua_setfield(L, 3, LUA_TABLIBNAME);
+    lua_getfield(L, 2, LUA_UTF8LIBNAME);
+    make_readonly_proxy(L, LUA_UTF8LIBNAME);
+    lua_setfield(L, 3, LUA_UTF8LIBNAME);
+
+    // The real globals are never reachable from scripts: empty them.
+    lua_pushnil(L);
+    while (lua_next(L, 2)) {
+        lua_pop(L, 1);
+        lua_pushvalue(L, -1);
+        lua_pushnil(L);
+        lua_rawset(L, 2);
+    }
+    lua_pushvalue(L, 3);
+    m_library_ref = luaL_ref(L, LUA_REGISTRYINDEX);
+    lua_createtable(L, 0, 1);
+    lua_pushvalue(L, 3);
+    lua_setfield(L, -2, "__index");
+    m_env_meta_ref = luaL_ref(L, LUA_REGISTRYINDEX);
+    // Unload the package machinery luaL_requiref registered.
+    lua_pushnil(L);
+    lua_setfield(L, LUA_REGISTRYINDEX, LUA_LOADED_TABLE);
+    lua_settop(L, 1);
+}
+
+LuaSandbox::~LuaSandbox() {
+    if (m_state) lua_close(m_state);
+}
+
+size_t LuaSandbox::memory_used() const { return m_impl->used; }
+
+void LuaSandbox::set_library_value(const char* name) {
+    lua_rawgeti(m_state, LUA_REGISTRYINDEX, m_library_ref);
+    lua_insert(m_state, -2);
+    lua_setfield(m_state, -2, name);
+    lua_pop(m_state, 1);
+}
+
+bool LuaSandbox::compile(const std::string& display_path, const std::string& source, LuaFailure* failure) {
+    m_display_path = display_path;
+    const size_t slash = display_path.find_last_of('/');
+    m_chunk_name = slash == std::string::npos ? display_path : display_path.substr(slash + 1);
+    const std::string chunk = "@" + m_chunk_name;
+    // Text only: a precompiled binary chunk could break the VM's invariants.
+    const int status = luaL_loadbufferx(m_state, source.data(), source.size(), chunk.c_str(), "t");
+    if (status == LUA_OK) return true;
+    if (failure) *failure = failure_from_message(lua_tostring(m_state, -1));
+    lua_pop(m_state, 1);
+    return false;
+}
+
+void LuaSandbox::push_environment() {
+    lua_createtable(m_state, 0, 8);
+    lua_rawgeti(m_state, LUA_REGISTRYINDEX, m_env_meta_ref);
+    lua_setmetatable(m_state, -2);
+}
+
+void LuaSandbox::set_chunk_environment(int chunk_index) {
+    const int index = lua_absindex(m_state, chunk_index);
+    if (!lua_setupvalue(m_state, index, 1)) lua_pop(m_state, 1);
+}
+
+bool LuaSandbox::call(int nargs, int nresults, LuaFailure* failure) {
+    lua_State* L = m_state;
+    lua_sethook(L, budget_hook, LUA_MASKCOUNT, int(m_impl->budget));  // also resets the count
+    m_impl->in_call = true;
+    m_impl->memory_refused = false;
+    m_impl->refused_line = 0;
+    const int status = lua_pcall(L, nargs, nresults, 1);
+    m_impl->in_call = false;
+    lua_sethook(L, nullptr, 0, 0);
+    if (status == LUA_OK) return true;
+    if (failure) {
+        if (status == LUA_ERRMEM) {
+            char msg[160];
+            std::snprintf(msg, sizeof msg, "memory limit of %zu MiB exceeded (unbounded allocation?)",
+                          m_impl->limit >> 20);
+            LuaFailure f{m_display_path, msg};
+            if (m_impl->refused_line > 0 && m_chunk_name == m_impl->refused_source)
+                f.location = m_display_path + ":" + std::to_string(m_impl->refused_line);
+            *failure = f;
+        } else {
+            *failure = failure_from_message(lua_tostring(L, -1));
+        }
+    }
+    lua_pop(L, 1);
+    lua_gc(L, LUA_GCCOLLECT);
+    return false;
+}
+
+LuaFailure LuaSandbox::failure_from_message(const char* message) const {
+    const std::string msg = message ? message : "unknown Lua error";
+    const std::string prefix = m_chunk_name + ":";
+    if (msg.compare(0, prefix.size(), prefix) == 0) {
+        size_t p = prefix.size();
+        while (p < msg.size() && msg[p] >= '0' && msg[p] <= '9') ++p;
+        if (p > prefix.size() && p < msg.size() && msg[p] == ':') {
+            const std::string line = msg.substr(prefix.size(), p - prefix.size());
+            size_t body = p + 1;
+            if (body < msg.size() && msg[body] == ' ') ++body;
+            return {m_display_path + ":" + line, msg.substr(body)};
+        }
+    }
+    return {m_display_path, msg};
+}
+
+}  // namespace mstamp::stamps

@@ -1,0 +1,240 @@
+// The motion-shader runtime: per cluster, run the chunk in a fresh environment, read
+// head/tail, call shade(cluster, stamp) for each frame in order and collect the stamp.
+#include "stamps/lua_shader.h"
+
+#include <cmath>
+
+#include <lua.hpp>
+
+#include "stamps/lua_cluster.h"
+#include "stamps/lua_math.h"
+#include "stamps/lua_stamp.h"
+
+namespace mstamp::stamps {
+
+struct ShaderRuntime::State {
+    explicit State(const ShaderLayer& layer) : sandbox(layer.limits), index(*layer.tracks) {}
+    LuaSandbox sandbox;
+    lua::TrackIndex index;
+    lua::StampSlot slot;
+    const BrushCatalog* brushes = nullptr;
+    double fps = 24.0;
+    int chunk_ref = LUA_NOREF;
+    int cluster_ref = LUA_NOREF;
+    int stamp_ref = LUA_NOREF;
+    int shade_line = 0;
+};
+
+namespace {
+
+using State = ShaderRuntime::State;
+
+State* state_of(lua_State* L) { return static_cast<State*>(lua_touserdata(L, lua_upvalueindex(1))); }
+
+const BrushInfo* brush_arg(lua_State* L, State* s, int index, const char* fn) {
+    if (lua_type(L, index) != LUA_TSTRING)
+        raise_script_error(L, "%s: brush name must be a string, got %s", fn, lua::type_name(L, index));
+    const char* name = lua_tostring(L, index);
+    const BrushInfo* b = s->brushes->find(name);
+    if (!b) {
+        luaL_Buffer buf;
+        luaL_buffinit(L, &buf);
+        const std::vector<std::string> names = s->brushes->names();
+        for (size_t i = 0; i < names.size(); ++i) {
+            if (i) luaL_addstring(&buf, ", ");
+            luaL_addstring(&buf, names[i].c_str());
+        }
+        luaL_pushresult(&buf);
+        raise_script_error(L, "%s: unknown brush '%s' (the layer has: %s)", fn, name, lua_tostring(L, -1));
+    }
+    return b;
+}
+
+const ClipInfo* clip_arg(lua_State* L, State* s, const char* fn) {
+    const BrushInfo* b = brush_arg(L, s, 1, fn);
+    if (lua_type(L, 2) != LUA_TSTRING)
+        raise_script_error(L, "%s: clip name must be a string, got %s", fn, lua::type_name(L, 2));
+    const char* name = lua_tostring(L, 2);
+    const ClipInfo* c = b->clip(name);
+    if (!c) {
+        luaL_Buffer buf;
+        luaL_buffinit(L, &buf);
+        for (size_t i = 0; i < b->clips.size(); ++i) {
+            if (i) luaL_addstring(&buf, ", ");
+            luaL_addstring(&buf, b->clips[i].name.c_str());
+        }
+        luaL_pushresult(&buf);
+        raise_script_error(L, "%s: unknown clip '%s' of brush '%s' (it has: %s)", fn, name, b->name.c_str(),
+                           lua_tostring(L, -1));
+    }
+    return c;
+}
+
+int l_brush_radius(lua_State* L) {
+    lua_pushnumber(L, brush_arg(L, state_of(L), 1, "brush_radius")->radius);
+    return 1;
+}
+int l_clip_seconds(lua_State* L) {
+    lua_pushnumber(L, clip_arg(L, state_of(L), "clip_seconds")->duration_seconds);
+    return 1;
+}
+int l_clip_frames(lua_State* L) {
+    State* s = state_of(L);
+    lua_pushinteger(L, clip_frame_count(*clip_arg(L, s, "clip_frames"), s->fps));
+    return 1;
+}
+
+glm::vec3 to_glm(const lua::Vec3& v) { return {float(v.x), float(v.y), float(v.z)}; }
+
+// Restores the stack to the error handler alone, however shade_cluster leaves.
+struct StackReset {
+    lua_State* L;
+    ~StackReset() { lua_settop(L, 1); }
+};
+
+}  // namespace
+
+ShaderRuntime::ShaderRuntime(const ShaderLayer& layer) : m_layer(layer), m_state(std::make_unique<State>(layer)) {
+    MSTAMP_CHECK(layer.tracks && layer.brushes);
+    State& s = *m_state;
+    s.brushes = layer.brushes;
+    s.fps = layer.tracks->fps;
+    s.slot.brushes = layer.brushes;
+    s.slot.fps = layer.tracks->fps;
+    LuaSandbox& sb = s.sandbox;
+    lua_State* L = sb.state();
+    lua::register_math(sb);
+    lua::register_cluster(sb);
+    lua::register_stamp(sb);
+    const std::pair<const char*, lua_CFunction> api[] = {
+        {"brush_radius", l_brush_radius}, {"clip_seconds", l_clip_seconds}, {"clip_frames", l_clip_frames}};
+    for (const auto& [name, fn] : api) {
+        lua_pushlightuserdata(L, &s);
+        lua_pushcclosure(L, fn, 1);
+        sb.set_library_value(name);
+    }
+    const std::string context = "layer " + layer.name;
+    LuaFailure failure;
+    if (!sb.compile(layer.shader.path, layer.shader.text, &failure)) throw to_error(failure, context);
+    s.chunk_ref = luaL_ref(L, LUA_REGISTRYINDEX);
+    // The stamp is made once and retargets its slot for every cluster.
+    lua::push_stamp(L, &s.slot);
+    s.stamp_ref = luaL_ref(L, LUA_REGISTRYINDEX);
+
+    // Run the chunk once now, so top-level errors and a missing shade() are reported at
+    // once and the same way for any thread count.
+    StackReset reset{L};
+    lua_rawgeti(L, LUA_REGISTRYINDEX, s.chunk_ref);
+    sb.push_environment();
+    lua_pushvalue(L, -1);
+    sb.set_chunk_environment(-3);
+    lua_pushvalue(L, -2);
+    if (!sb.call(0, 0, &failure)) throw to_error(failure, context);
+    lua_getfield(L, -1, "shade");
+    if (!lua_isfunction(L, -1))
+        throw Error(layer.shader.path, "the shader defines no function shade(cluster, stamp) (" + context + ")");
+    lua_Debug ar;
+    lua_getinfo(L, ">S", &ar);
+    s.shade_line = ar.linedefined;
+}
+
+ShaderRuntime::~ShaderRuntime() = default;
+
+void ShaderRuntime::shade_cluster(size_t cluster_index, int stamp_id, std::vector<std::pair<int, StampInstance>>* out) {
+    State& s = *m_state;
+    LuaSandbox& sb = s.sandbox;
+    lua_State* L = sb.state();
+    const core::Tracks& tracks = *m_layer.tracks;
+    const core::ClusterTrack& track = tracks.clusters[cluster_index];
+    MSTAMP_CHECK(!track.samples.empty() && int(track.samples.size()) == track.death - track.birth + 1);
+    StackReset reset{L};
+    LuaFailure failure;
+    auto fail = [&](const std::string& where_frame) -> Error {
+        return to_error(failure, "layer " + m_layer.name + ", cluster " + std::to_string(track.id) + where_frame);
+    };
+
+    // [1] handler, [2] environment, [3] shade, [4] cluster view, [5] stamp.
+    lua_rawgeti(L, LUA_REGISTRYINDEX, s.chunk_ref);
+    sb.push_environment();
+    lua_pushvalue(L, -1);
+    sb.set_chunk_environment(2);
+    lua_pushvalue(L, 2);
+    lua_remove(L, 2);
+    if (!sb.call(0, 0, &failure)) throw fail("");
+    lua_getfield(L, 2, "shade");
+    if (!lua_isfunction(L, 3))
+        throw Error(m_layer.shader.path, "shade is not a function (layer " + m_layer.name + ")");
+    lua::push_cluster(L, s.index, track, track.birth);
+    lua_rawgeti(L, LUA_REGISTRYINDEX, s.stamp_ref);
+
+    // head and tail: nil, a number of frames, or a function of the cluster giving one.
+    int extent[2] = {0, 0};
+    const char* names[2] = {"head", "tail"};
+    for (int i = 0; i < 2; ++i) {
+        lua_getfield(L, 2, names[i]);
+        if (lua_isfunction(L, -1)) {
+            lua::retarget_cluster(L, 4, track, i == 0 ? track.birth : track.death);
+            lua_pushvalue(L, 4);
+            if (!sb.call(1, 1, &failure)) throw fail("");
+        }
+        if (!lua_isnil(L, -1)) {
+            int ok = 0;
+            const double v = lua_type(L, -1) == LUA_TNUMBER ? lua_tonumberx(L, -1, &ok) : 0.0;
+            if (!ok || !std::isfinite(v) || v < 0.0 || v > 1e7)
+                throw Error(m_layer.shader.path, std::string(names[i]) + " must be a number of frames >= 0 (or a function of "
+                            "the cluster returning one), got " + (ok ? std::to_string(v) : lua::type_name(L, -1)) +
+                            " (layer " + m_layer.name + ", cluster " + std::to_string(track.id) + ")");
+            extent[i] = int(std::ceil(v));
+        }
+        lua_pop(L, 1);
+    }
+
+    int first = track.birth - extent[0], last = track.death + extent[1];
+    if (tracks.last_frame >= tracks.first_frame) {
+        first = std::max(first, tracks.first_frame);
+        last = std::min(last, tracks.last_frame);
+    }
+    lua::begin_stamp(L, &s.slot, track);
+    std::vector<std::pair<std::string, double>> params;
+    std::string message;
+    for (int frame = first; frame <= last; ++frame) {
+        lua::begin_frame(L, &s.slot, frame);
+        lua::retarget_cluster(L, 4, track, frame);
+        lua_pushvalue(L, 3);
+        lua_pushvalue(L, 4);
+        lua_pushvalue(L, 5);
+        ++m_calls;
+        if (!sb.call(2, 0, &failure)) throw fail(", frame " + std::to_string(frame));
+        const lua::StampDraft& d = s.slot.draft;
+        if (d.visible) {
+            if (!d.brush) {
+                failure = {m_layer.shader.path + ":" + std::to_string(s.shade_line),
+                           "shade() left stamp.brush unset (set stamp.visible = false to skip a frame)"};
+                throw fail(", frame " + std::to_string(frame));
+            }
+            if (!lua::collect_params(L, &s.slot, &params, &message)) {
+                failure = {m_layer.shader.path + ":" + std::to_string(s.shade_line), message};
+                throw fail(", frame " + std::to_string(frame));
+            }
+            StampInstance inst;
+            inst.id = stamp_id;
+            inst.cluster = track.id;
+            inst.layer = m_layer.name;
+            inst.brush = d.brush->name;
+            if (d.clip) inst.clip = d.clip->name;
+            inst.clip_time = d.clip_time;
+            inst.position = to_glm(d.position);
+            inst.orientation = glm::quat(float(d.orientation.w), float(d.orientation.x), float(d.orientation.y),
+                                         float(d.orientation.z));
+            inst.scale = to_glm(d.scale);
+            inst.opacity = float(d.opacity);
+            inst.params = params;
+            inst.tint = to_glm(d.tint);
+            out->emplace_back(frame, std::move(inst));
+        }
+        lua::end_frame(&s.slot);
+    }
+    lua::end_stamp(L, &s.slot);
+}
+
+}  // namespace mstamp::stamps

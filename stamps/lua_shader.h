@@ -1,0 +1,61 @@
+// One motion shader compiled into one sandboxed Lua state: evaluates a cluster's frames in
+// order and turns the stamp it writes into stamp instances.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/tracks.h"
+#include "stamps/brush_catalog.h"
+#include "stamps/lua_sandbox.h"
+#include "stamps/stamp.h"
+
+namespace mstamp::stamps {
+
+/// A motion shader's text and the path messages name it by.
+struct ShaderSource {
+    std::string path;
+    std::string text;
+};
+
+/// What one layer's shader runs against. Every pointer must outlive the runtimes using it.
+struct ShaderLayer {
+    std::string name;                      ///< layer name, in stamps and in messages
+    ShaderSource shader;
+    const core::Tracks* tracks = nullptr;
+    const BrushCatalog* brushes = nullptr;
+    SandboxLimits limits;
+};
+
+/// A layer's shader in one Lua state (one per worker thread). Not thread-safe; each cluster's
+/// evaluation is a pure function of the shader, the tracks and the brushes: the chunk runs
+/// afresh in a new global environment for every cluster, so nothing leaks between clusters.
+class ShaderRuntime {
+public:
+    /// Compiles the shader; throws mstamp::Error "file.lua:LINE: message (layer L)" on a
+    /// syntax error.
+    explicit ShaderRuntime(const ShaderLayer& layer);
+    ~ShaderRuntime();
+    ShaderRuntime(const ShaderRuntime&) = delete;
+    ShaderRuntime& operator=(const ShaderRuntime&) = delete;
+
+    /// Evaluates cluster `cluster_index` of the tracks from `head` frames before its birth to
+    /// `tail` frames after its death (within the tracks' frame range), appending (frame,
+    /// instance) pairs in frame order, stamp id `stamp_id`. Throws mstamp::Error
+    /// "file.lua:LINE: message (layer L, cluster C, frame F)" on any shader error.
+    void shade_cluster(size_t cluster_index, int stamp_id, std::vector<std::pair<int, StampInstance>>* out);
+
+    /// Shader calls made so far (one per cluster per evaluated frame).
+    size_t call_count() const { return m_calls; }
+
+    struct State;  ///< the Lua state and its bookkeeping (defined with the Lua code)
+
+private:
+    const ShaderLayer& m_layer;
+    std::unique_ptr<State> m_state;
+    size_t m_calls = 0;
+};
+
+}  // namespace mstamp::stamps

@@ -1,0 +1,144 @@
+// Every bad shader stops the run with "file.lua:LINE: what (layer L, cluster C, frame F)".
+#include <gtest/gtest.h>
+
+#include "stamps/stamp_engine.h"
+#include "tests/stamps/stamps_test_util.h"
+#include "tests/test_util.h"
+
+namespace mstamp {
+namespace {
+
+// Five clusters, ids 0..4, alive over frames 1..10.
+core::Tracks five_clusters() {
+    core::Tracks tracks = test::make_tracks(1, 10);
+    for (int c = 0; c < 5; ++c)
+        tracks.clusters.push_back(test::make_track(
+            c, 1, 10, 0.1f, [=](int f) { return glm::vec3(float(c), float(f), 0); },
+            [](int) { return glm::vec3(0, 24, 0); }));
+    return tracks;
+}
+
+void run_bad(const std::string& text, std::initializer_list<std::string> fragments,
+             stamps::SandboxLimits limits = {}) {
+    const stamps::InMemoryBrushCatalog brushes = test::test_brushes();
+    const core::Tracks tracks = five_clusters();
+    const stamps::ShaderLayer layer{"fish", {"shaders/bad.lua", text}, &tracks, &brushes, limits};
+    test::expect_error([&] { stamps::evaluate_stamps({layer}); }, fragments);
+}
+
+// Line 1 of every shader; failures come on cluster 3, frame 7 unless said otherwise.
+const std::string kHead =
+    "function shade(cluster, stamp)\n"
+    "  stamp.brush = 'fish'\n"
+    "  if cluster.id ~= 3 or cluster.frame ~= 7 then return end\n";
+
+TEST(ShaderErrors, SyntaxError) {
+    run_bad("function shade(cluster, stamp)\n  stamp.brush = \nend end\n",
+            {"shaders/bad.lua:3:", "near 'end'", "(layer fish)"});
+}
+
+TEST(ShaderErrors, RuntimeError) {
+    run_bad(kHead + "  local x = nil\n  return x.y\nend\n",
+            {"shaders/bad.lua:5: attempt to index a nil value (local 'x') (layer fish, cluster 3, frame 7)"});
+}
+
+TEST(ShaderErrors, ErrorWithoutPositionGetsTheLine) {
+    run_bad(kHead + "  error({})\nend\n",
+            {"shaders/bad.lua:4: error object is a table value (layer fish, cluster 3, frame 7)"});
+}
+
+TEST(ShaderErrors, FirstFailingClusterIsReportedWhateverTheThreads) {
+    run_bad("function shade(cluster, stamp)\n  stamp.brush = 'fish'\n"
+            "  if cluster.id >= 2 and cluster.frame == 4 then error('late') end\nend\n",
+            {"shaders/bad.lua:3: late (layer fish, cluster 2, frame 4)"});
+}
+
+TEST(ShaderErrors, UnknownBrush) {
+    run_bad(kHead + "  stamp.brush = 'whale'\nend\n",
+            {"shaders/bad.lua:4: unknown brush 'whale' (the layer has: bird, butterfly, fish, spring)",
+             "(layer fish, cluster 3, frame 7)"});
+    run_bad("local r = brush_radius('whale')\nfunction shade(c, s) end\n",
+            {"shaders/bad.lua:1: brush_radius: unknown brush 'whale'", "(layer fish)"});
+}
+
+TEST(ShaderErrors, UnknownClip) {
+    run_bad(kHead + "  stamp:play('dance', {loop = true})\nend\n",
+            {"shaders/bad.lua:4: unknown clip 'dance' of brush 'fish' (it has: swim)",
+             "(layer fish, cluster 3, frame 7)"});
+    run_bad("tail = clip_frames('fish', 'dance')\nfunction shade(c, s) end\n",
+            {"shaders/bad.lua:1: clip_frames: unknown clip 'dance'", "(layer fish)"});
+}
+
+TEST(ShaderErrors, WrongFieldType) {
+    run_bad(kHead + "  stamp.scale = 'big'\nend\n",
+            {"shaders/bad.lua:4: stamp.scale must be a number or a vec3, got string (layer fish, cluster 3, frame 7)"});
+    run_bad(kHead + "  stamp.position = 3\nend\n", {"bad.lua:4: stamp.position must be a vec3, got number"});
+    run_bad(kHead + "  stamp.visible = 1\nend\n", {"bad.lua:4: stamp.visible must be a boolean, got number"});
+    run_bad(kHead + "  stamp.opacity = 0/0\nend\n", {"bad.lua:4: stamp.opacity is not finite"});
+    run_bad(kHead + "  stamp.colour = vec3(1)\nend\n", {"bad.lua:4: stamp has no field 'colour'"});
+    run_bad(kHead + "  stamp:play('swim', {loop = 'yes'})\nend\n", {"bad.lua:4: stamp:play: option loop must be a boolean"});
+    run_bad(kHead + "  local v = vec3(1, 2, 3) + 'x'\nend\n", {"bad.lua:4: vec3 +: argument 2 must be a vec3, got string"});
+    run_bad(kHead + "  local r = cluster.radios\nend\n", {"bad.lua:4: cluster has no field 'radios'"});
+}
+
+TEST(ShaderErrors, BrushLeftUnset) {
+    run_bad("function shade(cluster, stamp)\n  stamp.opacity = 1\nend\n",
+            {"shaders/bad.lua:1: shade() left stamp.brush unset", "(layer fish, cluster 0, frame 1)"});
+}
+
+TEST(ShaderErrors, InfiniteLoopHitsTheBudget) {
+    run_bad(kHead + "  local n = 0\n  while true do\n    n = n + 1\n  end\nend\n",
+            {"shaders/bad.lua:", "instruction budget of 100000 exceeded", "(layer fish, cluster 3, frame 7)"},
+            {100000, size_t(64) << 20});
+}
+
+TEST(ShaderErrors, PcallCannotSwallowTheBudget) {
+    run_bad(kHead + "  while true do pcall(function() while true do end end) end\nend\n",
+            {"shaders/bad.lua:4: instruction budget of 100000 exceeded", "(layer fish, cluster 3, frame 7)"},
+            {100000, size_t(64) << 20});
+}
+
+TEST(ShaderErrors, UnboundedAllocationHitsTheMemoryCap) {
+    run_bad(kHead + "  local t = {}\n  for i = 1, 1e9 do\n    t[i] = {i, i, i}\n  end\nend\n",
+            {"shaders/bad.lua:", "memory limit of 8 MiB exceeded", "(layer fish, cluster 3, frame 7)"},
+            {int64_t(1) << 40, size_t(8) << 20});
+    run_bad(kHead + "  local s = 'x'\n  while true do s = s .. s end\nend\n",
+            {"shaders/bad.lua:5: memory limit of 8 MiB exceeded", "(layer fish, cluster 3, frame 7)"},
+            {int64_t(1) << 40, size_t(8) << 20});
+}
+
+TEST(ShaderErrors, NoWayOut) {
+    run_bad(kHead + "  os.execute('touch /tmp/mstamp_pwned')\nend\n",
+            {"shaders/bad.lua:4: attempt to index a nil value (global 'os') (layer fish, cluster 3, frame 7)"});
+    for (const char* call : {"io.open('/etc/passwd')", "require('os')", "load('return 1')", "dofile('/etc/passwd')",
+                             "debug.getinfo(1)", "package.loadlib('x', 'y')", "collectgarbage()", "loadstring('x')",
+                             "string.dump(shade)", "coroutine.create(shade)", "math.random()"})
+        run_bad(kHead + "  " + call + "\nend\n", {"shaders/bad.lua:4: attempt to", "(layer fish, cluster 3, frame 7)"});
+    run_bad(kHead + "  math.floor = nil\nend\n", {"shaders/bad.lua:4: the math library is read-only"});
+    run_bad(kHead + "  getmetatable('').__index.upper = nil\nend\n", {"shaders/bad.lua:4: attempt to index a boolean value"});
+}
+
+TEST(ShaderErrors, MissingShadeAndBadTail) {
+    run_bad("local x = 1\n", {"shaders/bad.lua: the shader defines no function shade(cluster, stamp) (layer fish)"});
+    run_bad("tail = 'long'\nfunction shade(c, s) s.brush = 'fish' end\n",
+            {"shaders/bad.lua: tail must be a number of frames >= 0", "got string", "(layer fish, cluster 0)"});
+    run_bad("head = function(c) return c.nope end\nfunction shade(c, s) s.brush = 'fish' end\n",
+            {"shaders/bad.lua:1: cluster has no field 'nope' (layer fish, cluster 0)"});
+}
+
+TEST(ShaderRuntime, GlobalsDoNotLeakBetweenClusters) {
+    // Each cluster runs the chunk in a fresh environment: the counter starts over.
+    const stamps::InMemoryBrushCatalog brushes = test::test_brushes();
+    const core::Tracks tracks = five_clusters();
+    const std::string text =
+        "count = 0\nlocal calls = 0\n"
+        "function shade(cluster, stamp)\n  count = count + 1\n  calls = calls + 1\n"
+        "  stamp.brush = 'fish'\n  stamp.opacity = count + calls * 100\nend\n";
+    const stamps::StampSet set =
+        stamps::evaluate_stamps({stamps::ShaderLayer{"fish", {"g.lua", text}, &tracks, &brushes, {}}});
+    for (const stamps::StampFrame& f : set.frames)
+        for (const stamps::StampInstance& s : f.stamps) EXPECT_EQ(s.opacity, float(f.frame * 101)) << s.cluster;
+}
+
+}  // namespace
+}  // namespace mstamp

@@ -1,0 +1,219 @@
+// The shipped motion shaders on hand-made tracks: clips, clip times, transforms, headings,
+// split alignment, and identical results for any thread count.
+#include <cmath>
+
+#include <gtest/gtest.h>
+#include <glm/gtx/quaternion.hpp>
+#include <tbb/global_control.h>
+
+#include "stamps/stamp_engine.h"
+#include "stamps/stamps_io.h"
+#include "tests/stamps/stamps_test_util.h"
+
+namespace mstamp {
+namespace {
+
+using stamps::StampInstance;
+using stamps::StampSet;
+
+StampSet run(const stamps::ShaderSource& shader, const core::Tracks& tracks,
+             const stamps::BrushCatalog& brushes, const std::string& layer = "test") {
+    return stamps::evaluate_stamps({stamps::ShaderLayer{layer, shader, &tracks, &brushes, {}}});
+}
+
+const StampInstance* find(const StampSet& set, int frame, int cluster) {
+    for (const stamps::StampFrame& f : set.frames)
+        if (f.frame == frame)
+            for (const StampInstance& s : f.stamps)
+                if (s.cluster == cluster) return &s;
+    return nullptr;
+}
+
+glm::vec3 forward_of(const StampInstance& s) { return glm::rotate(s.orientation, glm::vec3(0, 0, 1)); }
+glm::vec3 up_of(const StampInstance& s) { return glm::rotate(s.orientation, glm::vec3(0, 1, 0)); }
+
+void expect_near(glm::vec3 a, glm::vec3 b, float tol) {
+    EXPECT_NEAR(a.x, b.x, tol);
+    EXPECT_NEAR(a.y, b.y, tol);
+    EXPECT_NEAR(a.z, b.z, tol);
+}
+
+TEST(ButterflyShader, SpawnsIdlesThenHoldsAndTakesOff) {
+    const stamps::InMemoryBrushCatalog brushes = test::test_brushes();
+    core::Tracks tracks = test::make_tracks(1, 100);
+    const glm::vec3 normal = glm::normalize(glm::vec3(0, 1, 1));
+    tracks.clusters.push_back(test::make_track(
+        7, 10, 60, 0.1f, [](int f) { return glm::vec3(0.01f * float(f), 1.0f, 0.0f); },
+        [](int) { return glm::vec3(0.24f, 0, 0); }, normal));
+    const StampSet set = run(test::shipped_shader("butterfly.lua"), tracks, brushes);
+
+    // spawn lasts 0.5 s = 12 frames at 24 fps; takeoff 0.75 s = 18 frames (the tail).
+    EXPECT_EQ(find(set, 9, 7), nullptr);  // no head: nothing before birth
+    const StampInstance* birth = find(set, 10, 7);
+    ASSERT_NE(birth, nullptr);
+    EXPECT_EQ(birth->brush, "butterfly");
+    EXPECT_EQ(birth->clip, "spawn");
+    EXPECT_DOUBLE_EQ(birth->clip_time, 0.0);
+    EXPECT_NEAR(find(set, 15, 7)->clip_time, 5.0 / 24.0, 1e-12);
+    EXPECT_EQ(find(set, 21, 7)->clip, "spawn");
+    EXPECT_EQ(find(set, 22, 7)->clip, "idle");
+    EXPECT_NEAR(find(set, 22, 7)->clip_time, 0.0, 1e-12);
+
+    const StampInstance* mid = find(set, 40, 7);  // 18 frames into idle (1 s loop)
+    ASSERT_NE(mid, nullptr);
+    EXPECT_EQ(mid->clip, "idle");
+    EXPECT_NEAR(mid->clip_time, 18.0 / 24.0, 1e-12);
+    EXPECT_NEAR(find(set, 50, 7)->clip_time, 4.0 / 24.0, 1e-12);  // wrapped: 28 frames → 4
+    expect_near(mid->position, glm::vec3(0.40f, 1.0f, 0.0f), 1e-6f);
+    expect_near(mid->scale, glm::vec3(0.2f), 1e-6f);  // radius 0.1 / brush radius 0.5
+    expect_near(up_of(*mid), normal, 1e-5f);          // sits on the surface
+
+    const StampInstance* death = find(set, 60, 7);
+    ASSERT_NE(death, nullptr);
+    EXPECT_EQ(death->clip, "idle");
+    for (int f = 61; f <= 78; ++f) {
+        const StampInstance* s = find(set, f, 7);
+        ASSERT_NE(s, nullptr) << "frame " << f;
+        EXPECT_EQ(s->clip, "takeoff");
+        EXPECT_NEAR(s->clip_time, double(f - 61) / 24.0, 1e-12) << "frame " << f;
+        EXPECT_EQ(s->position, death->position) << "frame " << f;
+        EXPECT_EQ(s->orientation, death->orientation) << "frame " << f;
+        EXPECT_EQ(s->scale, death->scale) << "frame " << f;
+    }
+    EXPECT_EQ(find(set, 79, 7), nullptr);  // the tail ends with the clip
+    EXPECT_EQ(set.frames.front().frame, 1);
+    EXPECT_EQ(set.frames.back().frame, 100);
+}
+
+TEST(FishShader, HeadingFollowsVelocityWithLimitedTurnRate) {
+    const stamps::InMemoryBrushCatalog brushes = test::test_brushes();
+    core::Tracks tracks = test::make_tracks(1, 80);
+    // Swims along +X until frame 20, then along +Z.
+    auto velocity = [](int f) { return f < 20 ? glm::vec3(1, 0, 0) : glm::vec3(0, 0, 1); };
+    tracks.clusters.push_back(test::make_track(
+        0, 1, 80, 0.05f, [](int f) { return glm::vec3(float(f) / 24.0f, 0, 0); }, velocity));
+    const StampSet set = run(test::shipped_shader("fish.lua"), tracks, brushes);
+
+    for (int f = 1; f < 20; ++f) expect_near(forward_of(*find(set, f, 0)), glm::vec3(1, 0, 0), 1e-5f);
+    // fish.lua turns at most 3 rad/s: 0.125 rad per frame, so a quarter turn takes 13 frames.
+    const float step = 3.0f / 24.0f;
+    for (int f = 20; f <= 80; ++f) {
+        const glm::vec3 a = forward_of(*find(set, f - 1, 0)), b = forward_of(*find(set, f, 0));
+        EXPECT_LE(std::acos(std::min(1.0f, glm::dot(a, b))), step + 1e-3f) << "frame " << f;
+        EXPECT_NEAR(up_of(*find(set, f, 0)).y, 1.0f, 1e-5f);  // stays level
+    }
+    EXPECT_GT(glm::dot(forward_of(*find(set, 26, 0)), glm::vec3(0, 0, 1)), 0.5f);
+    expect_near(forward_of(*find(set, 33, 0)), glm::vec3(0, 0, 1), 1e-5f);
+    expect_near(find(set, 40, 0)->scale, glm::vec3(0.2f), 1e-6f);  // 0.05 / 0.25
+    EXPECT_EQ(find(set, 40, 0)->clip, "swim");
+}
+
+TEST(FishShader, SplitChildStartsAlignedWithParent) {
+    const stamps::InMemoryBrushCatalog brushes = test::test_brushes();
+    core::Tracks tracks = test::make_tracks(1, 60);
+    tracks.clusters.push_back(test::make_track(
+        0, 1, 60, 0.05f, [](int f) { return glm::vec3(0, 0, float(f) / 24.0f); },
+        [](int) { return glm::vec3(0, 0, 1); }));
+    core::ClusterTrack child = test::make_track(
+        1, 20, 60, 0.05f, [](int f) { return glm::vec3(float(f - 20) / 24.0f, 0, 20.0f / 24.0f); },
+        [](int) { return glm::vec3(1, 0, 0); });
+    child.split_from = 0;
+    tracks.clusters.push_back(child);
+    const StampSet set = run(test::shipped_shader("fish.lua"), tracks, brushes);
+
+    // For its first 6 frames the child swims along its parent's heading (+Z), not its own.
+    for (int f = 20; f < 26; ++f) {
+        expect_near(forward_of(*find(set, f, 1)), forward_of(*find(set, f, 0)), 1e-5f);
+        expect_near(forward_of(*find(set, f, 1)), glm::vec3(0, 0, 1), 1e-5f);
+    }
+    // Then it turns towards its own velocity at the limited rate.
+    EXPECT_LT(forward_of(*find(set, 26, 1)).x, 0.2f);
+    expect_near(forward_of(*find(set, 45, 1)), glm::vec3(1, 0, 0), 1e-5f);
+}
+
+TEST(BirdShader, FlapsWhileRisingGlidesWhileFalling) {
+    const stamps::InMemoryBrushCatalog brushes = test::test_brushes();
+    core::Tracks tracks = test::make_tracks(1, 40);
+    tracks.clusters.push_back(test::make_track(
+        0, 1, 40, 0.1f, [](int f) { return glm::vec3(float(f), 0, 0); },
+        [](int f) { return f <= 20 ? glm::vec3(1, 0.5f, 0) : glm::vec3(1, -0.5f, 0); }));
+    const StampSet set = run(test::shipped_shader("bird.lua"), tracks, brushes);
+    EXPECT_EQ(find(set, 5, 0)->clip, "flap");
+    EXPECT_EQ(find(set, 30, 0)->clip, "glide");
+    EXPECT_NEAR(find(set, 30, 0)->clip_time, 29.0 / 24.0, 1e-9);  // glide loops from birth, 2 s
+    expect_near(forward_of(*find(set, 30, 0)), glm::normalize(glm::vec3(1, -0.5f, 0)), 1e-5f);
+}
+
+TEST(SpringShader, StretchBendTwistFromClusterMotion) {
+    const stamps::InMemoryBrushCatalog brushes = test::test_brushes();
+    core::Tracks tracks = test::make_tracks(1, 30);
+    core::ClusterTrack t = test::make_track(
+        0, 1, 30, 0.2f, [](int) { return glm::vec3(0); }, [](int) { return glm::vec3(0, 0.1f, 0); });
+    for (core::ClusterSample& s : t.samples) s.trajectory_curvature = 2.0f;
+    tracks.clusters.push_back(t);
+    const StampSet set = run(test::shipped_shader("spring.lua"), tracks, brushes);
+    const StampInstance* s = find(set, 13, 0);
+    ASSERT_NE(s, nullptr);
+    ASSERT_EQ(s->params.size(), 3u);
+    EXPECT_EQ(s->params[0].first, "bend");
+    EXPECT_NEAR(s->params[0].second, 2.0 * 0.2, 1e-6);            // curvature × radius
+    EXPECT_EQ(s->params[1].first, "stretch");
+    EXPECT_NEAR(s->params[1].second, 1.0 + 0.1 / 0.2 * 0.5, 1e-6);  // speed / radius × 0.5
+    EXPECT_EQ(s->params[2].first, "twist");
+    EXPECT_NEAR(s->params[2].second, 12.0 / 24.0 * 1.5, 1e-9);     // age in seconds × 1.5
+    expect_near(up_of(*s), glm::vec3(0, 1, 0), 1e-5f);             // axis along the motion
+    EXPECT_LT(find(set, 5, 0)->params[2].second, s->params[2].second);
+}
+
+core::Tracks many_tracks(int clusters, int frames) {
+    core::Tracks tracks = test::make_tracks(1, frames);
+    for (int c = 0; c < clusters; ++c) {
+        const int birth = 1 + (c * 7) % (frames / 2), death = std::min(frames, birth + 10 + (c * 13) % frames);
+        const float phase = float(c) * 0.37f;
+        core::ClusterTrack t = test::make_track(
+            c, birth, death, 0.05f + 0.001f * float(c % 10),
+            [=](int f) { return glm::vec3(std::cos(phase + 0.1f * float(f)), 0.01f * float(f), std::sin(phase + 0.1f * float(f))); },
+            [=](int f) { return glm::vec3(-std::sin(phase + 0.1f * float(f)), 0.01f, std::cos(phase + 0.1f * float(f))) * 2.4f; });
+        if (c > 0 && c % 5 == 0) t.split_from = c - 1;
+        if (c % 7 == 0 && c + 1 < clusters) t.merge_into = c + 1;
+        tracks.clusters.push_back(t);
+    }
+    return tracks;
+}
+
+TEST(StampEngine, IdenticalResultsForOneAndTwoThreads) {
+    const stamps::InMemoryBrushCatalog brushes = test::test_brushes();
+    const core::Tracks tracks = many_tracks(300, 60);
+    for (const char* shader : {"fish.lua", "butterfly.lua", "bird.lua", "spring.lua"}) {
+        std::string bytes[2];
+        StampSet sets[2];
+        for (int threads = 1; threads <= 2; ++threads) {
+            tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
+            sets[threads - 1] = run(test::shipped_shader(shader), tracks, brushes);
+            bytes[threads - 1] = stamps::encode_stamps(sets[threads - 1]);
+        }
+        EXPECT_GT(sets[0].instance_count(), 3000u) << shader;
+        EXPECT_TRUE(sets[0] == sets[1]) << shader;
+        EXPECT_EQ(bytes[0], bytes[1]) << shader;
+    }
+}
+
+TEST(StampEngine, LayersGetDistinctStampIdsInOrder) {
+    const stamps::InMemoryBrushCatalog brushes = test::test_brushes();
+    const core::Tracks a = many_tracks(4, 30), b = many_tracks(3, 30);
+    const StampSet set = stamps::evaluate_stamps(
+        {stamps::ShaderLayer{"fish", test::shipped_shader("fish.lua"), &a, &brushes, {}},
+         stamps::ShaderLayer{"birds", test::shipped_shader("bird.lua"), &b, &brushes, {}}});
+    for (const stamps::StampFrame& f : set.frames) {
+        int last = -1;
+        for (const StampInstance& s : f.stamps) {
+            EXPECT_GT(s.id, last);  // layer, then cluster order
+            last = s.id;
+            EXPECT_EQ(s.id, s.layer == "fish" ? s.cluster : 4 + s.cluster);
+            EXPECT_EQ(s.brush, s.layer == "fish" ? "fish" : "bird");
+        }
+    }
+}
+
+}  // namespace
+}  // namespace mstamp
