@@ -237,6 +237,9 @@ LuaSandbox::LuaSandbox(SandboxLimits limits) : m_limits(limits), m_impl(std::mak
     lua_pushnil(L);
     lua_setfield(L, LUA_REGISTRYINDEX, LUA_LOADED_TABLE);
     lua_settop(L, 1);
+    // Shaders make many short-lived values (vec3s, option tables): the generational
+    // collector handles those with less work than the incremental one.
+    lua_gc(L, LUA_GCGEN, 0, 0);
 }
 
 LuaSandbox::~LuaSandbox() {
@@ -284,7 +287,6 @@ bool LuaSandbox::call(int nargs, int nresults, LuaFailure* failure) {
     m_impl->refused_line = 0;
     const int status = lua_pcall(L, nargs, nresults, 1);
     m_impl->in_call = false;
-    lua_sethook(L, nullptr, 0, 0);
     if (status == LUA_OK) return true;
     if (failure) {
         if (status == LUA_ERRMEM) {

@@ -140,7 +140,9 @@ ShaderRuntime::ShaderRuntime(const ShaderLayer& layer) : m_layer(layer), m_state
 
 ShaderRuntime::~ShaderRuntime() = default;
 
-void ShaderRuntime::shade_cluster(size_t cluster_index, int stamp_id, std::vector<std::pair<int, StampInstance>>* out) {
+void ShaderRuntime::shade_cluster(size_t cluster_index, int stamp_id, const LayerNames& names, ClusterStamps* out) {
+    out->stamps.clear();
+    out->params.clear();
     State& s = *m_state;
     LuaSandbox& sb = s.sandbox;
     lua_State* L = sb.state();
@@ -169,9 +171,9 @@ void ShaderRuntime::shade_cluster(size_t cluster_index, int stamp_id, std::vecto
 
     // head and tail: nil, a number of frames, or a function of the cluster giving one.
     int extent[2] = {0, 0};
-    const char* names[2] = {"head", "tail"};
+    const char* settings[2] = {"head", "tail"};
     for (int i = 0; i < 2; ++i) {
-        lua_getfield(L, 2, names[i]);
+        lua_getfield(L, 2, settings[i]);
         if (lua_isfunction(L, -1)) {
             lua::retarget_cluster(L, 4, track, i == 0 ? track.birth : track.death);
             lua_pushvalue(L, 4);
@@ -181,7 +183,7 @@ void ShaderRuntime::shade_cluster(size_t cluster_index, int stamp_id, std::vecto
             int ok = 0;
             const double v = lua_type(L, -1) == LUA_TNUMBER ? lua_tonumberx(L, -1, &ok) : 0.0;
             if (!ok || !std::isfinite(v) || v < 0.0 || v > 1e7)
-                throw Error(m_layer.shader.path, std::string(names[i]) + " must be a number of frames >= 0 (or a function of "
+                throw Error(m_layer.shader.path, std::string(settings[i]) + " must be a number of frames >= 0 (or a function of "
                             "the cluster returning one), got " + (ok ? std::to_string(v) : lua::type_name(L, -1)) +
                             " (layer " + m_layer.name + ", cluster " + std::to_string(track.id) + ")");
             extent[i] = int(std::ceil(v));
@@ -194,6 +196,7 @@ void ShaderRuntime::shade_cluster(size_t cluster_index, int stamp_id, std::vecto
         first = std::max(first, tracks.first_frame);
         last = std::min(last, tracks.last_frame);
     }
+    if (last >= first) out->stamps.reserve(size_t(last - first + 1));
     lua::begin_stamp(L, &s.slot, track);
     std::vector<std::pair<std::string, double>> params;
     std::string message;
@@ -219,18 +222,20 @@ void ShaderRuntime::shade_cluster(size_t cluster_index, int stamp_id, std::vecto
             StampInstance inst;
             inst.id = stamp_id;
             inst.cluster = track.id;
-            inst.layer = m_layer.name;
-            inst.brush = d.brush->name;
-            if (d.clip) inst.clip = d.clip->name;
+            inst.layer = names.layer;
+            inst.brush = names.brushes.at(d.brush);
+            inst.clip = d.clip ? names.clips.at(d.clip) : 0;
             inst.clip_time = d.clip_time;
             inst.position = to_glm(d.position);
             inst.orientation = glm::quat(float(d.orientation.w), float(d.orientation.x), float(d.orientation.y),
                                          float(d.orientation.z));
             inst.scale = to_glm(d.scale);
             inst.opacity = float(d.opacity);
-            inst.params = params;
             inst.tint = to_glm(d.tint);
-            out->emplace_back(frame, std::move(inst));
+            inst.params_begin = uint32_t(out->params.size());
+            inst.params_count = uint32_t(params.size());
+            for (auto& p : params) out->params.push_back(std::move(p));
+            out->stamps.emplace_back(frame, inst);
         }
         lua::end_frame(&s.slot);
     }

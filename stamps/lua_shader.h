@@ -4,6 +4,7 @@
 
 #include <memory>
 #include <string>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -29,6 +30,20 @@ struct ShaderLayer {
     SandboxLimits limits;
 };
 
+/// Name ids of a layer, its brushes and their clips in the StampSet being built.
+struct LayerNames {
+    NameId layer = 0;
+    std::unordered_map<const BrushInfo*, NameId> brushes;
+    std::unordered_map<const ClipInfo*, NameId> clips;
+};
+
+/// One cluster's stamps in frame order, before they are sorted into frames. A stamp's
+/// params_begin/params_count index `params` here.
+struct ClusterStamps {
+    std::vector<std::pair<int, StampInstance>> stamps;  ///< (frame, stamp)
+    std::vector<std::pair<std::string, double>> params;
+};
+
 /// A layer's shader in one Lua state (one per worker thread). Not thread-safe; each cluster's
 /// evaluation is a pure function of the shader, the tracks and the brushes: the chunk runs
 /// afresh in a new global environment for every cluster, so nothing leaks between clusters.
@@ -42,10 +57,10 @@ public:
     ShaderRuntime& operator=(const ShaderRuntime&) = delete;
 
     /// Evaluates cluster `cluster_index` of the tracks from `head` frames before its birth to
-    /// `tail` frames after its death (within the tracks' frame range), appending (frame,
-    /// instance) pairs in frame order, stamp id `stamp_id`. Throws mstamp::Error
+    /// `tail` frames after its death (within the tracks' frame range) into `out` (emptied
+    /// first), stamp id `stamp_id`, names from `names`. Throws mstamp::Error
     /// "file.lua:LINE: message (layer L, cluster C, frame F)" on any shader error.
-    void shade_cluster(size_t cluster_index, int stamp_id, std::vector<std::pair<int, StampInstance>>* out);
+    void shade_cluster(size_t cluster_index, int stamp_id, const LayerNames& names, ClusterStamps* out);
 
     /// Shader calls made so far (one per cluster per evaluated frame).
     size_t call_count() const { return m_calls; }

@@ -1,8 +1,10 @@
 // Stamp instances: what the motion shaders produce, per frame, for the renderer.
 #pragma once
 
+#include <cstdint>
+#include <span>
 #include <string>
-#include <utility>
+#include <string_view>
 #include <vector>
 
 #include <glm/gtc/quaternion.hpp>
@@ -10,46 +12,71 @@
 
 namespace mstamp::stamps {
 
+/// Index of a name (layer, brush, clip or param name) in StampSet::names; 0 is "".
+using NameId = uint32_t;
+
+/// One named number a shader set in stamp.params (a brush deformation: stretch, bend...).
+struct StampParam {
+    NameId name = 0;
+    double value = 0.0;
+    bool operator==(const StampParam&) const = default;
+};
+
 /// One motion stamp on one frame: which brush pose to draw and where. World space; the
 /// transform applies scale, then orientation, then translation to the brush's model space.
+/// Plain data (names are ids into the set's name table) so millions of them stay compact.
 struct StampInstance {
-    int id = 0;            ///< stable across frames: one stamp per (layer, cluster)
-    int cluster = 0;       ///< cluster id in the layer's tracks
-    std::string layer;
-    std::string brush;
-    std::string clip;      ///< empty: the brush's rest pose
-    double clip_time = 0.0;  ///< seconds into the clip
+    int id = 0;       ///< stable across frames: one stamp per (layer, cluster)
+    int cluster = 0;  ///< cluster id in the layer's tracks
+    NameId layer = 0;
+    NameId brush = 0;
+    NameId clip = 0;          ///< 0: the brush's rest pose
+    double clip_time = 0.0;   ///< seconds into the clip
     glm::vec3 position{0.0f};
     glm::quat orientation{1.0f, 0.0f, 0.0f, 0.0f};  ///< unit quaternion (w, x, y, z)
     glm::vec3 scale{1.0f};
     float opacity = 1.0f;
-    std::vector<std::pair<std::string, double>> params;  ///< sorted by name
     glm::vec3 tint{1.0f};
+    uint32_t params_begin = 0;  ///< first of this stamp's params in StampFrame::params
+    uint32_t params_count = 0;
 
     bool operator==(const StampInstance&) const = default;
 };
 
-/// The stamps of one frame, ordered by layer, then by cluster.
+/// The stamps of one frame, ordered by layer, then by cluster, and their params (each
+/// stamp's params sorted by name).
 struct StampFrame {
     int frame = 0;
     std::vector<StampInstance> stamps;
+    std::vector<StampParam> params;
 
+    std::span<const StampParam> params_of(const StampInstance& s) const {
+        return {params.data() + s.params_begin, s.params_count};
+    }
     bool operator==(const StampFrame&) const = default;
 };
 
-/// Every frame's stamps (format mstamp.stamps/1); frames ascending, only frames with stamps
-/// or inside the evaluated range.
+/// Every frame's stamps (format mstamp.stamps/1), frames ascending.
 struct StampSet {
     double fps = 24.0;
+    std::vector<std::string> names{""};  ///< the names ids refer to; names[0] is ""
     std::vector<StampFrame> frames;
 
-    bool operator==(const StampSet&) const = default;
+    const std::string& name(NameId id) const { return names.at(id); }
+    /// The id of `name`, added to the table when new.
+    NameId intern(std::string_view name) {
+        for (size_t i = 0; i < names.size(); ++i)
+            if (names[i] == name) return NameId(i);
+        names.emplace_back(name);
+        return NameId(names.size() - 1);
+    }
     /// Total number of stamp instances over all frames.
     size_t instance_count() const {
         size_t n = 0;
         for (const StampFrame& f : frames) n += f.stamps.size();
         return n;
     }
+    bool operator==(const StampSet&) const = default;
 };
 
 }  // namespace mstamp::stamps

@@ -1,10 +1,13 @@
 // The stamp engine: one ShaderRuntime per worker thread, clusters in parallel, results
-// merged in cluster order so that the output never depends on scheduling.
+// sorted into frames (also in parallel) in layer/cluster order, so that the output never
+// depends on scheduling.
 #include "stamps/stamp_engine.h"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <optional>
 
 #include <tbb/blocked_range.h>
@@ -17,10 +20,22 @@ namespace mstamp::stamps {
 
 namespace {
 
-using ClusterStamps = std::vector<std::pair<int, StampInstance>>;
+// Names of a layer's brushes and clips, interned in catalog order (sorted by name).
+LayerNames layer_names(const ShaderLayer& layer, StampSet* set) {
+    LayerNames names;
+    names.layer = set->intern(layer.name);
+    for (const std::string& name : layer.brushes->names()) {
+        const BrushInfo* brush = layer.brushes->find(name);
+        MSTAMP_CHECK(brush != nullptr);
+        names.brushes[brush] = set->intern(brush->name);
+        for (const ClipInfo& clip : brush->clips) names.clips[&clip] = set->intern(clip.name);
+    }
+    return names;
+}
 
 // Evaluates one layer into per-cluster stamp lists; throws the first cluster's error.
-std::vector<ClusterStamps> evaluate_layer(const ShaderLayer& layer, int first_id, size_t* calls) {
+std::vector<ClusterStamps> evaluate_layer(const ShaderLayer& layer, const LayerNames& names, int first_id,
+                                          size_t* calls) {
     // Compile and run the top level once here: syntax errors and a missing shade() are
     // reported before any thread starts.
     { ShaderRuntime check(layer); }
@@ -37,7 +52,7 @@ std::vector<ClusterStamps> evaluate_layer(const ShaderLayer& layer, int first_id
             if (i > first_error.load(std::memory_order_relaxed)) return;
             try {
                 if (!runtime) runtime = std::make_unique<ShaderRuntime>(layer);
-                runtime->shade_cluster(i, first_id + int(i), &results[i]);
+                runtime->shade_cluster(i, first_id + int(i), names, &results[i]);
             } catch (const Error& e) {
                 errors[i] = e;
                 size_t cur = first_error.load();
@@ -74,27 +89,65 @@ StampSet evaluate_stamps(const std::vector<ShaderLayer>& layers, StampRunStats* 
             hi = std::max(hi, c.death);
         }
     }
+    std::vector<LayerNames> names;
+    for (const ShaderLayer& layer : layers) names.push_back(layer_names(layer, &set));
+
     size_t calls = 0;
-    std::vector<std::vector<ClusterStamps>> per_layer;
+    std::vector<ClusterStamps> clusters;  // every layer's clusters, in layer order
     int next_id = 0;
-    for (const ShaderLayer& layer : layers) {
-        per_layer.push_back(evaluate_layer(layer, next_id, &calls));
-        next_id += int(layer.tracks->clusters.size());
+    for (size_t l = 0; l < layers.size(); ++l) {
+        std::vector<ClusterStamps> r = evaluate_layer(layers[l], names[l], next_id, &calls);
+        next_id += int(r.size());
+        for (ClusterStamps& c : r) clusters.push_back(std::move(c));
     }
-    // Head and tail frames of a layer without a frame range may reach outside [lo, hi].
-    for (const auto& clusters : per_layer)
-        for (const ClusterStamps& c : clusters)
-            if (!c.empty()) {
-                lo = std::min(lo, c.front().first);
-                hi = std::max(hi, c.back().first);
-            }
-    if (lo > hi) return set;
-    set.frames.resize(size_t(hi - lo + 1));
-    for (int f = lo; f <= hi; ++f) set.frames[size_t(f - lo)].frame = f;
-    for (auto& clusters : per_layer)
-        for (ClusterStamps& c : clusters)
-            for (auto& [frame, inst] : c) set.frames[size_t(frame - lo)].stamps.push_back(std::move(inst));
     if (stats) stats->shader_calls = calls;
+
+    // Head and tail frames of tracks without a frame range may reach outside [lo, hi].
+    for (const ClusterStamps& c : clusters)
+        if (!c.stamps.empty()) {
+            lo = std::min(lo, c.stamps.front().first);
+            hi = std::max(hi, c.stamps.back().first);
+        }
+    if (lo > hi) return set;
+
+    // Param names, interned in order of first use (cluster order, then frame order).
+    std::map<std::string, NameId, std::less<>> param_ids;
+    for (const ClusterStamps& c : clusters)
+        for (const auto& [name, value] : c.params)
+            if (!param_ids.count(name)) param_ids.emplace(name, set.intern(name));
+
+    std::vector<size_t> counts(size_t(hi - lo + 1), 0), param_counts(counts.size(), 0);
+    for (const ClusterStamps& c : clusters)
+        for (const auto& [frame, s] : c.stamps) {
+            ++counts[size_t(frame - lo)];
+            param_counts[size_t(frame - lo)] += s.params_count;
+        }
+    set.frames.resize(counts.size());
+    tbb::parallel_for(size_t(0), set.frames.size(), [&](size_t i) {
+        StampFrame& frame = set.frames[i];
+        frame.frame = lo + int(i);
+        frame.stamps.reserve(counts[i]);
+        frame.params.reserve(param_counts[i]);
+        for (const ClusterStamps& c : clusters) {
+            if (c.stamps.empty() || c.stamps.front().first > frame.frame || c.stamps.back().first < frame.frame) continue;
+            // Frames are increasing within a cluster; an invisible frame leaves a gap.
+            const size_t guess = size_t(frame.frame - c.stamps.front().first);
+            size_t k = guess < c.stamps.size() && c.stamps[guess].first == frame.frame
+                           ? guess
+                           : size_t(std::lower_bound(c.stamps.begin(), c.stamps.end(), frame.frame,
+                                                     [](const auto& e, int f) { return e.first < f; }) -
+                                    c.stamps.begin());
+            if (k >= c.stamps.size() || c.stamps[k].first != frame.frame) continue;
+            StampInstance s = c.stamps[k].second;
+            const uint32_t begin = uint32_t(frame.params.size());
+            for (uint32_t p = 0; p < s.params_count; ++p) {
+                const auto& [name, value] = c.params[s.params_begin + p];
+                frame.params.push_back({param_ids.find(name)->second, value});
+            }
+            s.params_begin = begin;
+            frame.stamps.push_back(s);
+        }
+    });
     return set;
 }
 

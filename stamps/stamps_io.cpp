@@ -111,11 +111,11 @@ std::string encode_stamps(const StampSet& set) {
             out += ", \"cluster\": ";
             put_number(out, s.cluster);
             out += ", \"layer\": ";
-            put_string(out, s.layer);
+            put_string(out, set.name(s.layer));
             out += ", \"brush\": ";
-            put_string(out, s.brush);
+            put_string(out, set.name(s.brush));
             out += ", \"clip\": ";
-            put_string(out, s.clip);
+            put_string(out, set.name(s.clip));
             out += ", \"clip_time\": ";
             put_number(out, s.clip_time);
             out += ", \"position\": ";
@@ -128,11 +128,12 @@ std::string encode_stamps(const StampSet& set) {
             out += ", \"opacity\": ";
             put_number(out, s.opacity);
             out += ", \"params\": {";
-            for (size_t pi = 0; pi < s.params.size(); ++pi) {
+            const std::span<const StampParam> params = f.params_of(s);
+            for (size_t pi = 0; pi < params.size(); ++pi) {
                 if (pi) out += ", ";
-                put_string(out, s.params[pi].first);
+                put_string(out, set.name(params[pi].name));
                 out += ": ";
-                put_number(out, s.params[pi].second);
+                put_number(out, params[pi].value);
             }
             out += "}, \"tint\": ";
             put_vec(out, &s.tint.x, 3);
@@ -176,9 +177,9 @@ StampSet parse_stamps(const std::string& text, const std::string& where) {
             StampInstance s;
             s.id = integer(member(sj, "id", where, sp), where, sp + "/id");
             s.cluster = integer(member(sj, "cluster", where, sp), where, sp + "/cluster");
-            s.layer = string(member(sj, "layer", where, sp), where, sp + "/layer");
-            s.brush = string(member(sj, "brush", where, sp), where, sp + "/brush");
-            s.clip = string(member(sj, "clip", where, sp), where, sp + "/clip");
+            s.layer = set.intern(string(member(sj, "layer", where, sp), where, sp + "/layer"));
+            s.brush = set.intern(string(member(sj, "brush", where, sp), where, sp + "/brush"));
+            s.clip = set.intern(string(member(sj, "clip", where, sp), where, sp + "/clip"));
             s.clip_time = number(member(sj, "clip_time", where, sp), where, sp + "/clip_time");
             vector_of(member(sj, "position", where, sp), &s.position.x, 3, where, sp + "/position");
             float q[4];
@@ -188,9 +189,13 @@ StampSet parse_stamps(const std::string& text, const std::string& where) {
             s.opacity = float(number(member(sj, "opacity", where, sp), where, sp + "/opacity"));
             const Json& params = member(sj, "params", where, sp);
             if (!params.is_object()) fail(where, sp + "/params", "must be an object");
+            std::vector<std::pair<std::string, double>> named;
             for (auto it = params.begin(); it != params.end(); ++it)
-                s.params.emplace_back(it.key(), number(it.value(), where, sp + "/params/" + it.key()));
-            std::sort(s.params.begin(), s.params.end());
+                named.emplace_back(it.key(), number(it.value(), where, sp + "/params/" + it.key()));
+            std::sort(named.begin(), named.end());
+            s.params_begin = uint32_t(frame.params.size());
+            s.params_count = uint32_t(named.size());
+            for (const auto& [name, value] : named) frame.params.push_back({set.intern(name), value});
             vector_of(member(sj, "tint", where, sp), &s.tint.x, 3, where, sp + "/tint");
             for (auto it = sj.begin(); it != sj.end(); ++it) {
                 static const char* const known[] = {"id", "cluster", "layer", "brush", "clip", "clip_time", "position",

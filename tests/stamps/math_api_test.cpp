@@ -20,7 +20,8 @@ std::map<std::string, double> params_of(const std::string& body) {
     const stamps::StampSet set =
         stamps::evaluate_stamps({stamps::ShaderLayer{"m", {"m.lua", text}, &tracks, &brushes, {}}});
     std::map<std::string, double> out;
-    for (const auto& [k, v] : set.frames.at(0).stamps.at(0).params) out[k] = v;
+    const stamps::StampFrame& frame = set.frames.at(0);
+    for (const stamps::StampParam& p : frame.params_of(frame.stamps.at(0))) out[set.name(p.name)] = p.value;
     return out;
 }
 

@@ -21,6 +21,9 @@ StampSet run(const stamps::ShaderSource& shader, const core::Tracks& tracks,
     return stamps::evaluate_stamps({stamps::ShaderLayer{layer, shader, &tracks, &brushes, {}}});
 }
 
+// The brush, clip or layer name of a stamp field.
+std::string name(const StampSet& set, stamps::NameId id) { return set.name(id); }
+
 const StampInstance* find(const StampSet& set, int frame, int cluster) {
     for (const stamps::StampFrame& f : set.frames)
         if (f.frame == frame)
@@ -51,17 +54,17 @@ TEST(ButterflyShader, SpawnsIdlesThenHoldsAndTakesOff) {
     EXPECT_EQ(find(set, 9, 7), nullptr);  // no head: nothing before birth
     const StampInstance* birth = find(set, 10, 7);
     ASSERT_NE(birth, nullptr);
-    EXPECT_EQ(birth->brush, "butterfly");
-    EXPECT_EQ(birth->clip, "spawn");
+    EXPECT_EQ(name(set, birth->brush), "butterfly");
+    EXPECT_EQ(name(set, birth->clip), "spawn");
     EXPECT_DOUBLE_EQ(birth->clip_time, 0.0);
     EXPECT_NEAR(find(set, 15, 7)->clip_time, 5.0 / 24.0, 1e-12);
-    EXPECT_EQ(find(set, 21, 7)->clip, "spawn");
-    EXPECT_EQ(find(set, 22, 7)->clip, "idle");
+    EXPECT_EQ(name(set, find(set, 21, 7)->clip), "spawn");
+    EXPECT_EQ(name(set, find(set, 22, 7)->clip), "idle");
     EXPECT_NEAR(find(set, 22, 7)->clip_time, 0.0, 1e-12);
 
     const StampInstance* mid = find(set, 40, 7);  // 18 frames into idle (1 s loop)
     ASSERT_NE(mid, nullptr);
-    EXPECT_EQ(mid->clip, "idle");
+    EXPECT_EQ(name(set, mid->clip), "idle");
     EXPECT_NEAR(mid->clip_time, 18.0 / 24.0, 1e-12);
     EXPECT_NEAR(find(set, 50, 7)->clip_time, 4.0 / 24.0, 1e-12);  // wrapped: 28 frames → 4
     expect_near(mid->position, glm::vec3(0.40f, 1.0f, 0.0f), 1e-6f);
@@ -70,11 +73,11 @@ TEST(ButterflyShader, SpawnsIdlesThenHoldsAndTakesOff) {
 
     const StampInstance* death = find(set, 60, 7);
     ASSERT_NE(death, nullptr);
-    EXPECT_EQ(death->clip, "idle");
+    EXPECT_EQ(name(set, death->clip), "idle");
     for (int f = 61; f <= 78; ++f) {
         const StampInstance* s = find(set, f, 7);
         ASSERT_NE(s, nullptr) << "frame " << f;
-        EXPECT_EQ(s->clip, "takeoff");
+        EXPECT_EQ(name(set, s->clip), "takeoff");
         EXPECT_NEAR(s->clip_time, double(f - 61) / 24.0, 1e-12) << "frame " << f;
         EXPECT_EQ(s->position, death->position) << "frame " << f;
         EXPECT_EQ(s->orientation, death->orientation) << "frame " << f;
@@ -105,7 +108,7 @@ TEST(FishShader, HeadingFollowsVelocityWithLimitedTurnRate) {
     EXPECT_GT(glm::dot(forward_of(*find(set, 26, 0)), glm::vec3(0, 0, 1)), 0.5f);
     expect_near(forward_of(*find(set, 33, 0)), glm::vec3(0, 0, 1), 1e-5f);
     expect_near(find(set, 40, 0)->scale, glm::vec3(0.2f), 1e-6f);  // 0.05 / 0.25
-    EXPECT_EQ(find(set, 40, 0)->clip, "swim");
+    EXPECT_EQ(name(set, find(set, 40, 0)->clip), "swim");
 }
 
 TEST(FishShader, SplitChildStartsAlignedWithParent) {
@@ -138,8 +141,8 @@ TEST(BirdShader, FlapsWhileRisingGlidesWhileFalling) {
         0, 1, 40, 0.1f, [](int f) { return glm::vec3(float(f), 0, 0); },
         [](int f) { return f <= 20 ? glm::vec3(1, 0.5f, 0) : glm::vec3(1, -0.5f, 0); }));
     const StampSet set = run(test::shipped_shader("bird.lua"), tracks, brushes);
-    EXPECT_EQ(find(set, 5, 0)->clip, "flap");
-    EXPECT_EQ(find(set, 30, 0)->clip, "glide");
+    EXPECT_EQ(name(set, find(set, 5, 0)->clip), "flap");
+    EXPECT_EQ(name(set, find(set, 30, 0)->clip), "glide");
     EXPECT_NEAR(find(set, 30, 0)->clip_time, 29.0 / 24.0, 1e-9);  // glide loops from birth, 2 s
     expect_near(forward_of(*find(set, 30, 0)), glm::normalize(glm::vec3(1, -0.5f, 0)), 1e-5f);
 }
@@ -154,15 +157,16 @@ TEST(SpringShader, StretchBendTwistFromClusterMotion) {
     const StampSet set = run(test::shipped_shader("spring.lua"), tracks, brushes);
     const StampInstance* s = find(set, 13, 0);
     ASSERT_NE(s, nullptr);
-    ASSERT_EQ(s->params.size(), 3u);
-    EXPECT_EQ(s->params[0].first, "bend");
-    EXPECT_NEAR(s->params[0].second, 2.0 * 0.2, 1e-6);            // curvature × radius
-    EXPECT_EQ(s->params[1].first, "stretch");
-    EXPECT_NEAR(s->params[1].second, 1.0 + 0.1 / 0.2 * 0.5, 1e-6);  // speed / radius × 0.5
-    EXPECT_EQ(s->params[2].first, "twist");
-    EXPECT_NEAR(s->params[2].second, 12.0 / 24.0 * 1.5, 1e-9);     // age in seconds × 1.5
-    expect_near(up_of(*s), glm::vec3(0, 1, 0), 1e-5f);             // axis along the motion
-    EXPECT_LT(find(set, 5, 0)->params[2].second, s->params[2].second);
+    const auto params = set.frames[12].params_of(*s);
+    ASSERT_EQ(params.size(), 3u);
+    EXPECT_EQ(name(set, params[0].name), "bend");
+    EXPECT_NEAR(params[0].value, 2.0 * 0.2, 1e-6);            // curvature × radius
+    EXPECT_EQ(name(set, params[1].name), "stretch");
+    EXPECT_NEAR(params[1].value, 1.0 + 0.1 / 0.2 * 0.5, 1e-6);  // speed / radius × 0.5
+    EXPECT_EQ(name(set, params[2].name), "twist");
+    EXPECT_NEAR(params[2].value, 12.0 / 24.0 * 1.5, 1e-9);     // age in seconds × 1.5
+    expect_near(up_of(*s), glm::vec3(0, 1, 0), 1e-5f);         // axis along the motion
+    EXPECT_LT(set.frames[4].params_of(*find(set, 5, 0))[2].value, params[2].value);
 }
 
 core::Tracks many_tracks(int clusters, int frames) {
@@ -209,8 +213,9 @@ TEST(StampEngine, LayersGetDistinctStampIdsInOrder) {
         for (const StampInstance& s : f.stamps) {
             EXPECT_GT(s.id, last);  // layer, then cluster order
             last = s.id;
-            EXPECT_EQ(s.id, s.layer == "fish" ? s.cluster : 4 + s.cluster);
-            EXPECT_EQ(s.brush, s.layer == "fish" ? "fish" : "bird");
+            const bool fish = set.name(s.layer) == "fish";
+            EXPECT_EQ(s.id, fish ? s.cluster : 4 + s.cluster);
+            EXPECT_EQ(set.name(s.brush), fish ? "fish" : "bird");
         }
     }
 }

@@ -14,23 +14,25 @@ stamps::StampSet sample_set() {
     stamps::StampInstance a;
     a.id = 0;
     a.cluster = 12;
-    a.layer = "fish";
-    a.brush = "fish";
-    a.clip = "swim";
+    a.layer = set.intern("fish");
+    a.brush = set.intern("fish");
+    a.clip = set.intern("swim");
+    const stamps::StampParam bend{set.intern("bend"), 0.4}, stretch{set.intern("stretch"), 1.25};
     a.clip_time = 0.25;
     a.position = {0.1f, -2.5f, 3.0f};
     a.orientation = glm::quat(0.5f, 0.5f, -0.5f, 0.5f);
     a.scale = glm::vec3(0.3f);
     a.opacity = 0.75f;
-    a.params = {{"bend", 0.4}, {"stretch", 1.25}};
+    a.params_count = 2;
     a.tint = {1.0f, 0.5f, 0.25f};
     stamps::StampInstance b = a;
     b.id = 1;
     b.cluster = 13;
-    b.clip = "";
-    b.params.clear();
-    b.layer = "say \"hi\"";
-    set.frames = {{1, {a, b}}, {2, {}}, {3, {a}}};
+    b.clip = 0;
+    b.params_begin = 2;  // after a's two params, as the reader places them
+    b.params_count = 0;
+    b.layer = set.intern("say \"hi\"");
+    set.frames = {{1, {a, b}, {bend, stretch}}, {2, {}, {}}, {3, {a}, {bend, stretch}}};
     return set;
 }
 

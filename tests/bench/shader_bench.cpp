@@ -1,0 +1,70 @@
+// Motion-shader throughput: shade() calls per second for the shipped fish.lua over a
+// Butterfly-Shirt-sized track set (2,578 clusters alive over 215 frames = 554,270 calls).
+#include <cmath>
+
+#include <benchmark/benchmark.h>
+
+#include "core/atomic_file.h"
+#include "core/tracks.h"
+#include "stamps/brush_catalog.h"
+#include "stamps/stamp_engine.h"
+
+namespace {
+
+using namespace mstamp;
+
+constexpr int kClusters = 2578;
+constexpr int kFrames = 215;
+
+// Clusters swirling on circles at different heights and phases, every fifth one split from
+// its neighbour, so fish turn, change speed and follow parents as in a real shot.
+core::Tracks synthetic_tracks() {
+    core::Tracks tracks;
+    tracks.fps = 24;
+    tracks.first_frame = 1;
+    tracks.last_frame = kFrames;
+    for (int c = 0; c < kClusters; ++c) {
+        core::ClusterTrack t;
+        t.id = c;
+        t.birth = 1;
+        t.death = kFrames;
+        if (c % 5 == 4) t.split_from = c - 1;
+        const float phase = float(c) * 0.61f, r = 1.0f + float(c % 17) * 0.1f, w = 0.05f + float(c % 7) * 0.01f;
+        for (int f = 1; f <= kFrames; ++f) {
+            core::ClusterSample s;
+            s.frame = f;
+            const float a = phase + w * float(f);
+            s.center = {r * std::cos(a), float(c % 11) * 0.1f + 0.002f * float(f), r * std::sin(a)};
+            s.velocity = glm::vec3(-std::sin(a), 0.05f, std::cos(a)) * (r * w * 24.0f);
+            s.point_velocity = s.velocity;
+            s.cluster_velocity = s.velocity;
+            s.radius = 0.08f + 0.01f * float(c % 5);
+            s.count = 100;
+            t.samples.push_back(s);
+        }
+        tracks.clusters.push_back(std::move(t));
+    }
+    return tracks;
+}
+
+void BM_FishShaderCalls(benchmark::State& state) {
+    const core::Tracks tracks = synthetic_tracks();
+    stamps::InMemoryBrushCatalog brushes;
+    brushes.add({"fish", 0.25, {0, 0, 1}, {0, 1, 0}, {{"swim", 1.0}}});
+    const std::string path = std::string(MSTAMP_SOURCE_DIR) + "/scenes/shaders/fish.lua";
+    const stamps::ShaderLayer layer{"fish", {path, core::read_file(path)}, &tracks, &brushes, {}};
+    size_t calls = 0;
+    for (auto _ : state) {
+        stamps::StampRunStats stats;
+        stamps::StampSet set = stamps::evaluate_stamps({layer}, &stats);
+        benchmark::DoNotOptimize(set.frames.data());
+        calls += stats.shader_calls;
+    }
+    state.counters["calls_per_s"] = benchmark::Counter(double(calls), benchmark::Counter::kIsRate);
+    state.counters["calls_per_run"] = double(calls) / double(state.iterations());
+}
+BENCHMARK(BM_FishShaderCalls)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();
