@@ -14,4 +14,4 @@ add_library(mstamp_stamps
 target_include_directories(mstamp_stamps PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mstamp_stamps
     PUBLIC mstamp_core glm::glm
-    PRIVATE mstamp_warnings TBB::tbb nlohmann_json::nlohmann_json PkgConfig::LUA)
+    PRIVATE mstamp_warnings TBB::tbb TBB::tbbmalloc nlohmann_json::nlohmann_json PkgConfig::LUA)

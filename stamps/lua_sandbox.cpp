@@ -9,6 +9,7 @@
 #include <limits>
 
 #include <lua.hpp>
+#include <tbb/scalable_allocator.h>
 
 namespace mstamp::stamps {
 
@@ -40,7 +41,7 @@ void* capped_alloc(void* ud, void* ptr, size_t osize, size_t nsize) {
     auto* impl = static_cast<LuaSandbox::Impl*>(ud);
     if (nsize == 0) {
         if (ptr) impl->used -= osize;
-        std::free(ptr);
+        scalable_free(ptr);
         return nullptr;
     }
     const size_t old = ptr ? osize : 0;
@@ -57,7 +58,8 @@ void* capped_alloc(void* ud, void* ptr, size_t osize, size_t nsize) {
         impl->memory_refused = true;
         return nullptr;
     }
-    void* p = std::realloc(ptr, nsize);
+    // TBB's allocator: thread-local pools suit one Lua state per worker thread.
+    void* p = scalable_realloc(ptr, nsize);
     if (!p) return nullptr;
     impl->used = impl->used - old + nsize;
     return p;

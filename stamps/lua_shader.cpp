@@ -113,6 +113,8 @@ ShaderRuntime::ShaderRuntime(const ShaderLayer& layer) : m_layer(layer), m_state
         lua_pushcclosure(L, fn, 1);
         sb.set_library_value(name);
     }
+    lua_pushnumber(L, s.fps);  // frames per second of the scene, as a global
+    sb.set_library_value("fps");
     const std::string context = "layer " + layer.name;
     LuaFailure failure;
     if (!sb.compile(layer.shader.path, layer.shader.text, &failure)) throw to_error(failure, context);

@@ -45,11 +45,16 @@ Vec3 brush_forward(const StampSlot* s) { return s->draft.brush ? to_vec(s->draft
 Vec3 brush_up(const StampSlot* s) { return s->draft.brush ? to_vec(s->draft.brush->up) : Vec3{0, 1, 0}; }
 
 // The rotation taking the brush's own axes to world forward/up.
-Quat orientation_for(const StampSlot* s, const Vec3& forward, const Vec3& up) {
-    Quat world, basis;
+Quat orientation_for(StampSlot* s, const Vec3& forward, const Vec3& up) {
+    Quat world;
     quat_from_forward_up(forward, up, &world);
-    quat_from_forward_up(brush_forward(s), brush_up(s), &basis);
-    return quat_multiply(world, quat_inverse(basis));
+    if (s->basis_brush != s->draft.brush || !s->basis_brush) {
+        Quat basis;
+        quat_from_forward_up(brush_forward(s), brush_up(s), &basis);
+        s->brush_basis_inverse = quat_inverse(basis);
+        s->basis_brush = s->draft.brush;
+    }
+    return quat_multiply(world, s->brush_basis_inverse);
 }
 
 int field_of(lua_State* L, int key_index) {
@@ -181,6 +186,13 @@ int stamp_newindex(lua_State* L) {
             if (lua_type(L, 3) != LUA_TSTRING)
                 return raise_script_error(L, "stamp.brush must be a string, got %s", type_name(L, 3));
             const char* name = lua_tostring(L, 3);
+            // Shaders assign the same (interned) name string every frame; the last one is
+            // kept alive in the stamp's user value, so an equal pointer is the same name.
+            if (name == s->last_brush_name && s->last_brush) {
+                if (s->last_brush != d.brush) d.clip = nullptr, d.clip_time = 0.0;
+                d.brush = s->last_brush;
+                return 0;
+            }
             const BrushInfo* brush = s->brushes->find(name);
             if (!brush) {
                 luaL_Buffer b;
@@ -195,6 +207,10 @@ int stamp_newindex(lua_State* L) {
             }
             if (brush != d.brush) d.clip = nullptr, d.clip_time = 0.0;
             d.brush = brush;
+            lua_pushvalue(L, 3);
+            lua_setiuservalue(L, 1, 1);
+            s->last_brush_name = name;
+            s->last_brush = brush;
             return 0;
         }
         case kPosition: d.position = check_vec3(L, 3, "stamp.position"); return 0;
@@ -287,7 +303,7 @@ void register_stamp(LuaSandbox& sandbox) {
 }
 
 void push_stamp(lua_State* L, StampSlot* slot) {
-    auto* ud = static_cast<StampUd*>(lua_newuserdatauv(L, sizeof(StampUd), 0));
+    auto* ud = static_cast<StampUd*>(lua_newuserdatauv(L, sizeof(StampUd), 1));
     ud->tag = uint32_t(Tag::Stamp);
     ud->slot = slot;
     lua_rawgetp(L, LUA_REGISTRYINDEX, &kStampMeta);

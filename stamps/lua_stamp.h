@@ -38,6 +38,10 @@ struct StampSlot {
     const core::ClusterTrack* track = nullptr;
     int frame = 0;
     StampDraft draft;
+    Quat brush_basis_inverse;  ///< undoes the brush's own axes (cached per brush)
+    const BrushInfo* basis_brush = nullptr;
+    const char* last_brush_name = nullptr;  ///< the last name assigned to stamp.brush
+    const BrushInfo* last_brush = nullptr;
     bool has_previous = false;
     Vec3 previous_position;
     Quat previous_orientation;
