@@ -37,14 +37,7 @@ const BrushInfo* brush_arg(lua_State* L, State* s, int index, const char* fn) {
     const char* name = lua_tostring(L, index);
     const BrushInfo* b = s->brushes->find(name);
     if (!b) {
-        luaL_Buffer buf;
-        luaL_buffinit(L, &buf);
-        const std::vector<std::string> names = s->brushes->names();
-        for (size_t i = 0; i < names.size(); ++i) {
-            if (i) luaL_addstring(&buf, ", ");
-            luaL_addstring(&buf, names[i].c_str());
-        }
-        luaL_pushresult(&buf);
+        lua::push_brush_names(L, *s->brushes);
         raise_script_error(L, "%s: unknown brush '%s' (the layer has: %s)", fn, name, lua_tostring(L, -1));
     }
     return b;
@@ -150,7 +143,10 @@ void ShaderRuntime::shade_cluster(size_t cluster_index, int stamp_id, const Laye
     lua_State* L = sb.state();
     const core::Tracks& tracks = *m_layer.tracks;
     const core::ClusterTrack& track = tracks.clusters[cluster_index];
-    MSTAMP_CHECK(!track.samples.empty() && int(track.samples.size()) == track.death - track.birth + 1);
+    if (track.samples.empty() || int(track.samples.size()) != track.death - track.birth + 1)
+        throw Error("tracks", "cluster " + std::to_string(track.id) + " has " + std::to_string(track.samples.size()) +
+                                  " samples for its life " + std::to_string(track.birth) + ".." +
+                                  std::to_string(track.death) + " (layer " + m_layer.name + ")");
     StackReset reset{L};
     LuaFailure failure;
     auto fail = [&](const std::string& where_frame) -> Error {

@@ -195,14 +195,7 @@ int stamp_newindex(lua_State* L) {
             }
             const BrushInfo* brush = s->brushes->find(name);
             if (!brush) {
-                luaL_Buffer b;
-                luaL_buffinit(L, &b);
-                const std::vector<std::string> names = s->brushes->names();
-                for (size_t i = 0; i < names.size(); ++i) {
-                    if (i) luaL_addstring(&b, ", ");
-                    luaL_addstring(&b, names[i].c_str());
-                }
-                luaL_pushresult(&b);
+                push_brush_names(L, *s->brushes);
                 return raise_script_error(L, "unknown brush '%s' (the layer has: %s)", name, lua_tostring(L, -1));
             }
             if (brush != d.brush) d.clip = nullptr, d.clip_time = 0.0;
@@ -281,6 +274,12 @@ int stamp_tostring(lua_State* L) {
 }
 
 }  // namespace
+
+void push_brush_names(lua_State* L, const BrushCatalog& brushes) {
+    std::string joined;
+    for (const std::string& name : brushes.names()) joined += (joined.empty() ? "" : ", ") + name;
+    lua_pushlstring(L, joined.data(), joined.size());
+}
 
 void register_stamp(LuaSandbox& sandbox) {
     lua_State* L = sandbox.state();

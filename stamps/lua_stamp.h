@@ -50,6 +50,10 @@ struct StampSlot {
     int params_ref = -2;  ///< registry ref of this frame's params table (LUA_NOREF when none)
 };
 
+/// Pushes "a, b, c": the catalog's brush names, for messages. No C++ object outlives the
+/// call, so a Lua error raised right after cannot leak one.
+void push_brush_names(lua_State* L, const BrushCatalog& brushes);
+
 /// Registers the stamp metatable.
 void register_stamp(LuaSandbox& sandbox);
 
