@@ -12,6 +12,7 @@ gtest_discover_tests(core_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DI
 
 # Unit tests of the stamps library (motion shaders, sandbox, stamp engine); links mstamp_stamps.
 add_executable(stamps_tests
+    stamps/cluster_view_test.cpp
     stamps/lua_score_test.cpp
     stamps/math_api_test.cpp
     stamps/shader_errors_test.cpp

@@ -1,0 +1,132 @@
+// The cluster view and the stamp fields as shaders see them: head/tail as functions,
+// at() clamping, split/merge views, event counters, features; hold, visible, scale forms.
+#include <cmath>
+#include <map>
+
+#include <gtest/gtest.h>
+
+#include "stamps/stamp_engine.h"
+#include "tests/stamps/stamps_test_util.h"
+
+namespace mstamp {
+namespace {
+
+// Cluster 0 lives 5..10 and merges into 1; cluster 1 lives 3..20; cluster 2 splits from 1 at 12.
+core::Tracks three_clusters() {
+    core::Tracks tracks = test::make_tracks(1, 30);
+    tracks.feature_names = {"curvature", "P.y"};
+    for (auto [id, birth, death] : {std::tuple{0, 5, 10}, std::tuple{1, 3, 20}, std::tuple{2, 12, 25}}) {
+        core::ClusterTrack t = test::make_track(
+            id, birth, death, 0.1f * float(id + 1), [=](int f) { return glm::vec3(float(id), float(f), 0); },
+            [](int) { return glm::vec3(0, 24, 0); });
+        for (core::ClusterSample& s : t.samples) s.features = {float(s.frame) * 0.5f, float(id)};
+        tracks.clusters.push_back(t);
+    }
+    tracks.clusters[0].merge_into = 1;
+    tracks.clusters[2].split_from = 1;
+    return tracks;
+}
+
+using Results = std::map<std::pair<int, int>, std::map<std::string, double>>;
+
+// Runs a shader whose params are the values to check, per (cluster, frame).
+Results run(const std::string& text) {
+    const stamps::InMemoryBrushCatalog brushes = test::test_brushes();
+    const core::Tracks tracks = three_clusters();
+    const stamps::StampSet set =
+        stamps::evaluate_stamps({stamps::ShaderLayer{"v", {"v.lua", text}, &tracks, &brushes, {}}});
+    Results out;
+    for (const stamps::StampFrame& f : set.frames)
+        for (const stamps::StampInstance& s : f.stamps) {
+            auto& m = out[{s.cluster, f.frame}];
+            for (const stamps::StampParam& p : f.params_of(s)) m[set.name(p.name)] = p.value;
+            m["opacity"] = s.opacity;
+            m["scale.y"] = s.scale.y;
+            m["position.y"] = s.position.y;
+        }
+    return out;
+}
+
+// The value `key` of cluster c at frame f (NaN when absent), and whether it has a stamp.
+double at(Results& r, int c, int f, const char* key) {
+    auto it = r.find({c, f});
+    if (it == r.end() || !it->second.count(key)) return std::nan("");
+    return it->second[key];
+}
+bool has(const Results& r, int c, int f) { return r.count({c, f}) > 0; }
+
+TEST(ClusterView, HeadTailFunctionsAndEventCounters) {
+    auto r = run(
+        "head = function(c) return c.id + 1 end\n"
+        "tail = function(c) return 2 end\n"
+        "function shade(c, s)\n"
+        "  s.brush = 'spring'\n"
+        "  s.params = {alive = c.alive and 1 or 0, age = c.age, to_birth = c.frames_to_birth,\n"
+        "              since_death = c.frames_since_death, life = c.lifetime, y = c.center.y}\n"
+        "end\n");
+    // Cluster 0: head 1 frame (4), life 5..10, tail 2 (11, 12).
+    EXPECT_FALSE(has(r, 0, 3));
+    EXPECT_EQ(at(r, 0, 4, "alive"), 0);
+    EXPECT_EQ(at(r, 0, 4, "to_birth"), 1);
+    EXPECT_EQ(at(r, 0, 4, "age"), -1);
+    EXPECT_EQ(at(r, 0, 4, "y"), 5);  // outside the life the nearest sample is read
+    EXPECT_EQ(at(r, 0, 7, "alive"), 1);
+    EXPECT_EQ(at(r, 0, 7, "to_birth"), 0);
+    EXPECT_EQ(at(r, 0, 7, "since_death"), 0);
+    EXPECT_EQ(at(r, 0, 7, "life"), 6);
+    EXPECT_EQ(at(r, 0, 12, "since_death"), 2);
+    EXPECT_EQ(at(r, 0, 12, "y"), 10);
+    EXPECT_FALSE(has(r, 0, 13));
+    // Cluster 1: head 2 → from frame 1; cluster 2: head 3 → from 9.
+    EXPECT_TRUE(has(r, 1, 1));
+    EXPECT_FALSE(has(r, 2, 8));
+    EXPECT_TRUE(has(r, 2, 9));
+    // Tail of cluster 2 stops at the tracks' last frame? 25 + 2 = 27 <= 30: present.
+    EXPECT_TRUE(has(r, 2, 27));
+    EXPECT_FALSE(has(r, 2, 28));
+}
+
+TEST(ClusterView, AtSplitMergeAndFeatures) {
+    auto r = run(
+        "function shade(c, s)\n"
+        "  s.brush = 'spring'\n"
+        "  local p, m = c.split_from, c.merge_into\n"
+        "  s.params = {at_y = c:at(c.frame - 100).center.y, at_hi = c:at(1000).frame,\n"
+        "    parent = p and p.id or -1, parent_frame = p and p.frame or -1, parent_r = p and p.radius or -1,\n"
+        "    merge = m and m.id or -1, merge_alive = m and (m.alive and 1 or 0) or -1,\n"
+        "    curv = c.features.curvature, py = c.features['P.y']}\n"
+        "end\n");
+    EXPECT_EQ(at(r, 1, 9, "at_y"), 3);    // clamped to birth
+    EXPECT_EQ(at(r, 1, 9, "at_hi"), 20);  // clamped to death
+    EXPECT_EQ(at(r, 2, 14, "parent"), 1);
+    EXPECT_EQ(at(r, 2, 14, "parent_frame"), 14);  // the parent at the same frame
+    EXPECT_NEAR(at(r, 2, 14, "parent_r"), 0.2, 1e-6);
+    EXPECT_EQ(at(r, 1, 14, "parent"), -1);
+    EXPECT_EQ(at(r, 0, 8, "merge"), 1);
+    EXPECT_EQ(at(r, 0, 8, "merge_alive"), 1);
+    EXPECT_EQ(at(r, 2, 14, "merge"), -1);
+    EXPECT_EQ(at(r, 1, 8, "curv"), 4);
+    EXPECT_EQ(at(r, 2, 13, "py"), 2);
+}
+
+TEST(StampFields, VisibleHoldScaleForms) {
+    auto r = run(
+        "function shade(c, s)\n"
+        "  s.brush = 'spring'\n"
+        "  if c.id ~= 1 then s.visible = false return end\n"
+        "  if c.frame < 10 then s.scale = vec3(1, c.frame, 1) s.position = c.center\n"
+        "  else s:hold() end\n"
+        "  s.opacity = s.scale.y / 10\n"
+        "end\n");
+    EXPECT_FALSE(has(r, 0, 6));  // invisible: no stamp
+    EXPECT_EQ(at(r, 1, 5, "scale.y"), 5);
+    EXPECT_EQ(at(r, 1, 9, "scale.y"), 9);
+    for (int f = 10; f <= 20; ++f) {
+        EXPECT_EQ(at(r, 1, f, "scale.y"), 9) << f;  // held from frame 9 onwards
+        EXPECT_EQ(at(r, 1, f, "position.y"), 9) << f;
+        EXPECT_FLOAT_EQ(float(at(r, 1, f, "opacity")), 0.9f) << f;
+    }
+}
+
+}  // namespace
+}  // namespace mstamp
