@@ -37,30 +37,31 @@ struct StampInstance {
     glm::vec3 scale{1.0f};
     float opacity = 1.0f;
     glm::vec3 tint{1.0f};
-    uint32_t params_begin = 0;  ///< first of this stamp's params in StampFrame::params
+    uint32_t params_begin = 0;  ///< first of this stamp's params in StampSet::params
     uint32_t params_count = 0;
 
     bool operator==(const StampInstance&) const = default;
 };
 
-/// The stamps of one frame, ordered by layer, then by cluster, and their params (each
-/// stamp's params sorted by name).
+/// One frame: its stamps are StampSet::stamps[first, first + count), ordered by layer, then
+/// by cluster.
 struct StampFrame {
     int frame = 0;
-    std::vector<StampInstance> stamps;
-    std::vector<StampParam> params;
+    uint32_t first = 0;
+    uint32_t count = 0;
 
-    std::span<const StampParam> params_of(const StampInstance& s) const {
-        return {params.data() + s.params_begin, s.params_count};
-    }
     bool operator==(const StampFrame&) const = default;
 };
 
-/// Every frame's stamps (format mstamp.stamps/1), frames ascending.
+/// Every frame's stamps (format mstamp.stamps/1), frames ascending. The stamps of all
+/// frames sit in one array, frame after frame, and their params in another (each stamp's
+/// params sorted by name), so a shot's millions of stamps are a few large allocations.
 struct StampSet {
     double fps = 24.0;
     std::vector<std::string> names{""};  ///< the names ids refer to; names[0] is ""
     std::vector<StampFrame> frames;
+    std::vector<StampInstance> stamps;
+    std::vector<StampParam> params;
 
     const std::string& name(NameId id) const { return names.at(id); }
     /// The id of `name`, added to the table when new.
@@ -70,12 +71,12 @@ struct StampSet {
         names.emplace_back(name);
         return NameId(names.size() - 1);
     }
-    /// Total number of stamp instances over all frames.
-    size_t instance_count() const {
-        size_t n = 0;
-        for (const StampFrame& f : frames) n += f.stamps.size();
-        return n;
+    std::span<const StampInstance> stamps_of(const StampFrame& f) const { return {stamps.data() + f.first, f.count}; }
+    std::span<const StampParam> params_of(const StampInstance& s) const {
+        return {params.data() + s.params_begin, s.params_count};
     }
+    /// Total number of stamp instances over all frames.
+    size_t instance_count() const { return stamps.size(); }
     bool operator==(const StampSet&) const = default;
 };
 

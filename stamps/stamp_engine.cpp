@@ -10,6 +10,7 @@
 #include <map>
 #include <optional>
 
+#include <sys/mman.h>
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
@@ -19,6 +20,20 @@
 namespace mstamp::stamps {
 
 namespace {
+
+// Resizes `v` to `n` elements, first asking the kernel for huge pages on a large buffer:
+// filling a shot's stamps then costs a few dozen page faults instead of tens of thousands.
+template <typename T>
+void sized_for_bulk_fill(std::vector<T>* v, size_t n) {
+    v->reserve(n);
+    const size_t bytes = n * sizeof(T), page = 4096;
+    if (bytes >= (size_t(8) << 20)) {
+        const uintptr_t begin = (reinterpret_cast<uintptr_t>(v->data()) + page - 1) & ~(page - 1);
+        const uintptr_t end = (reinterpret_cast<uintptr_t>(v->data()) + bytes) & ~(page - 1);
+        if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // advice only
+    }
+    v->resize(n);
+}
 
 // Names of a layer's brushes and clips, interned in catalog order (sorted by name).
 LayerNames layer_names(const ShaderLayer& layer, StampSet* set) {
@@ -123,11 +138,20 @@ StampSet evaluate_stamps(const std::vector<ShaderLayer>& layers, StampRunStats* 
             param_counts[size_t(frame - lo)] += s.params_count;
         }
     set.frames.resize(counts.size());
+    std::vector<size_t> param_first(counts.size(), 0);
+    size_t total = 0, total_params = 0;
+    for (size_t i = 0; i < counts.size(); ++i) {
+        set.frames[i] = {lo + int(i), uint32_t(total), uint32_t(counts[i])};
+        param_first[i] = total_params;
+        total += counts[i];
+        total_params += param_counts[i];
+    }
+    MSTAMP_CHECK(total <= std::numeric_limits<uint32_t>::max() && total_params <= std::numeric_limits<uint32_t>::max());
+    sized_for_bulk_fill(&set.stamps, total);
+    sized_for_bulk_fill(&set.params, total_params);
     tbb::parallel_for(size_t(0), set.frames.size(), [&](size_t i) {
-        StampFrame& frame = set.frames[i];
-        frame.frame = lo + int(i);
-        frame.stamps.reserve(counts[i]);
-        frame.params.reserve(param_counts[i]);
+        const StampFrame& frame = set.frames[i];
+        size_t out = frame.first, out_param = param_first[i];
         for (const ClusterStamps& c : clusters) {
             if (c.stamps.empty() || c.stamps.front().first > frame.frame || c.stamps.back().first < frame.frame) continue;
             // Frames are increasing within a cluster; an invisible frame leaves a gap.
@@ -139,13 +163,13 @@ StampSet evaluate_stamps(const std::vector<ShaderLayer>& layers, StampRunStats* 
                                     c.stamps.begin());
             if (k >= c.stamps.size() || c.stamps[k].first != frame.frame) continue;
             StampInstance s = c.stamps[k].second;
-            const uint32_t begin = uint32_t(frame.params.size());
+            const size_t begin = out_param;
             for (uint32_t p = 0; p < s.params_count; ++p) {
                 const auto& [name, value] = c.params[s.params_begin + p];
-                frame.params.push_back({param_ids.find(name)->second, value});
+                set.params[out_param++] = {param_ids.find(name)->second, value};
             }
-            s.params_begin = begin;
-            frame.stamps.push_back(s);
+            s.params_begin = uint32_t(begin);
+            set.stamps[out++] = s;
         }
     });
     return set;

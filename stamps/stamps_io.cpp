@@ -103,8 +103,9 @@ std::string encode_stamps(const StampSet& set) {
         out += "{\"frame\": ";
         put_number(out, f.frame);
         out += ", \"stamps\": [";
-        for (size_t si = 0; si < f.stamps.size(); ++si) {
-            const StampInstance& s = f.stamps[si];
+        const std::span<const StampInstance> stamps = set.stamps_of(f);
+        for (size_t si = 0; si < stamps.size(); ++si) {
+            const StampInstance& s = stamps[si];
             out += si ? ",\n   " : "\n   ";
             out += "{\"id\": ";
             put_number(out, s.id);
@@ -128,7 +129,7 @@ std::string encode_stamps(const StampSet& set) {
             out += ", \"opacity\": ";
             put_number(out, s.opacity);
             out += ", \"params\": {";
-            const std::span<const StampParam> params = f.params_of(s);
+            const std::span<const StampParam> params = set.params_of(s);
             for (size_t pi = 0; pi < params.size(); ++pi) {
                 if (pi) out += ", ";
                 put_string(out, set.name(params[pi].name));
@@ -139,7 +140,7 @@ std::string encode_stamps(const StampSet& set) {
             put_vec(out, &s.tint.x, 3);
             out += '}';
         }
-        out += f.stamps.empty() ? "]}" : "\n  ]}";
+        out += stamps.empty() ? "]}" : "\n  ]}";
     }
     out += set.frames.empty() ? "]}\n" : "\n ]}\n";
     return out;
@@ -166,6 +167,7 @@ StampSet parse_stamps(const std::string& text, const std::string& where) {
         if (!fj.is_object()) fail(where, fp, "must be an object");
         StampFrame frame;
         frame.frame = integer(member(fj, "frame", where, fp), where, fp + "/frame");
+        frame.first = uint32_t(set.stamps.size());
         if (!set.frames.empty() && frame.frame <= set.frames.back().frame)
             fail(where, fp + "/frame", "frames must be in increasing order");
         const Json& stamps = member(fj, "stamps", where, fp);
@@ -193,9 +195,9 @@ StampSet parse_stamps(const std::string& text, const std::string& where) {
             for (auto it = params.begin(); it != params.end(); ++it)
                 named.emplace_back(it.key(), number(it.value(), where, sp + "/params/" + it.key()));
             std::sort(named.begin(), named.end());
-            s.params_begin = uint32_t(frame.params.size());
+            s.params_begin = uint32_t(set.params.size());
             s.params_count = uint32_t(named.size());
-            for (const auto& [name, value] : named) frame.params.push_back({set.intern(name), value});
+            for (const auto& [name, value] : named) set.params.push_back({set.intern(name), value});
             vector_of(member(sj, "tint", where, sp), &s.tint.x, 3, where, sp + "/tint");
             for (auto it = sj.begin(); it != sj.end(); ++it) {
                 static const char* const known[] = {"id", "cluster", "layer", "brush", "clip", "clip_time", "position",
@@ -203,9 +205,10 @@ StampSet parse_stamps(const std::string& text, const std::string& where) {
                 if (std::find(std::begin(known), std::end(known), it.key()) == std::end(known))
                     fail(where, sp + "/" + it.key(), "unknown key");
             }
-            frame.stamps.push_back(std::move(s));
+            set.stamps.push_back(s);
         }
-        set.frames.push_back(std::move(frame));
+        frame.count = uint32_t(set.stamps.size() - frame.first);
+        set.frames.push_back(frame);
     }
     return set;
 }

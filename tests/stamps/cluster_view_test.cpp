@@ -37,9 +37,9 @@ Results run(const std::string& text) {
         stamps::evaluate_stamps({stamps::ShaderLayer{"v", {"v.lua", text}, &tracks, &brushes, {}}});
     Results out;
     for (const stamps::StampFrame& f : set.frames)
-        for (const stamps::StampInstance& s : f.stamps) {
+        for (const stamps::StampInstance& s : set.stamps_of(f)) {
             auto& m = out[{s.cluster, f.frame}];
-            for (const stamps::StampParam& p : f.params_of(s)) m[set.name(p.name)] = p.value;
+            for (const stamps::StampParam& p : set.params_of(s)) m[set.name(p.name)] = p.value;
             m["opacity"] = s.opacity;
             m["scale.y"] = s.scale.y;
             m["position.y"] = s.position.y;

@@ -20,8 +20,7 @@ std::map<std::string, double> params_of(const std::string& body) {
     const stamps::StampSet set =
         stamps::evaluate_stamps({stamps::ShaderLayer{"m", {"m.lua", text}, &tracks, &brushes, {}}});
     std::map<std::string, double> out;
-    const stamps::StampFrame& frame = set.frames.at(0);
-    for (const stamps::StampParam& p : frame.params_of(frame.stamps.at(0))) out[set.name(p.name)] = p.value;
+    for (const stamps::StampParam& p : set.params_of(set.stamps.at(0))) out[set.name(p.name)] = p.value;
     return out;
 }
 

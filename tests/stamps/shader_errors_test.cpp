@@ -137,7 +137,7 @@ TEST(ShaderRuntime, GlobalsDoNotLeakBetweenClusters) {
     const stamps::StampSet set =
         stamps::evaluate_stamps({stamps::ShaderLayer{"fish", {"g.lua", text}, &tracks, &brushes, {}}});
     for (const stamps::StampFrame& f : set.frames)
-        for (const stamps::StampInstance& s : f.stamps) EXPECT_EQ(s.opacity, float(f.frame * 101)) << s.cluster;
+        for (const stamps::StampInstance& s : set.stamps_of(f)) EXPECT_EQ(s.opacity, float(f.frame * 101)) << s.cluster;
 }
 
 }  // namespace

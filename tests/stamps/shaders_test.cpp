@@ -27,7 +27,7 @@ std::string name(const StampSet& set, stamps::NameId id) { return set.name(id); 
 const StampInstance* find(const StampSet& set, int frame, int cluster) {
     for (const stamps::StampFrame& f : set.frames)
         if (f.frame == frame)
-            for (const StampInstance& s : f.stamps)
+            for (const StampInstance& s : set.stamps_of(f))
                 if (s.cluster == cluster) return &s;
     return nullptr;
 }
@@ -157,7 +157,7 @@ TEST(SpringShader, StretchBendTwistFromClusterMotion) {
     const StampSet set = run(test::shipped_shader("spring.lua"), tracks, brushes);
     const StampInstance* s = find(set, 13, 0);
     ASSERT_NE(s, nullptr);
-    const auto params = set.frames[12].params_of(*s);
+    const auto params = set.params_of(*s);
     ASSERT_EQ(params.size(), 3u);
     EXPECT_EQ(name(set, params[0].name), "bend");
     EXPECT_NEAR(params[0].value, 2.0 * 0.2, 1e-6);            // curvature × radius
@@ -166,7 +166,7 @@ TEST(SpringShader, StretchBendTwistFromClusterMotion) {
     EXPECT_EQ(name(set, params[2].name), "twist");
     EXPECT_NEAR(params[2].value, 12.0 / 24.0 * 1.5, 1e-9);     // age in seconds × 1.5
     expect_near(up_of(*s), glm::vec3(0, 1, 0), 1e-5f);         // axis along the motion
-    EXPECT_LT(set.frames[4].params_of(*find(set, 5, 0))[2].value, params[2].value);
+    EXPECT_LT(set.params_of(*find(set, 5, 0))[2].value, params[2].value);
 }
 
 core::Tracks many_tracks(int clusters, int frames) {
@@ -210,7 +210,7 @@ TEST(StampEngine, LayersGetDistinctStampIdsInOrder) {
          stamps::ShaderLayer{"birds", test::shipped_shader("bird.lua"), &b, &brushes, {}}});
     for (const stamps::StampFrame& f : set.frames) {
         int last = -1;
-        for (const StampInstance& s : f.stamps) {
+        for (const StampInstance& s : set.stamps_of(f)) {
             EXPECT_GT(s.id, last);  // layer, then cluster order
             last = s.id;
             const bool fish = set.name(s.layer) == "fish";

@@ -32,7 +32,11 @@ stamps::StampSet sample_set() {
     b.params_begin = 2;  // after a's two params, as the reader places them
     b.params_count = 0;
     b.layer = set.intern("say \"hi\"");
-    set.frames = {{1, {a, b}, {bend, stretch}}, {2, {}, {}}, {3, {a}, {bend, stretch}}};
+    stamps::StampInstance a3 = a;
+    a3.params_begin = 2;
+    set.stamps = {a, b, a3};
+    set.params = {bend, stretch, bend, stretch};
+    set.frames = {{1, 0, 2}, {2, 2, 0}, {3, 2, 1}};
     return set;
 }
 
