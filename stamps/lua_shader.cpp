@@ -2,7 +2,12 @@
 // head/tail, call shade(cluster, stamp) for each frame in order and collect the stamp.
 #include "stamps/lua_shader.h"
 
+#include <sys/mman.h>
+
 #include <cmath>
+#include <cstdlib>
+#include <new>
+#include <type_traits>
 
 #include <lua.hpp>
 
@@ -135,8 +140,9 @@ ShaderRuntime::ShaderRuntime(const ShaderLayer& layer) : m_layer(layer), m_state
 
 ShaderRuntime::~ShaderRuntime() = default;
 
-void ShaderRuntime::shade_cluster(size_t cluster_index, int stamp_id, const LayerNames& names, ClusterStamps* out) {
-    out->stamps.clear();
+void ShaderRuntime::shade_cluster(size_t cluster_index, int stamp_id, const LayerNames& names, StampArena* arena,
+                                  ClusterStamps* out) {
+    out->stamps = {};
     out->params.clear();
     State& s = *m_state;
     LuaSandbox& sb = s.sandbox;
@@ -194,7 +200,8 @@ void ShaderRuntime::shade_cluster(size_t cluster_index, int stamp_id, const Laye
         first = std::max(first, tracks.first_frame);
         last = std::min(last, tracks.last_frame);
     }
-    if (last >= first) out->stamps.reserve(size_t(last - first + 1));
+    StampRecord* records = arena->reserve(last >= first ? size_t(last - first + 1) : 0);
+    size_t used = 0;
     lua::begin_stamp(L, &s.slot, track);
     std::vector<std::pair<std::string, double>> params;
     std::string message;
@@ -233,11 +240,34 @@ void ShaderRuntime::shade_cluster(size_t cluster_index, int stamp_id, const Laye
             inst.params_begin = uint32_t(out->params.size());
             inst.params_count = uint32_t(params.size());
             for (auto& p : params) out->params.push_back(std::move(p));
-            out->stamps.emplace_back(frame, inst);
+            new (records + used++) StampRecord(frame, inst);
         }
         lua::end_frame(&s.slot);
     }
     lua::end_stamp(L, &s.slot);
+    arena->commit(used);
+    out->stamps = {records, used};
 }
+
+StampArena::~StampArena() {
+    // Records are plain data (trivially destructible): the memory alone is released.
+    static_assert(std::is_trivially_destructible_v<StampRecord>);
+    for (Chunk& c : m_chunks) std::free(c.memory);
+}
+
+StampRecord* StampArena::reserve(size_t n) {
+    if (m_chunks.empty() || m_chunks.back().capacity - m_chunks.back().used < n) {
+        constexpr size_t kHuge = size_t(2) << 20;
+        const size_t bytes = std::max(size_t(8) << 20, (n * sizeof(StampRecord) + kHuge - 1) / kHuge * kHuge);
+        void* memory = std::aligned_alloc(kHuge, bytes);
+        if (!memory) throw std::bad_alloc();
+        madvise(memory, bytes, MADV_HUGEPAGE);  // advice only: plain pages when refused
+        m_chunks.push_back({memory, bytes / sizeof(StampRecord), 0});
+    }
+    Chunk& c = m_chunks.back();
+    return static_cast<StampRecord*>(c.memory) + c.used;
+}
+
+void StampArena::commit(size_t used) { m_chunks.back().used += used; }
 
 }  // namespace mstamp::stamps

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <memory>
+#include <span>
 #include <string>
 #include <unordered_map>
 #include <utility>
@@ -37,10 +38,37 @@ struct LayerNames {
     std::unordered_map<const ClipInfo*, NameId> clips;
 };
 
-/// One cluster's stamps in frame order, before they are sorted into frames. A stamp's
-/// params_begin/params_count index `params` here.
+/// A stamp with its frame, as a cluster's shading produces it.
+using StampRecord = std::pair<int, StampInstance>;
+
+/// Bump storage for stamp records in large chunks (on huge pages when the kernel allows):
+/// a shot's records cost a few dozen page faults instead of tens of thousands. One per
+/// worker thread; records stay valid until the arena is destroyed.
+class StampArena {
+public:
+    StampArena() = default;
+    ~StampArena();
+    StampArena(const StampArena&) = delete;
+    StampArena& operator=(const StampArena&) = delete;
+
+    /// Room for up to `n` records, valid until the next call; `commit(used)` keeps the
+    /// first `used` of them, the rest is reused by the next reserve.
+    StampRecord* reserve(size_t n);
+    void commit(size_t used);
+
+private:
+    struct Chunk {
+        void* memory = nullptr;
+        size_t capacity = 0;  ///< records
+        size_t used = 0;
+    };
+    std::vector<Chunk> m_chunks;
+};
+
+/// One cluster's stamps in frame order (in a StampArena), before they are sorted into
+/// frames. A stamp's params_begin/params_count index `params` here.
 struct ClusterStamps {
-    std::vector<std::pair<int, StampInstance>> stamps;  ///< (frame, stamp)
+    std::span<const StampRecord> stamps;
     std::vector<std::pair<std::string, double>> params;
 };
 
@@ -58,9 +86,10 @@ public:
 
     /// Evaluates cluster `cluster_index` of the tracks from `head` frames before its birth to
     /// `tail` frames after its death (within the tracks' frame range) into `out` (emptied
-    /// first), stamp id `stamp_id`, names from `names`. Throws mstamp::Error
-    /// "file.lua:LINE: message (layer L, cluster C, frame F)" on any shader error.
-    void shade_cluster(size_t cluster_index, int stamp_id, const LayerNames& names, ClusterStamps* out);
+    /// first; its records go to `arena`), stamp id `stamp_id`, names from `names`. Throws
+    /// mstamp::Error "file.lua:LINE: message (layer L, cluster C, frame F)" on any shader error.
+    void shade_cluster(size_t cluster_index, int stamp_id, const LayerNames& names, StampArena* arena,
+                       ClusterStamps* out);
 
     /// Shader calls made so far (one per cluster per evaluated frame).
     size_t call_count() const { return m_calls; }

@@ -50,7 +50,7 @@ LayerNames layer_names(const ShaderLayer& layer, StampSet* set) {
 
 // Evaluates one layer into per-cluster stamp lists; throws the first cluster's error.
 std::vector<ClusterStamps> evaluate_layer(const ShaderLayer& layer, const LayerNames& names, int first_id,
-                                          size_t* calls) {
+                                          tbb::enumerable_thread_specific<StampArena>& arenas, size_t* calls) {
     // Compile and run the top level once here: syntax errors and a missing shade() are
     // reported before any thread starts.
     { ShaderRuntime check(layer); }
@@ -67,7 +67,7 @@ std::vector<ClusterStamps> evaluate_layer(const ShaderLayer& layer, const LayerN
             if (i > first_error.load(std::memory_order_relaxed)) return;
             try {
                 if (!runtime) runtime = std::make_unique<ShaderRuntime>(layer);
-                runtime->shade_cluster(i, first_id + int(i), names, &results[i]);
+                runtime->shade_cluster(i, first_id + int(i), names, &arenas.local(), &results[i]);
             } catch (const Error& e) {
                 errors[i] = e;
                 size_t cur = first_error.load();
@@ -108,10 +108,11 @@ StampSet evaluate_stamps(const std::vector<ShaderLayer>& layers, StampRunStats* 
     for (const ShaderLayer& layer : layers) names.push_back(layer_names(layer, &set));
 
     size_t calls = 0;
-    std::vector<ClusterStamps> clusters;  // every layer's clusters, in layer order
+    tbb::enumerable_thread_specific<StampArena> arenas;  // the records, until sorted into frames
+    std::vector<ClusterStamps> clusters;                 // every layer's clusters, in layer order
     int next_id = 0;
     for (size_t l = 0; l < layers.size(); ++l) {
-        std::vector<ClusterStamps> r = evaluate_layer(layers[l], names[l], next_id, &calls);
+        std::vector<ClusterStamps> r = evaluate_layer(layers[l], names[l], next_id, arenas, &calls);
         next_id += int(r.size());
         for (ClusterStamps& c : r) clusters.push_back(std::move(c));
     }
