@@ -45,8 +45,11 @@ void* capped_alloc(void* ud, void* ptr, size_t osize, size_t nsize) {
         return nullptr;
     }
     const size_t old = ptr ? osize : 0;
-    if (nsize > old && impl->used + (nsize - old) > impl->limit) {
-        if (impl->in_call && impl->state) {
+    // Refuse only inside a protected call: a refusal elsewhere (the runtime pushing a value
+    // between calls) would be an unprotected error. Those few small allocations may pass
+    // the cap; the next script call then fails at its first allocation.
+    if (nsize > old && impl->used + (nsize - old) > impl->limit && impl->in_call) {
+        if (impl->state) {
             // Reading the call stack allocates nothing (lua_getinfo "Sl"), and Lua 5.4.4 keeps
             // its stack valid while it asks for memory, so the location can be taken here.
             lua_Debug ar;

@@ -1,8 +1,12 @@
 // Motion-shader throughput: shade() calls per second for the shipped fish.lua over a
-// Butterfly-Shirt-sized track set (2,578 clusters alive over 215 frames = 554,270 calls).
+// Butterfly-Shirt-sized track set (2,578 clusters alive over 215 frames = 554,270 calls),
+// the whole engine run (Lua calls and sorting the stamps into frames). Wall-clock time;
+// the CPU column is the process's CPU time over all threads.
 #include <cmath>
+#include <memory>
 
 #include <benchmark/benchmark.h>
+#include <tbb/global_control.h>
 
 #include "core/atomic_file.h"
 #include "core/tracks.h"
@@ -47,7 +51,12 @@ core::Tracks synthetic_tracks() {
     return tracks;
 }
 
+// Argument: worker threads (0: all cores).
 void BM_FishShaderCalls(benchmark::State& state) {
+    std::unique_ptr<tbb::global_control> threads;
+    if (state.range(0) > 0)
+        threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                        size_t(state.range(0)));
     const core::Tracks tracks = synthetic_tracks();
     stamps::InMemoryBrushCatalog brushes;
     brushes.add({"fish", 0.25, {0, 0, 1}, {0, 1, 0}, {{"swim", 1.0}}});
@@ -63,7 +72,7 @@ void BM_FishShaderCalls(benchmark::State& state) {
     state.counters["calls_per_s"] = benchmark::Counter(double(calls), benchmark::Counter::kIsRate);
     state.counters["calls_per_run"] = double(calls) / double(state.iterations());
 }
-BENCHMARK(BM_FishShaderCalls)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_FishShaderCalls)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 
 }  // namespace
 
