@@ -147,10 +147,25 @@ void make_readonly_proxy(lua_State* L, const char* name) {
     lua_replace(L, real);
 }
 
-const char* const kSafeBase[] = {"assert",  "error",  "getmetatable", "ipairs",   "next",
-                                 "pairs",   "pcall",  "rawequal",     "rawget",   "rawlen",
-                                 "rawset",  "select", "setmetatable", "tonumber", "tostring",
-                                 "type",    nullptr};
+const char* const kSafeBase[] = {"assert", "error",  "getmetatable", "ipairs",   "next",     "pairs",
+                                 "pcall",  "rawequal", "rawget",     "rawlen",   "rawset",   "select",
+                                 "tonumber", "tostring", "type",     nullptr};
+
+// setmetatable without finalizers or weak tables: both run or vanish with the collector's
+// timing, which differs between threads, so results would depend on the thread count.
+int guarded_setmetatable(lua_State* L) {
+    if (lua_istable(L, 2)) {
+        for (const char* field : {"__gc", "__mode"})
+            if (lua_getfield(L, 2, field) != LUA_TNIL)
+                return raise_script_error(L, "setmetatable: %s is not allowed in scripts (it would make results "
+                                             "depend on garbage-collection timing)", field);
+        lua_settop(L, 2);
+    }
+    lua_pushvalue(L, lua_upvalueindex(1));
+    lua_insert(L, 1);
+    lua_call(L, lua_gettop(L) - 1, 1);
+    return 1;
+}
 
 }  // namespace
 
@@ -196,6 +211,9 @@ LuaSandbox::LuaSandbox(SandboxLimits limits) : m_limits(limits), m_impl(std::mak
     }
     lua_getfield(L, 2, "_VERSION");
     lua_setfield(L, 3, "_VERSION");
+    lua_getfield(L, 2, "setmetatable");
+    lua_pushcclosure(L, guarded_setmetatable, 1);
+    lua_setfield(L, 3, "setmetatable");
 
     lua_getfield(L, 2, LUA_MATHLIBNAME);
     lua_pushnil(L);

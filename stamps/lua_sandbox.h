@@ -34,7 +34,8 @@ Error to_error(const LuaFailure& failure, const std::string& context);
 /// next pairs pcall rawequal rawget rawlen rawset select setmetatable tonumber tostring type,
 /// and read-only math (without random/randomseed, which would break determinism), string
 /// (without dump), table and utf8. There is no io, os, require, load, loadstring, dofile,
-/// debug, package, collectgarbage or coroutine. Stack slot 1 holds the error handler: users
+/// debug, package, collectgarbage or coroutine; setmetatable refuses __gc and __mode (their
+/// effects follow garbage-collection timing). Stack slot 1 holds the error handler: users
 /// of `state()` must leave it there.
 class LuaSandbox {
 public:

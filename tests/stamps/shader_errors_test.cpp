@@ -115,6 +115,9 @@ TEST(ShaderErrors, NoWayOut) {
                              "string.dump(shade)", "coroutine.create(shade)", "math.random()"})
         run_bad(kHead + "  " + call + "\nend\n", {"shaders/bad.lua:4: attempt to", "(layer fish, cluster 3, frame 7)"});
     run_bad(kHead + "  math.floor = nil\nend\n", {"shaders/bad.lua:4: the math library is read-only"});
+    run_bad(kHead + "  setmetatable({}, {__gc = function() end})\nend\n",
+            {"shaders/bad.lua:4: setmetatable: __gc is not allowed in scripts"});
+    run_bad(kHead + "  setmetatable({}, {__mode = 'k'})\nend\n", {"shaders/bad.lua:4: setmetatable: __mode is not allowed"});
     run_bad(kHead + "  getmetatable('').__index.upper = nil\nend\n", {"shaders/bad.lua:4: attempt to index a boolean value"});
 }
 
