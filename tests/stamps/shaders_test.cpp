@@ -111,6 +111,27 @@ TEST(FishShader, HeadingFollowsVelocityWithLimitedTurnRate) {
     EXPECT_EQ(name(set, find(set, 40, 0)->clip), "swim");
 }
 
+TEST(FishShader, SwimSpeedFollowsClusterSpeed) {
+    const stamps::InMemoryBrushCatalog brushes = test::test_brushes();
+    core::Tracks tracks = test::make_tracks(1, 30);
+    // fish.lua: swim rate = clamp(speed / body length × 0.5 × clip seconds, 0.5, 3), body = 2 radius.
+    const float speeds[] = {0.1f, 0.2f, 0.4f, 100.0f};  // rates 0.5, 1, 2, then clamped to 3 (float data)
+    for (int c = 0; c < 4; ++c) {
+        const float v = speeds[c];
+        tracks.clusters.push_back(test::make_track(
+            c, 1, 30, 0.05f, [=](int f) { return glm::vec3(v * float(f) / 24.0f, float(c), 0); },
+            [=](int) { return glm::vec3(v, 0, 0); }));
+    }
+    const StampSet set = run(test::shipped_shader("fish.lua"), tracks, brushes);
+    const double rates[] = {0.5, 1.0, 2.0, 3.0};
+    for (int c = 0; c < 4; ++c)
+        for (int f = 2; f <= 30; ++f) {
+            double step = find(set, f, c)->clip_time - find(set, f - 1, c)->clip_time;
+            if (step < 0) step += 1.0;  // the 1 s swim clip loops
+            EXPECT_NEAR(step, rates[c] / 24.0, 1e-6) << "cluster " << c << " frame " << f;
+        }
+}
+
 TEST(FishShader, SplitChildStartsAlignedWithParent) {
     const stamps::InMemoryBrushCatalog brushes = test::test_brushes();
     core::Tracks tracks = test::make_tracks(1, 60);
