@@ -22,6 +22,21 @@ target_link_libraries(core_tests PRIVATE mstamp_core mstamp_warnings GTest::gtes
 target_compile_definitions(core_tests PRIVATE MSTAMP_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(core_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
 
+# Unit tests of the stamps library (brushes, pose cache, motion shaders, sandbox, stamp engine).
+add_executable(stamps_tests
+    stamps/brush_test.cpp
+    stamps/pose_cache_test.cpp
+    stamps/cluster_view_test.cpp
+    stamps/lua_score_test.cpp
+    stamps/math_api_test.cpp
+    stamps/shader_errors_test.cpp
+    stamps/shaders_test.cpp
+    stamps/stamps_io_test.cpp
+)
+target_compile_definitions(stamps_tests PRIVATE MSTAMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(stamps_tests PRIVATE mstamp_stamps mstamp_warnings TBB::tbb GTest::gtest_main)
+gtest_discover_tests(stamps_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
+
 # End-to-end tests of the command line: run the mstamp binary, check exit codes and output.
 add_executable(cli_tests
     cli/brush_cli_test.cpp
@@ -41,14 +56,6 @@ if(MSTAMP_BUILD_BENCH)
     add_subdirectory(bench)
 endif()
 
-# Unit tests of the stamps library (brushes, pose cache); links mstamp_stamps alone.
-add_executable(stamps_tests
-    stamps/brush_test.cpp
-    stamps/pose_cache_test.cpp
-)
-target_compile_definitions(stamps_tests PRIVATE MSTAMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(stamps_tests PRIVATE mstamp_stamps mstamp_warnings GTest::gtest_main)
-gtest_discover_tests(stamps_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
 
 # Mutation fuzzer for the glTF loader (not a test: run it by hand, ideally in a sanitizer build).
 add_executable(gltf_mutate fuzz/gltf_mutate.cpp)

@@ -14,3 +14,8 @@ target_link_libraries(brush_bench PRIVATE mstamp_stamps mstamp_warnings benchmar
 # Renderer throughput vs Embree alone, and the plane-and-sphere reference scene.
 add_executable(render_bench render_bench.cpp)
 target_link_libraries(render_bench PRIVATE mstamp_render mstamp_warnings benchmark::benchmark TBB::tbb)
+
+# Motion-shader calls per second (fish.lua over 2,578 clusters x 215 frames).
+add_executable(shader_bench shader_bench.cpp)
+target_compile_definitions(shader_bench PRIVATE MSTAMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(shader_bench PRIVATE mstamp_stamps mstamp_warnings TBB::tbb benchmark::benchmark)
