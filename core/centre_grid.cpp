@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <glm/common.hpp>
 
@@ -22,22 +23,28 @@ CentreGrid::CentreGrid(const std::vector<glm::dvec3>& centres, double reach) {
     lo -= glm::dvec3(reach);
     hi += glm::dvec3(reach);
     const glm::dvec3 extent = hi - lo;
-    // Cells of reach/2 keep each list short; coarser when the centres spread far.
-    double cell = reach * 0.5;
+    // Cells of reach/3 keep each list short; coarser when the centres spread far.
+    double cell = reach / 3.0;
     const double volume_cells = (extent.x / cell + 1) * (extent.y / cell + 1) * (extent.z / cell + 1);
     if (volume_cells > kMaxCells) cell *= std::cbrt(volume_cells / kMaxCells) * 1.01;
-    m_origin = lo;
-    m_inv_cell = 1.0 / cell;
-    for (int a = 0; a < 3; ++a) m_dims[a] = std::max<int64_t>(1, int64_t(std::floor(extent[a] * m_inv_cell)) + 1);
+    m_origin = glm::vec3(lo);
+    m_inv_cell = float(1.0 / cell);
+    const glm::dvec3 origin(m_origin);
+    const double inv_cell = double(m_inv_cell);
+    for (int a = 0; a < 3; ++a) m_dims[a] = std::max<int64_t>(1, int64_t(std::floor(extent[a] * inv_cell)) + 2);
     const size_t cells = size_t(m_dims[0] * m_dims[1] * m_dims[2]);
     m_start.assign(cells + 1, 0);
-    const double reach2 = reach * reach;
+    // near() locates cells in single precision: widen the reach by its rounding error.
+    const double magnitude = std::max({std::abs(lo.x), std::abs(lo.y), std::abs(lo.z), std::abs(hi.x),
+                                       std::abs(hi.y), std::abs(hi.z)}) + cell;
+    const double padded = reach + 8.0 * 1.2e-7 * magnitude;
+    const double reach2 = padded * padded;
     // Visits the cells a centre's ball touches (box test refined by the sphere-box distance).
     auto visit = [&](const glm::dvec3& c, auto&& fn) {
         int64_t b0[3], b1[3];
         for (int a = 0; a < 3; ++a) {
-            b0[a] = std::clamp<int64_t>(int64_t(std::floor((c[a] - reach - m_origin[a]) * m_inv_cell)), 0, m_dims[a] - 1);
-            b1[a] = std::clamp<int64_t>(int64_t(std::floor((c[a] + reach - m_origin[a]) * m_inv_cell)), 0, m_dims[a] - 1);
+            b0[a] = std::clamp<int64_t>(int64_t(std::floor((c[a] - reach - origin[a]) * inv_cell)) - 1, 0, m_dims[a] - 1);
+            b1[a] = std::clamp<int64_t>(int64_t(std::floor((c[a] + reach - origin[a]) * inv_cell)) + 1, 0, m_dims[a] - 1);
         }
         for (int64_t z = b0[2]; z <= b1[2]; ++z)
             for (int64_t y = b0[1]; y <= b1[1]; ++y)
@@ -45,8 +52,8 @@ CentreGrid::CentreGrid(const std::vector<glm::dvec3>& centres, double reach) {
                     const int64_t idx[3] = {x, y, z};
                     double d2 = 0.0;
                     for (int a = 0; a < 3; ++a) {
-                        const double cmin = m_origin[a] + double(idx[a]) * cell;
-                        const double cmax = cmin + cell;
+                        const double cmin = origin[a] + double(idx[a]) / inv_cell;
+                        const double cmax = origin[a] + double(idx[a] + 1) / inv_cell;
                         const double d = c[a] < cmin ? cmin - c[a] : c[a] > cmax ? c[a] - cmax : 0.0;
                         d2 += d * d;
                     }
@@ -58,19 +65,64 @@ CentreGrid::CentreGrid(const std::vector<glm::dvec3>& centres, double reach) {
     m_items.resize(m_start[cells]);
     std::vector<uint32_t> fill(m_start.begin(), m_start.end() - 1);
     for (size_t i = 0; i < centres.size(); ++i)
-        visit(centres[i], [&](size_t cell_index) { m_items[fill[cell_index]++] = uint32_t(i); });
+        visit(centres[i], [&](size_t cell_index) {
+            m_items[fill[cell_index]++] = {float(centres[i].x), float(centres[i].y), float(centres[i].z), uint32_t(i)};
+        });
+    // A cell is dominated by a centre when its farthest corner is nearer to that centre than
+    // the nearest point of the cell is to any other, and within reach: then every point of
+    // the cell picks that centre without comparing distances.
+    const double pad = padded - reach;
+    const double margin = 1.0 - 1e-5;
+    m_dominant.assign(cells, UINT32_MAX);
+    for (int64_t z = 0; z < m_dims[2]; ++z)
+        for (int64_t y = 0; y < m_dims[1]; ++y)
+            for (int64_t x = 0; x < m_dims[0]; ++x) {
+                const size_t ci = size_t((z * m_dims[1] + y) * m_dims[0] + x);
+                const uint32_t b = m_start[ci], e = m_start[ci + 1];
+                if (b == e) continue;
+                const int64_t idx[3] = {x, y, z};
+                glm::dvec3 cmin, cmax;
+                for (int a = 0; a < 3; ++a) {
+                    cmin[a] = origin[a] + double(idx[a]) / inv_cell - pad;
+                    cmax[a] = origin[a] + double(idx[a] + 1) / inv_cell + pad;
+                }
+                double best_far = std::numeric_limits<double>::infinity(), second_near = best_far;
+                uint32_t best = UINT32_MAX;
+                std::vector<double> near_d(e - b);
+                for (uint32_t k = b; k < e; ++k) {
+                    const glm::dvec3 c(m_items[k].x, m_items[k].y, m_items[k].z);
+                    double dn = 0.0, df = 0.0;
+                    for (int a = 0; a < 3; ++a) {
+                        const double lo = cmin[a] - c[a], hi = c[a] - cmax[a];
+                        const double n = std::max({lo, hi, 0.0});
+                        const double f = std::max(std::abs(cmin[a] - c[a]), std::abs(cmax[a] - c[a]));
+                        dn += n * n;
+                        df += f * f;
+                    }
+                    near_d[k - b] = std::sqrt(dn);
+                    const double far = std::sqrt(df);
+                    if (far < best_far) {
+                        best_far = far;
+                        best = k;
+                    }
+                }
+                for (uint32_t k = b; k < e; ++k)
+                    if (k != best) second_near = std::min(second_near, near_d[k - b]);
+                if (best_far < reach * margin && best_far < second_near * margin) m_dominant[ci] = m_items[best].index;
+            }
 }
 
-std::span<const uint32_t> CentreGrid::near(const glm::dvec3& x) const {
+CentreGrid::Lookup CentreGrid::lookup(const glm::vec3& x) const {
     if (m_items.empty()) return {};
     int64_t idx[3];
     for (int a = 0; a < 3; ++a) {
-        const double f = std::floor((x[a] - m_origin[a]) * m_inv_cell);
-        if (!(f >= 0.0 && f < double(m_dims[a]))) return {};
+        // Truncation is floor here: negative values are rejected first.
+        const float f = (x[a] - m_origin[a]) * m_inv_cell;
+        if (!(f >= 0.0f && f < float(m_dims[a]))) return {};
         idx[a] = int64_t(f);
     }
     const size_t cell = size_t((idx[2] * m_dims[1] + idx[1]) * m_dims[0] + idx[0]);
-    return {m_items.data() + m_start[cell], m_items.data() + m_start[cell + 1]};
+    return {{m_items.data() + m_start[cell], m_items.data() + m_start[cell + 1]}, m_dominant[cell]};
 }
 
 }  // namespace mstamp::core

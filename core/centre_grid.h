@@ -17,15 +17,30 @@ class CentreGrid {
 public:
     CentreGrid(const std::vector<glm::dvec3>& centres, double reach);
 
-    /// Candidate centres for a point: a superset of those within `reach`.
-    std::span<const uint32_t> near(const glm::dvec3& x) const;
+    /// A centre in a cell list: its position (single precision) and index.
+    struct Item {
+        float x, y, z;
+        uint32_t index;
+    };
+
+    /// Candidate centres for a point: a superset of those within `reach`, in index order.
+    std::span<const Item> near(const glm::vec3& x) const { return lookup(x).items; }
+
+    /// The candidates of a point's cell, and the centre nearest to every point of that cell
+    /// (all within `reach` of it, by a margin that rounding cannot cross), or UINT32_MAX.
+    struct Lookup {
+        std::span<const Item> items;
+        uint32_t dominant = UINT32_MAX;
+    };
+    Lookup lookup(const glm::vec3& x) const;
 
 private:
-    glm::dvec3 m_origin{0.0};
-    double m_inv_cell = 1.0;
+    glm::vec3 m_origin{0.0f};
+    float m_inv_cell = 1.0f;
     int64_t m_dims[3] = {0, 0, 0};
     std::vector<uint32_t> m_start;  // per cell, into m_items; one more than the cells
-    std::vector<uint32_t> m_items;
+    std::vector<Item> m_items;
+    std::vector<uint32_t> m_dominant;  // per cell
 };
 
 }  // namespace mstamp::core

@@ -9,6 +9,7 @@
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 #include <glm/vec3.hpp>
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include "core/error.h"
@@ -146,70 +147,82 @@ FineCells build_fine_cells(const std::vector<glm::vec3>& positions, const std::v
 }
 
 std::vector<std::vector<uint32_t>> neighbour_graph(const FineCells& fine, double rmax) {
-    const std::vector<glm::vec3>& pts = fine.pts;
     const CellIndex& cells = fine.cells;
     const int s = fine.s;
-    const size_t m = pts.size();
-    const double reach2 = 4.0 * rmax * rmax;
+    const size_t m = fine.pts.size();
+    const float reach2 = float(4.0 * rmax * rmax);
+    // Points in cell order, so that scanning a cell reads contiguous memory.
+    std::vector<glm::vec3> sorted(m);
+    for (size_t k = 0; k < m; ++k) sorted[k] = fine.pts[cells.order[k]];
 
-    std::vector<std::pair<uint32_t, uint32_t>> edges;
-    edges.reserve(m * kNeighbours * 2);
-    std::vector<std::pair<float, uint32_t>> best;
-    std::vector<std::pair<uint32_t, uint32_t>> ranges;
-    auto gather = [&](const glm::i64vec3& c, int shell_lo, int shell_hi) {
-        ranges.clear();
-        for (int dx = -shell_hi; dx <= shell_hi; ++dx)
-            for (int dy = -shell_hi; dy <= shell_hi; ++dy)
-                for (int dz = -shell_hi; dz <= shell_hi; ++dz) {
-                    if (std::max({std::abs(dx), std::abs(dy), std::abs(dz)}) < shell_lo) continue;
-                    const int64_t j = cells.find(cell_key(c.x + dx, c.y + dy, c.z + dz));
-                    if (j >= 0) ranges.push_back({cells.start[size_t(j)], cells.start[size_t(j) + 1]});
+    // k nearest neighbours of every point (by local index), computed cell by cell in parallel.
+    std::vector<uint32_t> knn(m * kNeighbours, UINT32_MAX);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, cells.keys.size(), 64), [&](const tbb::blocked_range<size_t>& r) {
+        std::vector<std::pair<uint32_t, uint32_t>> near, far;
+        auto gather = [&](std::vector<std::pair<uint32_t, uint32_t>>& out, const glm::i64vec3& c, int lo, int hi) {
+            out.clear();
+            for (int dx = -hi; dx <= hi; ++dx)
+                for (int dy = -hi; dy <= hi; ++dy)
+                    for (int dz = -hi; dz <= hi; ++dz) {
+                        if (std::max({std::abs(dx), std::abs(dy), std::abs(dz)}) < lo) continue;
+                        const int64_t j = cells.find(cell_key(c.x + dx, c.y + dy, c.z + dz));
+                        if (j >= 0) out.push_back({cells.start[size_t(j)], cells.start[size_t(j) + 1]});
+                    }
+        };
+        float best_d2[kNeighbours];
+        uint32_t best_k[kNeighbours];
+        int found = 0;
+        auto scan = [&](const std::vector<std::pair<uint32_t, uint32_t>>& ranges, uint32_t self) {
+            const glm::vec3 p = sorted[self];
+            for (const auto& [lo, hi] : ranges)
+                for (uint32_t k = lo; k < hi; ++k) {
+                    const glm::vec3 d = sorted[k] - p;
+                    const float d2 = glm::dot(d, d);
+                    if (d2 > reach2 || k == self) continue;
+                    if (found == kNeighbours && !(d2 < best_d2[found - 1] || (d2 == best_d2[found - 1] && k < best_k[found - 1])))
+                        continue;
+                    int at = found < kNeighbours ? found++ : kNeighbours - 1;
+                    while (at > 0 && (d2 < best_d2[at - 1] || (d2 == best_d2[at - 1] && k < best_k[at - 1]))) {
+                        best_d2[at] = best_d2[at - 1];
+                        best_k[at] = best_k[at - 1];
+                        --at;
+                    }
+                    best_d2[at] = d2;
+                    best_k[at] = k;
                 }
-    };
-    auto scan = [&](uint32_t self) {
-        const glm::vec3 p = pts[self];
-        for (const auto& [lo, hi] : ranges)
-            for (uint32_t k = lo; k < hi; ++k) {
-                const uint32_t o = cells.order[k];
-                if (o == self) continue;
-                const glm::vec3 d = pts[o] - p;
-                const float d2 = glm::dot(d, d);
-                if (double(d2) > reach2) continue;
-                const std::pair<float, uint32_t> e{d2, o};
-                if (best.size() < size_t(kNeighbours)) {
-                    best.push_back(e);
-                    std::push_heap(best.begin(), best.end());
-                } else if (e < best.front()) {
-                    std::pop_heap(best.begin(), best.end());
-                    best.back() = e;
-                    std::push_heap(best.begin(), best.end());
+        };
+        for (size_t ci = r.begin(); ci != r.end(); ++ci) {
+            const glm::i64vec3 c = key_coords(cells.keys[ci]);
+            gather(near, c, 0, 1);
+            bool far_gathered = false;
+            for (uint32_t k = cells.start[ci]; k < cells.start[ci + 1]; ++k) {
+                found = 0;
+                scan(near, k);
+                // A point with almost no close neighbour looks further, up to 2·rmax.
+                if (found < 2 && s > 1) {
+                    if (!far_gathered) gather(far, c, 2, s);
+                    far_gathered = true;
+                    scan(far, k);
                 }
-            }
-    };
-    for (size_t ci = 0; ci < cells.keys.size(); ++ci) {
-        const glm::i64vec3 c = key_coords(cells.keys[ci]);
-        gather(c, 0, 1);
-        const std::vector<std::pair<uint32_t, uint32_t>> near = ranges;
-        for (uint32_t k = cells.start[ci]; k < cells.start[ci + 1]; ++k) {
-            const uint32_t self = cells.order[k];
-            best.clear();
-            ranges = near;
-            scan(self);
-            // A point with almost no close neighbour looks further, up to 2·rmax.
-            if (best.size() < 2 && s > 1) {
-                gather(c, 2, s);
-                scan(self);
-            }
-            for (const auto& e : best) {
-                edges.push_back({self, e.second});
-                edges.push_back({e.second, self});
+                uint32_t* out = &knn[size_t(cells.order[k]) * kNeighbours];
+                for (int i = 0; i < found; ++i) out[i] = cells.order[best_k[i]];
             }
         }
-    }
-    std::sort(edges.begin(), edges.end());
-    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+    });
     std::vector<std::vector<uint32_t>> adj(m);
-    for (const auto& [a, b] : edges) adj[a].push_back(b);
+    for (size_t a = 0; a < m; ++a)
+        for (int i = 0; i < kNeighbours; ++i) {
+            const uint32_t b = knn[a * kNeighbours + size_t(i)];
+            if (b == UINT32_MAX) break;
+            adj[a].push_back(b);
+            adj[b].push_back(uint32_t(a));
+        }
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, m, 1024), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t a = r.begin(); a != r.end(); ++a) {
+            std::sort(adj[a].begin(), adj[a].end());
+            adj[a].erase(std::unique(adj[a].begin(), adj[a].end()), adj[a].end());
+        }
+    });
     return adj;
 }
 
@@ -229,6 +242,7 @@ public:
         m_center.resize(slots);
         m_count.assign(slots, 0);
         m_radius.assign(slots, 0.0);
+        m_exact.assign(slots, 1);
         m_head.assign(slots, -1);
         m_tail.assign(slots, -1);
         m_next.assign(m, -1);
@@ -261,9 +275,11 @@ public:
                 find_best(e.a);
                 continue;
             }
-            double merged_radius = 0.0;
+            // The key bounds the merged radius from above: at most rmax means the merge is
+            // allowed without looking at the members.
+            double merged_radius = -1.0;
             if (e.key <= m_rmax || exact_merged_radius(e.a, e.b, &merged_radius))
-                merge(e.a, e.b);
+                merge(e.a, e.b, e.key <= m_rmax ? -1.0 : merged_radius);
             else
                 reject(e.a, e.b);
         }
@@ -391,20 +407,28 @@ private:
         return !adj.empty();
     }
 
-    void merge(uint32_t a, uint32_t b) {
+    /// Merges a and b into a new slot; `exact_radius` < 0 when only the bound is known.
+    void merge(uint32_t a, uint32_t b, double exact_radius) {
         const uint32_t c = m_slots++;
+        const double bound = merged_key(a, b);
         m_parent[a] = m_parent[b] = c;
         m_center[c] = merged_center(a, b);
         m_count[c] = m_count[a] + m_count[b];
         m_head[c] = m_head[a];
         m_next[size_t(m_tail[a])] = m_head[b];
         m_tail[c] = m_tail[b];
-        double r2 = 0.0;
-        for (int32_t p = m_head[c]; p >= 0; p = m_next[size_t(p)]) {
-            const dvec3 d = m_points[size_t(p)] - m_center[c];
-            r2 = std::max(r2, glm::dot(d, d));
+        (void)bound;
+        if (exact_radius < 0.0) {
+            // Exact radii keep later keys tight (a bound would compound merge after merge).
+            double r2 = 0.0;
+            for (int32_t p = m_head[c]; p >= 0; p = m_next[size_t(p)]) {
+                const dvec3 d = m_points[size_t(p)] - m_center[c];
+                r2 = std::max(r2, glm::dot(d, d));
+            }
+            exact_radius = std::sqrt(r2);
         }
-        m_radius[c] = std::sqrt(r2);
+        m_exact[c] = 1;
+        m_radius[c] = exact_radius;
         m_active[a] = m_active[b] = 0;
         m_active[c] = 1;
         std::vector<uint32_t>& adj = m_adj[c];
@@ -448,7 +472,21 @@ private:
         }
     }
 
-    bool is_valid(uint32_t s) const { return m_radius[s] >= m_rmin && m_count[s] >= m_min_points; }
+    /// Big enough to emit: the exact radius (computed once, when the bound allows it) reaches
+    /// rmin and the cluster has min_points members.
+    bool is_valid(uint32_t s) {
+        if (m_count[s] < m_min_points || m_radius[s] < m_rmin) return false;
+        if (!m_exact[s]) {
+            double r2 = 0.0;
+            for (int32_t p = m_head[s]; p >= 0; p = m_next[size_t(p)]) {
+                const dvec3 d = m_points[size_t(p)] - m_center[s];
+                r2 = std::max(r2, glm::dot(d, d));
+            }
+            m_radius[s] = std::sqrt(r2);
+            m_exact[s] = 1;
+        }
+        return m_radius[s] >= m_rmin;
+    }
 
     /// No partner is left: emit the cluster when it is valid, otherwise leave its points out.
     void finalize(uint32_t s) {
@@ -472,7 +510,8 @@ private:
     std::vector<dvec3> m_points;
     std::vector<dvec3> m_center;
     std::vector<uint32_t> m_count;
-    std::vector<double> m_radius;
+    std::vector<double> m_radius;  // exact, or an upper bound while m_exact is 0
+    std::vector<uint8_t> m_exact;
     std::vector<int32_t> m_head, m_tail, m_next;
     std::vector<uint8_t> m_active;
     std::vector<int32_t> m_best;

@@ -3,8 +3,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <glm/geometric.hpp>
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include "core/centre_grid.h"
@@ -23,48 +25,34 @@ std::string number(double v) {
     return buf;
 }
 
-/// Candidate clusters of each selected point, nearest first: point j's candidates are
-/// items[start[j] .. start[j+1]).
-struct Candidates {
-    std::vector<uint32_t> start;
-    std::vector<uint32_t> items;
+/// A point's choice: a cluster (UINT32_MAX for none) and its squared distance.
+struct Choice {
+    float d2 = 0.0f;
+    uint32_t cluster = UINT32_MAX;
+    bool operator<(const Choice& o) const { return d2 < o.d2 || (d2 == o.d2 && cluster < o.cluster); }
 };
 
-Candidates find_candidates(const std::vector<glm::vec3>& positions, const std::vector<uint32_t>& selected,
-                           const std::vector<dvec3>& predicted, double rmax) {
-    const CentreGrid grid(predicted, rmax);
-    const double rmax2 = rmax * rmax;
-    constexpr size_t kBlock = 4096;
-    const size_t n = selected.size();
-    const size_t blocks = (n + kBlock - 1) / kBlock;
-    std::vector<std::vector<std::pair<float, uint32_t>>> block_items(blocks);
-    std::vector<uint32_t> counts(n, 0);
-    tbb::parallel_for(size_t(0), blocks, [&](size_t b) {
-        std::vector<std::pair<float, uint32_t>>& out = block_items[b];
-        std::vector<std::pair<float, uint32_t>> local;
-        for (size_t j = b * kBlock; j < std::min(n, (b + 1) * kBlock); ++j) {
-            const dvec3 x(positions[selected[j]]);
-            local.clear();
-            for (uint32_t c : grid.near(x)) {
-                const dvec3 d = x - predicted[c];
-                const double d2 = glm::dot(d, d);
-                if (d2 <= rmax2) local.push_back({float(d2), c});
+/// The nearest predicted centre within `rmax2` that comes after `after` in (distance, index)
+/// order: each point tries its clusters nearest first, one at a time.
+Choice next_choice(const CentreGrid& grid, const glm::vec3& x, float rmax2, const Choice& after) {
+    Choice best;
+    best.d2 = std::numeric_limits<float>::infinity();
+    const CentreGrid::Lookup cell = grid.lookup(x);
+    if (after.d2 < 0.0f && cell.dominant != UINT32_MAX) {
+        // First choice in a cell one centre dominates: no comparison needed.
+        for (const CentreGrid::Item& c : cell.items)
+            if (c.index == cell.dominant) {
+                const float dx = x.x - c.x, dy = x.y - c.y, dz = x.z - c.z;
+                return {dx * dx + dy * dy + dz * dz, c.index};
             }
-            std::sort(local.begin(), local.end());
-            counts[j] = uint32_t(local.size());
-            out.insert(out.end(), local.begin(), local.end());
-        }
-    });
-    Candidates c;
-    c.start.resize(n + 1);
-    c.start[0] = 0;
-    for (size_t j = 0; j < n; ++j) c.start[j + 1] = c.start[j] + counts[j];
-    c.items.resize(c.start[n]);
-    tbb::parallel_for(size_t(0), blocks, [&](size_t b) {
-        uint32_t at = c.start[b * kBlock];
-        for (const auto& item : block_items[b]) c.items[at++] = item.second;
-    });
-    return c;
+    }
+    for (const CentreGrid::Item& c : cell.items) {
+        const float dx = x.x - c.x, dy = x.y - c.y, dz = x.z - c.z;
+        const Choice here{dx * dx + dy * dy + dz * dz, c.index};
+        if (here.d2 > rmax2 || !(after < here)) continue;
+        if (here < best) best = here;
+    }
+    return best;
 }
 
 }  // namespace
@@ -189,15 +177,20 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame, const st
 
     // 2. Deferred acceptance: points propose nearest first; each cluster keeps its nearest
     //    proposers while radius and displacement stay within bounds.
-    const Candidates cand = find_candidates(frame.positions, sel, predicted, rmax);
-    std::vector<uint32_t> next(sel.size());
+    const CentreGrid grid(predicted, rmax);
+    const float rmax2 = float(rmax * rmax);
+    Choice none;
+    none.d2 = -1.0f;
+    std::vector<Choice> tried(sel.size());  // the cluster each point proposed to last
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, sel.size(), 2048), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t j = r.begin(); j != r.end(); ++j) tried[j] = next_choice(grid, frame.positions[sel[j]], rmax2, none);
+    });
+
     std::vector<std::vector<uint32_t>> holdings(n_live);
     std::vector<uint8_t> reordered(n_live, 0);
     std::vector<uint32_t> dirty;
-    for (size_t j = 0; j < sel.size(); ++j) {
-        next[j] = cand.start[j];
-        if (next[j] < cand.start[j + 1]) holdings[cand.items[next[j]++]].push_back(uint32_t(j));
-    }
+    for (size_t j = 0; j < sel.size(); ++j)
+        if (tried[j].cluster != UINT32_MAX) holdings[tried[j].cluster].push_back(uint32_t(j));
     for (size_t c = 0; c < n_live; ++c)
         if (!holdings[c].empty()) dirty.push_back(uint32_t(c));
     std::vector<std::vector<uint32_t>> rejected(n_live);
@@ -253,13 +246,14 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame, const st
         tbb::parallel_for(size_t(0), dirty.size(), [&](size_t i) { settle(dirty[i]); });
         std::vector<uint32_t> touched;
         for (uint32_t c : dirty)
-            for (uint32_t j : rejected[c])
-                if (next[j] < cand.start[j + 1]) {
-                    const uint32_t to = cand.items[next[j]++];
-                    holdings[to].push_back(j);
-                    reordered[to] = 1;
-                    touched.push_back(to);
-                }
+            for (uint32_t j : rejected[c]) {
+                tried[j] = next_choice(grid, frame.positions[sel[j]], rmax2, tried[j]);
+                const uint32_t to = tried[j].cluster;
+                if (to == UINT32_MAX) continue;
+                holdings[to].push_back(j);
+                reordered[to] = 1;
+                touched.push_back(to);
+            }
         std::sort(touched.begin(), touched.end());
         touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
         dirty.swap(touched);

@@ -1,0 +1,153 @@
+// Clustering speed at the paper's Table 1 sizes, on flowing synthetic data made in memory.
+//
+// A river slab flows along x with a travelling wobble in y and z; points leaving the far end
+// vanish and as many appear at the near end, so clusters are born and die all along. Only
+// SpaceTimeClustering::add_frame and finish are timed: generating each frame is not.
+#include <sys/resource.h>
+
+#include <chrono>
+#include <ctime>
+#include <cmath>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+#include "core/features.h"
+#include "core/frame.h"
+#include "core/spatial_clustering.h"
+#include "core/tracking.h"
+
+namespace {
+
+using namespace mstamp;
+
+struct River {
+    size_t points;
+    int frames;
+    double length, width, depth;  // slab size, scene units
+    double radius;                // cluster radius giving about the paper's cluster count
+    double flow_per_frame;        // x advance per frame
+
+    static double unit(uint64_t a, uint64_t b) {
+        uint64_t x = a * 0x9E3779B97F4A7C15ull ^ (b + 0x632BE59BD9B4E019ull);
+        x ^= x >> 31;
+        x *= 0xBF58476D1CE4E5B9ull;
+        x ^= x >> 27;
+        x *= 0x94D049BB133111EBull;
+        x ^= x >> 33;
+        return double(x >> 11) * (1.0 / 9007199254740992.0);
+    }
+
+    /// Frame f: every point's position and velocity (units/s at `fps`).
+    void frame(int f, double fps, core::Frame& out, core::FeatureTable& features) const {
+        out.frame = f;
+        out.positions.resize(points);
+        out.velocities.resize(points);
+        features.frame = f;
+        features.point_count = points;
+        features.columns.resize(1);
+        features.columns[0].name = "speed";
+        features.columns[0].values.resize(points);
+        const double k = 2.0 * M_PI / (length / 3.0), w = 0.08, amp = 0.3 * width / 6.0;
+        for (size_t i = 0; i < points; ++i) {
+            const double x0 = unit(i, 0) * length, y0 = unit(i, 1) * width, z0 = unit(i, 2) * depth;
+            // Faster in the middle of the river than at its banks.
+            const double u = flow_per_frame * (0.6 + 0.8 * std::sin(M_PI * y0 / width));
+            const double x = std::fmod(x0 + u * f, length);
+            const double phase = k * x + w * f;
+            const double y = y0 + amp * std::sin(phase);
+            const double z = z0 + 0.5 * amp * std::cos(0.7 * phase + y0);
+            const double vx = u, vy = amp * std::cos(phase) * (k * u + w),
+                         vz = -0.5 * amp * std::sin(0.7 * phase + y0) * 0.7 * (k * u + w);
+            out.positions[i] = glm::vec3(float(x), float(y), float(z));
+            out.velocities[i] = glm::vec3(float(vx * fps), float(vy * fps), float(vz * fps));
+            features.columns[0].values[i] = float(std::sqrt(vx * vx + vy * vy + vz * vz) * fps);
+        }
+    }
+};
+
+void run_river(benchmark::State& state, const River& river) {
+    const double fps = 24;
+    core::ClusterParams params;
+    params.radius = river.radius;
+    params.tolerance = 0.3;
+    params.max_velocity = 3.0 * river.flow_per_frame * fps;
+    params.velocity = core::VelocityMode::Points;
+    core::Frame frame;
+    core::FeatureTable features;
+    size_t clusters = 0, births = 0, splits = 0, merges = 0, unclustered = 0, alive = 0;
+    double first_frame_seconds = 0.0, total_seconds = 0.0, cpu_seconds = 0.0;
+    for (auto _ : state) {
+        double seconds = 0.0;
+        unclustered = 0;
+        const auto cpu0 = std::clock();
+        core::SpaceTimeClustering st(params, fps);
+        for (int f = 1; f <= river.frames; ++f) {
+            river.frame(f, fps, frame, features);
+            const auto t0 = std::chrono::steady_clock::now();
+            const std::vector<int32_t> labels = st.add_frame(frame, {}, features);
+            seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            for (int32_t l : labels) unclustered += l < 0;
+            if (f == 1) first_frame_seconds = seconds;
+        }
+        const auto t0 = std::chrono::steady_clock::now();
+        const core::Tracks tracks = st.finish();
+        seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        state.SetIterationTime(seconds);
+        total_seconds = seconds;
+        cpu_seconds = double(std::clock() - cpu0) / CLOCKS_PER_SEC;
+        clusters = tracks.clusters.size();
+        births = splits = merges = alive = 0;
+        for (const core::ClusterTrack& t : tracks.clusters) {
+            births += t.birth > 1;
+            alive += t.samples.size();
+            splits += t.split_from.has_value();
+            merges += t.merge_into.has_value();
+        }
+    }
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    state.counters["clusters"] = double(clusters);
+    state.counters["births"] = double(births);
+    state.counters["splits"] = double(splits);
+    state.counters["merges"] = double(merges);
+    state.counters["unclustered_pct"] = 100.0 * double(unclustered) / double(river.points * size_t(river.frames));
+    state.counters["alive_per_frame"] = double(alive) / river.frames;
+    state.counters["first_frame_s"] = first_frame_seconds;
+    state.counters["tracking_s"] = total_seconds - first_frame_seconds;
+    state.counters["process_cpu_incl_input_s"] = cpu_seconds;
+    state.counters["peak_rss_MB"] = double(usage.ru_maxrss) / 1024.0;
+}
+
+// Table 1 "Water Fish": 134,651 points x 127 frames, 238 clusters, 6 s in the paper.
+void BM_ClusterWaterFish(benchmark::State& state) {
+    run_river(state, River{134651, 127, 24.0, 6.0, 1.5, 0.9, 0.06});
+}
+
+// Table 1 "Butterfly Shirt": 457,748 points x 215 frames, 2,578 clusters, 38 s in the paper.
+void BM_ClusterButterflyShirt(benchmark::State& state) {
+    run_river(state, River{457748, 215, 48.0, 12.0, 1.0, 0.36, 0.06});
+}
+
+// The first frame alone: spatial clustering of every point.
+void BM_SpatialWaterFishFrame(benchmark::State& state) {
+    const River river{134651, 127, 24.0, 6.0, 1.5, 0.9, 0.06};
+    core::Frame frame;
+    core::FeatureTable features;
+    river.frame(1, 24, frame, features);
+    core::ClusterParams params;
+    params.radius = river.radius;
+    std::vector<uint32_t> all(frame.size());
+    for (size_t i = 0; i < all.size(); ++i) all[i] = uint32_t(i);
+    size_t clusters = 0;
+    for (auto _ : state) clusters = core::cluster_spatially(frame.positions, all, params).size();
+    state.counters["clusters"] = double(clusters);
+}
+
+BENCHMARK(BM_SpatialWaterFishFrame)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ClusterWaterFish)->UseManualTime()->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_ClusterButterflyShirt)->UseManualTime()->Unit(benchmark::kSecond)->Iterations(1);
+
+}  // namespace
+
+BENCHMARK_MAIN();
