@@ -68,51 +68,9 @@ CentreGrid::CentreGrid(const std::vector<glm::dvec3>& centres, double reach) {
         visit(centres[i], [&](size_t cell_index) {
             m_items[fill[cell_index]++] = {float(centres[i].x), float(centres[i].y), float(centres[i].z), uint32_t(i)};
         });
-    // A cell is dominated by a centre when its farthest corner is nearer to that centre than
-    // the nearest point of the cell is to any other, and within reach: then every point of
-    // the cell picks that centre without comparing distances.
-    const double pad = padded - reach;
-    const double margin = 1.0 - 1e-5;
-    m_dominant.assign(cells, UINT32_MAX);
-    for (int64_t z = 0; z < m_dims[2]; ++z)
-        for (int64_t y = 0; y < m_dims[1]; ++y)
-            for (int64_t x = 0; x < m_dims[0]; ++x) {
-                const size_t ci = size_t((z * m_dims[1] + y) * m_dims[0] + x);
-                const uint32_t b = m_start[ci], e = m_start[ci + 1];
-                if (b == e) continue;
-                const int64_t idx[3] = {x, y, z};
-                glm::dvec3 cmin, cmax;
-                for (int a = 0; a < 3; ++a) {
-                    cmin[a] = origin[a] + double(idx[a]) / inv_cell - pad;
-                    cmax[a] = origin[a] + double(idx[a] + 1) / inv_cell + pad;
-                }
-                double best_far = std::numeric_limits<double>::infinity(), second_near = best_far;
-                uint32_t best = UINT32_MAX;
-                std::vector<double> near_d(e - b);
-                for (uint32_t k = b; k < e; ++k) {
-                    const glm::dvec3 c(m_items[k].x, m_items[k].y, m_items[k].z);
-                    double dn = 0.0, df = 0.0;
-                    for (int a = 0; a < 3; ++a) {
-                        const double lo = cmin[a] - c[a], hi = c[a] - cmax[a];
-                        const double n = std::max({lo, hi, 0.0});
-                        const double f = std::max(std::abs(cmin[a] - c[a]), std::abs(cmax[a] - c[a]));
-                        dn += n * n;
-                        df += f * f;
-                    }
-                    near_d[k - b] = std::sqrt(dn);
-                    const double far = std::sqrt(df);
-                    if (far < best_far) {
-                        best_far = far;
-                        best = k;
-                    }
-                }
-                for (uint32_t k = b; k < e; ++k)
-                    if (k != best) second_near = std::min(second_near, near_d[k - b]);
-                if (best_far < reach * margin && best_far < second_near * margin) m_dominant[ci] = m_items[best].index;
-            }
 }
 
-CentreGrid::Lookup CentreGrid::lookup(const glm::vec3& x) const {
+std::span<const CentreGrid::Item> CentreGrid::near(const glm::vec3& x) const {
     if (m_items.empty()) return {};
     int64_t idx[3];
     for (int a = 0; a < 3; ++a) {
@@ -122,7 +80,7 @@ CentreGrid::Lookup CentreGrid::lookup(const glm::vec3& x) const {
         idx[a] = int64_t(f);
     }
     const size_t cell = size_t((idx[2] * m_dims[1] + idx[1]) * m_dims[0] + idx[0]);
-    return {{m_items.data() + m_start[cell], m_items.data() + m_start[cell + 1]}, m_dominant[cell]};
+    return {m_items.data() + m_start[cell], m_items.data() + m_start[cell + 1]};
 }
 
 }  // namespace mstamp::core

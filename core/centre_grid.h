@@ -24,15 +24,7 @@ public:
     };
 
     /// Candidate centres for a point: a superset of those within `reach`, in index order.
-    std::span<const Item> near(const glm::vec3& x) const { return lookup(x).items; }
-
-    /// The candidates of a point's cell, and the centre nearest to every point of that cell
-    /// (all within `reach` of it, by a margin that rounding cannot cross), or UINT32_MAX.
-    struct Lookup {
-        std::span<const Item> items;
-        uint32_t dominant = UINT32_MAX;
-    };
-    Lookup lookup(const glm::vec3& x) const;
+    std::span<const Item> near(const glm::vec3& x) const;
 
 private:
     glm::vec3 m_origin{0.0f};
@@ -40,7 +32,6 @@ private:
     int64_t m_dims[3] = {0, 0, 0};
     std::vector<uint32_t> m_start;  // per cell, into m_items; one more than the cells
     std::vector<Item> m_items;
-    std::vector<uint32_t> m_dominant;  // per cell
 };
 
 }  // namespace mstamp::core

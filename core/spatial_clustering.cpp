@@ -242,7 +242,6 @@ public:
         m_center.resize(slots);
         m_count.assign(slots, 0);
         m_radius.assign(slots, 0.0);
-        m_exact.assign(slots, 1);
         m_head.assign(slots, -1);
         m_tail.assign(slots, -1);
         m_next.assign(m, -1);
@@ -278,8 +277,9 @@ public:
             // The key bounds the merged radius from above: at most rmax means the merge is
             // allowed without looking at the members.
             double merged_radius = -1.0;
-            if (e.key <= m_rmax || exact_merged_radius(e.a, e.b, &merged_radius))
-                merge(e.a, e.b, e.key <= m_rmax ? -1.0 : merged_radius);
+            const double key = merged_key(e.a, e.b);
+            if (key <= m_rmax || exact_merged_radius(e.a, e.b, &merged_radius))
+                merge(e.a, e.b, key <= m_rmax ? -1.0 : merged_radius);
             else
                 reject(e.a, e.b);
         }
@@ -289,8 +289,10 @@ public:
     }
 
 private:
+    /// A queued pair; the key is stored in single precision to keep the heap compact, and
+    /// recomputed in double precision when the pair is decided.
     struct Entry {
-        double key;
+        float key;
         uint32_t a, b, stamp;
         bool operator>(const Entry& o) const {
             if (key != o.key) return key > o.key;
@@ -354,7 +356,7 @@ private:
         ++m_stamp[a];
         m_best[a] = best;
         m_best_key[a] = best_key;
-        if (best >= 0) m_queue.push({best_key, a, uint32_t(best), m_stamp[a]});
+        if (best >= 0) m_queue.push({float(best_key), a, uint32_t(best), m_stamp[a]});
         else finalize(a);
     }
 
@@ -401,13 +403,13 @@ private:
                 ++m_stamp[b];
                 m_best[b] = int32_t(a);
                 m_best_key[b] = k;
-                m_queue.push({k, b, a, m_stamp[b]});
+                m_queue.push({float(k), b, a, m_stamp[b]});
             }
         }
         return !adj.empty();
     }
 
-    /// Merges a and b into a new slot; `exact_radius` < 0 when only the bound is known.
+    /// Merges a and b into a new slot; `exact_radius` < 0 when it is still to be computed.
     void merge(uint32_t a, uint32_t b, double exact_radius) {
         const uint32_t c = m_slots++;
         const double bound = merged_key(a, b);
@@ -427,7 +429,6 @@ private:
             }
             exact_radius = std::sqrt(r2);
         }
-        m_exact[c] = 1;
         m_radius[c] = exact_radius;
         m_active[a] = m_active[b] = 0;
         m_active[c] = 1;
@@ -449,7 +450,7 @@ private:
                 ++m_stamp[x];
                 m_best[x] = int32_t(c);
                 m_best_key[x] = k;
-                m_queue.push({k, x, c, m_stamp[x]});
+                m_queue.push({float(k), x, c, m_stamp[x]});
             }
         }
         find_best(c);
@@ -472,21 +473,7 @@ private:
         }
     }
 
-    /// Big enough to emit: the exact radius (computed once, when the bound allows it) reaches
-    /// rmin and the cluster has min_points members.
-    bool is_valid(uint32_t s) {
-        if (m_count[s] < m_min_points || m_radius[s] < m_rmin) return false;
-        if (!m_exact[s]) {
-            double r2 = 0.0;
-            for (int32_t p = m_head[s]; p >= 0; p = m_next[size_t(p)]) {
-                const dvec3 d = m_points[size_t(p)] - m_center[s];
-                r2 = std::max(r2, glm::dot(d, d));
-            }
-            m_radius[s] = std::sqrt(r2);
-            m_exact[s] = 1;
-        }
-        return m_radius[s] >= m_rmin;
-    }
+    bool is_valid(uint32_t s) const { return m_radius[s] >= m_rmin && m_count[s] >= m_min_points; }
 
     /// No partner is left: emit the cluster when it is valid, otherwise leave its points out.
     void finalize(uint32_t s) {
@@ -510,8 +497,7 @@ private:
     std::vector<dvec3> m_points;
     std::vector<dvec3> m_center;
     std::vector<uint32_t> m_count;
-    std::vector<double> m_radius;  // exact, or an upper bound while m_exact is 0
-    std::vector<uint8_t> m_exact;
+    std::vector<double> m_radius;  // exact
     std::vector<int32_t> m_head, m_tail, m_next;
     std::vector<uint8_t> m_active;
     std::vector<int32_t> m_best;

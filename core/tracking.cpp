@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include <glm/geometric.hpp>
@@ -37,16 +38,7 @@ struct Choice {
 Choice next_choice(const CentreGrid& grid, const glm::vec3& x, float rmax2, const Choice& after) {
     Choice best;
     best.d2 = std::numeric_limits<float>::infinity();
-    const CentreGrid::Lookup cell = grid.lookup(x);
-    if (after.d2 < 0.0f && cell.dominant != UINT32_MAX) {
-        // First choice in a cell one centre dominates: no comparison needed.
-        for (const CentreGrid::Item& c : cell.items)
-            if (c.index == cell.dominant) {
-                const float dx = x.x - c.x, dy = x.y - c.y, dz = x.z - c.z;
-                return {dx * dx + dy * dy + dz * dz, c.index};
-            }
-    }
-    for (const CentreGrid::Item& c : cell.items) {
+    for (const CentreGrid::Item& c : grid.near(x)) {
         const float dx = x.x - c.x, dy = x.y - c.y, dz = x.z - c.z;
         const Choice here{dx * dx + dy * dy + dz * dz, c.index};
         if (here.d2 > rmax2 || !(after < here)) continue;

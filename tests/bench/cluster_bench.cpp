@@ -126,7 +126,7 @@ void BM_ClusterWaterFish(benchmark::State& state) {
 
 // Table 1 "Butterfly Shirt": 457,748 points x 215 frames, 2,578 clusters, 38 s in the paper.
 void BM_ClusterButterflyShirt(benchmark::State& state) {
-    run_river(state, River{457748, 215, 48.0, 12.0, 1.0, 0.36, 0.06});
+    run_river(state, River{457748, 215, 48.0, 12.0, 1.0, 0.55, 0.06});
 }
 
 // The first frame alone: spatial clustering of every point.
