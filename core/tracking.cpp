@@ -102,14 +102,18 @@ ClusterSample SpaceTimeClustering::make_sample(const Frame& frame, const std::ve
     s.count = int(members.size());
     const double inv_n = 1.0 / double(members.size());
     dvec3 center(0.0), velocity(0.0), normal(0.0);
-    for (uint32_t p : members) {
-        center += dvec3(frame.positions[p]);
+    thread_local std::vector<glm::vec3> gathered;
+    gathered.resize(members.size());
+    for (size_t i = 0; i < members.size(); ++i) {
+        const uint32_t p = members[i];
+        gathered[i] = frame.positions[p];
+        center += dvec3(gathered[i]);
         velocity += dvec3(frame.velocities[p]);
     }
     center *= inv_n;
     double r2 = 0.0;
-    for (uint32_t p : members) {
-        const dvec3 d = dvec3(frame.positions[p]) - center;
+    for (const glm::vec3& x : gathered) {
+        const dvec3 d = dvec3(x) - center;
         r2 = std::max(r2, glm::dot(d, d));
     }
     if (frame.has_normals()) {
@@ -194,13 +198,17 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame, const st
         std::vector<uint32_t>& h = holdings[c];
         rejected[c].clear();
         const dvec3 prev = m_live[c].center;
+        // Members are scattered through the frame: gather their positions once.
+        thread_local std::vector<glm::vec3> gathered;
+        gathered.resize(h.size());
+        for (size_t i = 0; i < h.size(); ++i) gathered[i] = frame.positions[sel[h[i]]];
         dvec3 sum(0.0);
-        for (uint32_t j : h) sum += dvec3(frame.positions[sel[j]]);
+        for (const glm::vec3& x : gathered) sum += dvec3(x);
         dvec3 center = sum / double(h.size());
         if (glm::length(center - prev) <= step) {
             double r2 = 0.0;
-            for (uint32_t j : h) {
-                const dvec3 d = dvec3(frame.positions[sel[j]]) - center;
+            for (const glm::vec3& x : gathered) {
+                const dvec3 d = dvec3(x) - center;
                 r2 = std::max(r2, glm::dot(d, d));
             }
             if (r2 <= rmax * rmax) return;

@@ -66,6 +66,11 @@ struct River {
     }
 };
 
+// Table 1 "Water Fish": 134,651 points x 127 frames, 238 clusters, 6 s in the paper.
+const River kWaterFish{134651, 127, 24.0, 6.0, 1.5, 0.9, 0.06};
+// Table 1 "Butterfly Shirt": 457,748 points x 215 frames, 2,578 clusters, 38 s in the paper.
+const River kButterflyShirt{457748, 215, 48.0, 12.0, 1.0, 0.55, 0.06};
+
 void run_river(benchmark::State& state, const River& river) {
     const double fps = 24;
     core::ClusterParams params;
@@ -119,19 +124,12 @@ void run_river(benchmark::State& state, const River& river) {
     state.counters["peak_rss_MB"] = double(usage.ru_maxrss) / 1024.0;
 }
 
-// Table 1 "Water Fish": 134,651 points x 127 frames, 238 clusters, 6 s in the paper.
-void BM_ClusterWaterFish(benchmark::State& state) {
-    run_river(state, River{134651, 127, 24.0, 6.0, 1.5, 0.9, 0.06});
-}
-
-// Table 1 "Butterfly Shirt": 457,748 points x 215 frames, 2,578 clusters, 38 s in the paper.
-void BM_ClusterButterflyShirt(benchmark::State& state) {
-    run_river(state, River{457748, 215, 48.0, 12.0, 1.0, 0.55, 0.06});
-}
+void BM_ClusterWaterFish(benchmark::State& state) { run_river(state, kWaterFish); }
+void BM_ClusterButterflyShirt(benchmark::State& state) { run_river(state, kButterflyShirt); }
 
 // The first frame alone: spatial clustering of every point.
 void BM_SpatialWaterFishFrame(benchmark::State& state) {
-    const River river{134651, 127, 24.0, 6.0, 1.5, 0.9, 0.06};
+    const River& river = kWaterFish;
     core::Frame frame;
     core::FeatureTable features;
     river.frame(1, 24, frame, features);
@@ -144,6 +142,21 @@ void BM_SpatialWaterFishFrame(benchmark::State& state) {
     state.counters["clusters"] = double(clusters);
 }
 
+// Generating the input alone (subtract from a run's process CPU to get clustering CPU).
+void generate_only(benchmark::State& state, const River& river) {
+    core::Frame frame;
+    core::FeatureTable features;
+    for (auto _ : state)
+        for (int f = 1; f <= river.frames; ++f) {
+            river.frame(f, 24, frame, features);
+            benchmark::DoNotOptimize(frame.positions.data());
+        }
+}
+void BM_InputWaterFish(benchmark::State& state) { generate_only(state, kWaterFish); }
+void BM_InputButterflyShirt(benchmark::State& state) { generate_only(state, kButterflyShirt); }
+
+BENCHMARK(BM_InputWaterFish)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_InputButterflyShirt)->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK(BM_SpatialWaterFishFrame)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ClusterWaterFish)->UseManualTime()->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK(BM_ClusterButterflyShirt)->UseManualTime()->Unit(benchmark::kSecond)->Iterations(1);
