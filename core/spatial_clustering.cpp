@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
-#include <queue>
 
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
@@ -226,6 +225,85 @@ std::vector<std::vector<uint32_t>> neighbour_graph(const FineCells& fine, double
     return adj;
 }
 
+/// A min-heap of cluster pairs holding at most one entry per slot (its best partner),
+/// addressable by slot so that an entry is replaced in place instead of piling up stale ones.
+class PairHeap {
+public:
+    struct Node {
+        double key;
+        uint32_t a, b;
+        bool operator<(const Node& o) const {
+            if (key != o.key) return key < o.key;
+            if (a != o.a) return a < o.a;
+            return b < o.b;
+        }
+    };
+
+    explicit PairHeap(size_t slots) : m_pos(slots, -1) {}
+    bool empty() const { return m_heap.empty(); }
+    const Node& top() const { return m_heap.front(); }
+
+    void set(uint32_t a, double key, uint32_t b) {
+        const Node n{key, a, b};
+        if (m_pos[a] < 0) {
+            m_heap.push_back(n);
+            m_pos[a] = int32_t(m_heap.size() - 1);
+            sift_up(m_heap.size() - 1);
+            return;
+        }
+        const size_t i = size_t(m_pos[a]);
+        const bool up = n < m_heap[i];
+        m_heap[i] = n;
+        if (up) sift_up(i);
+        else sift_down(i);
+    }
+
+    void remove(uint32_t a) {
+        if (m_pos[a] < 0) return;
+        const size_t i = size_t(m_pos[a]);
+        m_pos[a] = -1;
+        const Node last = m_heap.back();
+        m_heap.pop_back();
+        if (i == m_heap.size()) return;
+        m_heap[i] = last;
+        m_pos[last.a] = int32_t(i);
+        if (i > 0 && last < m_heap[(i - 1) / 2]) sift_up(i);
+        else sift_down(i);
+    }
+
+private:
+    void sift_up(size_t i) {
+        const Node n = m_heap[i];
+        while (i > 0) {
+            const size_t parent = (i - 1) / 2;
+            if (!(n < m_heap[parent])) break;
+            m_heap[i] = m_heap[parent];
+            m_pos[m_heap[i].a] = int32_t(i);
+            i = parent;
+        }
+        m_heap[i] = n;
+        m_pos[n.a] = int32_t(i);
+    }
+    void sift_down(size_t i) {
+        const Node n = m_heap[i];
+        const size_t size = m_heap.size();
+        for (;;) {
+            size_t child = 2 * i + 1;
+            if (child >= size) break;
+            if (child + 1 < size && m_heap[child + 1] < m_heap[child]) ++child;
+            if (!(m_heap[child] < n)) break;
+            m_heap[i] = m_heap[child];
+            m_pos[m_heap[i].a] = int32_t(i);
+            i = child;
+        }
+        m_heap[i] = n;
+        m_pos[n.a] = int32_t(i);
+    }
+
+    std::vector<Node> m_heap;
+    std::vector<int32_t> m_pos;
+};
+
 /// The agglomeration of one region; appends the emitted clusters (as input indices).
 class Agglomeration {
 public:
@@ -246,9 +324,9 @@ public:
         m_tail.assign(slots, -1);
         m_next.assign(m, -1);
         m_active.assign(slots, 0);
+        m_heap = PairHeap(slots);
         m_best.assign(slots, -1);
         m_best_key.assign(slots, 0.0);
-        m_stamp.assign(slots, 0);
         m_fine = build_fine_cells(positions, region, m_rmax, coarse_cells);
         m_adj = neighbour_graph(m_fine, m_rmax);
         m_adj.resize(slots);
@@ -266,10 +344,8 @@ public:
 
     void run(std::vector<std::vector<uint32_t>>& out) {
         for (uint32_t i = 0; i < m_slots; ++i) find_best(i);
-        while (!m_queue.empty()) {
-            const Entry e = m_queue.top();
-            m_queue.pop();
-            if (!m_active[e.a] || m_stamp[e.a] != e.stamp) continue;
+        while (!m_heap.empty()) {
+            const PairHeap::Node e = m_heap.top();
             if (!m_active[e.b]) {
                 find_best(e.a);
                 continue;
@@ -289,18 +365,6 @@ public:
     }
 
 private:
-    /// A queued pair; the key is stored in single precision to keep the heap compact, and
-    /// recomputed in double precision when the pair is decided.
-    struct Entry {
-        float key;
-        uint32_t a, b, stamp;
-        bool operator>(const Entry& o) const {
-            if (key != o.key) return key > o.key;
-            if (a != o.a) return a > o.a;
-            return b > o.b;
-        }
-    };
-
     /// Bounding-sphere radius of the union of two clusters around their joint mean.
     double merged_key(uint32_t a, uint32_t b) const {
         const double na = m_count[a], nb = m_count[b];
@@ -353,11 +417,14 @@ private:
                 }
             }
         }
-        ++m_stamp[a];
         m_best[a] = best;
         m_best_key[a] = best_key;
-        if (best >= 0) m_queue.push({float(best_key), a, uint32_t(best), m_stamp[a]});
-        else finalize(a);
+        if (best >= 0) {
+            m_heap.set(a, best_key, uint32_t(best));
+        } else {
+            m_heap.remove(a);
+            finalize(a);
+        }
     }
 
     /// The slot currently holding a point.
@@ -400,10 +467,9 @@ private:
             m_adj[b].push_back(a);
             const double k = merged_key(b, a);
             if (m_best[b] < 0 || k < m_best_key[b]) {
-                ++m_stamp[b];
                 m_best[b] = int32_t(a);
                 m_best_key[b] = k;
-                m_queue.push({float(k), b, a, m_stamp[b]});
+                m_heap.set(b, k, a);
             }
         }
         return !adj.empty();
@@ -431,6 +497,8 @@ private:
         }
         m_radius[c] = exact_radius;
         m_active[a] = m_active[b] = 0;
+        m_heap.remove(a);
+        m_heap.remove(b);
         m_active[c] = 1;
         std::vector<uint32_t>& adj = m_adj[c];
         for (uint32_t s : {a, b})
@@ -447,10 +515,9 @@ private:
             // The new cluster may be a better partner for x than the one x remembers.
             const double k = merged_key(x, c);
             if (m_best[x] < 0 || k < m_best_key[x]) {
-                ++m_stamp[x];
                 m_best[x] = int32_t(c);
                 m_best_key[x] = k;
-                m_queue.push({float(k), x, c, m_stamp[x]});
+                m_heap.set(x, k, c);
             }
         }
         find_best(c);
@@ -478,12 +545,17 @@ private:
     /// No partner is left: emit the cluster when it is valid, otherwise leave its points out.
     void finalize(uint32_t s) {
         if (!m_active[s]) return;
-        if (is_valid(s)) emit(s);
-        else m_active[s] = 0;
+        if (is_valid(s)) {
+            emit(s);
+        } else {
+            m_active[s] = 0;
+            m_heap.remove(s);
+        }
     }
 
     void emit(uint32_t s) {
         m_active[s] = 0;
+        m_heap.remove(s);
         std::vector<uint32_t> members;
         members.reserve(m_count[s]);
         for (int32_t p = m_head[s]; p >= 0; p = m_next[size_t(p)]) members.push_back(m_region[size_t(p)]);
@@ -502,13 +574,12 @@ private:
     std::vector<uint8_t> m_active;
     std::vector<int32_t> m_best;
     std::vector<double> m_best_key;
-    std::vector<uint32_t> m_stamp;
     std::vector<std::vector<uint32_t>> m_adj;
     std::vector<std::vector<uint32_t>> m_rejected;  // partners this slot was rejected by
     std::vector<uint32_t> m_parent;                 // slot union-find: point -> current slot
     FineCells m_fine;
     uint32_t m_slots = 0;
-    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> m_queue;
+    PairHeap m_heap{0};
     std::vector<std::vector<uint32_t>> m_emitted;
 };
 

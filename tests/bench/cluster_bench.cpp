@@ -67,9 +67,9 @@ struct River {
 };
 
 // Table 1 "Water Fish": 134,651 points x 127 frames, 238 clusters, 6 s in the paper.
-const River kWaterFish{134651, 127, 24.0, 6.0, 1.5, 0.9, 0.06};
+const River kWaterFish{134651, 127, 24.0, 6.0, 1.5, 1.0, 0.06};
 // Table 1 "Butterfly Shirt": 457,748 points x 215 frames, 2,578 clusters, 38 s in the paper.
-const River kButterflyShirt{457748, 215, 48.0, 12.0, 1.0, 0.55, 0.06};
+const River kButterflyShirt{457748, 215, 48.0, 12.0, 1.0, 0.6, 0.06};
 
 void run_river(benchmark::State& state, const River& river) {
     const double fps = 24;
@@ -128,8 +128,7 @@ void BM_ClusterWaterFish(benchmark::State& state) { run_river(state, kWaterFish)
 void BM_ClusterButterflyShirt(benchmark::State& state) { run_river(state, kButterflyShirt); }
 
 // The first frame alone: spatial clustering of every point.
-void BM_SpatialWaterFishFrame(benchmark::State& state) {
-    const River& river = kWaterFish;
+void spatial_first_frame(benchmark::State& state, const River& river) {
     core::Frame frame;
     core::FeatureTable features;
     river.frame(1, 24, frame, features);
@@ -157,7 +156,11 @@ void BM_InputButterflyShirt(benchmark::State& state) { generate_only(state, kBut
 
 BENCHMARK(BM_InputWaterFish)->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK(BM_InputButterflyShirt)->Unit(benchmark::kSecond)->Iterations(1);
+void BM_SpatialWaterFishFrame(benchmark::State& state) { spatial_first_frame(state, kWaterFish); }
+void BM_SpatialButterflyShirtFrame(benchmark::State& state) { spatial_first_frame(state, kButterflyShirt); }
+
 BENCHMARK(BM_SpatialWaterFishFrame)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SpatialButterflyShirtFrame)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ClusterWaterFish)->UseManualTime()->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK(BM_ClusterButterflyShirt)->UseManualTime()->Unit(benchmark::kSecond)->Iterations(1);
 
