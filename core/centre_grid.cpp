@@ -3,9 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
-
 #include <glm/common.hpp>
+#include <limits>
 
 namespace mstamp::core {
 
@@ -25,26 +24,31 @@ CentreGrid::CentreGrid(const std::vector<glm::dvec3>& centres, double reach) {
     const glm::dvec3 extent = hi - lo;
     // Cells of reach/3 keep each list short; coarser when the centres spread far.
     double cell = reach / 3.0;
-    const double volume_cells = (extent.x / cell + 1) * (extent.y / cell + 1) * (extent.z / cell + 1);
+    const double volume_cells =
+        (extent.x / cell + 1) * (extent.y / cell + 1) * (extent.z / cell + 1);
     if (volume_cells > kMaxCells) cell *= std::cbrt(volume_cells / kMaxCells) * 1.01;
     m_origin = glm::vec3(lo);
     m_inv_cell = float(1.0 / cell);
     const glm::dvec3 origin(m_origin);
     const double inv_cell = double(m_inv_cell);
-    for (int a = 0; a < 3; ++a) m_dims[a] = std::max<int64_t>(1, int64_t(std::floor(extent[a] * inv_cell)) + 2);
+    for (int a = 0; a < 3; ++a)
+        m_dims[a] = std::max<int64_t>(1, int64_t(std::floor(extent[a] * inv_cell)) + 2);
     const size_t cells = size_t(m_dims[0] * m_dims[1] * m_dims[2]);
     m_start.assign(cells + 1, 0);
     // near() locates cells in single precision: widen the reach by its rounding error.
-    const double magnitude = std::max({std::abs(lo.x), std::abs(lo.y), std::abs(lo.z), std::abs(hi.x),
-                                       std::abs(hi.y), std::abs(hi.z)}) + cell;
+    const double magnitude = std::max({std::abs(lo.x), std::abs(lo.y), std::abs(lo.z),
+                                       std::abs(hi.x), std::abs(hi.y), std::abs(hi.z)}) +
+                             cell;
     const double padded = reach + 8.0 * 1.2e-7 * magnitude;
     const double reach2 = padded * padded;
     // Visits the cells a centre's ball touches (box test refined by the sphere-box distance).
     auto visit = [&](const glm::dvec3& c, auto&& fn) {
         int64_t b0[3], b1[3];
         for (int a = 0; a < 3; ++a) {
-            b0[a] = std::clamp<int64_t>(int64_t(std::floor((c[a] - reach - origin[a]) * inv_cell)) - 1, 0, m_dims[a] - 1);
-            b1[a] = std::clamp<int64_t>(int64_t(std::floor((c[a] + reach - origin[a]) * inv_cell)) + 1, 0, m_dims[a] - 1);
+            b0[a] = std::clamp<int64_t>(
+                int64_t(std::floor((c[a] - reach - origin[a]) * inv_cell)) - 1, 0, m_dims[a] - 1);
+            b1[a] = std::clamp<int64_t>(
+                int64_t(std::floor((c[a] + reach - origin[a]) * inv_cell)) + 1, 0, m_dims[a] - 1);
         }
         for (int64_t z = b0[2]; z <= b1[2]; ++z)
             for (int64_t y = b0[1]; y <= b1[1]; ++y)
@@ -54,19 +58,23 @@ CentreGrid::CentreGrid(const std::vector<glm::dvec3>& centres, double reach) {
                     for (int a = 0; a < 3; ++a) {
                         const double cmin = origin[a] + double(idx[a]) / inv_cell;
                         const double cmax = origin[a] + double(idx[a] + 1) / inv_cell;
-                        const double d = c[a] < cmin ? cmin - c[a] : c[a] > cmax ? c[a] - cmax : 0.0;
+                        const double d = c[a] < cmin   ? cmin - c[a]
+                                         : c[a] > cmax ? c[a] - cmax
+                                                       : 0.0;
                         d2 += d * d;
                     }
                     if (d2 <= reach2) fn(size_t((z * m_dims[1] + y) * m_dims[0] + x));
                 }
     };
-    for (const glm::dvec3& c : centres) visit(c, [&](size_t cell_index) { ++m_start[cell_index + 1]; });
+    for (const glm::dvec3& c : centres)
+        visit(c, [&](size_t cell_index) { ++m_start[cell_index + 1]; });
     for (size_t i = 0; i < cells; ++i) m_start[i + 1] += m_start[i];
     m_items.resize(m_start[cells]);
     std::vector<uint32_t> fill(m_start.begin(), m_start.end() - 1);
     for (size_t i = 0; i < centres.size(); ++i)
         visit(centres[i], [&](size_t cell_index) {
-            m_items[fill[cell_index]++] = {float(centres[i].x), float(centres[i].y), float(centres[i].z), uint32_t(i)};
+            m_items[fill[cell_index]++] = {float(centres[i].x), float(centres[i].y),
+                                           float(centres[i].z), uint32_t(i)};
         });
 }
 

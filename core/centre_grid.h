@@ -2,10 +2,9 @@
 #pragma once
 
 #include <cstdint>
+#include <glm/vec3.hpp>
 #include <span>
 #include <vector>
-
-#include <glm/vec3.hpp>
 
 namespace mstamp::core {
 
@@ -14,7 +13,7 @@ namespace mstamp::core {
 /// every centre within `reach` of x (and a few more). The cell size adapts so that the grid
 /// never exceeds a few million cells, however far apart the centres are.
 class CentreGrid {
-public:
+  public:
     CentreGrid(const std::vector<glm::dvec3>& centres, double reach);
 
     /// A centre in a cell list: its position (single precision) and index.
@@ -26,7 +25,7 @@ public:
     /// Candidate centres for a point: a superset of those within `reach`, in index order.
     std::span<const Item> near(const glm::vec3& x) const;
 
-private:
+  private:
     glm::vec3 m_origin{0.0f};
     float m_inv_cell = 1.0f;
     int64_t m_dims[3] = {0, 0, 0};

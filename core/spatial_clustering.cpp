@@ -1,15 +1,15 @@
 // Radius-bounded agglomerative clustering over a k-nearest-neighbour graph, region-parallel.
 #include "core/spatial_clustering.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
-#include <numeric>
-
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 #include <glm/vec3.hpp>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
+#include <numeric>
 
 #include "core/error.h"
 
@@ -25,7 +25,9 @@ constexpr int64_t kCellBias = int64_t(1) << 20;
 /// Packs integer cell coordinates into one sortable key (coordinates clamped to ±2^20;
 /// clamping can only put far points into one cell, never separate near ones).
 uint64_t cell_key(int64_t x, int64_t y, int64_t z) {
-    auto c = [](int64_t v) { return uint64_t(std::clamp<int64_t>(v + kCellBias, 0, 2 * kCellBias - 1)); };
+    auto c = [](int64_t v) {
+        return uint64_t(std::clamp<int64_t>(v + kCellBias, 0, 2 * kCellBias - 1));
+    };
     return (c(x) << 42) | (c(y) << 21) | c(z);
 }
 
@@ -79,7 +81,8 @@ glm::i64vec3 key_coords(uint64_t key) {
 /// cells of size 2·rmax under 26-adjacency. Regions are ordered by their smallest index and
 /// hold their indices in increasing order.
 std::vector<std::vector<uint32_t>> split_regions(const std::vector<glm::vec3>& positions,
-                                                 const std::vector<uint32_t>& indices, double rmax) {
+                                                 const std::vector<uint32_t>& indices,
+                                                 double rmax) {
     const CellIndex cells = build_cells(positions, indices, 2.0 * rmax);
     const size_t n_cells = cells.keys.size();
     std::vector<uint32_t> parent(n_cells);
@@ -106,7 +109,8 @@ std::vector<std::vector<uint32_t>> split_regions(const std::vector<glm::vec3>& p
             uint32_t& s = smallest[root(uint32_t(i))];
             s = std::min(s, indices[cells.order[k]]);
         }
-    std::vector<std::pair<uint32_t, uint32_t>> labelled(indices.size());  // (region smallest, index)
+    std::vector<std::pair<uint32_t, uint32_t>> labelled(
+        indices.size());  // (region smallest, index)
     for (size_t i = 0; i < n_cells; ++i)
         for (uint32_t k = cells.start[i]; k < cells.start[i + 1]; ++k)
             labelled[k] = {smallest[root(uint32_t(i))], indices[cells.order[k]]};
@@ -130,8 +134,8 @@ struct FineCells {
     int s = 1;
 };
 
-FineCells build_fine_cells(const std::vector<glm::vec3>& positions, const std::vector<uint32_t>& region,
-                           double rmax, size_t coarse_cells) {
+FineCells build_fine_cells(const std::vector<glm::vec3>& positions,
+                           const std::vector<uint32_t>& region, double rmax, size_t coarse_cells) {
     FineCells f;
     const size_t m = region.size();
     const double per_coarse = double(m) / double(std::max<size_t>(coarse_cells, 1));
@@ -156,58 +160,66 @@ std::vector<std::vector<uint32_t>> neighbour_graph(const FineCells& fine, double
 
     // k nearest neighbours of every point (by local index), computed cell by cell in parallel.
     std::vector<uint32_t> knn(m * kNeighbours, UINT32_MAX);
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, cells.keys.size(), 64), [&](const tbb::blocked_range<size_t>& r) {
-        std::vector<std::pair<uint32_t, uint32_t>> near, far;
-        auto gather = [&](std::vector<std::pair<uint32_t, uint32_t>>& out, const glm::i64vec3& c, int lo, int hi) {
-            out.clear();
-            for (int dx = -hi; dx <= hi; ++dx)
-                for (int dy = -hi; dy <= hi; ++dy)
-                    for (int dz = -hi; dz <= hi; ++dz) {
-                        if (std::max({std::abs(dx), std::abs(dy), std::abs(dz)}) < lo) continue;
-                        const int64_t j = cells.find(cell_key(c.x + dx, c.y + dy, c.z + dz));
-                        if (j >= 0) out.push_back({cells.start[size_t(j)], cells.start[size_t(j) + 1]});
+    tbb::parallel_for(
+        tbb::blocked_range<size_t>(0, cells.keys.size(), 64),
+        [&](const tbb::blocked_range<size_t>& r) {
+            std::vector<std::pair<uint32_t, uint32_t>> near, far;
+            auto gather = [&](std::vector<std::pair<uint32_t, uint32_t>>& out,
+                              const glm::i64vec3& c, int lo, int hi) {
+                out.clear();
+                for (int dx = -hi; dx <= hi; ++dx)
+                    for (int dy = -hi; dy <= hi; ++dy)
+                        for (int dz = -hi; dz <= hi; ++dz) {
+                            if (std::max({std::abs(dx), std::abs(dy), std::abs(dz)}) < lo) continue;
+                            const int64_t j = cells.find(cell_key(c.x + dx, c.y + dy, c.z + dz));
+                            if (j >= 0)
+                                out.push_back({cells.start[size_t(j)], cells.start[size_t(j) + 1]});
+                        }
+            };
+            float best_d2[kNeighbours];
+            uint32_t best_k[kNeighbours];
+            int found = 0;
+            auto scan = [&](const std::vector<std::pair<uint32_t, uint32_t>>& ranges,
+                            uint32_t self) {
+                const glm::vec3 p = sorted[self];
+                for (const auto& [lo, hi] : ranges)
+                    for (uint32_t k = lo; k < hi; ++k) {
+                        const glm::vec3 d = sorted[k] - p;
+                        const float d2 = glm::dot(d, d);
+                        if (d2 > reach2 || k == self) continue;
+                        if (found == kNeighbours &&
+                            !(d2 < best_d2[found - 1] ||
+                              (d2 == best_d2[found - 1] && k < best_k[found - 1])))
+                            continue;
+                        int at = found < kNeighbours ? found++ : kNeighbours - 1;
+                        while (at > 0 && (d2 < best_d2[at - 1] ||
+                                          (d2 == best_d2[at - 1] && k < best_k[at - 1]))) {
+                            best_d2[at] = best_d2[at - 1];
+                            best_k[at] = best_k[at - 1];
+                            --at;
+                        }
+                        best_d2[at] = d2;
+                        best_k[at] = k;
                     }
-        };
-        float best_d2[kNeighbours];
-        uint32_t best_k[kNeighbours];
-        int found = 0;
-        auto scan = [&](const std::vector<std::pair<uint32_t, uint32_t>>& ranges, uint32_t self) {
-            const glm::vec3 p = sorted[self];
-            for (const auto& [lo, hi] : ranges)
-                for (uint32_t k = lo; k < hi; ++k) {
-                    const glm::vec3 d = sorted[k] - p;
-                    const float d2 = glm::dot(d, d);
-                    if (d2 > reach2 || k == self) continue;
-                    if (found == kNeighbours && !(d2 < best_d2[found - 1] || (d2 == best_d2[found - 1] && k < best_k[found - 1])))
-                        continue;
-                    int at = found < kNeighbours ? found++ : kNeighbours - 1;
-                    while (at > 0 && (d2 < best_d2[at - 1] || (d2 == best_d2[at - 1] && k < best_k[at - 1]))) {
-                        best_d2[at] = best_d2[at - 1];
-                        best_k[at] = best_k[at - 1];
-                        --at;
+            };
+            for (size_t ci = r.begin(); ci != r.end(); ++ci) {
+                const glm::i64vec3 c = key_coords(cells.keys[ci]);
+                gather(near, c, 0, 1);
+                bool far_gathered = false;
+                for (uint32_t k = cells.start[ci]; k < cells.start[ci + 1]; ++k) {
+                    found = 0;
+                    scan(near, k);
+                    // A point with almost no close neighbour looks further, up to 2·rmax.
+                    if (found < 2 && s > 1) {
+                        if (!far_gathered) gather(far, c, 2, s);
+                        far_gathered = true;
+                        scan(far, k);
                     }
-                    best_d2[at] = d2;
-                    best_k[at] = k;
+                    uint32_t* out = &knn[size_t(cells.order[k]) * kNeighbours];
+                    for (int i = 0; i < found; ++i) out[i] = cells.order[best_k[i]];
                 }
-        };
-        for (size_t ci = r.begin(); ci != r.end(); ++ci) {
-            const glm::i64vec3 c = key_coords(cells.keys[ci]);
-            gather(near, c, 0, 1);
-            bool far_gathered = false;
-            for (uint32_t k = cells.start[ci]; k < cells.start[ci + 1]; ++k) {
-                found = 0;
-                scan(near, k);
-                // A point with almost no close neighbour looks further, up to 2·rmax.
-                if (found < 2 && s > 1) {
-                    if (!far_gathered) gather(far, c, 2, s);
-                    far_gathered = true;
-                    scan(far, k);
-                }
-                uint32_t* out = &knn[size_t(cells.order[k]) * kNeighbours];
-                for (int i = 0; i < found; ++i) out[i] = cells.order[best_k[i]];
             }
-        }
-    });
+        });
     std::vector<std::vector<uint32_t>> adj(m);
     for (size_t a = 0; a < m; ++a)
         for (int i = 0; i < kNeighbours; ++i) {
@@ -216,19 +228,20 @@ std::vector<std::vector<uint32_t>> neighbour_graph(const FineCells& fine, double
             adj[a].push_back(b);
             adj[b].push_back(uint32_t(a));
         }
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, m, 1024), [&](const tbb::blocked_range<size_t>& r) {
-        for (size_t a = r.begin(); a != r.end(); ++a) {
-            std::sort(adj[a].begin(), adj[a].end());
-            adj[a].erase(std::unique(adj[a].begin(), adj[a].end()), adj[a].end());
-        }
-    });
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, m, 1024),
+                      [&](const tbb::blocked_range<size_t>& r) {
+                          for (size_t a = r.begin(); a != r.end(); ++a) {
+                              std::sort(adj[a].begin(), adj[a].end());
+                              adj[a].erase(std::unique(adj[a].begin(), adj[a].end()), adj[a].end());
+                          }
+                      });
     return adj;
 }
 
 /// A min-heap of cluster pairs holding at most one entry per slot (its best partner),
 /// addressable by slot so that an entry is replaced in place instead of piling up stale ones.
 class PairHeap {
-public:
+  public:
     struct Node {
         double key;
         uint32_t a, b;
@@ -254,8 +267,10 @@ public:
         const size_t i = size_t(m_pos[a]);
         const bool up = n < m_heap[i];
         m_heap[i] = n;
-        if (up) sift_up(i);
-        else sift_down(i);
+        if (up)
+            sift_up(i);
+        else
+            sift_down(i);
     }
 
     void remove(uint32_t a) {
@@ -267,11 +282,13 @@ public:
         if (i == m_heap.size()) return;
         m_heap[i] = last;
         m_pos[last.a] = int32_t(i);
-        if (i > 0 && last < m_heap[(i - 1) / 2]) sift_up(i);
-        else sift_down(i);
+        if (i > 0 && last < m_heap[(i - 1) / 2])
+            sift_up(i);
+        else
+            sift_down(i);
     }
 
-private:
+  private:
     void sift_up(size_t i) {
         const Node n = m_heap[i];
         while (i > 0) {
@@ -306,7 +323,7 @@ private:
 
 /// The agglomeration of one region; appends the emitted clusters (as input indices).
 class Agglomeration {
-public:
+  public:
     Agglomeration(const std::vector<glm::vec3>& positions, const std::vector<uint32_t>& region,
                   const ClusterParams& params, size_t coarse_cells)
         : m_region(region),
@@ -364,7 +381,7 @@ public:
         for (auto& c : m_emitted) out.push_back(std::move(c));
     }
 
-private:
+  private:
     /// Bounding-sphere radius of the union of two clusters around their joint mean.
     double merged_key(uint32_t a, uint32_t b) const {
         const double na = m_count[a], nb = m_count[b];
@@ -442,14 +459,16 @@ private:
         const double reach = 2.0 * m_rmax;
         const dvec3 c = m_center[a];
         const double inv_h = 1.0 / m_fine.h;
-        const glm::i64vec3 lo(glm::floor((c - dvec3(reach)) * inv_h)), hi(glm::floor((c + dvec3(reach)) * inv_h));
+        const glm::i64vec3 lo(glm::floor((c - dvec3(reach)) * inv_h)),
+            hi(glm::floor((c + dvec3(reach)) * inv_h));
         std::vector<uint32_t>& adj = m_adj[a];
         for (int64_t x = lo.x; x <= hi.x; ++x)
             for (int64_t y = lo.y; y <= hi.y; ++y)
                 for (int64_t z = lo.z; z <= hi.z; ++z) {
                     const int64_t ci = cells.find(cell_key(x, y, z));
                     if (ci < 0) continue;
-                    for (uint32_t k = cells.start[size_t(ci)]; k < cells.start[size_t(ci) + 1]; ++k) {
+                    for (uint32_t k = cells.start[size_t(ci)]; k < cells.start[size_t(ci) + 1];
+                         ++k) {
                         const uint32_t p = cells.order[k];
                         if (glm::length(m_points[p] - c) > reach) continue;
                         const uint32_t o = owner(p);
@@ -461,7 +480,9 @@ private:
         adj.erase(std::unique(adj.begin(), adj.end()), adj.end());
         const std::vector<uint32_t>& rej = m_rejected[a];
         adj.erase(std::remove_if(adj.begin(), adj.end(),
-                                 [&](uint32_t b) { return std::find(rej.begin(), rej.end(), b) != rej.end(); }),
+                                 [&](uint32_t b) {
+                                     return std::find(rej.begin(), rej.end(), b) != rej.end();
+                                 }),
                   adj.end());
         for (uint32_t b : adj) {
             m_adj[b].push_back(a);
@@ -535,8 +556,10 @@ private:
         m_rejected[b].push_back(a);
         for (uint32_t s : {a, b}) {
             if (!m_active[s]) continue;
-            if (is_valid(s)) emit(s);
-            else find_best(s);
+            if (is_valid(s))
+                emit(s);
+            else
+                find_best(s);
         }
     }
 
@@ -558,7 +581,8 @@ private:
         m_heap.remove(s);
         std::vector<uint32_t> members;
         members.reserve(m_count[s]);
-        for (int32_t p = m_head[s]; p >= 0; p = m_next[size_t(p)]) members.push_back(m_region[size_t(p)]);
+        for (int32_t p = m_head[s]; p >= 0; p = m_next[size_t(p)])
+            members.push_back(m_region[size_t(p)]);
         std::sort(members.begin(), members.end());
         m_emitted.push_back(std::move(members));
     }
@@ -583,8 +607,8 @@ private:
     std::vector<std::vector<uint32_t>> m_emitted;
 };
 
-size_t count_coarse_cells(const std::vector<glm::vec3>& positions, const std::vector<uint32_t>& region,
-                          double rmax) {
+size_t count_coarse_cells(const std::vector<glm::vec3>& positions,
+                          const std::vector<uint32_t>& region, double rmax) {
     const double inv_h = 1.0 / (2.0 * rmax);
     std::vector<uint64_t> keys(region.size());
     for (size_t i = 0; i < region.size(); ++i) {

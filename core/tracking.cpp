@@ -1,14 +1,14 @@
 // Space-time clustering: per-frame advection, deferred-acceptance assignment, births and events.
 #include "core/tracking.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <limits>
-
 #include <glm/geometric.hpp>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
+#include <limits>
 
 #include "core/centre_grid.h"
 #include "core/error.h"
@@ -30,7 +30,9 @@ std::string number(double v) {
 struct Choice {
     float d2 = 0.0f;
     uint32_t cluster = UINT32_MAX;
-    bool operator<(const Choice& o) const { return d2 < o.d2 || (d2 == o.d2 && cluster < o.cluster); }
+    bool operator<(const Choice& o) const {
+        return d2 < o.d2 || (d2 == o.d2 && cluster < o.cluster);
+    }
 };
 
 /// The nearest predicted centre within `rmax2` that comes after `after` in (distance, index)
@@ -56,46 +58,54 @@ void validate_cluster_params(const ClusterParams& params, const std::string& whe
         throw Error(where, "tolerance must be in [0, 1), got " + number(params.tolerance));
     if (!(std::isfinite(params.max_velocity) && params.max_velocity > 0.0))
         throw Error(where, "max velocity must be > 0, got " + number(params.max_velocity));
-    if (params.min_points < 1) throw Error(where, "min points must be >= 1, got " + std::to_string(params.min_points));
+    if (params.min_points < 1)
+        throw Error(where, "min points must be >= 1, got " + std::to_string(params.min_points));
 }
 
 SpaceTimeClustering::SpaceTimeClustering(const ClusterParams& params, double fps)
     : m_params(params), m_fps(fps) {
     validate_cluster_params(params, "clustering");
-    if (!(std::isfinite(fps) && fps > 0.0)) throw Error("clustering", "fps must be > 0, got " + number(fps));
+    if (!(std::isfinite(fps) && fps > 0.0))
+        throw Error("clustering", "fps must be > 0, got " + number(fps));
 }
 
 std::vector<const float*> SpaceTimeClustering::feature_columns(const FeatureTable& features,
                                                                const Frame& frame) {
     const std::string where = "frame " + std::to_string(frame.frame);
-    if (features.point_count != frame.size() && !(features.columns.empty() && features.point_count == 0))
-        throw Error(where, "feature table has " + std::to_string(features.point_count) + " points, frame has " +
-                               std::to_string(frame.size()));
+    if (features.point_count != frame.size() &&
+        !(features.columns.empty() && features.point_count == 0))
+        throw Error(where, "feature table has " + std::to_string(features.point_count) +
+                               " points, frame has " + std::to_string(frame.size()));
     for (const Attribute& c : features.columns)
         if (c.values.size() != frame.size())
-            throw Error(where, "feature column '" + c.name + "' has " + std::to_string(c.values.size()) +
-                                   " values, frame has " + std::to_string(frame.size()) + " points");
+            throw Error(where, "feature column '" + c.name + "' has " +
+                                   std::to_string(c.values.size()) + " values, frame has " +
+                                   std::to_string(frame.size()) + " points");
     if (!m_started) {
         m_feature_names.clear();
         for (const Attribute& c : features.columns) {
-            if (std::find(m_feature_names.begin(), m_feature_names.end(), c.name) != m_feature_names.end())
+            if (std::find(m_feature_names.begin(), m_feature_names.end(), c.name) !=
+                m_feature_names.end())
                 throw Error(where, "feature column '" + c.name + "' appears twice");
             m_feature_names.push_back(c.name);
         }
     }
     if (features.columns.size() != m_feature_names.size())
         throw Error(where, "feature table has " + std::to_string(features.columns.size()) +
-                               " columns, the first frame had " + std::to_string(m_feature_names.size()));
+                               " columns, the first frame had " +
+                               std::to_string(m_feature_names.size()));
     std::vector<const float*> columns;
     for (const std::string& name : m_feature_names) {
         const Attribute* a = features.find(name);
-        if (!a) throw Error(where, "feature column '" + name + "' is missing (the first frame had it)");
+        if (!a)
+            throw Error(where, "feature column '" + name + "' is missing (the first frame had it)");
         columns.push_back(a->values.data());
     }
     return columns;
 }
 
-ClusterSample SpaceTimeClustering::make_sample(const Frame& frame, const std::vector<uint32_t>& members,
+ClusterSample SpaceTimeClustering::make_sample(const Frame& frame,
+                                               const std::vector<uint32_t>& members,
                                                const std::vector<const float*>& columns) const {
     ClusterSample s;
     s.frame = frame.frame;
@@ -134,18 +144,21 @@ ClusterSample SpaceTimeClustering::make_sample(const Frame& frame, const std::ve
     return s;
 }
 
-std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame, const std::vector<uint8_t>& selected,
+std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame,
+                                                    const std::vector<uint8_t>& selected,
                                                     const FeatureTable& features) {
     const std::string where = "frame " + std::to_string(frame.frame);
     if (m_started && frame.frame != m_last_frame + 1)
-        throw Error(where, "frames must follow each other, the previous one was " + std::to_string(m_last_frame));
+        throw Error(where, "frames must follow each other, the previous one was " +
+                               std::to_string(m_last_frame));
     if (!selected.empty() && selected.size() != frame.size())
-        throw Error(where, "selection has " + std::to_string(selected.size()) + " entries, frame has " +
-                               std::to_string(frame.size()) + " points");
-    if (!frame.has_velocities() && frame.size() > 0) throw Error(where, "the frame has no velocities");
+        throw Error(where, "selection has " + std::to_string(selected.size()) +
+                               " entries, frame has " + std::to_string(frame.size()) + " points");
+    if (!frame.has_velocities() && frame.size() > 0)
+        throw Error(where, "the frame has no velocities");
     if (frame.has_normals() && frame.normals.size() != frame.size())
-        throw Error(where, "the frame has " + std::to_string(frame.normals.size()) + " normals for " +
-                               std::to_string(frame.size()) + " points");
+        throw Error(where, "the frame has " + std::to_string(frame.normals.size()) +
+                               " normals for " + std::to_string(frame.size()) + " points");
     const std::vector<const float*> columns = feature_columns(features, frame);
     if (!m_started) {
         m_started = true;
@@ -178,9 +191,11 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame, const st
     Choice none;
     none.d2 = -1.0f;
     std::vector<Choice> tried(sel.size());  // the cluster each point proposed to last
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, sel.size(), 2048), [&](const tbb::blocked_range<size_t>& r) {
-        for (size_t j = r.begin(); j != r.end(); ++j) tried[j] = next_choice(grid, frame.positions[sel[j]], rmax2, none);
-    });
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, sel.size(), 2048),
+                      [&](const tbb::blocked_range<size_t>& r) {
+                          for (size_t j = r.begin(); j != r.end(); ++j)
+                              tried[j] = next_choice(grid, frame.positions[sel[j]], rmax2, none);
+                      });
 
     std::vector<std::vector<uint32_t>> holdings(n_live);
     std::vector<uint8_t> reordered(n_live, 0);
@@ -224,7 +239,8 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame, const st
             if (glm::length(center - prev) <= step) {
                 // Every kept point lies within sqrt(d2) of the prediction, hence within
                 // sqrt(d2) + |center - prediction| of the centre.
-                if (std::sqrt(order[m - 1].first) + glm::length(center - predicted[c]) <= rmax) break;
+                if (std::sqrt(order[m - 1].first) + glm::length(center - predicted[c]) <= rmax)
+                    break;
                 if (exact_checks-- > 0) {
                     double r2 = 0.0;
                     for (size_t i = 0; i < m; ++i) {
@@ -284,7 +300,8 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame, const st
         }
         ClusterSample& s = samples[c];
         s.cluster_velocity = glm::vec3((dvec3(s.center) - old.center) * m_fps);
-        s.velocity = m_params.velocity == VelocityMode::Points ? s.point_velocity : s.cluster_velocity;
+        s.velocity =
+            m_params.velocity == VelocityMode::Points ? s.point_velocity : s.cluster_velocity;
         for (uint32_t j : holdings[c]) taken[j] = 1;
         for (uint32_t p : members[c]) labels[p] = old.id;
         m_tracks[size_t(old.id)].samples.push_back(s);
@@ -303,7 +320,8 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame, const st
         born_samples[b] = make_sample(frame, m, columns);
         ClusterSample& s = born_samples[b];
         s.cluster_velocity = glm::vec3(0.0f);
-        s.velocity = m_params.velocity == VelocityMode::Points ? s.point_velocity : s.cluster_velocity;
+        s.velocity =
+            m_params.velocity == VelocityMode::Points ? s.point_velocity : s.cluster_velocity;
     });
     std::vector<int> born;
     for (size_t b = 0; b < born_clusters.size(); ++b) {
@@ -311,7 +329,8 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame, const st
         t.id = int(m_tracks.size());
         t.birth = t.death = frame.frame;
         t.samples.push_back(born_samples[b]);
-        for (const uint32_t* p = born_clusters.begin(b); p != born_clusters.end(b); ++p) labels[*p] = t.id;
+        for (const uint32_t* p = born_clusters.begin(b); p != born_clusters.end(b); ++p)
+            labels[*p] = t.id;
         live.push_back({t.id, dvec3(born_samples[b].center), dvec3(born_samples[b].velocity)});
         born.push_back(t.id);
         m_tracks.push_back(std::move(t));

@@ -29,7 +29,7 @@ void validate_cluster_params(const ClusterParams& params, const std::string& whe
 /// Memory holds the tracks and one frame's working set. Results (tracks and labels) are
 /// identical for any thread count.
 class SpaceTimeClustering {
-public:
+  public:
     /// `params` must pass validate_cluster_params; `fps` > 0.
     SpaceTimeClustering(const ClusterParams& params, double fps);
 
@@ -48,7 +48,7 @@ public:
     /// Clusters alive after the last added frame.
     size_t live_count() const { return m_live.size(); }
 
-private:
+  private:
     struct Live {
         int id;
         glm::dvec3 center;

@@ -4,9 +4,8 @@
 #include <charconv>
 #include <cmath>
 #include <map>
-#include <set>
-
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -21,7 +20,7 @@ constexpr const char* kFormat = "mstamp.tracks/1";
 // ---- writing ----------------------------------------------------------------------------
 
 class Writer {
-public:
+  public:
     explicit Writer(std::string& out) : m_out(out) {}
 
     void raw(const char* s) { m_out += s; }
@@ -43,7 +42,8 @@ public:
     }
     template <typename T>
     void number(T v, const std::string& what) {
-        if (!std::isfinite(v)) throw Error(what, "value is not finite and cannot be written as JSON");
+        if (!std::isfinite(v))
+            throw Error(what, "value is not finite and cannot be written as JSON");
         if (v == T(0)) v = T(0);  // no "-0"
         char buf[40];
         const auto r = std::to_chars(buf, buf + sizeof buf, v);
@@ -59,7 +59,7 @@ public:
         m_out += ']';
     }
 
-private:
+  private:
     std::string& m_out;
 };
 
@@ -69,7 +69,7 @@ using Json = nlohmann::ordered_json;
 
 /// A JSON object whose keys must each be read exactly once; `done()` rejects the rest.
 class Reader {
-public:
+  public:
     Reader(const Json& j, std::string where, std::string pointer)
         : m_json(j), m_where(std::move(where)), m_pointer(std::move(pointer)) {
         if (!j.is_object()) fail(m_pointer, "expected an object");
@@ -82,7 +82,8 @@ public:
 
     const Json& get(const std::string& key) {
         auto it = m_json.find(key);
-        if (it == m_json.end()) fail(m_pointer.empty() ? "/" : m_pointer, "missing key \"" + key + "\"");
+        if (it == m_json.end())
+            fail(m_pointer.empty() ? "/" : m_pointer, "missing key \"" + key + "\"");
         m_used.insert(key);
         return *it;
     }
@@ -105,7 +106,8 @@ public:
     }
     glm::vec3 vec3(const std::string& key) {
         const Json& v = get(key);
-        if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() || !v[2].is_number())
+        if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() ||
+            !v[2].is_number())
             fail(at(key), "expected an array of 3 numbers");
         return {v[0].get<float>(), v[1].get<float>(), v[2].get<float>()};
     }
@@ -121,7 +123,7 @@ public:
             if (!m_used.count(it.key())) fail(at(it.key()), "unknown key");
     }
 
-private:
+  private:
     const Json& m_json;
     std::string m_where;
     std::string m_pointer;
@@ -152,12 +154,14 @@ ClusterSample read_sample(const Json& j, const std::string& where, const std::st
     }
     if (f.size() != feature_names.size())
         r.fail(r.at("features"), "expected " + std::to_string(feature_names.size()) +
-                                     " features like the first sample, got " + std::to_string(f.size()));
+                                     " features like the first sample, got " +
+                                     std::to_string(f.size()));
     size_t i = 0;
     for (auto it = f.begin(); it != f.end(); ++it, ++i) {
         if (it.key() != feature_names[i])
             r.fail(r.at("features") + "/" + it.key(),
-                   "expected feature \"" + feature_names[i] + "\" here (features follow the first sample)");
+                   "expected feature \"" + feature_names[i] +
+                       "\" here (features follow the first sample)");
         if (!it->is_number()) r.fail(r.at("features") + "/" + it.key(), "expected a number");
         s.features.push_back(it->get<float>());
     }
@@ -198,15 +202,20 @@ std::string encode_tracks(const Tracks& tracks) {
         w.raw(", \"death\": ");
         w.integer(t.death);
         w.raw(", \"split_from\": ");
-        if (t.split_from) w.integer(*t.split_from);
-        else w.raw("null");
+        if (t.split_from)
+            w.integer(*t.split_from);
+        else
+            w.raw("null");
         w.raw(", \"merge_into\": ");
-        if (t.merge_into) w.integer(*t.merge_into);
-        else w.raw("null");
+        if (t.merge_into)
+            w.integer(*t.merge_into);
+        else
+            w.raw("null");
         w.raw(",\n   \"samples\": [");
         for (size_t i = 0; i < t.samples.size(); ++i) {
             const ClusterSample& s = t.samples[i];
-            const std::string what = "cluster " + std::to_string(t.id) + " frame " + std::to_string(s.frame);
+            const std::string what =
+                "cluster " + std::to_string(t.id) + " frame " + std::to_string(s.frame);
             w.raw(i ? ",\n    {\"frame\": " : "\n    {\"frame\": ");
             w.integer(s.frame);
             w.raw(", \"center\": ");
@@ -259,20 +268,25 @@ Tracks parse_tracks(const std::string& text, const std::string& where) {
     tracks.fps = r.number("fps");
     if (!(tracks.fps > 0.0)) r.fail("/fps", "must be > 0");
     const Json& frames = r.get("frames");
-    if (!frames.is_array() || frames.size() != 2 || !frames[0].is_number_integer() || !frames[1].is_number_integer())
+    if (!frames.is_array() || frames.size() != 2 || !frames[0].is_number_integer() ||
+        !frames[1].is_number_integer())
         r.fail("/frames", "expected [first, last] frame numbers");
     tracks.first_frame = frames[0].get<int>();
     tracks.last_frame = frames[1].get<int>();
-    if (tracks.last_frame < tracks.first_frame - 1) r.fail("/frames", "last frame is before the first");
+    if (tracks.last_frame < tracks.first_frame - 1)
+        r.fail("/frames", "last frame is before the first");
 
     Reader p(r.get("params"), where, "/params");
     tracks.params.radius = p.number("radius");
     tracks.params.tolerance = p.number("tolerance");
     tracks.params.max_velocity = p.number("max_velocity");
     const std::string mode = p.text("velocity");
-    if (mode == "points") tracks.params.velocity = VelocityMode::Points;
-    else if (mode == "cluster") tracks.params.velocity = VelocityMode::Cluster;
-    else p.fail("/params/velocity", "expected \"points\" or \"cluster\", got \"" + mode + "\"");
+    if (mode == "points")
+        tracks.params.velocity = VelocityMode::Points;
+    else if (mode == "cluster")
+        tracks.params.velocity = VelocityMode::Cluster;
+    else
+        p.fail("/params/velocity", "expected \"points\" or \"cluster\", got \"" + mode + "\"");
     tracks.params.min_points = int(p.integer("min_points"));
     p.done();
     validate_cluster_params(tracks.params, where + ":/params");
@@ -294,8 +308,8 @@ Tracks parse_tracks(const std::string& text, const std::string& where) {
         t.birth = int(cr.integer("birth"));
         t.death = int(cr.integer("death"));
         if (t.birth < tracks.first_frame || t.birth > tracks.last_frame)
-            cr.fail(ptr + "/birth", "outside the frames [" + std::to_string(tracks.first_frame) + ", " +
-                                        std::to_string(tracks.last_frame) + "]");
+            cr.fail(ptr + "/birth", "outside the frames [" + std::to_string(tracks.first_frame) +
+                                        ", " + std::to_string(tracks.last_frame) + "]");
         if (t.death < t.birth || t.death > tracks.last_frame)
             cr.fail(ptr + "/death", "must lie in [birth, last frame]");
         t.split_from = cr.optional_id("split_from");
@@ -312,8 +326,8 @@ Tracks parse_tracks(const std::string& text, const std::string& where) {
             const std::string sp = ptr + "/samples/" + std::to_string(i);
             ClusterSample s = read_sample(samples[i], where, sp, tracks.feature_names, names_known);
             if (s.frame != t.birth + int(i))
-                cr.fail(sp + "/frame", "expected frame " + std::to_string(t.birth + int(i)) + ", got " +
-                                           std::to_string(s.frame));
+                cr.fail(sp + "/frame", "expected frame " + std::to_string(t.birth + int(i)) +
+                                           ", got " + std::to_string(s.frame));
             t.samples.push_back(std::move(s));
         }
         cr.done();

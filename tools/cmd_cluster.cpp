@@ -51,7 +51,9 @@ std::string labels_path(const std::string& dir, int frame) {
 
 int run_cluster(Args& args) {
     if (!args.positional().empty())
-        args.fail("the scene form (mstamp cluster SCENE) needs the scene loader, which is not built yet; use --input PATTERN");
+        args.fail(
+            "the scene form (mstamp cluster SCENE) needs the scene loader, which is not built yet; "
+            "use --input PATTERN");
     const std::string input = args.require("input");
     core::ClusterParams params;
     auto required_number = [&](const std::string& name) {
@@ -63,9 +65,12 @@ int run_cluster(Args& args) {
     params.tolerance = required_number("tolerance");
     params.max_velocity = required_number("max-velocity");
     const std::string mode = args.get("velocity").value_or("points");
-    if (mode == "points") params.velocity = core::VelocityMode::Points;
-    else if (mode == "cluster") params.velocity = core::VelocityMode::Cluster;
-    else args.fail("--velocity expects points or cluster, got '" + mode + "'");
+    if (mode == "points")
+        params.velocity = core::VelocityMode::Points;
+    else if (mode == "cluster")
+        params.velocity = core::VelocityMode::Cluster;
+    else
+        args.fail("--velocity expects points or cluster, got '" + mode + "'");
     params.min_points = args.integer("min-points", 1);
     const double fps = args.number("fps", 24.0);
     const auto range = args.frame_range("frames");
@@ -84,9 +89,9 @@ int run_cluster(Args& args) {
     core::Sequence seq = core::Sequence::open(input, options);
     const std::vector<int> missing = seq.missing_frames();
     if (!missing.empty())
-        throw Error(seq.where(missing.front()),
-                    std::to_string(missing.size()) + " frame(s) missing from the sequence, first " +
-                        std::to_string(missing.front()));
+        throw Error(seq.where(missing.front()), std::to_string(missing.size()) +
+                                                    " frame(s) missing from the sequence, first " +
+                                                    std::to_string(missing.front()));
     if (labels_dir) core::make_directories(*labels_dir);
 
     core::SpaceTimeClustering clustering(params, fps);
@@ -112,7 +117,8 @@ int run_cluster(Args& args) {
         progress.advance();
     }
     progress.finish();
-    if (selected_total == 0) throw Error(input, "no point is selected in any frame; nothing to cluster");
+    if (selected_total == 0)
+        throw Error(input, "no point is selected in any frame; nothing to cluster");
     const core::Tracks tracks = clustering.finish();
     core::write_tracks(out, tracks);
 
@@ -126,10 +132,11 @@ int run_cluster(Args& args) {
         for (const core::ClusterSample& s : t.samples) radius_sum += double(s.radius);
         samples += t.samples.size();
     }
-    std::printf("%s: %zu clusters over frames %d-%d: %zu births, %zu deaths, %zu splits, %zu merges, "
-                "mean radius %.4g, %.2fs\n",
-                out.c_str(), tracks.clusters.size(), tracks.first_frame, tracks.last_frame, births, deaths, splits,
-                merges, samples ? radius_sum / double(samples) : 0.0, progress.elapsed_seconds());
+    std::printf(
+        "%s: %zu clusters over frames %d-%d: %zu births, %zu deaths, %zu splits, %zu merges, "
+        "mean radius %.4g, %.2fs\n",
+        out.c_str(), tracks.clusters.size(), tracks.first_frame, tracks.last_frame, births, deaths,
+        splits, merges, samples ? radius_sum / double(samples) : 0.0, progress.elapsed_seconds());
     return 0;
 }
 

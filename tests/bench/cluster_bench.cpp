@@ -3,14 +3,13 @@
 // A river slab flows along x with a travelling wobble in y and z; points leaving the far end
 // vanish and as many appear at the near end, so clusters are born and die all along. Only
 // SpaceTimeClustering::add_frame and finish are timed: generating each frame is not.
+#include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
 #include <chrono>
-#include <ctime>
 #include <cmath>
+#include <ctime>
 #include <vector>
-
-#include <benchmark/benchmark.h>
 
 #include "core/features.h"
 #include "core/frame.h"
@@ -116,7 +115,8 @@ void run_river(benchmark::State& state, const River& river) {
     state.counters["births"] = double(births);
     state.counters["splits"] = double(splits);
     state.counters["merges"] = double(merges);
-    state.counters["unclustered_pct"] = 100.0 * double(unclustered) / double(river.points * size_t(river.frames));
+    state.counters["unclustered_pct"] =
+        100.0 * double(unclustered) / double(river.points * size_t(river.frames));
     state.counters["alive_per_frame"] = double(alive) / river.frames;
     state.counters["first_frame_s"] = first_frame_seconds;
     state.counters["tracking_s"] = total_seconds - first_frame_seconds;
@@ -157,7 +157,9 @@ void BM_InputButterflyShirt(benchmark::State& state) { generate_only(state, kBut
 BENCHMARK(BM_InputWaterFish)->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK(BM_InputButterflyShirt)->Unit(benchmark::kSecond)->Iterations(1);
 void BM_SpatialWaterFishFrame(benchmark::State& state) { spatial_first_frame(state, kWaterFish); }
-void BM_SpatialButterflyShirtFrame(benchmark::State& state) { spatial_first_frame(state, kButterflyShirt); }
+void BM_SpatialButterflyShirtFrame(benchmark::State& state) {
+    spatial_first_frame(state, kButterflyShirt);
+}
 
 BENCHMARK(BM_SpatialWaterFishFrame)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SpatialButterflyShirtFrame)->Unit(benchmark::kMillisecond);

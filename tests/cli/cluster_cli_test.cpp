@@ -1,9 +1,9 @@
 // mstamp cluster from the command line: outputs, labels, determinism and bad parameters.
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <filesystem>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "core/atomic_file.h"
 #include "core/frame.h"
@@ -15,7 +15,8 @@
 namespace mstamp {
 namespace {
 
-/// Two blobs drifting apart, as a PLY sequence blobs.0001.ply .. blobs.0008.ply (velocities derived).
+/// Two blobs drifting apart, as a PLY sequence blobs.0001.ply .. blobs.0008.ply (velocities
+/// derived).
 std::string write_blobs(const test::ScratchDir& dir, bool empty = false) {
     for (int f = 1; f <= 8; ++f) {
         core::Frame frame;
@@ -23,10 +24,13 @@ std::string write_blobs(const test::ScratchDir& dir, bool empty = false) {
         std::vector<float> heat;
         for (int b = 0; b < 2 && !empty; ++b)
             for (int i = 0; i < 150; ++i) {
-                const float x = float(2 * ((i * 37) % 101) / 101.0 - 1), y = float(2 * ((i * 53) % 97) / 97.0 - 1),
+                const float x = float(2 * ((i * 37) % 101) / 101.0 - 1),
+                            y = float(2 * ((i * 53) % 97) / 97.0 - 1),
                             z = float(2 * ((i * 71) % 89) / 89.0 - 1);
                 const float s = 0.6f / std::max(1.0f, std::sqrt(x * x + y * y + z * z));
-                frame.positions.push_back({x * s + (b ? 4.0f : -4.0f) + 0.05f * float(f) * (b ? 1.0f : -1.0f), y * s, z * s});
+                frame.positions.push_back(
+                    {x * s + (b ? 4.0f : -4.0f) + 0.05f * float(f) * (b ? 1.0f : -1.0f), y * s,
+                     z * s});
                 heat.push_back(float(b));
             }
         if (!empty) frame.set_attribute("heat", heat);
@@ -40,12 +44,14 @@ std::string write_blobs(const test::ScratchDir& dir, bool empty = false) {
 TEST(ClusterCli, WritesTracksLabelsAndASummary) {
     test::ScratchDir dir;
     const std::string input = write_blobs(dir);
-    const test::CliResult r = test::mstamp_cli("cluster --input " + input +
-                                               " --radius 0.7 --tolerance 0.3 --max-velocity 5 --out " +
-                                               (dir / "tracks.json") + " --labels " + (dir / "labels"));
+    const test::CliResult r = test::mstamp_cli(
+        "cluster --input " + input + " --radius 0.7 --tolerance 0.3 --max-velocity 5 --out " +
+        (dir / "tracks.json") + " --labels " + (dir / "labels"));
     ASSERT_EQ(r.code, 0) << r.output;
-    EXPECT_NE(r.output.find("2 clusters over frames 1-8: 0 births, 0 deaths, 0 splits, 0 merges, mean radius"),
-              std::string::npos)
+    EXPECT_NE(
+        r.output.find(
+            "2 clusters over frames 1-8: 0 births, 0 deaths, 0 splits, 0 merges, mean radius"),
+        std::string::npos)
         << r.output;
     const core::Tracks tracks = core::read_tracks(dir / "tracks.json");
     ASSERT_EQ(tracks.clusters.size(), 2u);
@@ -66,7 +72,8 @@ TEST(ClusterCli, WritesTracksLabelsAndASummary) {
         for (size_t i = 0; i < 300; ++i) {
             const int id = int(cluster->values[i]);
             ASSERT_TRUE(id == 0 || id == 1);
-            EXPECT_EQ(tracks.clusters[size_t(id)].samples[0].center.x > 0, labels.positions[i].x > 0);
+            EXPECT_EQ(tracks.clusters[size_t(id)].samples[0].center.x > 0,
+                      labels.positions[i].x > 0);
         }
     }
 }
@@ -74,7 +81,8 @@ TEST(ClusterCli, WritesTracksLabelsAndASummary) {
 TEST(ClusterCli, SameBytesForOneAndTwoThreads) {
     test::ScratchDir dir;
     const std::string input = write_blobs(dir);
-    const std::string common = "cluster --input " + input + " --radius 0.4 --tolerance 0.4 --max-velocity 5 ";
+    const std::string common =
+        "cluster --input " + input + " --radius 0.4 --tolerance 0.4 --max-velocity 5 ";
     ASSERT_EQ(test::mstamp_cli(common + "--threads 1 --out " + (dir / "one.json")).code, 0);
     ASSERT_EQ(test::mstamp_cli(common + "--threads 2 --out " + (dir / "two.json")).code, 0);
     EXPECT_EQ(core::read_file(dir / "one.json"), core::read_file(dir / "two.json"));
@@ -84,19 +92,25 @@ TEST(ClusterCli, BadParametersExitTwoWithAMessage) {
     test::ScratchDir dir;
     const std::string input = write_blobs(dir);
     const std::string out = " --out " + (dir / "t.json");
-    auto run = [&](const std::string& params) { return test::mstamp_cli("cluster --input " + input + " " + params + out); };
+    auto run = [&](const std::string& params) {
+        return test::mstamp_cli("cluster --input " + input + " " + params + out);
+    };
     struct Case {
         std::string params, message;
     };
     for (const Case& c : std::vector<Case>{
-             {"--radius 0 --tolerance 0.3 --max-velocity 5", "mstamp cluster: radius must be > 0, got 0"},
+             {"--radius 0 --tolerance 0.3 --max-velocity 5",
+              "mstamp cluster: radius must be > 0, got 0"},
              {"--radius -1 --tolerance 0.3 --max-velocity 5", "radius must be > 0, got -1"},
              {"--radius 1 --tolerance 1 --max-velocity 5", "tolerance must be in [0, 1), got 1"},
-             {"--radius 1 --tolerance -0.1 --max-velocity 5", "tolerance must be in [0, 1), got -0.1"},
+             {"--radius 1 --tolerance -0.1 --max-velocity 5",
+              "tolerance must be in [0, 1), got -0.1"},
              {"--radius 1 --tolerance 0.3 --max-velocity 0", "max velocity must be > 0, got 0"},
              {"--radius 1 --tolerance 0.3", "missing --max-velocity"},
-             {"--radius 1 --tolerance 0.3 --max-velocity 5 --velocity fast", "--velocity expects points or cluster"},
-             {"--radius 1 --tolerance 0.3 --max-velocity 5 --min-points 0", "min points must be >= 1"},
+             {"--radius 1 --tolerance 0.3 --max-velocity 5 --velocity fast",
+              "--velocity expects points or cluster"},
+             {"--radius 1 --tolerance 0.3 --max-velocity 5 --min-points 0",
+              "min points must be >= 1"},
              {"--radius 1 --tolerance 0.3 --max-velocity 5 --bogus 2", "unknown option --bogus"},
          }) {
         const test::CliResult r = run(c.params);
@@ -108,17 +122,20 @@ TEST(ClusterCli, BadParametersExitTwoWithAMessage) {
     const test::CliResult scene = test::mstamp_cli("cluster shot.json --out " + (dir / "t.json"));
     EXPECT_EQ(scene.code, 2);
     EXPECT_NE(scene.output.find("use --input PATTERN"), std::string::npos) << scene.output;
-    const test::CliResult missing = test::mstamp_cli("cluster --input '" + (dir / "none.####.ply") +
-                                                     "' --radius 1 --tolerance 0.3 --max-velocity 5" + out);
+    const test::CliResult missing =
+        test::mstamp_cli("cluster --input '" + (dir / "none.####.ply") +
+                         "' --radius 1 --tolerance 0.3 --max-velocity 5" + out);
     EXPECT_EQ(missing.code, 2);
-    EXPECT_NE(missing.output.find("none.####.ply: no files match"), std::string::npos) << missing.output;
+    EXPECT_NE(missing.output.find("none.####.ply: no files match"), std::string::npos)
+        << missing.output;
 }
 
 TEST(ClusterCli, AllFramesEmptyIsAnError) {
     test::ScratchDir dir;
     const std::string input = write_blobs(dir, true);
-    const test::CliResult r = test::mstamp_cli("cluster --input " + input +
-                                               " --radius 1 --tolerance 0.3 --max-velocity 5 --out " + (dir / "t.json"));
+    const test::CliResult r =
+        test::mstamp_cli("cluster --input " + input +
+                         " --radius 1 --tolerance 0.3 --max-velocity 5 --out " + (dir / "t.json"));
     EXPECT_EQ(r.code, 2) << r.output;
     EXPECT_NE(r.output.find("no point is selected in any frame"), std::string::npos) << r.output;
 }

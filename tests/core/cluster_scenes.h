@@ -4,9 +4,8 @@
 #include <cmath>
 #include <cstdint>
 #include <functional>
-#include <vector>
-
 #include <glm/geometric.hpp>
+#include <vector>
 
 #include "core/features.h"
 #include "core/frame.h"
@@ -30,7 +29,8 @@ inline double hash01(uint64_t a, uint64_t b) {
 inline std::vector<glm::vec3> ball_offsets(int n, double r, uint64_t seed) {
     std::vector<glm::vec3> out;
     for (uint64_t k = 0; out.size() < size_t(n); ++k) {
-        const glm::dvec3 p(2 * hash01(seed, 3 * k) - 1, 2 * hash01(seed, 3 * k + 1) - 1, 2 * hash01(seed, 3 * k + 2) - 1);
+        const glm::dvec3 p(2 * hash01(seed, 3 * k) - 1, 2 * hash01(seed, 3 * k + 1) - 1,
+                           2 * hash01(seed, 3 * k + 2) - 1);
         if (glm::dot(p, p) <= 1.0) out.push_back(glm::vec3(p * r));
     }
     return out;

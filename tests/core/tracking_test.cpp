@@ -1,10 +1,10 @@
 // Space-time clustering on synthetic animations: invariants, events, velocity modes, determinism.
 #include "core/tracking.h"
 
-#include <map>
-
 #include <gtest/gtest.h>
 #include <tbb/task_arena.h>
+
+#include <map>
 
 #include "core/tracks_io.h"
 #include "tests/core/cluster_scenes.h"
@@ -29,7 +29,8 @@ std::vector<glm::vec3> rod(int n, double half_length, uint64_t seed) {
     std::vector<glm::vec3> out;
     for (int i = 0; i < n; ++i)
         out.push_back(glm::vec3(float(-half_length + 2 * half_length * (i + 0.5) / n),
-                                float(0.05 * test::hash01(seed, 2 * i)), float(0.05 * test::hash01(seed, 2 * i + 1))));
+                                float(0.05 * test::hash01(seed, 2 * i)),
+                                float(0.05 * test::hash01(seed, 2 * i + 1))));
     return out;
 }
 
@@ -50,7 +51,8 @@ void expect_invariants(const test::Run& run, const core::ClusterParams& p, doubl
         for (const auto& [id, m] : members) {
             ASSERT_LT(size_t(id), clusters.size());
             const core::ClusterTrack& t = clusters[size_t(id)];
-            ASSERT_TRUE(t.is_alive(frame.frame)) << "label names cluster " << id << " outside its life";
+            ASSERT_TRUE(t.is_alive(frame.frame))
+                << "label names cluster " << id << " outside its life";
             const core::ClusterSample& s = t.at(frame.frame);
             EXPECT_EQ(s.count, int(m.size()));
             glm::dvec3 c(0.0);
@@ -58,7 +60,8 @@ void expect_invariants(const test::Run& run, const core::ClusterParams& p, doubl
             c /= double(m.size());
             double r = 0.0;
             for (size_t i : m) r = std::max(r, glm::length(glm::dvec3(frame.positions[i]) - c));
-            EXPECT_NEAR(glm::length(c - glm::dvec3(s.center)), 0.0, eps) << "cluster " << id << " frame " << frame.frame;
+            EXPECT_NEAR(glm::length(c - glm::dvec3(s.center)), 0.0, eps)
+                << "cluster " << id << " frame " << frame.frame;
             EXPECT_GE(r, rmin - eps) << "cluster " << id << " frame " << frame.frame;
             EXPECT_LE(r, rmax + eps) << "cluster " << id << " frame " << frame.frame;
             EXPECT_NEAR(r, double(s.radius), eps);
@@ -70,9 +73,12 @@ void expect_invariants(const test::Run& run, const core::ClusterParams& p, doubl
     }
     for (const core::ClusterTrack& t : clusters) {
         ASSERT_EQ(t.samples.size(), size_t(t.death - t.birth + 1));
-        for (size_t i = 0; i < t.samples.size(); ++i) EXPECT_EQ(t.samples[i].frame, t.birth + int(i));
+        for (size_t i = 0; i < t.samples.size(); ++i)
+            EXPECT_EQ(t.samples[i].frame, t.birth + int(i));
         for (size_t i = 1; i < t.samples.size(); ++i)
-            EXPECT_LE(glm::length(glm::dvec3(t.samples[i].center) - glm::dvec3(t.samples[i - 1].center)), step + eps)
+            EXPECT_LE(
+                glm::length(glm::dvec3(t.samples[i].center) - glm::dvec3(t.samples[i - 1].center)),
+                step + eps)
                 << "cluster " << t.id << " frame " << t.samples[i].frame;
         if (t.split_from) {
             EXPECT_TRUE(clusters[size_t(*t.split_from)].is_alive(t.birth - 1));
@@ -83,9 +89,10 @@ void expect_invariants(const test::Run& run, const core::ClusterParams& p, doubl
     }
 }
 
-test::Run run_groups(const std::vector<Group>& groups, int first, int last, const core::ClusterParams& p,
-                     double fps = 24) {
-    return test::run_clustering([&](int f) { return test::scene_frame(groups, f, fps); }, first, last, p, fps);
+test::Run run_groups(const std::vector<Group>& groups, int first, int last,
+                     const core::ClusterParams& p, double fps = 24) {
+    return test::run_clustering([&](int f) { return test::scene_frame(groups, f, fps); }, first,
+                                last, p, fps);
 }
 
 TEST(Tracking, SingleMovingBlobKeepsOneIdForTheWholeSequence) {
@@ -229,7 +236,8 @@ struct Wrinkle {
                 const double x = i * kSpacing, z = k * kSpacing;
                 const double y = height(x, z, f);
                 frame.positions.push_back(glm::vec3(float(x), float(y), float(z)));
-                frame.velocities.push_back(glm::vec3(0.0f, float((height(x, z, f + 1) - height(x, z, f - 1)) * 0.5 * fps), 0.0f));
+                frame.velocities.push_back(glm::vec3(
+                    0.0f, float((height(x, z, f + 1) - height(x, z, f - 1)) * 0.5 * fps), 0.0f));
             }
         return frame;
     }
@@ -268,7 +276,8 @@ TEST(Tracking, ClusterModeTracksABumpSlidingOverASheet) {
     const core::ClusterTrack& t = run.tracks.clusters[0];
     EXPECT_EQ(t.birth, 0);
     EXPECT_EQ(t.death, last);
-    for (const auto& s : t.samples) EXPECT_NEAR(s.center.x, Wrinkle::bump_x(s.frame), 0.1) << s.frame;
+    for (const auto& s : t.samples)
+        EXPECT_NEAR(s.center.x, Wrinkle::bump_x(s.frame), 0.1) << s.frame;
     // The point velocities are vertical: following them loses the sliding bump.
     const test::Run points = run_wrinkle(core::VelocityMode::Points, last);
     EXPECT_LT(points.tracks.clusters[0].death, last);
@@ -305,7 +314,8 @@ std::vector<Group> flowing_groups() {
         grp.offsets = test::ball_offsets(60 + 20 * (b % 4), 0.7 + 0.1 * (b % 3), 100 + b);
         const double phase = b * 0.9, cx = (b % 4) * 2.6, cy = (b / 4) * 2.6;
         grp.center = [=](int f) {
-            return glm::dvec3(cx + 0.6 * std::sin(0.2 * f + phase), cy + 0.08 * f, 0.5 * std::cos(0.15 * f + phase));
+            return glm::dvec3(cx + 0.6 * std::sin(0.2 * f + phase), cy + 0.08 * f,
+                              0.5 * std::cos(0.15 * f + phase));
         };
         grp.first = b % 5;
         grp.last = 20 - b % 3;
@@ -336,7 +346,8 @@ TEST(Tracking, SamplesHoldMemberMeans) {
     const double fps = 24;
     core::ClusterParams p = params(12);
     core::SpaceTimeClustering st(p, fps);
-    const std::vector<glm::vec3> a = test::ball_offsets(100, 0.9, 11), b = test::ball_offsets(80, 0.8, 12);
+    const std::vector<glm::vec3> a = test::ball_offsets(100, 0.9, 11),
+                                 b = test::ball_offsets(80, 0.8, 12);
     for (int f = 1; f <= 3; ++f) {
         core::Frame frame;
         frame.frame = f;
@@ -384,14 +395,18 @@ TEST(Tracking, TrajectoryCurvatureOfACircleIsItsInverseRadius) {
     std::vector<Group> g(1);
     g[0].offsets = test::ball_offsets(150, 0.9, 13);
     const double rc = 5.0;
-    g[0].center = [rc](int f) { return glm::dvec3(rc * std::cos(0.05 * f), rc * std::sin(0.05 * f), 0); };
+    g[0].center = [rc](int f) {
+        return glm::dvec3(rc * std::cos(0.05 * f), rc * std::sin(0.05 * f), 0);
+    };
     const test::Run run = run_groups(g, 0, 30, params(12));
     ASSERT_EQ(run.tracks.clusters.size(), 1u);
-    for (const auto& s : run.tracks.clusters[0].samples) EXPECT_NEAR(s.trajectory_curvature, 1.0 / rc, 0.01);
+    for (const auto& s : run.tracks.clusters[0].samples)
+        EXPECT_NEAR(s.trajectory_curvature, 1.0 / rc, 0.01);
     // A straight path has none.
     g[0].center = [](int f) { return glm::dvec3(0.2 * f, 0.1 * f, 0); };
     const test::Run line = run_groups(g, 0, 10, params(12));
-    for (const auto& s : line.tracks.clusters[0].samples) EXPECT_NEAR(s.trajectory_curvature, 0.0, 1e-3);
+    for (const auto& s : line.tracks.clusters[0].samples)
+        EXPECT_NEAR(s.trajectory_curvature, 0.0, 1e-3);
 }
 
 TEST(Tracking, EmptySelectionOnSomeFramesIsFine) {
@@ -419,12 +434,15 @@ TEST(Tracking, EmptySelectionOnSomeFramesIsFine) {
 TEST(Tracking, RejectsBadParametersAndInconsistentFrames) {
     core::ClusterParams p = params(12);
     p.radius = 0;
-    test::expect_error([&] { core::validate_cluster_params(p, "here"); }, {"here", "radius must be > 0, got 0"});
+    test::expect_error([&] { core::validate_cluster_params(p, "here"); },
+                       {"here", "radius must be > 0, got 0"});
     p = params(12);
     p.tolerance = 1.0;
-    test::expect_error([&] { core::validate_cluster_params(p, "here"); }, {"tolerance must be in [0, 1), got 1"});
+    test::expect_error([&] { core::validate_cluster_params(p, "here"); },
+                       {"tolerance must be in [0, 1), got 1"});
     p = params(-1);
-    test::expect_error([&] { core::validate_cluster_params(p, "here"); }, {"max velocity must be > 0, got -1"});
+    test::expect_error([&] { core::validate_cluster_params(p, "here"); },
+                       {"max velocity must be > 0, got -1"});
 
     core::SpaceTimeClustering st(params(12), 24);
     std::vector<Group> g(1);
@@ -440,8 +458,9 @@ TEST(Tracking, RejectsBadParametersAndInconsistentFrames) {
     other.columns[0].name = "cold";
     test::expect_error([&] { st.add_frame(test::scene_frame(g, 2, 24), {}, other); },
                        {"frame 2", "feature column 'heat' is missing"});
-    test::expect_error([&] { st.add_frame(test::scene_frame(g, 2, 24), std::vector<uint8_t>(3, 1), features); },
-                       {"selection has 3 entries, frame has 50 points"});
+    test::expect_error(
+        [&] { st.add_frame(test::scene_frame(g, 2, 24), std::vector<uint8_t>(3, 1), features); },
+        {"selection has 3 entries, frame has 50 points"});
     core::Frame still = test::scene_frame(g, 2, 24);
     still.velocities.clear();
     test::expect_error([&] { st.add_frame(still, {}, features); }, {"frame 2", "no velocities"});

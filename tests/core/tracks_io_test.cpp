@@ -46,10 +46,14 @@ core::Tracks sample_tracks() {
 TEST(TracksIo, RoundTripIsExact) {
     const core::Tracks t = sample_tracks();
     const std::string text = core::encode_tracks(t);
-    EXPECT_EQ(text.rfind("{\"format\": \"mstamp.tracks/1\", \"fps\": 24, \"frames\": [1, 3],", 0), 0u) << text;
-    EXPECT_NE(text.find("\"params\": {\"radius\": 0.1, \"tolerance\": 0.3, \"max_velocity\": 3, \"velocity\": "
-                        "\"cluster\", \"min_points\": 4}"),
-              std::string::npos)
+    EXPECT_EQ(text.rfind("{\"format\": \"mstamp.tracks/1\", \"fps\": 24, \"frames\": [1, 3],", 0),
+              0u)
+        << text;
+    EXPECT_NE(
+        text.find(
+            "\"params\": {\"radius\": 0.1, \"tolerance\": 0.3, \"max_velocity\": 3, \"velocity\": "
+            "\"cluster\", \"min_points\": 4}"),
+        std::string::npos)
         << text;
     EXPECT_NE(text.find("\"split_from\": null, \"merge_into\": null"), std::string::npos);
     EXPECT_NE(text.find("\"features\": {\"curvature\": 1.2, \"speed\": 2}"), std::string::npos);
@@ -73,7 +77,8 @@ TEST(TracksIo, EmptyTracks) {
     EXPECT_EQ(core::encode_tracks(core::parse_tracks(text, "e.json")), text);
 }
 
-void expect_bad(const std::string& from, const std::string& to, std::initializer_list<std::string> fragments) {
+void expect_bad(const std::string& from, const std::string& to,
+                std::initializer_list<std::string> fragments) {
     std::string text = core::encode_tracks(sample_tracks());
     const size_t at = text.find(from);
     ASSERT_NE(at, std::string::npos) << from;
@@ -82,30 +87,40 @@ void expect_bad(const std::string& from, const std::string& to, std::initializer
 }
 
 TEST(TracksIo, ErrorsNameTheFileAndPointer) {
-    expect_bad("mstamp.tracks/1", "mstamp.tracks/9", {"t.json:/format: expected \"mstamp.tracks/1\""});
-    expect_bad("\"radius\": 0.1", "\"radius\": -1", {"t.json:/params", "radius must be > 0, got -1"});
-    expect_bad("\"velocity\": \"cluster\"", "\"velocity\": \"fast\"", {"t.json:/params/velocity", "\"fast\""});
-    expect_bad("\"radius\": 0.09", "\"radius\": -0.09", {"t.json:/clusters/0/samples/0/radius: must be >= 0"});
+    expect_bad("mstamp.tracks/1", "mstamp.tracks/9",
+               {"t.json:/format: expected \"mstamp.tracks/1\""});
+    expect_bad("\"radius\": 0.1", "\"radius\": -1",
+               {"t.json:/params", "radius must be > 0, got -1"});
+    expect_bad("\"velocity\": \"cluster\"", "\"velocity\": \"fast\"",
+               {"t.json:/params/velocity", "\"fast\""});
+    expect_bad("\"radius\": 0.09", "\"radius\": -0.09",
+               {"t.json:/clusters/0/samples/0/radius: must be >= 0"});
     expect_bad("\"center\": [0.1, -2.5, 1e-07]", "\"center\": [0.1, -2.5]",
                {"t.json:/clusters/0/samples/0/center: expected an array of 3 numbers"});
-    expect_bad("\"split_from\": 0", "\"split_from\": 7", {"t.json:/clusters/1/split_from: no cluster has id 7"});
+    expect_bad("\"split_from\": 0", "\"split_from\": 7",
+               {"t.json:/clusters/1/split_from: no cluster has id 7"});
     expect_bad("\"death\": 3, \"split_from\": null", "\"death\": 2, \"split_from\": null",
                {"t.json:/clusters/0/samples: expected 2 samples"});
-    expect_bad("\"count\": 413,", "\"count\": 413, \"colour\": 1,", {"t.json:/clusters/0/samples/0/colour: unknown key"});
+    expect_bad("\"count\": 413,", "\"count\": 413, \"colour\": 1,",
+               {"t.json:/clusters/0/samples/0/colour: unknown key"});
     expect_bad("{\"frame\": 2, \"center\": [0.2", "{\"frame\": 5, \"center\": [0.2",
                {"t.json:/clusters/0/samples/1/frame: expected frame 2, got 5"});
-    expect_bad("\"features\": {\"curvature\": 1.2, \"speed\": 2}", "\"features\": {\"speed\": 2, \"curvature\": 1.2}",
+    expect_bad("\"features\": {\"curvature\": 1.2, \"speed\": 2}",
+               "\"features\": {\"speed\": 2, \"curvature\": 1.2}",
                {"t.json:/clusters/0/samples/1/features/speed", "expected feature \"curvature\""});
     expect_bad("\"id\": 1", "\"id\": 0", {"t.json:/clusters/1/id: ids must increase"});
     expect_bad("\"fps\": 24,", "", {"t.json:/: missing key \"fps\""});
-    test::expect_error([] { core::parse_tracks("{\"format\": ", "broken.json"); }, {"broken.json: invalid JSON"});
-    test::expect_error([] { core::read_tracks("/nonexistent/tracks.json"); }, {"/nonexistent/tracks.json"});
+    test::expect_error([] { core::parse_tracks("{\"format\": ", "broken.json"); },
+                       {"broken.json: invalid JSON"});
+    test::expect_error([] { core::read_tracks("/nonexistent/tracks.json"); },
+                       {"/nonexistent/tracks.json"});
 }
 
 TEST(TracksIo, NonFiniteValuesAreRefused) {
     core::Tracks t = sample_tracks();
     t.clusters[1].samples[0].features[1] = std::nanf("");
-    test::expect_error([&] { core::encode_tracks(t); }, {"cluster 1 frame 2 feature speed", "not finite"});
+    test::expect_error([&] { core::encode_tracks(t); },
+                       {"cluster 1 frame 2 feature speed", "not finite"});
 }
 
 }  // namespace
