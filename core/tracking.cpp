@@ -37,6 +37,21 @@ struct Choice {
 
 /// The nearest predicted centre within `rmax2` that comes after `after` in (distance, index)
 /// order: each point tries its clusters nearest first, one at a time.
+/// The nearest predicted centre within `rmax2`: the first choice of every point. Branch-free:
+/// items come in increasing index, so a strict comparison keeps the lowest index on ties.
+Choice first_choice(const CentreGrid& grid, const glm::vec3& x, float rmax2) {
+    float best_d2 = std::numeric_limits<float>::infinity();
+    uint32_t best = UINT32_MAX;
+    for (const CentreGrid::Item& c : grid.near(x)) {
+        const float dx = x.x - c.x, dy = x.y - c.y, dz = x.z - c.z;
+        const float d2 = dx * dx + dy * dy + dz * dz;
+        const bool take = (d2 <= rmax2) & (d2 < best_d2);
+        best_d2 = take ? d2 : best_d2;
+        best = take ? c.index : best;
+    }
+    return {best_d2, best};
+}
+
 Choice next_choice(const CentreGrid& grid, const glm::vec3& x, float rmax2, const Choice& after) {
     Choice best;
     best.d2 = std::numeric_limits<float>::infinity();
@@ -188,13 +203,11 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame,
     //    proposers while radius and displacement stay within bounds.
     const CentreGrid grid(predicted, rmax);
     const float rmax2 = float(rmax * rmax);
-    Choice none;
-    none.d2 = -1.0f;
     std::vector<Choice> tried(sel.size());  // the cluster each point proposed to last
     tbb::parallel_for(tbb::blocked_range<size_t>(0, sel.size(), 2048),
                       [&](const tbb::blocked_range<size_t>& r) {
                           for (size_t j = r.begin(); j != r.end(); ++j)
-                              tried[j] = next_choice(grid, frame.positions[sel[j]], rmax2, none);
+                              tried[j] = first_choice(grid, frame.positions[sel[j]], rmax2);
                       });
 
     std::vector<std::vector<uint32_t>> holdings(n_live);
