@@ -9,6 +9,7 @@
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 #include <glm/vec3.hpp>
+#include <limits>
 #include <numeric>
 
 #include "core/error.h"
@@ -413,18 +414,21 @@ class Agglomeration {
     void find_best(uint32_t a) {
         std::vector<uint32_t>& adj = m_adj[a];
         size_t kept = 0;
-        int32_t best = -1;
-        double best_key = 0.0;
+        uint32_t pick = UINT32_MAX;
+        double pick_key = std::numeric_limits<double>::infinity();
+        // Branch-free: compacts out inactive neighbours and keeps the (key, id) minimum.
         for (uint32_t b : adj) {
-            if (!m_active[b]) continue;
-            adj[kept++] = b;
+            const bool active = m_active[b] != 0;
+            adj[kept] = b;
+            kept += active;
             const double k = merged_key(a, b);
-            if (best < 0 || k < best_key || (k == best_key && b < uint32_t(best))) {
-                best = int32_t(b);
-                best_key = k;
-            }
+            const bool take = active & ((k < pick_key) | ((k == pick_key) & (b < pick)));
+            pick_key = take ? k : pick_key;
+            pick = take ? b : pick;
         }
         adj.resize(kept);
+        int32_t best = pick == UINT32_MAX ? -1 : int32_t(pick);
+        double best_key = best < 0 ? 0.0 : pick_key;
         if (best < 0 && rescue(a)) {
             for (uint32_t b : adj) {
                 const double k = merged_key(a, b);
