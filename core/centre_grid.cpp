@@ -68,18 +68,27 @@ CentreGrid::CentreGrid(const std::vector<glm::dvec3>& centres, double reach) {
     };
     for (const glm::dvec3& c : centres)
         visit(c, [&](size_t cell_index) { ++m_start[cell_index + 1]; });
-    for (size_t i = 0; i < cells; ++i) m_start[i + 1] += m_start[i];
-    m_items.resize(m_start[cells]);
+    // Round each list up to whole SIMD lanes.
+    for (size_t i = 0; i < cells; ++i)
+        m_start[i + 1] = m_start[i] + uint32_t((m_start[i + 1] + kLanes - 1) / kLanes * kLanes);
+    const size_t total = m_start[cells];
+    m_x.assign(total, std::numeric_limits<float>::infinity());
+    m_y.assign(total, std::numeric_limits<float>::infinity());
+    m_z.assign(total, std::numeric_limits<float>::infinity());
+    m_index.assign(total, UINT32_MAX);
     std::vector<uint32_t> fill(m_start.begin(), m_start.end() - 1);
     for (size_t i = 0; i < centres.size(); ++i)
         visit(centres[i], [&](size_t cell_index) {
-            m_items[fill[cell_index]++] = {float(centres[i].x), float(centres[i].y),
-                                           float(centres[i].z), uint32_t(i)};
+            const uint32_t at = fill[cell_index]++;
+            m_x[at] = float(centres[i].x);
+            m_y[at] = float(centres[i].y);
+            m_z[at] = float(centres[i].z);
+            m_index[at] = uint32_t(i);
         });
 }
 
-std::span<const CentreGrid::Item> CentreGrid::near(const glm::vec3& x) const {
-    if (m_items.empty()) return {};
+CentreGrid::Cell CentreGrid::near(const glm::vec3& x) const {
+    if (m_index.empty()) return {};
     int64_t idx[3];
     for (int a = 0; a < 3; ++a) {
         // Truncation is floor here: negative values are rejected first.
@@ -88,7 +97,9 @@ std::span<const CentreGrid::Item> CentreGrid::near(const glm::vec3& x) const {
         idx[a] = int64_t(f);
     }
     const size_t cell = size_t((idx[2] * m_dims[1] + idx[1]) * m_dims[0] + idx[0]);
-    return {m_items.data() + m_start[cell], m_items.data() + m_start[cell + 1]};
+    const size_t b = m_start[cell];
+    return {m_x.data() + b, m_y.data() + b, m_z.data() + b, m_index.data() + b,
+            m_start[cell + 1] - b};
 }
 
 }  // namespace mstamp::core

@@ -16,21 +16,28 @@ class CentreGrid {
   public:
     CentreGrid(const std::vector<glm::dvec3>& centres, double reach);
 
-    /// A centre in a cell list: its position (single precision) and index.
-    struct Item {
-        float x, y, z;
-        uint32_t index;
+    /// The centres listed by one cell, in increasing index, as parallel arrays (single
+    /// precision) padded to a multiple of kLanes entries; padding has index UINT32_MAX and
+    /// lies infinitely far away.
+    struct Cell {
+        const float* x = nullptr;
+        const float* y = nullptr;
+        const float* z = nullptr;
+        const uint32_t* index = nullptr;
+        size_t count = 0;
     };
+    static constexpr size_t kLanes = 4;
 
-    /// Candidate centres for a point: a superset of those within `reach`, in index order.
-    std::span<const Item> near(const glm::vec3& x) const;
+    /// Candidate centres for a point: a superset of those within `reach`.
+    Cell near(const glm::vec3& x) const;
 
   private:
     glm::vec3 m_origin{0.0f};
     float m_inv_cell = 1.0f;
     int64_t m_dims[3] = {0, 0, 0};
-    std::vector<uint32_t> m_start;  // per cell, into m_items; one more than the cells
-    std::vector<Item> m_items;
+    std::vector<uint32_t> m_start;  // per cell, into the arrays below; one more than the cells
+    std::vector<float> m_x, m_y, m_z;
+    std::vector<uint32_t> m_index;
 };
 
 }  // namespace mstamp::core

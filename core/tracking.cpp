@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <glm/geometric.hpp>
 #include <limits>
 
@@ -37,27 +38,52 @@ struct Choice {
 
 /// The nearest predicted centre within `rmax2` that comes after `after` in (distance, index)
 /// order: each point tries its clusters nearest first, one at a time.
-/// The nearest predicted centre within `rmax2`: the first choice of every point. Branch-free:
-/// items come in increasing index, so a strict comparison keeps the lowest index on ties.
+typedef float Lanes4f __attribute__((vector_size(16)));
+typedef int32_t Lanes4i __attribute__((vector_size(16)));
+
+/// The nearest predicted centre within `rmax2`: the first choice of every point, four
+/// centres at a time without branches. Each lane keeps its first minimum (lowest index) and
+/// the lanes are reduced by (distance, index), so the result is the scalar (d2, index) minimum.
 Choice first_choice(const CentreGrid& grid, const glm::vec3& x, float rmax2) {
-    float best_d2 = std::numeric_limits<float>::infinity();
-    uint32_t best = UINT32_MAX;
-    for (const CentreGrid::Item& c : grid.near(x)) {
-        const float dx = x.x - c.x, dy = x.y - c.y, dz = x.z - c.z;
-        const float d2 = dx * dx + dy * dy + dz * dz;
-        const bool take = (d2 <= rmax2) & (d2 < best_d2);
+    static_assert(CentreGrid::kLanes == 4);
+    const CentreGrid::Cell cell = grid.near(x);
+    const float inf = std::numeric_limits<float>::infinity();
+    Lanes4f best_d2 = {inf, inf, inf, inf};
+    Lanes4i best = {-1, -1, -1, -1};
+    const Lanes4f px = {x.x, x.x, x.x, x.x}, py = {x.y, x.y, x.y, x.y}, pz = {x.z, x.z, x.z, x.z};
+    const Lanes4f limit = {rmax2, rmax2, rmax2, rmax2};
+    for (size_t i = 0; i < cell.count; i += 4) {
+        Lanes4f cx, cy, cz;
+        Lanes4i ci;
+        std::memcpy(&cx, cell.x + i, sizeof cx);
+        std::memcpy(&cy, cell.y + i, sizeof cy);
+        std::memcpy(&cz, cell.z + i, sizeof cz);
+        std::memcpy(&ci, cell.index + i, sizeof ci);
+        const Lanes4f dx = px - cx, dy = py - cy, dz = pz - cz;
+        const Lanes4f d2 = dx * dx + dy * dy + dz * dz;
+        const Lanes4i take = (d2 <= limit) & (d2 < best_d2);
         best_d2 = take ? d2 : best_d2;
-        best = take ? c.index : best;
+        best = take ? ci : best;
     }
-    return {best_d2, best};
+    Choice result;
+    result.d2 = inf;
+    for (int l = 0; l < 4; ++l) {
+        const Choice lane{best_d2[l], uint32_t(best[l])};
+        if (lane.cluster != UINT32_MAX && lane < result) result = lane;
+    }
+    return result;
 }
 
+/// The nearest predicted centre within `rmax2` that comes after `after` in (distance, index)
+/// order: a rejected point tries its next cluster.
 Choice next_choice(const CentreGrid& grid, const glm::vec3& x, float rmax2, const Choice& after) {
     Choice best;
     best.d2 = std::numeric_limits<float>::infinity();
-    for (const CentreGrid::Item& c : grid.near(x)) {
-        const float dx = x.x - c.x, dy = x.y - c.y, dz = x.z - c.z;
-        const Choice here{dx * dx + dy * dy + dz * dz, c.index};
+    const CentreGrid::Cell cell = grid.near(x);
+    for (size_t i = 0; i < cell.count; ++i) {
+        if (cell.index[i] == UINT32_MAX) continue;
+        const float dx = x.x - cell.x[i], dy = x.y - cell.y[i], dz = x.z - cell.z[i];
+        const Choice here{dx * dx + dy * dy + dz * dz, cell.index[i]};
         if (here.d2 > rmax2 || !(after < here)) continue;
         if (here < best) best = here;
     }
