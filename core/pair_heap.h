@@ -1,0 +1,92 @@
+// An addressable min-heap of cluster pairs, one entry per cluster (agglomeration's queue).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+namespace mstamp::core {
+
+/// A min-heap of cluster pairs holding at most one entry per slot (its best partner),
+/// addressable by slot so that an entry is replaced in place instead of piling up stale ones.
+class PairHeap {
+  public:
+    struct Node {
+        double key;
+        uint32_t a, b;
+        bool operator<(const Node& o) const {
+            if (key != o.key) return key < o.key;
+            if (a != o.a) return a < o.a;
+            return b < o.b;
+        }
+    };
+
+    explicit PairHeap(size_t slots) : m_pos(slots, -1) {}
+    bool empty() const { return m_heap.empty(); }
+    const Node& top() const { return m_heap.front(); }
+
+    void set(uint32_t a, double key, uint32_t b) {
+        const Node n{key, a, b};
+        if (m_pos[a] < 0) {
+            m_heap.push_back(n);
+            m_pos[a] = int32_t(m_heap.size() - 1);
+            sift_up(m_heap.size() - 1);
+            return;
+        }
+        const size_t i = size_t(m_pos[a]);
+        const bool up = n < m_heap[i];
+        m_heap[i] = n;
+        if (up)
+            sift_up(i);
+        else
+            sift_down(i);
+    }
+
+    void remove(uint32_t a) {
+        if (m_pos[a] < 0) return;
+        const size_t i = size_t(m_pos[a]);
+        m_pos[a] = -1;
+        const Node last = m_heap.back();
+        m_heap.pop_back();
+        if (i == m_heap.size()) return;
+        m_heap[i] = last;
+        m_pos[last.a] = int32_t(i);
+        if (i > 0 && last < m_heap[(i - 1) / 2])
+            sift_up(i);
+        else
+            sift_down(i);
+    }
+
+  private:
+    void sift_up(size_t i) {
+        const Node n = m_heap[i];
+        while (i > 0) {
+            const size_t parent = (i - 1) / 2;
+            if (!(n < m_heap[parent])) break;
+            m_heap[i] = m_heap[parent];
+            m_pos[m_heap[i].a] = int32_t(i);
+            i = parent;
+        }
+        m_heap[i] = n;
+        m_pos[n.a] = int32_t(i);
+    }
+    void sift_down(size_t i) {
+        const Node n = m_heap[i];
+        const size_t size = m_heap.size();
+        for (;;) {
+            size_t child = 2 * i + 1;
+            if (child >= size) break;
+            if (child + 1 < size && m_heap[child + 1] < m_heap[child]) ++child;
+            if (!(m_heap[child] < n)) break;
+            m_heap[i] = m_heap[child];
+            m_pos[m_heap[i].a] = int32_t(i);
+            i = child;
+        }
+        m_heap[i] = n;
+        m_pos[n.a] = int32_t(i);
+    }
+
+    std::vector<Node> m_heap;
+    std::vector<int32_t> m_pos;
+};
+
+}  // namespace mstamp::core
