@@ -239,8 +239,32 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame,
     std::vector<std::vector<uint32_t>> holdings(n_live);
     std::vector<uint8_t> reordered(n_live, 0);
     std::vector<uint32_t> dirty;
-    for (size_t j = 0; j < sel.size(); ++j)
-        if (tried[j].cluster != UINT32_MAX) holdings[tried[j].cluster].push_back(uint32_t(j));
+    {
+        // Counting sort of the points by first choice, in fixed blocks: every list comes out
+        // in increasing point order whatever the thread count.
+        constexpr size_t kBlock = 16384;
+        const size_t blocks = (sel.size() + kBlock - 1) / kBlock;
+        std::vector<uint32_t> counts(blocks * n_live, 0);
+        tbb::parallel_for(size_t(0), blocks, [&](size_t b) {
+            for (size_t j = b * kBlock; j < std::min(sel.size(), (b + 1) * kBlock); ++j)
+                if (tried[j].cluster != UINT32_MAX) ++counts[b * n_live + tried[j].cluster];
+        });
+        tbb::parallel_for(size_t(0), n_live, [&](size_t c) {
+            uint32_t total = 0;
+            for (size_t b = 0; b < blocks; ++b) {
+                const uint32_t n = counts[b * n_live + c];
+                counts[b * n_live + c] = total;
+                total += n;
+            }
+            holdings[c].resize(total);
+        });
+        tbb::parallel_for(size_t(0), blocks, [&](size_t b) {
+            for (size_t j = b * kBlock; j < std::min(sel.size(), (b + 1) * kBlock); ++j) {
+                const uint32_t c = tried[j].cluster;
+                if (c != UINT32_MAX) holdings[c][counts[b * n_live + c]++] = uint32_t(j);
+            }
+        });
+    }
     for (size_t c = 0; c < n_live; ++c)
         if (!holdings[c].empty()) dirty.push_back(uint32_t(c));
     std::vector<std::vector<uint32_t>> rejected(n_live);
@@ -331,6 +355,12 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame,
     std::vector<Live> live;
     std::vector<int> ended;
     std::vector<uint8_t> taken(sel.size(), 0);
+    // Survivors own disjoint points: their labels are written in parallel.
+    tbb::parallel_for(size_t(0), n_live, [&](size_t c) {
+        if (!survives[c]) return;
+        for (uint32_t j : holdings[c]) taken[j] = 1;
+        for (uint32_t p : members[c]) labels[p] = m_live[c].id;
+    });
     for (size_t c = 0; c < n_live; ++c) {
         const Live& old = m_live[c];
         if (!survives[c]) {
@@ -341,8 +371,6 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame,
         s.cluster_velocity = glm::vec3((dvec3(s.center) - old.center) * m_fps);
         s.velocity =
             m_params.velocity == VelocityMode::Points ? s.point_velocity : s.cluster_velocity;
-        for (uint32_t j : holdings[c]) taken[j] = 1;
-        for (uint32_t p : members[c]) labels[p] = old.id;
         m_tracks[size_t(old.id)].samples.push_back(s);
         m_tracks[size_t(old.id)].death = frame.frame;
         live.push_back({old.id, dvec3(s.center), dvec3(s.velocity)});
