@@ -2,10 +2,9 @@
 #pragma once
 
 #include <cstdint>
+#include <glm/vec3.hpp>
 #include <span>
 #include <vector>
-
-#include <glm/vec3.hpp>
 
 namespace mstamp::core {
 
@@ -14,18 +13,31 @@ namespace mstamp::core {
 /// every centre within `reach` of x (and a few more). The cell size adapts so that the grid
 /// never exceeds a few million cells, however far apart the centres are.
 class CentreGrid {
-public:
+  public:
     CentreGrid(const std::vector<glm::dvec3>& centres, double reach);
 
-    /// Candidate centres for a point: a superset of those within `reach`.
-    std::span<const uint32_t> near(const glm::dvec3& x) const;
+    /// The centres listed by one cell, in increasing index, as parallel arrays (single
+    /// precision) padded to a multiple of kLanes entries; padding has index UINT32_MAX and
+    /// lies infinitely far away.
+    struct Cell {
+        const float* x = nullptr;
+        const float* y = nullptr;
+        const float* z = nullptr;
+        const uint32_t* index = nullptr;
+        size_t count = 0;
+    };
+    static constexpr size_t kLanes = 4;
 
-private:
-    glm::dvec3 m_origin{0.0};
-    double m_inv_cell = 1.0;
+    /// Candidate centres for a point: a superset of those within `reach`.
+    Cell near(const glm::vec3& x) const;
+
+  private:
+    glm::vec3 m_origin{0.0f};
+    float m_inv_cell = 1.0f;
     int64_t m_dims[3] = {0, 0, 0};
-    std::vector<uint32_t> m_start;  // per cell, into m_items; one more than the cells
-    std::vector<uint32_t> m_items;
+    std::vector<uint32_t> m_start;  // per cell, into the arrays below; one more than the cells
+    std::vector<float> m_x, m_y, m_z;
+    std::vector<uint32_t> m_index;
 };
 
 }  // namespace mstamp::core

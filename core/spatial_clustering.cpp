@@ -1,17 +1,19 @@
 // Radius-bounded agglomerative clustering over a k-nearest-neighbour graph, region-parallel.
 #include "core/spatial_clustering.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
-#include <numeric>
-#include <queue>
-
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 #include <glm/vec3.hpp>
-#include <tbb/parallel_for.h>
+#include <limits>
+#include <numeric>
 
 #include "core/error.h"
+#include "core/pair_heap.h"
 
 namespace mstamp::core {
 
@@ -25,7 +27,9 @@ constexpr int64_t kCellBias = int64_t(1) << 20;
 /// Packs integer cell coordinates into one sortable key (coordinates clamped to ±2^20;
 /// clamping can only put far points into one cell, never separate near ones).
 uint64_t cell_key(int64_t x, int64_t y, int64_t z) {
-    auto c = [](int64_t v) { return uint64_t(std::clamp<int64_t>(v + kCellBias, 0, 2 * kCellBias - 1)); };
+    auto c = [](int64_t v) {
+        return uint64_t(std::clamp<int64_t>(v + kCellBias, 0, 2 * kCellBias - 1));
+    };
     return (c(x) << 42) | (c(y) << 21) | c(z);
 }
 
@@ -79,7 +83,8 @@ glm::i64vec3 key_coords(uint64_t key) {
 /// cells of size 2·rmax under 26-adjacency. Regions are ordered by their smallest index and
 /// hold their indices in increasing order.
 std::vector<std::vector<uint32_t>> split_regions(const std::vector<glm::vec3>& positions,
-                                                 const std::vector<uint32_t>& indices, double rmax) {
+                                                 const std::vector<uint32_t>& indices,
+                                                 double rmax) {
     const CellIndex cells = build_cells(positions, indices, 2.0 * rmax);
     const size_t n_cells = cells.keys.size();
     std::vector<uint32_t> parent(n_cells);
@@ -106,7 +111,8 @@ std::vector<std::vector<uint32_t>> split_regions(const std::vector<glm::vec3>& p
             uint32_t& s = smallest[root(uint32_t(i))];
             s = std::min(s, indices[cells.order[k]]);
         }
-    std::vector<std::pair<uint32_t, uint32_t>> labelled(indices.size());  // (region smallest, index)
+    std::vector<std::pair<uint32_t, uint32_t>> labelled(
+        indices.size());  // (region smallest, index)
     for (size_t i = 0; i < n_cells; ++i)
         for (uint32_t k = cells.start[i]; k < cells.start[i + 1]; ++k)
             labelled[k] = {smallest[root(uint32_t(i))], indices[cells.order[k]]};
@@ -130,8 +136,8 @@ struct FineCells {
     int s = 1;
 };
 
-FineCells build_fine_cells(const std::vector<glm::vec3>& positions, const std::vector<uint32_t>& region,
-                           double rmax, size_t coarse_cells) {
+FineCells build_fine_cells(const std::vector<glm::vec3>& positions,
+                           const std::vector<uint32_t>& region, double rmax, size_t coarse_cells) {
     FineCells f;
     const size_t m = region.size();
     const double per_coarse = double(m) / double(std::max<size_t>(coarse_cells, 1));
@@ -146,76 +152,97 @@ FineCells build_fine_cells(const std::vector<glm::vec3>& positions, const std::v
 }
 
 std::vector<std::vector<uint32_t>> neighbour_graph(const FineCells& fine, double rmax) {
-    const std::vector<glm::vec3>& pts = fine.pts;
     const CellIndex& cells = fine.cells;
     const int s = fine.s;
-    const size_t m = pts.size();
-    const double reach2 = 4.0 * rmax * rmax;
+    const size_t m = fine.pts.size();
+    const float reach2 = float(4.0 * rmax * rmax);
+    // Points in cell order, so that scanning a cell reads contiguous memory.
+    std::vector<glm::vec3> sorted(m);
+    for (size_t k = 0; k < m; ++k) sorted[k] = fine.pts[cells.order[k]];
 
-    std::vector<std::pair<uint32_t, uint32_t>> edges;
-    edges.reserve(m * kNeighbours * 2);
-    std::vector<std::pair<float, uint32_t>> best;
-    std::vector<std::pair<uint32_t, uint32_t>> ranges;
-    auto gather = [&](const glm::i64vec3& c, int shell_lo, int shell_hi) {
-        ranges.clear();
-        for (int dx = -shell_hi; dx <= shell_hi; ++dx)
-            for (int dy = -shell_hi; dy <= shell_hi; ++dy)
-                for (int dz = -shell_hi; dz <= shell_hi; ++dz) {
-                    if (std::max({std::abs(dx), std::abs(dy), std::abs(dz)}) < shell_lo) continue;
-                    const int64_t j = cells.find(cell_key(c.x + dx, c.y + dy, c.z + dz));
-                    if (j >= 0) ranges.push_back({cells.start[size_t(j)], cells.start[size_t(j) + 1]});
+    // k nearest neighbours of every point (by local index), computed cell by cell in parallel.
+    std::vector<uint32_t> knn(m * kNeighbours, UINT32_MAX);
+    tbb::parallel_for(
+        tbb::blocked_range<size_t>(0, cells.keys.size(), 64),
+        [&](const tbb::blocked_range<size_t>& r) {
+            std::vector<std::pair<uint32_t, uint32_t>> near, far;
+            auto gather = [&](std::vector<std::pair<uint32_t, uint32_t>>& out,
+                              const glm::i64vec3& c, int lo, int hi) {
+                out.clear();
+                for (int dx = -hi; dx <= hi; ++dx)
+                    for (int dy = -hi; dy <= hi; ++dy)
+                        for (int dz = -hi; dz <= hi; ++dz) {
+                            if (std::max({std::abs(dx), std::abs(dy), std::abs(dz)}) < lo) continue;
+                            const int64_t j = cells.find(cell_key(c.x + dx, c.y + dy, c.z + dz));
+                            if (j >= 0)
+                                out.push_back({cells.start[size_t(j)], cells.start[size_t(j) + 1]});
+                        }
+            };
+            float best_d2[kNeighbours];
+            uint32_t best_k[kNeighbours];
+            int found = 0;
+            auto scan = [&](const std::vector<std::pair<uint32_t, uint32_t>>& ranges,
+                            uint32_t self) {
+                const glm::vec3 p = sorted[self];
+                for (const auto& [lo, hi] : ranges)
+                    for (uint32_t k = lo; k < hi; ++k) {
+                        const glm::vec3 d = sorted[k] - p;
+                        const float d2 = glm::dot(d, d);
+                        if (d2 > reach2 || k == self) continue;
+                        if (found == kNeighbours &&
+                            !(d2 < best_d2[found - 1] ||
+                              (d2 == best_d2[found - 1] && k < best_k[found - 1])))
+                            continue;
+                        int at = found < kNeighbours ? found++ : kNeighbours - 1;
+                        while (at > 0 && (d2 < best_d2[at - 1] ||
+                                          (d2 == best_d2[at - 1] && k < best_k[at - 1]))) {
+                            best_d2[at] = best_d2[at - 1];
+                            best_k[at] = best_k[at - 1];
+                            --at;
+                        }
+                        best_d2[at] = d2;
+                        best_k[at] = k;
+                    }
+            };
+            for (size_t ci = r.begin(); ci != r.end(); ++ci) {
+                const glm::i64vec3 c = key_coords(cells.keys[ci]);
+                gather(near, c, 0, 1);
+                bool far_gathered = false;
+                for (uint32_t k = cells.start[ci]; k < cells.start[ci + 1]; ++k) {
+                    found = 0;
+                    scan(near, k);
+                    // A point with almost no close neighbour looks further, up to 2·rmax.
+                    if (found < 2 && s > 1) {
+                        if (!far_gathered) gather(far, c, 2, s);
+                        far_gathered = true;
+                        scan(far, k);
+                    }
+                    uint32_t* out = &knn[size_t(cells.order[k]) * kNeighbours];
+                    for (int i = 0; i < found; ++i) out[i] = cells.order[best_k[i]];
                 }
-    };
-    auto scan = [&](uint32_t self) {
-        const glm::vec3 p = pts[self];
-        for (const auto& [lo, hi] : ranges)
-            for (uint32_t k = lo; k < hi; ++k) {
-                const uint32_t o = cells.order[k];
-                if (o == self) continue;
-                const glm::vec3 d = pts[o] - p;
-                const float d2 = glm::dot(d, d);
-                if (double(d2) > reach2) continue;
-                const std::pair<float, uint32_t> e{d2, o};
-                if (best.size() < size_t(kNeighbours)) {
-                    best.push_back(e);
-                    std::push_heap(best.begin(), best.end());
-                } else if (e < best.front()) {
-                    std::pop_heap(best.begin(), best.end());
-                    best.back() = e;
-                    std::push_heap(best.begin(), best.end());
-                }
             }
-    };
-    for (size_t ci = 0; ci < cells.keys.size(); ++ci) {
-        const glm::i64vec3 c = key_coords(cells.keys[ci]);
-        gather(c, 0, 1);
-        const std::vector<std::pair<uint32_t, uint32_t>> near = ranges;
-        for (uint32_t k = cells.start[ci]; k < cells.start[ci + 1]; ++k) {
-            const uint32_t self = cells.order[k];
-            best.clear();
-            ranges = near;
-            scan(self);
-            // A point with almost no close neighbour looks further, up to 2·rmax.
-            if (best.size() < 2 && s > 1) {
-                gather(c, 2, s);
-                scan(self);
-            }
-            for (const auto& e : best) {
-                edges.push_back({self, e.second});
-                edges.push_back({e.second, self});
-            }
-        }
-    }
-    std::sort(edges.begin(), edges.end());
-    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+        });
     std::vector<std::vector<uint32_t>> adj(m);
-    for (const auto& [a, b] : edges) adj[a].push_back(b);
+    for (size_t a = 0; a < m; ++a)
+        for (int i = 0; i < kNeighbours; ++i) {
+            const uint32_t b = knn[a * kNeighbours + size_t(i)];
+            if (b == UINT32_MAX) break;
+            adj[a].push_back(b);
+            adj[b].push_back(uint32_t(a));
+        }
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, m, 1024),
+                      [&](const tbb::blocked_range<size_t>& r) {
+                          for (size_t a = r.begin(); a != r.end(); ++a) {
+                              std::sort(adj[a].begin(), adj[a].end());
+                              adj[a].erase(std::unique(adj[a].begin(), adj[a].end()), adj[a].end());
+                          }
+                      });
     return adj;
 }
 
 /// The agglomeration of one region; appends the emitted clusters (as input indices).
 class Agglomeration {
-public:
+  public:
     Agglomeration(const std::vector<glm::vec3>& positions, const std::vector<uint32_t>& region,
                   const ClusterParams& params, size_t coarse_cells)
         : m_region(region),
@@ -233,9 +260,9 @@ public:
         m_tail.assign(slots, -1);
         m_next.assign(m, -1);
         m_active.assign(slots, 0);
+        m_heap = PairHeap(slots);
         m_best.assign(slots, -1);
         m_best_key.assign(slots, 0.0);
-        m_stamp.assign(slots, 0);
         m_fine = build_fine_cells(positions, region, m_rmax, coarse_cells);
         m_adj = neighbour_graph(m_fine, m_rmax);
         m_adj.resize(slots);
@@ -253,17 +280,18 @@ public:
 
     void run(std::vector<std::vector<uint32_t>>& out) {
         for (uint32_t i = 0; i < m_slots; ++i) find_best(i);
-        while (!m_queue.empty()) {
-            const Entry e = m_queue.top();
-            m_queue.pop();
-            if (!m_active[e.a] || m_stamp[e.a] != e.stamp) continue;
+        while (!m_heap.empty()) {
+            const PairHeap::Node e = m_heap.top();
             if (!m_active[e.b]) {
                 find_best(e.a);
                 continue;
             }
-            double merged_radius = 0.0;
-            if (e.key <= m_rmax || exact_merged_radius(e.a, e.b, &merged_radius))
-                merge(e.a, e.b);
+            // The key bounds the merged radius from above: at most rmax means the merge is
+            // allowed without looking at the members.
+            double merged_radius = -1.0;
+            const double key = merged_key(e.a, e.b);
+            if (key <= m_rmax || exact_merged_radius(e.a, e.b, &merged_radius))
+                merge(e.a, e.b, key <= m_rmax ? -1.0 : merged_radius);
             else
                 reject(e.a, e.b);
         }
@@ -272,17 +300,7 @@ public:
         for (auto& c : m_emitted) out.push_back(std::move(c));
     }
 
-private:
-    struct Entry {
-        double key;
-        uint32_t a, b, stamp;
-        bool operator>(const Entry& o) const {
-            if (key != o.key) return key > o.key;
-            if (a != o.a) return a > o.a;
-            return b > o.b;
-        }
-    };
-
+  private:
     /// Bounding-sphere radius of the union of two clusters around their joint mean.
     double merged_key(uint32_t a, uint32_t b) const {
         const double na = m_count[a], nb = m_count[b];
@@ -314,18 +332,21 @@ private:
     void find_best(uint32_t a) {
         std::vector<uint32_t>& adj = m_adj[a];
         size_t kept = 0;
-        int32_t best = -1;
-        double best_key = 0.0;
+        uint32_t pick = UINT32_MAX;
+        double pick_key = std::numeric_limits<double>::infinity();
+        // Branch-free: compacts out inactive neighbours and keeps the (key, id) minimum.
         for (uint32_t b : adj) {
-            if (!m_active[b]) continue;
-            adj[kept++] = b;
+            const bool active = m_active[b] != 0;
+            adj[kept] = b;
+            kept += active;
             const double k = merged_key(a, b);
-            if (best < 0 || k < best_key || (k == best_key && b < uint32_t(best))) {
-                best = int32_t(b);
-                best_key = k;
-            }
+            const bool take = active & ((k < pick_key) | ((k == pick_key) & (b < pick)));
+            pick_key = take ? k : pick_key;
+            pick = take ? b : pick;
         }
         adj.resize(kept);
+        int32_t best = pick == UINT32_MAX ? -1 : int32_t(pick);
+        double best_key = best < 0 ? 0.0 : pick_key;
         if (best < 0 && rescue(a)) {
             for (uint32_t b : adj) {
                 const double k = merged_key(a, b);
@@ -335,11 +356,14 @@ private:
                 }
             }
         }
-        ++m_stamp[a];
         m_best[a] = best;
         m_best_key[a] = best_key;
-        if (best >= 0) m_queue.push({best_key, a, uint32_t(best), m_stamp[a]});
-        else finalize(a);
+        if (best >= 0) {
+            m_heap.set(a, best_key, uint32_t(best));
+        } else {
+            m_heap.remove(a);
+            finalize(a);
+        }
     }
 
     /// The slot currently holding a point.
@@ -357,14 +381,16 @@ private:
         const double reach = 2.0 * m_rmax;
         const dvec3 c = m_center[a];
         const double inv_h = 1.0 / m_fine.h;
-        const glm::i64vec3 lo(glm::floor((c - dvec3(reach)) * inv_h)), hi(glm::floor((c + dvec3(reach)) * inv_h));
+        const glm::i64vec3 lo(glm::floor((c - dvec3(reach)) * inv_h)),
+            hi(glm::floor((c + dvec3(reach)) * inv_h));
         std::vector<uint32_t>& adj = m_adj[a];
         for (int64_t x = lo.x; x <= hi.x; ++x)
             for (int64_t y = lo.y; y <= hi.y; ++y)
                 for (int64_t z = lo.z; z <= hi.z; ++z) {
                     const int64_t ci = cells.find(cell_key(x, y, z));
                     if (ci < 0) continue;
-                    for (uint32_t k = cells.start[size_t(ci)]; k < cells.start[size_t(ci) + 1]; ++k) {
+                    for (uint32_t k = cells.start[size_t(ci)]; k < cells.start[size_t(ci) + 1];
+                         ++k) {
                         const uint32_t p = cells.order[k];
                         if (glm::length(m_points[p] - c) > reach) continue;
                         const uint32_t o = owner(p);
@@ -376,36 +402,46 @@ private:
         adj.erase(std::unique(adj.begin(), adj.end()), adj.end());
         const std::vector<uint32_t>& rej = m_rejected[a];
         adj.erase(std::remove_if(adj.begin(), adj.end(),
-                                 [&](uint32_t b) { return std::find(rej.begin(), rej.end(), b) != rej.end(); }),
+                                 [&](uint32_t b) {
+                                     return std::find(rej.begin(), rej.end(), b) != rej.end();
+                                 }),
                   adj.end());
         for (uint32_t b : adj) {
             m_adj[b].push_back(a);
             const double k = merged_key(b, a);
             if (m_best[b] < 0 || k < m_best_key[b]) {
-                ++m_stamp[b];
                 m_best[b] = int32_t(a);
                 m_best_key[b] = k;
-                m_queue.push({k, b, a, m_stamp[b]});
+                m_heap.set(b, k, a);
             }
         }
         return !adj.empty();
     }
 
-    void merge(uint32_t a, uint32_t b) {
+    /// Merges a and b into a new slot; `exact_radius` < 0 when it is still to be computed.
+    void merge(uint32_t a, uint32_t b, double exact_radius) {
         const uint32_t c = m_slots++;
+        const double bound = merged_key(a, b);
         m_parent[a] = m_parent[b] = c;
         m_center[c] = merged_center(a, b);
         m_count[c] = m_count[a] + m_count[b];
         m_head[c] = m_head[a];
         m_next[size_t(m_tail[a])] = m_head[b];
         m_tail[c] = m_tail[b];
-        double r2 = 0.0;
-        for (int32_t p = m_head[c]; p >= 0; p = m_next[size_t(p)]) {
-            const dvec3 d = m_points[size_t(p)] - m_center[c];
-            r2 = std::max(r2, glm::dot(d, d));
+        (void)bound;
+        if (exact_radius < 0.0) {
+            // Exact radii keep later keys tight (a bound would compound merge after merge).
+            double r2 = 0.0;
+            for (int32_t p = m_head[c]; p >= 0; p = m_next[size_t(p)]) {
+                const dvec3 d = m_points[size_t(p)] - m_center[c];
+                r2 = std::max(r2, glm::dot(d, d));
+            }
+            exact_radius = std::sqrt(r2);
         }
-        m_radius[c] = std::sqrt(r2);
+        m_radius[c] = exact_radius;
         m_active[a] = m_active[b] = 0;
+        m_heap.remove(a);
+        m_heap.remove(b);
         m_active[c] = 1;
         std::vector<uint32_t>& adj = m_adj[c];
         for (uint32_t s : {a, b})
@@ -422,10 +458,9 @@ private:
             // The new cluster may be a better partner for x than the one x remembers.
             const double k = merged_key(x, c);
             if (m_best[x] < 0 || k < m_best_key[x]) {
-                ++m_stamp[x];
                 m_best[x] = int32_t(c);
                 m_best_key[x] = k;
-                m_queue.push({k, x, c, m_stamp[x]});
+                m_heap.set(x, k, c);
             }
         }
         find_best(c);
@@ -443,8 +478,10 @@ private:
         m_rejected[b].push_back(a);
         for (uint32_t s : {a, b}) {
             if (!m_active[s]) continue;
-            if (is_valid(s)) emit(s);
-            else find_best(s);
+            if (is_valid(s))
+                emit(s);
+            else
+                find_best(s);
         }
     }
 
@@ -453,15 +490,21 @@ private:
     /// No partner is left: emit the cluster when it is valid, otherwise leave its points out.
     void finalize(uint32_t s) {
         if (!m_active[s]) return;
-        if (is_valid(s)) emit(s);
-        else m_active[s] = 0;
+        if (is_valid(s)) {
+            emit(s);
+        } else {
+            m_active[s] = 0;
+            m_heap.remove(s);
+        }
     }
 
     void emit(uint32_t s) {
         m_active[s] = 0;
+        m_heap.remove(s);
         std::vector<uint32_t> members;
         members.reserve(m_count[s]);
-        for (int32_t p = m_head[s]; p >= 0; p = m_next[size_t(p)]) members.push_back(m_region[size_t(p)]);
+        for (int32_t p = m_head[s]; p >= 0; p = m_next[size_t(p)])
+            members.push_back(m_region[size_t(p)]);
         std::sort(members.begin(), members.end());
         m_emitted.push_back(std::move(members));
     }
@@ -472,23 +515,22 @@ private:
     std::vector<dvec3> m_points;
     std::vector<dvec3> m_center;
     std::vector<uint32_t> m_count;
-    std::vector<double> m_radius;
+    std::vector<double> m_radius;  // exact
     std::vector<int32_t> m_head, m_tail, m_next;
     std::vector<uint8_t> m_active;
     std::vector<int32_t> m_best;
     std::vector<double> m_best_key;
-    std::vector<uint32_t> m_stamp;
     std::vector<std::vector<uint32_t>> m_adj;
     std::vector<std::vector<uint32_t>> m_rejected;  // partners this slot was rejected by
     std::vector<uint32_t> m_parent;                 // slot union-find: point -> current slot
     FineCells m_fine;
     uint32_t m_slots = 0;
-    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> m_queue;
+    PairHeap m_heap{0};
     std::vector<std::vector<uint32_t>> m_emitted;
 };
 
-size_t count_coarse_cells(const std::vector<glm::vec3>& positions, const std::vector<uint32_t>& region,
-                          double rmax) {
+size_t count_coarse_cells(const std::vector<glm::vec3>& positions,
+                          const std::vector<uint32_t>& region, double rmax) {
     const double inv_h = 1.0 / (2.0 * rmax);
     std::vector<uint64_t> keys(region.size());
     for (size_t i = 0; i < region.size(); ++i) {

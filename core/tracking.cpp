@@ -1,11 +1,15 @@
 // Space-time clustering: per-frame advection, deferred-acceptance assignment, births and events.
 #include "core/tracking.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
-
+#include <cstdio>
+#include <cstring>
 #include <glm/geometric.hpp>
-#include <tbb/parallel_for.h>
+#include <limits>
 
 #include "core/centre_grid.h"
 #include "core/error.h"
@@ -23,48 +27,67 @@ std::string number(double v) {
     return buf;
 }
 
-/// Candidate clusters of each selected point, nearest first: point j's candidates are
-/// items[start[j] .. start[j+1]).
-struct Candidates {
-    std::vector<uint32_t> start;
-    std::vector<uint32_t> items;
+/// A point's choice: a cluster (UINT32_MAX for none) and its squared distance.
+struct Choice {
+    float d2 = 0.0f;
+    uint32_t cluster = UINT32_MAX;
+    bool operator<(const Choice& o) const {
+        return d2 < o.d2 || (d2 == o.d2 && cluster < o.cluster);
+    }
 };
 
-Candidates find_candidates(const std::vector<glm::vec3>& positions, const std::vector<uint32_t>& selected,
-                           const std::vector<dvec3>& predicted, double rmax) {
-    const CentreGrid grid(predicted, rmax);
-    const double rmax2 = rmax * rmax;
-    constexpr size_t kBlock = 4096;
-    const size_t n = selected.size();
-    const size_t blocks = (n + kBlock - 1) / kBlock;
-    std::vector<std::vector<std::pair<float, uint32_t>>> block_items(blocks);
-    std::vector<uint32_t> counts(n, 0);
-    tbb::parallel_for(size_t(0), blocks, [&](size_t b) {
-        std::vector<std::pair<float, uint32_t>>& out = block_items[b];
-        std::vector<std::pair<float, uint32_t>> local;
-        for (size_t j = b * kBlock; j < std::min(n, (b + 1) * kBlock); ++j) {
-            const dvec3 x(positions[selected[j]]);
-            local.clear();
-            for (uint32_t c : grid.near(x)) {
-                const dvec3 d = x - predicted[c];
-                const double d2 = glm::dot(d, d);
-                if (d2 <= rmax2) local.push_back({float(d2), c});
-            }
-            std::sort(local.begin(), local.end());
-            counts[j] = uint32_t(local.size());
-            out.insert(out.end(), local.begin(), local.end());
-        }
-    });
-    Candidates c;
-    c.start.resize(n + 1);
-    c.start[0] = 0;
-    for (size_t j = 0; j < n; ++j) c.start[j + 1] = c.start[j] + counts[j];
-    c.items.resize(c.start[n]);
-    tbb::parallel_for(size_t(0), blocks, [&](size_t b) {
-        uint32_t at = c.start[b * kBlock];
-        for (const auto& item : block_items[b]) c.items[at++] = item.second;
-    });
-    return c;
+/// The nearest predicted centre within `rmax2` that comes after `after` in (distance, index)
+/// order: each point tries its clusters nearest first, one at a time.
+typedef float Lanes4f __attribute__((vector_size(16)));
+typedef int32_t Lanes4i __attribute__((vector_size(16)));
+
+/// The nearest predicted centre within `rmax2`: the first choice of every point, four
+/// centres at a time without branches. Each lane keeps its first minimum (lowest index) and
+/// the lanes are reduced by (distance, index), so the result is the scalar (d2, index) minimum.
+Choice first_choice(const CentreGrid& grid, const glm::vec3& x, float rmax2) {
+    static_assert(CentreGrid::kLanes == 4);
+    const CentreGrid::Cell cell = grid.near(x);
+    const float inf = std::numeric_limits<float>::infinity();
+    Lanes4f best_d2 = {inf, inf, inf, inf};
+    Lanes4i best = {-1, -1, -1, -1};
+    const Lanes4f px = {x.x, x.x, x.x, x.x}, py = {x.y, x.y, x.y, x.y}, pz = {x.z, x.z, x.z, x.z};
+    const Lanes4f limit = {rmax2, rmax2, rmax2, rmax2};
+    for (size_t i = 0; i < cell.count; i += 4) {
+        Lanes4f cx, cy, cz;
+        Lanes4i ci;
+        std::memcpy(&cx, cell.x + i, sizeof cx);
+        std::memcpy(&cy, cell.y + i, sizeof cy);
+        std::memcpy(&cz, cell.z + i, sizeof cz);
+        std::memcpy(&ci, cell.index + i, sizeof ci);
+        const Lanes4f dx = px - cx, dy = py - cy, dz = pz - cz;
+        const Lanes4f d2 = dx * dx + dy * dy + dz * dz;
+        const Lanes4i take = (d2 <= limit) & (d2 < best_d2);
+        best_d2 = take ? d2 : best_d2;
+        best = take ? ci : best;
+    }
+    Choice result;
+    result.d2 = inf;
+    for (int l = 0; l < 4; ++l) {
+        const Choice lane{best_d2[l], uint32_t(best[l])};
+        if (lane.cluster != UINT32_MAX && lane < result) result = lane;
+    }
+    return result;
+}
+
+/// The nearest predicted centre within `rmax2` that comes after `after` in (distance, index)
+/// order: a rejected point tries its next cluster.
+Choice next_choice(const CentreGrid& grid, const glm::vec3& x, float rmax2, const Choice& after) {
+    Choice best;
+    best.d2 = std::numeric_limits<float>::infinity();
+    const CentreGrid::Cell cell = grid.near(x);
+    for (size_t i = 0; i < cell.count; ++i) {
+        if (cell.index[i] == UINT32_MAX) continue;
+        const float dx = x.x - cell.x[i], dy = x.y - cell.y[i], dz = x.z - cell.z[i];
+        const Choice here{dx * dx + dy * dy + dz * dz, cell.index[i]};
+        if (here.d2 > rmax2 || !(after < here)) continue;
+        if (here < best) best = here;
+    }
+    return best;
 }
 
 }  // namespace
@@ -76,60 +99,72 @@ void validate_cluster_params(const ClusterParams& params, const std::string& whe
         throw Error(where, "tolerance must be in [0, 1), got " + number(params.tolerance));
     if (!(std::isfinite(params.max_velocity) && params.max_velocity > 0.0))
         throw Error(where, "max velocity must be > 0, got " + number(params.max_velocity));
-    if (params.min_points < 1) throw Error(where, "min points must be >= 1, got " + std::to_string(params.min_points));
+    if (params.min_points < 1)
+        throw Error(where, "min points must be >= 1, got " + std::to_string(params.min_points));
 }
 
 SpaceTimeClustering::SpaceTimeClustering(const ClusterParams& params, double fps)
     : m_params(params), m_fps(fps) {
     validate_cluster_params(params, "clustering");
-    if (!(std::isfinite(fps) && fps > 0.0)) throw Error("clustering", "fps must be > 0, got " + number(fps));
+    if (!(std::isfinite(fps) && fps > 0.0))
+        throw Error("clustering", "fps must be > 0, got " + number(fps));
 }
 
 std::vector<const float*> SpaceTimeClustering::feature_columns(const FeatureTable& features,
                                                                const Frame& frame) {
     const std::string where = "frame " + std::to_string(frame.frame);
-    if (features.point_count != frame.size() && !(features.columns.empty() && features.point_count == 0))
-        throw Error(where, "feature table has " + std::to_string(features.point_count) + " points, frame has " +
-                               std::to_string(frame.size()));
+    if (features.point_count != frame.size() &&
+        !(features.columns.empty() && features.point_count == 0))
+        throw Error(where, "feature table has " + std::to_string(features.point_count) +
+                               " points, frame has " + std::to_string(frame.size()));
     for (const Attribute& c : features.columns)
         if (c.values.size() != frame.size())
-            throw Error(where, "feature column '" + c.name + "' has " + std::to_string(c.values.size()) +
-                                   " values, frame has " + std::to_string(frame.size()) + " points");
+            throw Error(where, "feature column '" + c.name + "' has " +
+                                   std::to_string(c.values.size()) + " values, frame has " +
+                                   std::to_string(frame.size()) + " points");
     if (!m_started) {
         m_feature_names.clear();
         for (const Attribute& c : features.columns) {
-            if (std::find(m_feature_names.begin(), m_feature_names.end(), c.name) != m_feature_names.end())
+            if (std::find(m_feature_names.begin(), m_feature_names.end(), c.name) !=
+                m_feature_names.end())
                 throw Error(where, "feature column '" + c.name + "' appears twice");
             m_feature_names.push_back(c.name);
         }
     }
     if (features.columns.size() != m_feature_names.size())
         throw Error(where, "feature table has " + std::to_string(features.columns.size()) +
-                               " columns, the first frame had " + std::to_string(m_feature_names.size()));
+                               " columns, the first frame had " +
+                               std::to_string(m_feature_names.size()));
     std::vector<const float*> columns;
     for (const std::string& name : m_feature_names) {
         const Attribute* a = features.find(name);
-        if (!a) throw Error(where, "feature column '" + name + "' is missing (the first frame had it)");
+        if (!a)
+            throw Error(where, "feature column '" + name + "' is missing (the first frame had it)");
         columns.push_back(a->values.data());
     }
     return columns;
 }
 
-ClusterSample SpaceTimeClustering::make_sample(const Frame& frame, const std::vector<uint32_t>& members,
+ClusterSample SpaceTimeClustering::make_sample(const Frame& frame,
+                                               const std::vector<uint32_t>& members,
                                                const std::vector<const float*>& columns) const {
     ClusterSample s;
     s.frame = frame.frame;
     s.count = int(members.size());
     const double inv_n = 1.0 / double(members.size());
     dvec3 center(0.0), velocity(0.0), normal(0.0);
-    for (uint32_t p : members) {
-        center += dvec3(frame.positions[p]);
+    thread_local std::vector<glm::vec3> gathered;
+    gathered.resize(members.size());
+    for (size_t i = 0; i < members.size(); ++i) {
+        const uint32_t p = members[i];
+        gathered[i] = frame.positions[p];
+        center += dvec3(gathered[i]);
         velocity += dvec3(frame.velocities[p]);
     }
     center *= inv_n;
     double r2 = 0.0;
-    for (uint32_t p : members) {
-        const dvec3 d = dvec3(frame.positions[p]) - center;
+    for (const glm::vec3& x : gathered) {
+        const dvec3 d = dvec3(x) - center;
         r2 = std::max(r2, glm::dot(d, d));
     }
     if (frame.has_normals()) {
@@ -150,18 +185,21 @@ ClusterSample SpaceTimeClustering::make_sample(const Frame& frame, const std::ve
     return s;
 }
 
-std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame, const std::vector<uint8_t>& selected,
+std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame,
+                                                    const std::vector<uint8_t>& selected,
                                                     const FeatureTable& features) {
     const std::string where = "frame " + std::to_string(frame.frame);
     if (m_started && frame.frame != m_last_frame + 1)
-        throw Error(where, "frames must follow each other, the previous one was " + std::to_string(m_last_frame));
+        throw Error(where, "frames must follow each other, the previous one was " +
+                               std::to_string(m_last_frame));
     if (!selected.empty() && selected.size() != frame.size())
-        throw Error(where, "selection has " + std::to_string(selected.size()) + " entries, frame has " +
-                               std::to_string(frame.size()) + " points");
-    if (!frame.has_velocities() && frame.size() > 0) throw Error(where, "the frame has no velocities");
+        throw Error(where, "selection has " + std::to_string(selected.size()) +
+                               " entries, frame has " + std::to_string(frame.size()) + " points");
+    if (!frame.has_velocities() && frame.size() > 0)
+        throw Error(where, "the frame has no velocities");
     if (frame.has_normals() && frame.normals.size() != frame.size())
-        throw Error(where, "the frame has " + std::to_string(frame.normals.size()) + " normals for " +
-                               std::to_string(frame.size()) + " points");
+        throw Error(where, "the frame has " + std::to_string(frame.normals.size()) +
+                               " normals for " + std::to_string(frame.size()) + " points");
     const std::vector<const float*> columns = feature_columns(features, frame);
     if (!m_started) {
         m_started = true;
@@ -189,14 +227,43 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame, const st
 
     // 2. Deferred acceptance: points propose nearest first; each cluster keeps its nearest
     //    proposers while radius and displacement stay within bounds.
-    const Candidates cand = find_candidates(frame.positions, sel, predicted, rmax);
-    std::vector<uint32_t> next(sel.size());
+    const CentreGrid grid(predicted, rmax);
+    const float rmax2 = float(rmax * rmax);
+    std::vector<Choice> tried(sel.size());  // the cluster each point proposed to last
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, sel.size(), 2048),
+                      [&](const tbb::blocked_range<size_t>& r) {
+                          for (size_t j = r.begin(); j != r.end(); ++j)
+                              tried[j] = first_choice(grid, frame.positions[sel[j]], rmax2);
+                      });
+
     std::vector<std::vector<uint32_t>> holdings(n_live);
     std::vector<uint8_t> reordered(n_live, 0);
     std::vector<uint32_t> dirty;
-    for (size_t j = 0; j < sel.size(); ++j) {
-        next[j] = cand.start[j];
-        if (next[j] < cand.start[j + 1]) holdings[cand.items[next[j]++]].push_back(uint32_t(j));
+    {
+        // Counting sort of the points by first choice, in fixed blocks: every list comes out
+        // in increasing point order whatever the thread count.
+        constexpr size_t kBlock = 16384;
+        const size_t blocks = (sel.size() + kBlock - 1) / kBlock;
+        std::vector<uint32_t> counts(blocks * n_live, 0);
+        tbb::parallel_for(size_t(0), blocks, [&](size_t b) {
+            for (size_t j = b * kBlock; j < std::min(sel.size(), (b + 1) * kBlock); ++j)
+                if (tried[j].cluster != UINT32_MAX) ++counts[b * n_live + tried[j].cluster];
+        });
+        tbb::parallel_for(size_t(0), n_live, [&](size_t c) {
+            uint32_t total = 0;
+            for (size_t b = 0; b < blocks; ++b) {
+                const uint32_t n = counts[b * n_live + c];
+                counts[b * n_live + c] = total;
+                total += n;
+            }
+            holdings[c].resize(total);
+        });
+        tbb::parallel_for(size_t(0), blocks, [&](size_t b) {
+            for (size_t j = b * kBlock; j < std::min(sel.size(), (b + 1) * kBlock); ++j) {
+                const uint32_t c = tried[j].cluster;
+                if (c != UINT32_MAX) holdings[c][counts[b * n_live + c]++] = uint32_t(j);
+            }
+        });
     }
     for (size_t c = 0; c < n_live; ++c)
         if (!holdings[c].empty()) dirty.push_back(uint32_t(c));
@@ -209,13 +276,17 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame, const st
         std::vector<uint32_t>& h = holdings[c];
         rejected[c].clear();
         const dvec3 prev = m_live[c].center;
+        // Members are scattered through the frame: gather their positions once.
+        thread_local std::vector<glm::vec3> gathered;
+        gathered.resize(h.size());
+        for (size_t i = 0; i < h.size(); ++i) gathered[i] = frame.positions[sel[h[i]]];
         dvec3 sum(0.0);
-        for (uint32_t j : h) sum += dvec3(frame.positions[sel[j]]);
+        for (const glm::vec3& x : gathered) sum += dvec3(x);
         dvec3 center = sum / double(h.size());
         if (glm::length(center - prev) <= step) {
             double r2 = 0.0;
-            for (uint32_t j : h) {
-                const dvec3 d = dvec3(frame.positions[sel[j]]) - center;
+            for (const glm::vec3& x : gathered) {
+                const dvec3 d = dvec3(x) - center;
                 r2 = std::max(r2, glm::dot(d, d));
             }
             if (r2 <= rmax * rmax) return;
@@ -231,7 +302,8 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame, const st
             if (glm::length(center - prev) <= step) {
                 // Every kept point lies within sqrt(d2) of the prediction, hence within
                 // sqrt(d2) + |center - prediction| of the centre.
-                if (std::sqrt(order[m - 1].first) + glm::length(center - predicted[c]) <= rmax) break;
+                if (std::sqrt(order[m - 1].first) + glm::length(center - predicted[c]) <= rmax)
+                    break;
                 if (exact_checks-- > 0) {
                     double r2 = 0.0;
                     for (size_t i = 0; i < m; ++i) {
@@ -253,13 +325,14 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame, const st
         tbb::parallel_for(size_t(0), dirty.size(), [&](size_t i) { settle(dirty[i]); });
         std::vector<uint32_t> touched;
         for (uint32_t c : dirty)
-            for (uint32_t j : rejected[c])
-                if (next[j] < cand.start[j + 1]) {
-                    const uint32_t to = cand.items[next[j]++];
-                    holdings[to].push_back(j);
-                    reordered[to] = 1;
-                    touched.push_back(to);
-                }
+            for (uint32_t j : rejected[c]) {
+                tried[j] = next_choice(grid, frame.positions[sel[j]], rmax2, tried[j]);
+                const uint32_t to = tried[j].cluster;
+                if (to == UINT32_MAX) continue;
+                holdings[to].push_back(j);
+                reordered[to] = 1;
+                touched.push_back(to);
+            }
         std::sort(touched.begin(), touched.end());
         touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
         dirty.swap(touched);
@@ -282,6 +355,12 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame, const st
     std::vector<Live> live;
     std::vector<int> ended;
     std::vector<uint8_t> taken(sel.size(), 0);
+    // Survivors own disjoint points: their labels are written in parallel.
+    tbb::parallel_for(size_t(0), n_live, [&](size_t c) {
+        if (!survives[c]) return;
+        for (uint32_t j : holdings[c]) taken[j] = 1;
+        for (uint32_t p : members[c]) labels[p] = m_live[c].id;
+    });
     for (size_t c = 0; c < n_live; ++c) {
         const Live& old = m_live[c];
         if (!survives[c]) {
@@ -290,9 +369,8 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame, const st
         }
         ClusterSample& s = samples[c];
         s.cluster_velocity = glm::vec3((dvec3(s.center) - old.center) * m_fps);
-        s.velocity = m_params.velocity == VelocityMode::Points ? s.point_velocity : s.cluster_velocity;
-        for (uint32_t j : holdings[c]) taken[j] = 1;
-        for (uint32_t p : members[c]) labels[p] = old.id;
+        s.velocity =
+            m_params.velocity == VelocityMode::Points ? s.point_velocity : s.cluster_velocity;
         m_tracks[size_t(old.id)].samples.push_back(s);
         m_tracks[size_t(old.id)].death = frame.frame;
         live.push_back({old.id, dvec3(s.center), dvec3(s.velocity)});
@@ -309,7 +387,8 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame, const st
         born_samples[b] = make_sample(frame, m, columns);
         ClusterSample& s = born_samples[b];
         s.cluster_velocity = glm::vec3(0.0f);
-        s.velocity = m_params.velocity == VelocityMode::Points ? s.point_velocity : s.cluster_velocity;
+        s.velocity =
+            m_params.velocity == VelocityMode::Points ? s.point_velocity : s.cluster_velocity;
     });
     std::vector<int> born;
     for (size_t b = 0; b < born_clusters.size(); ++b) {
@@ -317,7 +396,8 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame, const st
         t.id = int(m_tracks.size());
         t.birth = t.death = frame.frame;
         t.samples.push_back(born_samples[b]);
-        for (const uint32_t* p = born_clusters.begin(b); p != born_clusters.end(b); ++p) labels[*p] = t.id;
+        for (const uint32_t* p = born_clusters.begin(b); p != born_clusters.end(b); ++p)
+            labels[*p] = t.id;
         live.push_back({t.id, dvec3(born_samples[b].center), dvec3(born_samples[b].velocity)});
         born.push_back(t.id);
         m_tracks.push_back(std::move(t));

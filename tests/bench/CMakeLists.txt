@@ -19,3 +19,7 @@ target_link_libraries(render_bench PRIVATE mstamp_render mstamp_warnings benchma
 add_executable(shader_bench shader_bench.cpp)
 target_compile_definitions(shader_bench PRIVATE MSTAMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(shader_bench PRIVATE mstamp_stamps mstamp_warnings TBB::tbb benchmark::benchmark)
+
+# Space-time clustering at the paper's Table 1 sizes (input generation not timed).
+add_executable(cluster_bench cluster_bench.cpp)
+target_link_libraries(cluster_bench PRIVATE mstamp_core mstamp_warnings benchmark::benchmark)
