@@ -37,6 +37,7 @@ find_package(embree 3 REQUIRED)
 add_subdirectory(core)
 add_subdirectory(stamps)
 add_subdirectory(render)
+add_subdirectory(scenes)
 add_subdirectory(tools)
 
 if(MSTAMP_BUILD_TESTS)

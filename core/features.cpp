@@ -74,7 +74,7 @@ void FeatureExtractor::add_column(FeatureTable& table, const Frame& frame, const
                                   const std::string& where) {
     const size_t n = frame.size();
     auto require_velocities = [&] {
-        if (!frame.has_velocities())
+        if (n > 0 && !frame.has_velocities())
             throw Error(where, "feature '" + name + "' needs velocities and the frame has none");
     };
     // Attributes shadow standard names (an `age` attribute is the age).

@@ -48,4 +48,14 @@ int clip_frame_count(const ClipInfo& clip, double fps) {
     return std::max(1, int(std::ceil(clip.duration_seconds * fps - 1e-6)));
 }
 
+BrushInfo brush_info(const Brush& brush, const std::string& name) {
+    BrushInfo info;
+    info.name = name;
+    info.radius = double(brush.frame().radius);
+    info.forward = brush.frame().forward;
+    info.up = brush.frame().up;
+    info.clips = brush.clips();
+    return info;
+}
+
 }  // namespace mstamp::stamps

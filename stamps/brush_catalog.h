@@ -12,7 +12,6 @@
 
 namespace mstamp::stamps {
 
-
 /// The facts about a brush that shaders read: rest-pose bounding radius, the brush's own
 /// forward and up axes (in its model space), and its clips.
 struct BrushInfo {
@@ -54,5 +53,8 @@ private:
 /// Number of scene frames a clip lasts at `fps`: ceil(duration * fps), at least 1 for a
 /// non-empty clip (so that `tail = clip_frames(...)` evaluates the whole clip).
 int clip_frame_count(const ClipInfo& clip, double fps);
+
+/// What shaders know of a loaded brush, under the name a scene gives it.
+BrushInfo brush_info(const Brush& brush, const std::string& name);
 
 }  // namespace mstamp::stamps

@@ -313,10 +313,4 @@ std::vector<float> LuaScore::evaluate(const core::FeatureTable& table) const {
     return out;
 }
 
-std::vector<uint8_t> threshold_scores(const std::vector<float>& scores, double threshold) {
-    std::vector<uint8_t> mask(scores.size());
-    for (size_t i = 0; i < scores.size(); ++i) mask[i] = double(scores[i]) >= threshold ? 1 : 0;
-    return mask;
-}
-
 }  // namespace mstamp::stamps

@@ -15,7 +15,8 @@
 namespace mstamp::stamps {
 
 /// A compiled score script, evaluated over feature tables in parallel (one Lua state per
-/// worker thread, the script compiled once per state and kept across frames). In the script,
+/// worker thread, the script compiled once per state and kept across frames). A threshold turns
+/// the scores into a selection through core::select_by_score. In the script,
 /// `p["P.y"]`, `p.P.y`, `p.speed`, `p.age`... read the point's features, `p.frame` and
 /// `p.time` the frame's; the math helpers of the motion shaders (vec3, clamp, smoothstep,
 /// remap, noise, rand...) are available. Globals are read-only once the script has loaded,
@@ -43,8 +44,5 @@ private:
     std::unique_ptr<Workers> m_workers;
     mutable std::atomic<uint64_t> m_generation{0};
 };
-
-/// The selection mask of `scores`: 1 where score >= threshold, else 0.
-std::vector<uint8_t> threshold_scores(const std::vector<float>& scores, double threshold);
 
 }  // namespace mstamp::stamps

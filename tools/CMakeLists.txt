@@ -8,4 +8,4 @@ add_executable(mstamp
     cmd_make_brushes.cpp
     cmd_pose.cpp
 )
-target_link_libraries(mstamp PRIVATE mstamp_render mstamp_stamps mstamp_core mstamp_warnings TBB::tbb)
+target_link_libraries(mstamp PRIVATE mstamp_scenes mstamp_render mstamp_stamps mstamp_core mstamp_warnings TBB::tbb)

@@ -55,12 +55,14 @@ TEST(ClusterCli, WritesTracksLabelsAndASummary) {
         << r.output;
     const core::Tracks tracks = core::read_tracks(dir / "tracks.json");
     ASSERT_EQ(tracks.clusters.size(), 2u);
-    EXPECT_EQ(tracks.feature_names, std::vector<std::string>{"heat"});
+    // Samples average speed and age, and every attribute of the input.
+    EXPECT_EQ(tracks.feature_names, (std::vector<std::string>{"speed", "age", "heat"}));
+    const size_t heat = 2;
     for (const core::ClusterTrack& t : tracks.clusters) {
         EXPECT_EQ(t.birth, 1);
         EXPECT_EQ(t.death, 8);
         EXPECT_EQ(t.samples[0].count, 150);
-        EXPECT_FLOAT_EQ(t.samples[0].features[0], t.samples[0].center.x > 0 ? 1.0f : 0.0f);
+        EXPECT_FLOAT_EQ(t.samples[0].features[heat], t.samples[0].center.x > 0 ? 1.0f : 0.0f);
     }
     for (int f = 1; f <= 8; ++f) {
         char name[32];
@@ -121,7 +123,7 @@ TEST(ClusterCli, BadParametersExitTwoWithAMessage) {
     EXPECT_FALSE(std::filesystem::exists(dir / "t.json"));
     const test::CliResult scene = test::mstamp_cli("cluster shot.json --out " + (dir / "t.json"));
     EXPECT_EQ(scene.code, 2);
-    EXPECT_NE(scene.output.find("use --input PATTERN"), std::string::npos) << scene.output;
+    EXPECT_NE(scene.output.find("shot.json: no such file"), std::string::npos) << scene.output;
     const test::CliResult missing =
         test::mstamp_cli("cluster --input '" + (dir / "none.####.ply") +
                          "' --radius 1 --tolerance 0.3 --max-velocity 5" + out);

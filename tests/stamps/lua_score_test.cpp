@@ -3,6 +3,8 @@
 #include <tbb/global_control.h>
 
 #include "stamps/lua_score.h"
+
+#include "core/selection.h"
 #include "tests/test_util.h"
 
 namespace mstamp {
@@ -40,7 +42,7 @@ TEST(LuaScore, ReadsFeaturesByNameAndGroup) {
 TEST(LuaScore, ThresholdMakesAMask) {
     const core::FeatureTable t = table_of(20);
     const std::vector<float> s = score("function score(p) return smoothstep(0.2, 0.6, p.P.y) end\n", t);
-    const std::vector<uint8_t> mask = stamps::threshold_scores(s, 0.5);
+    const std::vector<uint8_t> mask = core::select_by_score(s, 0.5);
     for (size_t i = 0; i < 20; ++i) EXPECT_EQ(mask[i], (i % 10) >= 4 ? 1 : 0) << i;  // 0.5 at P.y = 0.4
     const std::vector<float> b = score("function score(p) return p.age > 5 end\n", t);
     EXPECT_EQ(b[5], 0.0f);

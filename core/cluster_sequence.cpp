@@ -1,0 +1,123 @@
+// The per-frame clustering driver shared by `mstamp cluster` and the scene pipeline.
+#include "core/cluster_sequence.h"
+
+#include <algorithm>
+#include <cstdio>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/ply_io.h"
+#include "core/progress.h"
+#include "core/tracking.h"
+
+namespace mstamp::core {
+
+namespace {
+
+void add_unique(std::vector<std::string>& names, const std::string& name) {
+    if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+}
+
+}  // namespace
+
+std::vector<std::string> averaged_features(const Frame& frame) {
+    std::vector<std::string> names = {"speed", "age"};
+    if (frame.is_mesh()) names.push_back("curvature");
+    for (const Attribute& a : frame.attributes) add_unique(names, a.name);
+    return names;
+}
+
+std::string labels_path(const std::string& dir, int frame) {
+    char name[32];
+    std::snprintf(name, sizeof name, "labels.%04d.ply", frame);
+    return dir + "/" + name;
+}
+
+ClusterSummary summarize(const Tracks& tracks) {
+    ClusterSummary s;
+    size_t samples = 0;
+    double radius_sum = 0.0;
+    s.clusters = tracks.clusters.size();
+    for (const ClusterTrack& t : tracks.clusters) {
+        s.births += t.birth > tracks.first_frame;
+        s.deaths += t.death < tracks.last_frame;
+        s.splits += t.split_from.has_value();
+        s.merges += t.merge_into.has_value();
+        for (const ClusterSample& c : t.samples) radius_sum += double(c.radius);
+        samples += t.samples.size();
+    }
+    s.mean_radius = samples ? radius_sum / double(samples) : 0.0;
+    return s;
+}
+
+Tracks cluster_sequence(Sequence& seq, const ClusterJob& job, ClusterSummary* summary) {
+    const std::vector<int> missing = seq.missing_frames();
+    if (!missing.empty())
+        throw Error(seq.where(missing.front()), std::to_string(missing.size()) +
+                                                    " frame(s) missing from the sequence, first " +
+                                                    std::to_string(missing.front()));
+    if (!job.labels_dir.empty()) make_directories(job.labels_dir);
+
+    SpaceTimeClustering clustering(job.params, seq.fps());
+    Progress progress(job.progress_label, seq.frame_count());
+    std::optional<FeatureExtractor> extractor;
+    std::vector<std::string> averaged;
+    size_t selected_total = 0;
+    for (int f = seq.first_frame(); f <= seq.last_frame(); ++f) {
+        const Frame frame = seq.frame(f);
+        const std::string where = seq.where(f);
+        if (!extractor) {
+            // The first frame fixes the columns: averaged features plus what selection reads.
+            averaged = averaged_features(frame);
+            std::vector<std::string> names = averaged;
+            if (job.rule) {
+                std::vector<std::string> available = standard_feature_names();
+                for (const Attribute& a : frame.attributes) available.push_back(a.name);
+                check_rule_features(*job.rule, available);
+                for (const std::string& n : rule_features(*job.rule)) add_unique(names, n);
+            }
+            for (const std::string& n : job.selector_features) add_unique(names, n);
+            extractor.emplace(seq.fps(), names);
+        }
+        FeatureTable table;
+        std::vector<uint8_t> mask;
+        std::vector<int32_t> labels;
+        try {
+            table = extractor->extract(frame, where);
+            if (job.rule) mask = evaluate_rule(*job.rule, table);
+            else if (job.selector) mask = job.selector(table, frame);
+            selected_total += mask.empty() ? frame.size() : selected_count(mask);
+            FeatureTable averaged_table;
+            averaged_table.frame = table.frame;
+            averaged_table.time_seconds = table.time_seconds;
+            averaged_table.point_count = table.point_count;
+            for (const std::string& n : averaged)
+                if (const Attribute* c = table.find(n)) averaged_table.columns.push_back(*c);
+            labels = clustering.add_frame(frame, mask, averaged_table);
+        } catch (const Error& e) {
+            if (e.where().find(where) != std::string::npos) throw;
+            rethrow_with_context(e, where);
+        }
+        if (!job.labels_dir.empty()) {
+            Frame out;
+            out.frame = f;
+            out.positions = frame.positions;
+            PlyWriteOptions ply;
+            ply.int_channels.push_back({"cluster", std::move(labels)});
+            write_ply(labels_path(job.labels_dir, f), out, ply);
+        }
+        progress.advance();
+    }
+    progress.finish();
+    if (selected_total == 0)
+        throw Error(seq.where(seq.first_frame()), "no point is selected in any frame; nothing to cluster");
+    Tracks tracks = clustering.finish();
+    if (summary) {
+        *summary = summarize(tracks);
+        summary->selected_points = selected_total;
+        summary->seconds = progress.elapsed_seconds();
+    }
+    return tracks;
+}
+
+}  // namespace mstamp::core

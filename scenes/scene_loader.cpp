@@ -1,0 +1,190 @@
+// Scene file parsing and validation into SceneDesc records.
+#include <filesystem>
+#include <set>
+
+#include "core/error.h"
+#include "core/json_reader.h"
+#include "scenes/scene_desc.h"
+
+namespace mstamp::scenes {
+
+namespace {
+
+namespace fs = std::filesystem;
+using core::JsonNode;
+
+std::string resolve(const std::string& dir, const std::string& path) {
+    if (path.empty()) return path;
+    fs::path p(path);
+    if (p.is_absolute()) return p.lexically_normal().string();
+    return (fs::path(dir) / p).lexically_normal().string();
+}
+
+/// Records a "no such file" error at `node` when `path` does not exist.
+void check_exists(JsonNode& node, const std::string& key, const std::string& path) {
+    std::error_code ec;
+    if (!fs::exists(path, ec)) node.error_at(key, "no such file: " + path);
+}
+
+FramesDesc parse_frames(JsonNode node) {
+    FramesDesc f;
+    f.start = node.integer("start", 1);
+    f.end = node.integer("end", f.start);
+    f.fps = node.number("fps", 24.0);
+    if (f.end < f.start)
+        node.error("frame range is reversed: end " + std::to_string(f.end) + " < start " + std::to_string(f.start));
+    if (f.fps <= 0) node.error_at("fps", "must be > 0");
+    node.finish();
+    return f;
+}
+
+InputDesc parse_input(JsonNode node, const std::string& dir) {
+    InputDesc in;
+    in.where = node.where();
+    in.type = node.choice("type", {"mesh", "particles"}, "particles");
+    if (!node.has("type")) node.error("missing key 'type' (mesh or particles)");
+    if (auto sim = node.get("simulate")) {
+        SimulateDesc s;
+        s.kind = sim->choice("kind", {"cloth", "fluid"}, "cloth");
+        if (!sim->has("kind")) sim->error("missing key 'kind' (cloth or fluid)");
+        s.config = resolve(dir, sim->string("config", ""));
+        if (s.config.empty()) sim->error("missing key 'config'");
+        else check_exists(*sim, "config", s.config);
+        s.scale = sim->number("scale", 1.0);
+        if (s.scale <= 0) sim->error_at("scale", "must be > 0");
+        s.cache = resolve(dir, sim->string("cache", "cache/" + fs::path(s.config).stem().string()));
+        sim->finish();
+        in.path = (fs::path(s.cache) / (s.kind == "cloth" ? "cloth.####.ply" : "water.####.ply")).string();
+        in.simulate = s;
+        if (node.has("path")) node.error_at("path", "give either 'path' or 'simulate', not both");
+        node.get("path");
+    } else {
+        auto path = node.string("path");
+        if (!path) node.error("missing key 'path' (or 'simulate')");
+        else in.path = resolve(dir, *path);
+    }
+    node.finish();
+    return in;
+}
+
+core::ClusterParams parse_cluster(JsonNode node) {
+    core::ClusterParams p;
+    p.radius = node.number("radius", p.radius);
+    if (!node.has("radius")) node.error("missing key 'radius'");
+    else if (p.radius <= 0) node.error_at("radius", "must be > 0, got " + node.json()["radius"].dump());
+    p.tolerance = node.number("tolerance", p.tolerance);
+    if (p.tolerance < 0 || p.tolerance >= 1)
+        node.error_at("tolerance", "must be in [0, 1), got " + node.json()["tolerance"].dump());
+    p.max_velocity = node.number("max_velocity", p.max_velocity);
+    if (!node.has("max_velocity")) node.error("missing key 'max_velocity'");
+    else if (p.max_velocity <= 0) node.error_at("max_velocity", "must be > 0, got " + node.json()["max_velocity"].dump());
+    p.velocity = node.choice("velocity", {"points", "cluster"}, "points") == "cluster" ? core::VelocityMode::Cluster
+                                                                                        : core::VelocityMode::Points;
+    p.min_points = node.integer("min_points", 1);
+    if (p.min_points < 1) node.error_at("min_points", "must be >= 1");
+    node.finish();
+    return p;
+}
+
+SelectDesc parse_select(JsonNode node, const std::string& dir) {
+    SelectDesc s;
+    if (node.is_object() && node.has("score")) {
+        JsonNode score = *node.get("score");
+        s.score_path = resolve(dir, score.string("path", ""));
+        if (s.score_path.empty()) score.error("missing key 'path'");
+        else check_exists(score, "path", s.score_path);
+        s.score_threshold = score.number("threshold", 0.5);
+        score.finish();
+        node.finish();
+        return s;
+    }
+    // Rules are validated by the selection parser when the layer is built; keep their text.
+    s.rule_json = node.json().dump();
+    s.rule_pointer = node.pointer();
+    return s;
+}
+
+BrushDesc parse_brush(const std::string& name, JsonNode node, const std::string& dir) {
+    BrushDesc b;
+    b.name = name;
+    b.where = node.where();
+    if (node.has("procedural")) {
+        b.procedural = node.choice("procedural", {"spring", "petal", "leaf"}, "spring");
+    } else {
+        b.path = resolve(dir, node.string("path", ""));
+        if (b.path.empty()) node.error("missing key 'path' (or 'procedural')");
+        else check_exists(node, "path", b.path);
+    }
+    if (auto f = node.get("forward")) b.forward = f->as_vec3(glm::vec3(0, 0, 1));
+    if (auto u = node.get("up")) b.up = u->as_vec3(glm::vec3(0, 1, 0));
+    b.pose_rate = node.number("pose_rate", b.pose_rate);
+    if (b.pose_rate <= 0) node.error_at("pose_rate", "must be > 0");
+    node.finish();
+    return b;
+}
+
+ShaderDesc parse_shader(JsonNode node, const std::string& dir) {
+    ShaderDesc s;
+    s.where = node.where();
+    s.path = resolve(dir, node.string("path", ""));
+    if (s.path.empty()) node.error("missing key 'path'");
+    else check_exists(node, "path", s.path);
+    s.params_json = "{}";
+    if (auto params = node.get("params")) {
+        if (!params->is_object()) params->error("must be an object");
+        else {
+            s.params_json = params->json().dump();
+            for (auto& [k, v] : params->members()) s.param_names.push_back(k);
+        }
+    }
+    node.finish();
+    return s;
+}
+
+LayerDesc parse_layer(JsonNode node, const std::string& dir) {
+    LayerDesc l;
+    l.where = node.where();
+    l.name = node.string("name", "");
+    if (l.name.empty()) node.error("missing key 'name'");
+    if (auto sel = node.get("select")) l.select = parse_select(*sel, dir);
+    if (auto cl = node.require("cluster")) l.cluster = parse_cluster(*cl);
+    if (auto brushes = node.require("brushes"))
+        for (auto& [name, b] : brushes->members()) l.brushes.push_back(parse_brush(name, b, dir));
+    if (auto sh = node.require("shader")) l.shader = parse_shader(*sh, dir);
+    node.finish();
+    return l;
+}
+
+}  // namespace
+
+SceneDesc load_scene(const std::string& path) {
+    core::JsonDocument doc = core::JsonDocument::from_file(path);
+    JsonNode root = doc.root();
+    SceneDesc scene;
+    scene.path = path;
+    scene.dir = fs::absolute(path).parent_path().string();
+    if (!root.is_object()) {
+        root.error("a scene must be a JSON object");
+        doc.throw_if_errors();
+    }
+    const std::string format = root.string("format", "");
+    if (format != "mstamp.scene/1")
+        root.error_at("format", "must be \"mstamp.scene/1\", got \"" + format + "\"");
+    if (auto frames = root.require("frames")) scene.frames = parse_frames(*frames);
+    if (auto input = root.require("input")) scene.input = parse_input(*input, scene.dir);
+    if (auto layers = root.require("layers")) {
+        std::set<std::string> names;
+        for (JsonNode l : layers->elements()) {
+            scene.layers.push_back(parse_layer(l, scene.dir));
+            if (!names.insert(scene.layers.back().name).second)
+                l.error_at("name", "duplicate layer name '" + scene.layers.back().name + "'");
+        }
+    }
+    if (auto render = root.get("render")) scene.render_json = render->json().dump();
+    root.finish();
+    doc.throw_if_errors();
+    scene.warnings = doc.warnings();
+    return scene;
+}
+
+}  // namespace mstamp::scenes
