@@ -17,4 +17,7 @@ struct Command {
 int run_info(Args& args);
 extern const char* const kInfoHelp;
 
+int run_simulate(Args& args);
+extern const char* const kSimulateHelp;
+
 }  // namespace mstamp::tools

@@ -18,6 +18,8 @@ const std::vector<Command>& commands() {
     static const std::vector<Command> table = {
         {"info", "describe an animation, asset, image or tracks file", mstamp::tools::kInfoHelp, {},
          mstamp::tools::run_info},
+        {"simulate", "run a demo cloth or fluid simulation to a PLY sequence", mstamp::tools::kSimulateHelp, {},
+         mstamp::tools::run_simulate},
     };
     return table;
 }

@@ -1,0 +1,91 @@
+// Uniform-grid neighbour search: counting sort by cell, parallel gather of neighbour lists.
+#include "tools/sim/neighbour_grid.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+#include <tbb/parallel_for.h>
+
+#include "core/error.h"
+
+namespace mstamp::sim {
+
+NeighbourGrid::NeighbourGrid(const glm::vec3& min, const glm::vec3& max, float cell_size)
+    : m_min(min), m_cell(cell_size), m_inv_cell(1.0f / cell_size) {
+    MSTAMP_CHECK(cell_size > 0.0f);
+    size_t cells = 1;
+    for (int a = 0; a < 3; ++a) {
+        m_dims[a] = std::max(1, int(std::ceil((max[a] - min[a]) * m_inv_cell)));
+        cells *= size_t(m_dims[a]);
+    }
+    MSTAMP_CHECK(cells < (size_t(1) << 31));
+    m_cell_start.assign(cells + 1, 0);
+}
+
+uint32_t NeighbourGrid::cell_of(const glm::vec3& p) const {
+    int c[3];
+    for (int a = 0; a < 3; ++a) {
+        const float f = (p[a] - m_min[a]) * m_inv_cell;
+        c[a] = f <= 0.0f ? 0 : std::min(m_dims[a] - 1, int(f));
+    }
+    return uint32_t(c[0] + m_dims[0] * (c[1] + m_dims[1] * c[2]));
+}
+
+template <typename Visit>
+void NeighbourGrid::visit_neighbours(const std::vector<glm::vec3>& points, size_t i, Visit&& visit) const {
+    const glm::vec3 p = points[i];
+    const float r2 = m_cell * m_cell;
+    const uint32_t home = m_point_cell[i];
+    const int cx = int(home % uint32_t(m_dims[0]));
+    const int cy = int((home / uint32_t(m_dims[0])) % uint32_t(m_dims[1]));
+    const int cz = int(home / uint32_t(m_dims[0] * m_dims[1]));
+    for (int z = std::max(0, cz - 1); z <= std::min(m_dims[2] - 1, cz + 1); ++z)
+        for (int y = std::max(0, cy - 1); y <= std::min(m_dims[1] - 1, cy + 1); ++y) {
+            const uint32_t row = uint32_t(m_dims[0] * (y + m_dims[1] * z));
+            const uint32_t first = row + uint32_t(std::max(0, cx - 1));
+            const uint32_t last = row + uint32_t(std::min(m_dims[0] - 1, cx + 1));
+            // Cells first..last are contiguous in the sorted order.
+            for (uint32_t s = m_cell_start[first]; s < m_cell_start[last + 1]; ++s) {
+                const uint32_t j = m_sorted[s];
+                if (j == i) continue;
+                const glm::vec3 d = p - points[j];
+                if (glm::dot(d, d) < r2) visit(j);
+            }
+        }
+}
+
+void NeighbourGrid::build(const std::vector<glm::vec3>& points) {
+    const size_t n = points.size();
+    m_point_cell.resize(n);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t i = r.begin(); i < r.end(); ++i) m_point_cell[i] = cell_of(points[i]);
+    });
+    // Counting sort by cell, stable in point index.
+    std::fill(m_cell_start.begin(), m_cell_start.end(), 0);
+    for (size_t i = 0; i < n; ++i) ++m_cell_start[m_point_cell[i] + 1];
+    for (size_t c = 1; c < m_cell_start.size(); ++c) m_cell_start[c] += m_cell_start[c - 1];
+    m_sorted.resize(n);
+    {
+        std::vector<uint32_t> fill(m_cell_start.begin(), m_cell_start.end() - 1);
+        for (size_t i = 0; i < n; ++i) m_sorted[fill[m_point_cell[i]]++] = uint32_t(i);
+    }
+    m_offsets.assign(n + 1, 0);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 512), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t i = r.begin(); i < r.end(); ++i) {
+            size_t count = 0;
+            visit_neighbours(points, i, [&](uint32_t) { ++count; });
+            m_offsets[i + 1] = count;
+        }
+    });
+    for (size_t i = 0; i < n; ++i) m_offsets[i + 1] += m_offsets[i];
+    m_list.resize(m_offsets[n]);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 512), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t i = r.begin(); i < r.end(); ++i) {
+            uint32_t* out = m_list.data() + m_offsets[i];
+            visit_neighbours(points, i, [&](uint32_t j) { *out++ = j; });
+        }
+    });
+}
+
+}  // namespace mstamp::sim
