@@ -10,6 +10,17 @@ add_executable(core_tests
 target_link_libraries(core_tests PRIVATE mstamp_core mstamp_warnings GTest::gtest_main)
 gtest_discover_tests(core_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
 
+# Unit tests of the demo simulators (tools/sim); links mstamp_sim alone.
+add_executable(sim_tests
+    sim/cloth_solver_test.cpp
+    sim/fluid_solver_test.cpp
+    sim/neighbour_grid_test.cpp
+    sim/sim_config_test.cpp
+)
+target_compile_definitions(sim_tests PRIVATE MSTAMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(sim_tests PRIVATE mstamp_sim mstamp_warnings TBB::tbb GTest::gtest_main)
+gtest_discover_tests(sim_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
+
 # End-to-end tests of the command line: run the mstamp binary, check exit codes and output.
 add_executable(cli_tests
     cli/cli_test.cpp

@@ -80,8 +80,11 @@ void ClothSolver::build_links() {
             if (i + 1 < m_nx) add(i, j, i + 1, j, c.stretch_compliance);
             if (j + 1 < m_ny) add(i, j, i, j + 1, c.stretch_compliance);
             if (i + 1 < m_nx && j + 1 < m_ny) {
-                add(i, j, i + 1, j + 1, c.shear_compliance);
-                add(i + 1, j, i, j + 1, c.shear_compliance);
+                // The diagonal that is a triangle edge keeps its length like the grid edges;
+                // the crossing one resists shear and folds along the other diagonal.
+                const bool main_diagonal_is_edge = (i + j) % 2 == 0;
+                add(i, j, i + 1, j + 1, main_diagonal_is_edge ? c.stretch_compliance : c.shear_compliance);
+                add(i + 1, j, i, j + 1, main_diagonal_is_edge ? c.shear_compliance : c.stretch_compliance);
             }
             if (i + 2 < m_nx) add(i, j, i + 2, j, c.bend_compliance);
             if (j + 2 < m_ny) add(i, j, i, j + 2, c.bend_compliance);
@@ -129,6 +132,15 @@ void ClothSolver::substep(double dt) {
             }
         }
     });
+    if (!m_config.solver.colliders.empty()) {
+        // Friction acts on the predicted (inertial) motion only: applied after the constraint
+        // solve it would also undo the constraints' corrections and lock stretched edges in.
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, n), [&](const tbb::blocked_range<size_t>& r) {
+            for (size_t k = r.begin(); k < r.end(); ++k)
+                if (m_inv_mass[k] > 0.0f)
+                    resolve_contacts(m_config.solver.colliders, m_config.thickness, m_prev[k], m_x[k]);
+        });
+    }
     for (size_t h = 0; h < m_handle_vertex.size(); ++h) {
         const ClothHandle& handle = m_config.handles[h];
         const double w = 2.0 * M_PI * double(handle.frequency);
@@ -160,11 +172,29 @@ void ClothSolver::substep(double dt) {
                     }
                 });
         }
+        if (!m_handle_vertex.empty()) {
+            // Long-range attachments (Kim, Chentanez, Müller 2012): no vertex may be farther
+            // from a handle than its distance across the flat sheet at rest. This carries the
+            // handles' pull through the whole sheet at once instead of edge by edge, which
+            // keeps the edges next to a point handle from stretching under the sheet's weight.
+            tbb::parallel_for(tbb::blocked_range<size_t>(0, n), [&](const tbb::blocked_range<size_t>& r) {
+                for (size_t k = r.begin(); k < r.end(); ++k) {
+                    if (m_inv_mass[k] == 0.0f) continue;
+                    for (uint32_t h : m_handle_vertex) {
+                        const float limit = glm::length(m_rest[k] - m_rest[h]);
+                        const glm::vec3 d = m_x[k] - m_x[h];
+                        const float len = glm::length(d);
+                        if (len > limit) m_x[k] = m_x[h] + d * (limit / len);
+                    }
+                }
+            });
+        }
         if (!m_config.solver.colliders.empty()) {
             tbb::parallel_for(tbb::blocked_range<size_t>(0, n), [&](const tbb::blocked_range<size_t>& r) {
-                for (size_t k = r.begin(); k < r.end(); ++k)
-                    if (m_inv_mass[k] > 0.0f)
-                        resolve_contacts(m_config.solver.colliders, m_config.thickness, m_prev[k], m_x[k]);
+                for (size_t k = r.begin(); k < r.end(); ++k) {
+                    if (m_inv_mass[k] == 0.0f) continue;
+                    push_out(m_config.solver.colliders, m_config.thickness, m_x[k]);
+                }
             });
         }
     }

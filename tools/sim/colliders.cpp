@@ -60,28 +60,35 @@ Collider make_bump(const glm::vec3& base, float height, float width, const glm::
     return c;
 }
 
-Contact resolve_contacts(const std::vector<Collider>& colliders, float thickness, const glm::vec3& previous,
-                         glm::vec3& p) {
+Contact push_out(const std::vector<Collider>& colliders, float thickness, glm::vec3& p) {
     Contact contact;
-    float depth_total = 0.0f;
     for (const Collider& c : colliders) {
         glm::vec3 n;
         const float d = c.distance(p, n);
         if (d >= thickness) continue;
         const float depth = thickness - d;
         p += depth * n;
-        depth_total += depth;
+        contact.depth += depth;
         contact.is_touching = true;
         contact.friction = std::max(contact.friction, c.friction);
         contact.normal = n;
     }
-    if (contact.is_touching && contact.friction > 0.0f) {
-        const glm::vec3 moved = p - previous;
-        const glm::vec3 tangential = moved - glm::dot(moved, contact.normal) * contact.normal;
-        const float t_len = glm::length(tangential);
-        const float limit = contact.friction * depth_total;
-        if (t_len > 0.0f) p -= tangential * std::min(1.0f, limit / t_len);
-    }
+    return contact;
+}
+
+void apply_friction(const Contact& contact, const glm::vec3& previous, glm::vec3& p) {
+    if (!contact.is_touching || contact.friction <= 0.0f) return;
+    const glm::vec3 moved = p - previous;
+    const glm::vec3 tangential = moved - glm::dot(moved, contact.normal) * contact.normal;
+    const float t_len = glm::length(tangential);
+    const float limit = contact.friction * contact.depth;
+    if (t_len > 0.0f) p -= tangential * std::min(1.0f, limit / t_len);
+}
+
+Contact resolve_contacts(const std::vector<Collider>& colliders, float thickness, const glm::vec3& previous,
+                         glm::vec3& p) {
+    const Contact contact = push_out(colliders, thickness, p);
+    apply_friction(contact, previous, p);
     return contact;
 }
 

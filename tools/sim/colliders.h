@@ -32,8 +32,16 @@ Collider make_bump(const glm::vec3& base, float height, float width, const glm::
 struct Contact {
     bool is_touching = false;
     float friction = 0.0f;   ///< the largest friction of the colliders touched
+    float depth = 0.0f;      ///< total distance the point was pushed out
     glm::vec3 normal{0.0f};  ///< normal of the last collider touched
 };
+
+/// Moves `p` to at least `thickness` outside every collider (in list order, one pass).
+Contact push_out(const std::vector<Collider>& colliders, float thickness, glm::vec3& p);
+
+/// Position-based Coulomb friction (Macklin et al. 2014): removes the tangential part of the
+/// displacement since `previous`, up to contact.friction × contact.depth.
+void apply_friction(const Contact& contact, const glm::vec3& previous, glm::vec3& p);
 
 /// Moves `p` to at least `thickness` outside every collider (in list order, one pass), then
 /// applies position-based Coulomb friction to its displacement since `previous`: the

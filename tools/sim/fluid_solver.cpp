@@ -29,6 +29,15 @@ void basis_of(const glm::vec3& d, glm::vec3& e1, glm::vec3& e2) {
     e2 = glm::cross(d, e1);
 }
 
+/// A unit direction for a coincident pair, antisymmetric in (a, b) so that the pair separates.
+glm::vec3 separation_direction(int64_t a, int64_t b) {
+    const uint64_t lo = uint64_t(std::min(a, b)), hi = uint64_t(std::max(a, b));
+    glm::vec3 d(signed_unit(lo, hi, 0), signed_unit(lo, hi, 1), signed_unit(lo, hi, 2));
+    const float len = glm::length(d);
+    d = len > 1e-6f ? d / len : glm::vec3(0, 1, 0);
+    return a < b ? d : -d;
+}
+
 }  // namespace
 
 FluidSolver::FluidSolver(const FluidConfig& config)
@@ -47,6 +56,8 @@ FluidSolver::FluidSolver(const FluidConfig& config)
     if (cells > 2e8)
         throw Error(config.solver.where + ":/fluid/spacing",
                     "spacing " + std::to_string(s) + " is too fine for the domain (over 2e8 grid cells)");
+    m_tiny = 1e-4f * s;
+    m_tiny2 = m_tiny * m_tiny;
     m_lo = config.domain_min + glm::vec3(0.5f * s);
     m_hi = config.domain_max - glm::vec3(0.5f * s);
 
@@ -161,12 +172,12 @@ void FluidSolver::substep(double dt) {
                 if (r2 >= m_h2) continue;
                 const float q = m_h2 - r2;
                 rho += m_poly6 * q * q * q;
-                if (r2 > 1e-12f) {
-                    const float r = std::sqrt(r2);
-                    const glm::vec3 grad = (m_spiky_grad * (m_h - r) * (m_h - r) / r * inv_rho0) * d;
-                    grad_i += grad;
-                    grad_sum += glm::dot(grad, grad);
-                }
+                // Coincident pairs get a gradient of the same size as in the Δp pass.
+                const float r = std::max(std::sqrt(r2), m_tiny);
+                const float g = m_spiky_grad * (m_h - r) * (m_h - r) * inv_rho0;
+                const glm::vec3 grad = r2 > m_tiny2 ? (g / r) * d : g * separation_direction(m_ids[i], m_ids[*j]);
+                grad_i += grad;
+                grad_sum += g * g;
             }
             // Only compression is resisted: a free surface must not pull particles together.
             const float c = std::max(rho * inv_rho0 - 1.0f, 0.0f);
@@ -178,12 +189,19 @@ void FluidSolver::substep(double dt) {
             for (const uint32_t* j = m_grid.begin(i); j != m_grid.end(i); ++j) {
                 const glm::vec3 d = pi - m_p[*j];
                 const float r2 = glm::dot(d, d);
-                if (r2 >= m_h2 || r2 <= 1e-12f) continue;
-                const float r = std::sqrt(r2);
-                const float q = m_h2 - r2;
+                if (r2 >= m_h2) continue;
+                glm::vec3 dir = d;
+                float r = std::sqrt(r2);
+                if (r2 <= m_tiny2) {
+                    // Coincident particles (two clamped into the same wall corner) have no
+                    // gradient; separate them along a direction fixed by their ids.
+                    dir = separation_direction(m_ids[i], m_ids[*j]) * m_tiny;
+                    r = m_tiny;
+                }
+                const float q = m_h2 - r * r;
                 const float ratio = m_poly6 * q * q * q / m_scorr_w;
                 const float scorr = -m_artificial_scale * (ratio * ratio) * (ratio * ratio);
-                dp += (m_lambda[i] + m_lambda[*j] + scorr) * (m_spiky_grad * (m_h - r) * (m_h - r) / r) * d;
+                dp += (m_lambda[i] + m_lambda[*j] + scorr) * (m_spiky_grad * (m_h - r) * (m_h - r) / r) * dir;
             }
             dp *= inv_rho0;
             // A violent impact (a sheet slamming into a wall) can ask for a correction larger

@@ -59,6 +59,7 @@ private:
     float m_epsilon;            // constraint regularisation
     float m_scorr_w;            // W at the artificial-pressure reference distance
     float m_artificial_scale;   // s_corr strength in λ units
+    float m_tiny, m_tiny2;      // distance below which two particles count as coincident
     glm::vec3 m_lo, m_hi;       // the domain shrunk by the particle radius
     std::vector<glm::vec3> m_x, m_v, m_p, m_dp, m_omega;
     std::vector<float> m_lambda;

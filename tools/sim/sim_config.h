@@ -45,9 +45,9 @@ struct ClothConfig {
     glm::vec3 u{1, 0, 0};
     glm::vec3 v{0, 0, 1};
     float density = 0.2f;              ///< kg per square scene unit
-    float stretch_compliance = 0.0f;   ///< XPBD compliance of the grid edges (0 = inextensible)
-    float shear_compliance = 1e-6f;    ///< compliance of the quad diagonals
-    float bend_compliance = 1e-3f;     ///< compliance of the skip-one bending links
+    float stretch_compliance = 0.0f;   ///< XPBD compliance (m/N) of the triangle edges (0 = inextensible)
+    float shear_compliance = 1.0f;     ///< compliance of the quad diagonals that are not triangle edges
+    float bend_compliance = 1.0f;      ///< compliance of the skip-one bending links along rows and columns
     float thickness = 0.01f;           ///< collision offset from obstacles
     float jitter = 0.0f;               ///< initial random normal offset, in grid spacings
     glm::vec3 velocity{0.0f};          ///< initial velocity of every free vertex
@@ -79,7 +79,7 @@ struct FluidConfig {
     glm::vec3 domain_min{0.0f};        ///< the container: no particle ever leaves it
     glm::vec3 domain_max{1.0f};
     float viscosity = 0.01f;           ///< XSPH viscosity coefficient
-    float relaxation = 0.05f;          ///< constraint regularisation, relative to a rest particle's
+    float relaxation = 1.0f;           ///< constraint regularisation ε, relative to a rest particle's Σ|∇C|²
     float artificial_pressure = 0.0f;  ///< s_corr strength k (Macklin & Müller 2013, eq. 13), in units of a rest compression
     float vorticity = 0.0f;            ///< vorticity confinement strength ε (eq. 16), 1/s units
     float jitter = 0.02f;              ///< random offset of seeded particles, in spacings
