@@ -24,6 +24,7 @@ gtest_discover_tests(sim_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DIS
 # End-to-end tests of the command line: run the mstamp binary, check exit codes and output.
 add_executable(cli_tests
     cli/cli_test.cpp
+    cli/simulate_test.cpp
 )
 target_compile_definitions(cli_tests PRIVATE
     MSTAMP_BINARY="$<TARGET_FILE:mstamp>"

@@ -38,7 +38,6 @@ int run_simulate(Args& args) {
     }
     args.finish(2);
 
-    sim::ensure_writable_directory(out);
     const std::string type = sim::scenario_type(path);
     if (type != kind)
         throw Error(path + ":/type", "is '" + type + "', but 'mstamp simulate " + kind + "' was asked for");
