@@ -33,10 +33,8 @@ uint32_t NeighbourGrid::cell_of(const glm::vec3& p) const {
 }
 
 template <typename Visit>
-void NeighbourGrid::visit_neighbours(const std::vector<glm::vec3>& points, size_t i, Visit&& visit) const {
-    const glm::vec3 p = points[i];
+void NeighbourGrid::visit_neighbours(const glm::vec3& p, uint32_t home, size_t self, Visit&& visit) const {
     const float r2 = m_cell * m_cell;
-    const uint32_t home = m_point_cell[i];
     const int cx = int(home % uint32_t(m_dims[0]));
     const int cy = int((home / uint32_t(m_dims[0])) % uint32_t(m_dims[1]));
     const int cz = int(home / uint32_t(m_dims[0] * m_dims[1]));
@@ -45,17 +43,18 @@ void NeighbourGrid::visit_neighbours(const std::vector<glm::vec3>& points, size_
             const uint32_t row = uint32_t(m_dims[0] * (y + m_dims[1] * z));
             const uint32_t first = row + uint32_t(std::max(0, cx - 1));
             const uint32_t last = row + uint32_t(std::min(m_dims[0] - 1, cx + 1));
-            // Cells first..last are contiguous in the sorted order.
+            // Cells first..last are contiguous in the sorted order, and so are their
+            // positions: the scan reads memory in sequence.
             for (uint32_t s = m_cell_start[first]; s < m_cell_start[last + 1]; ++s) {
                 const uint32_t j = m_sorted[s];
-                if (j == i) continue;
-                const glm::vec3 d = p - points[j];
+                if (j == self) continue;
+                const glm::vec3 d = p - m_sorted_points[s];
                 if (glm::dot(d, d) < r2) visit(j);
             }
         }
 }
 
-void NeighbourGrid::build(const std::vector<glm::vec3>& points) {
+void NeighbourGrid::sort_by_cell(const std::vector<glm::vec3>& points) {
     const size_t n = points.size();
     m_point_cell.resize(n);
     tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096), [&](const tbb::blocked_range<size_t>& r) {
@@ -66,25 +65,38 @@ void NeighbourGrid::build(const std::vector<glm::vec3>& points) {
     for (size_t i = 0; i < n; ++i) ++m_cell_start[m_point_cell[i] + 1];
     for (size_t c = 1; c < m_cell_start.size(); ++c) m_cell_start[c] += m_cell_start[c - 1];
     m_sorted.resize(n);
-    {
-        std::vector<uint32_t> fill(m_cell_start.begin(), m_cell_start.end() - 1);
-        for (size_t i = 0; i < n; ++i) m_sorted[fill[m_point_cell[i]]++] = uint32_t(i);
-    }
+    std::vector<uint32_t> fill(m_cell_start.begin(), m_cell_start.end() - 1);
+    for (size_t i = 0; i < n; ++i) m_sorted[fill[m_point_cell[i]]++] = uint32_t(i);
+}
+
+void NeighbourGrid::build(const std::vector<glm::vec3>& points) {
+    sort_by_cell(points);
+    const size_t n = points.size();
+    m_sorted_points.resize(n);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t s = r.begin(); s < r.end(); ++s) m_sorted_points[s] = points[m_sorted[s]];
+    });
+    // One query pass into fixed chunks of points (their size does not depend on the thread
+    // count), then the chunks are concatenated in order.
+    const size_t chunks = (n + kChunk - 1) / kChunk;
+    m_chunk_lists.resize(std::max(m_chunk_lists.size(), chunks));
     m_offsets.assign(n + 1, 0);
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 512), [&](const tbb::blocked_range<size_t>& r) {
-        for (size_t i = r.begin(); i < r.end(); ++i) {
-            size_t count = 0;
-            visit_neighbours(points, i, [&](uint32_t) { ++count; });
-            m_offsets[i + 1] = count;
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, chunks, 1), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t c = r.begin(); c < r.end(); ++c) {
+            std::vector<uint32_t>& list = m_chunk_lists[c];
+            list.clear();
+            for (size_t i = c * kChunk; i < std::min(n, (c + 1) * kChunk); ++i) {
+                const size_t before = list.size();
+                visit_neighbours(points[i], m_point_cell[i], i, [&](uint32_t j) { list.push_back(j); });
+                m_offsets[i + 1] = list.size() - before;
+            }
         }
     });
     for (size_t i = 0; i < n; ++i) m_offsets[i + 1] += m_offsets[i];
     m_list.resize(m_offsets[n]);
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 512), [&](const tbb::blocked_range<size_t>& r) {
-        for (size_t i = r.begin(); i < r.end(); ++i) {
-            uint32_t* out = m_list.data() + m_offsets[i];
-            visit_neighbours(points, i, [&](uint32_t j) { *out++ = j; });
-        }
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, chunks, 1), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t c = r.begin(); c < r.end(); ++c)
+            std::copy(m_chunk_lists[c].begin(), m_chunk_lists[c].end(), m_list.begin() + long(m_offsets[c * kChunk]));
     });
 }
 

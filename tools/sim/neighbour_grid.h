@@ -15,7 +15,7 @@ class NeighbourGrid {
 public:
     NeighbourGrid(const glm::vec3& min, const glm::vec3& max, float cell_size);
 
-    /// Rebuilds the lists for `points` (counting sort by cell, then a parallel two-pass query).
+    /// Rebuilds the lists for `points` (counting sort by cell, then a parallel query in chunks).
     void build(const std::vector<glm::vec3>& points);
 
     size_t point_count() const { return m_offsets.empty() ? 0 : m_offsets.size() - 1; }
@@ -27,8 +27,11 @@ public:
 
 private:
     uint32_t cell_of(const glm::vec3& p) const;
+    void sort_by_cell(const std::vector<glm::vec3>& points);
+    static constexpr size_t kChunk = 512;  // points per query task
+
     template <typename Visit>
-    void visit_neighbours(const std::vector<glm::vec3>& points, size_t i, Visit&& visit) const;
+    void visit_neighbours(const glm::vec3& p, uint32_t home, size_t self, Visit&& visit) const;
 
     glm::vec3 m_min;
     float m_cell;
@@ -37,6 +40,8 @@ private:
     std::vector<uint32_t> m_point_cell;
     std::vector<uint32_t> m_cell_start;  // sorted[m_cell_start[c] .. m_cell_start[c+1]) lie in cell c
     std::vector<uint32_t> m_sorted;
+    std::vector<glm::vec3> m_sorted_points;  // points in m_sorted order
+    std::vector<std::vector<uint32_t>> m_chunk_lists;
     std::vector<size_t> m_offsets;
     std::vector<uint32_t> m_list;
 };
