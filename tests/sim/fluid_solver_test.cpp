@@ -119,6 +119,20 @@ TEST(FluidSolver, DamBreakAtEightSubstepsKeepsRestDensity) {
     EXPECT_LT(r.end_kinetic, 0.1 * r.max_kinetic);
 }
 
+TEST(FluidSolver, VorticityAndArtificialPressureCreateNoEnergy) {
+    FluidConfig config = dam_break(4);
+    config.vorticity = 0.5f;
+    config.artificial_pressure = 0.1f;
+    config.solver.frames = 12;
+    FluidSolver solver(config);
+    const double pe0 = potential_energy(solver.positions(), 9.81);
+    for (int f = 0; f < config.solver.frames; ++f) {
+        solver.advance_frame();
+        const double released = pe0 - potential_energy(solver.positions(), 9.81);
+        ASSERT_LT(kinetic_energy(solver.velocities()), std::max(released, 0.0) + 1e-3) << "frame " << f + 1;
+    }
+}
+
 TEST(FluidSolver, JetsEmitUniqueIdsWithAges) {
     FluidConfig config = load_fluid_config(kSims + "water_collide.json");
     apply_scale(config, 0.3);

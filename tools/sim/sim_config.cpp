@@ -187,7 +187,7 @@ Collider read_collider(Reader& r) {
     return c;
 }
 
-/// Reads the keys common to both solvers. `reference_speed` sets the default max_speed.
+/// Reads the keys common to both solvers; max_speed stays 0 when absent (the caller derives it).
 void read_common(Reader& root, SolverSettings& s, const std::string& where) {
     s.where = where;
     s.name = root.string("name", stem_of(where));
