@@ -25,7 +25,8 @@ const char* const kSimulateHelp =
 
 int run_simulate(Args& args) {
     const std::string kind = args.positional(0, "the scenario kind (cloth or fluid)");
-    if (kind != "cloth" && kind != "fluid") args.fail("unknown scenario kind '" + kind + "' (expected cloth or fluid)");
+    if (kind != "cloth" && kind != "fluid")
+        args.fail("unknown scenario kind '" + kind + "' (expected cloth or fluid)");
     const std::string path = args.positional(1, "CONFIG");
     const std::string out = args.require("out");
     const double scale = args.number("scale", 1.0);
@@ -40,7 +41,8 @@ int run_simulate(Args& args) {
 
     const std::string type = sim::scenario_type(path);
     if (type != kind)
-        throw Error(path + ":/type", "is '" + type + "', but 'mstamp simulate " + kind + "' was asked for");
+        throw Error(path + ":/type",
+                    "is '" + type + "', but 'mstamp simulate " + kind + "' was asked for");
 
     sim::RunSummary summary;
     std::string name;

@@ -1,10 +1,9 @@
 // Timing of the demo simulations at their shipped (demo) size: solving and writing every frame.
+#include <benchmark/benchmark.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <string>
-
-#include <benchmark/benchmark.h>
 
 #include "tools/sim/sim_config.h"
 #include "tools/sim/simulation.h"
@@ -48,10 +47,22 @@ void BM_Fluid(benchmark::State& state, const char* name) {
 }
 
 // One run each: a demo scenario takes tens of seconds; the figure to watch is < 120 s.
-BENCHMARK_CAPTURE(BM_Cloth, cloth_wave, "cloth_wave")->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
-BENCHMARK_CAPTURE(BM_Cloth, cloth_drape, "cloth_drape")->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
-BENCHMARK_CAPTURE(BM_Fluid, water_bump, "water_bump")->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
-BENCHMARK_CAPTURE(BM_Fluid, water_collide, "water_collide")->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Cloth, cloth_wave, "cloth_wave")
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_Cloth, cloth_drape, "cloth_drape")
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_Fluid, water_bump, "water_bump")
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_Fluid, water_collide, "water_collide")
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
 
 }  // namespace
 

@@ -1,11 +1,11 @@
 // End-to-end tests of `mstamp simulate`: tiny runs of the shipped scenarios, bad input.
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "tests/cli_util.h"
 #include "tests/test_util.h"
@@ -30,19 +30,24 @@ TEST(CliSimulate, TinyRunsOfAllScenariosAreReadBackByInfo) {
     for (const Scenario& s : scenarios) {
         test::ScratchDir dir;
         const std::string out = dir / "out";
-        test::CliResult r = test::mstamp_cli(std::string("simulate ") + s.kind + " " + kSims + s.config +
-                                             ".json --out " + out + " --scale " + s.scale + " --frames 4");
+        test::CliResult r =
+            test::mstamp_cli(std::string("simulate ") + s.kind + " " + kSims + s.config +
+                             ".json --out " + out + " --scale " + s.scale + " --frames 4");
         ASSERT_EQ(r.code, 0) << s.config << ": " << r.output;
-        EXPECT_NE(r.output.find(std::string(s.config) + ": 4 frames"), std::string::npos) << r.output;
+        EXPECT_NE(r.output.find(std::string(s.config) + ": 4 frames"), std::string::npos)
+            << r.output;
         EXPECT_NE(r.output.find(" s -> "), std::string::npos) << r.output;
         r = test::mstamp_cli("info '" + out + "/" + s.stem + ".####.ply'");
         ASSERT_EQ(r.code, 0) << s.config << ": " << r.output;
         EXPECT_NE(r.output.find("frames     1-4 (4)"), std::string::npos) << r.output;
         if (std::string(s.kind) == "cloth") {
-            EXPECT_NE(r.output.find("channels   position, velocity, normal"), std::string::npos) << r.output;
-            EXPECT_NE(r.output.find("triangles  200"), std::string::npos) << r.output;  // 11×11 grid
+            EXPECT_NE(r.output.find("channels   position, velocity, normal"), std::string::npos)
+                << r.output;
+            EXPECT_NE(r.output.find("triangles  200"), std::string::npos)
+                << r.output;  // 11×11 grid
         } else {
-            EXPECT_NE(r.output.find("channels   position, velocity, id"), std::string::npos) << r.output;
+            EXPECT_NE(r.output.find("channels   position, velocity, id"), std::string::npos)
+                << r.output;
             EXPECT_NE(r.output.find("age"), std::string::npos) << r.output;
         }
     }
@@ -59,11 +64,13 @@ TEST(CliSimulate, BadInputExitsTwoWithOneLine) {
     EXPECT_EQ(r.code, 2);
     EXPECT_NE(r.output.find("cloth_wave.json:/type: is 'cloth'"), std::string::npos) << r.output;
 
-    test::write_text(dir / "neg.json", R"({"type": "fluid", "frames": 5, "fluid": {"spacing": -0.02},
+    test::write_text(dir / "neg.json",
+                     R"({"type": "fluid", "frames": 5, "fluid": {"spacing": -0.02},
         "domain": {"min": [0, 0, 0], "max": [1, 1, 1]}})");
     r = test::mstamp_cli("simulate fluid " + (dir / "neg.json") + " --out " + (dir / "o"));
     EXPECT_EQ(r.code, 2);
-    EXPECT_NE(r.output.find("neg.json:/fluid/spacing: must be > 0, got -0.02"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("neg.json:/fluid/spacing: must be > 0, got -0.02"), std::string::npos)
+        << r.output;
     EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
 
     test::write_text(dir / "zero.json", R"({"type": "cloth", "frames": 0})");
@@ -74,7 +81,8 @@ TEST(CliSimulate, BadInputExitsTwoWithOneLine) {
     test::write_text(dir / "type.json", R"({"type": "smoke", "frames": 3})");
     r = test::mstamp_cli("simulate fluid " + (dir / "type.json") + " --out " + (dir / "o"));
     EXPECT_EQ(r.code, 2);
-    EXPECT_NE(r.output.find("type.json:/type: unknown scenario type 'smoke'"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("type.json:/type: unknown scenario type 'smoke'"), std::string::npos)
+        << r.output;
 
     // An output folder below a regular file can never be created, even by root.
     test::write_text(dir / "file", "x");
@@ -97,15 +105,18 @@ TEST(CliSimulate, OutputIsIdenticalForOneAndTwoThreads) {
     test::ScratchDir dir;
     const std::string config = kSims + "water_collide.json";
     for (const char* threads : {"1", "2"}) {
-        const test::CliResult r = test::mstamp_cli("simulate fluid " + config + " --scale 0.3 --frames 6 --threads " +
-                                                   threads + " --out " + (dir / threads));
+        const test::CliResult r =
+            test::mstamp_cli("simulate fluid " + config + " --scale 0.3 --frames 6 --threads " +
+                             threads + " --out " + (dir / threads));
         ASSERT_EQ(r.code, 0) << r.output;
     }
     for (int f = 1; f <= 6; ++f) {
         char name[32];
         std::snprintf(name, sizeof name, "/water.%04d.ply", f);
-        std::ifstream a(dir / (std::string("1") + name), std::ios::binary), b(dir / (std::string("2") + name), std::ios::binary);
-        const std::string sa((std::istreambuf_iterator<char>(a)), {}), sb((std::istreambuf_iterator<char>(b)), {});
+        std::ifstream a(dir / (std::string("1") + name), std::ios::binary),
+            b(dir / (std::string("2") + name), std::ios::binary);
+        const std::string sa((std::istreambuf_iterator<char>(a)), {}),
+            sb((std::istreambuf_iterator<char>(b)), {});
         ASSERT_FALSE(sa.empty());
         EXPECT_EQ(sa, sb) << "frame " << f;
     }

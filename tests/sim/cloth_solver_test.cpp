@@ -1,13 +1,13 @@
 // Physical checks of the XPBD cloth: inextensibility, collisions, handles, determinism.
 #include "tools/sim/cloth_solver.h"
 
-#include <cmath>
-#include <filesystem>
-#include <string>
-
-#include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
+
+#include <cmath>
+#include <filesystem>
+#include <glm/geometric.hpp>
+#include <string>
 
 #include "core/error.h"
 #include "core/ply_io.h"
@@ -73,10 +73,12 @@ TEST(ClothSolver, WaveHandlesFollowTheirPathsAndTheSheetStaysInextensible) {
         const double t = double(f) / config.solver.fps;
         for (size_t h = 0; h < held.size(); ++h) {
             const ClothHandle& handle = config.handles[h];
-            const double offset = double(handle.amplitude) *
-                                  (std::sin(2.0 * M_PI * double(handle.frequency) * t + double(handle.phase)) -
-                                   std::sin(double(handle.phase)));
-            const glm::dvec3 expected = glm::dvec3(rest.positions[held[h]]) + glm::dvec3(handle.axis) * offset;
+            const double offset =
+                double(handle.amplitude) *
+                (std::sin(2.0 * M_PI * double(handle.frequency) * t + double(handle.phase)) -
+                 std::sin(double(handle.phase)));
+            const glm::dvec3 expected =
+                glm::dvec3(rest.positions[held[h]]) + glm::dvec3(handle.axis) * offset;
             const glm::dvec3 got(solver.positions()[held[h]]);
             ASSERT_LT(glm::length(got - expected), 1e-5) << "handle " << h << " frame " << f;
         }
@@ -114,7 +116,8 @@ TEST(ClothSolver, UnstableRunStopsBeforeWritingTheFailingFrame) {
 TEST(ClothSolver, TwoHandlesOnOneVertexIsAnError) {
     ClothConfig config = load_cloth_config(kSims + "cloth_wave.json");
     config.handles[1].uv = {0.001f, 0.0f};
-    test::expect_error([&] { ClothSolver solver(config); }, {"cloth_wave.json:/handles/1/uv", "same vertex"});
+    test::expect_error([&] { ClothSolver solver(config); },
+                       {"cloth_wave.json:/handles/1/uv", "same vertex"});
 }
 
 }  // namespace

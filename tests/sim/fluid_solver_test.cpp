@@ -1,12 +1,12 @@
 // Physical checks of the position-based fluid: conservation, containment, density, energy.
 #include "tools/sim/fluid_solver.h"
 
-#include <cmath>
-#include <string>
-
-#include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
+
+#include <cmath>
+#include <glm/geometric.hpp>
+#include <string>
 
 #include "core/error.h"
 #include "core/ply_io.h"
@@ -21,7 +21,8 @@ const std::string kSims = std::string(MSTAMP_SOURCE_DIR) + "/scenes/sims/";
 FluidConfig dam_break(int substeps) {
     return parse_fluid_config(R"({
         "type": "fluid", "frames": 60, "fps": 24, "seed": 3,
-        "solver": {"substeps": )" + std::to_string(substeps) + R"(, "iterations": 3},
+        "solver": {"substeps": )" +
+                                  std::to_string(substeps) + R"(, "iterations": 3},
         "fluid": {"spacing": 0.02},
         "domain": {"min": [0, 0, 0], "max": [0.8, 0.6, 0.16]},
         "blocks": [{"min": [0, 0, 0], "max": [0.2, 0.4, 0.16]}]})",
@@ -36,7 +37,8 @@ std::vector<double> relative_densities(const std::vector<glm::vec3>& x, double s
     double rest = 0.0;
     for (int k = -2; k <= 2; ++k)
         for (int j = -2; j <= 2; ++j)
-            for (int i = -2; i <= 2; ++i) rest += w(spacing * spacing * double(i * i + j * j + k * k));
+            for (int i = -2; i <= 2; ++i)
+                rest += w(spacing * spacing * double(i * i + j * j + k * k));
     std::vector<double> rho(x.size(), 0.0);
     for (size_t a = 0; a < x.size(); ++a)
         for (size_t b = 0; b < x.size(); ++b) {
@@ -89,10 +91,11 @@ DamBreakResult run_dam_break(int substeps) {
     r.end_kinetic = kinetic_energy(solver.velocities());
     for (double d : relative_densities(solver.positions(), config.spacing))
         r.max_density_end = std::max(r.max_density_end, d);
-    std::printf("dam break, %d substeps: pe %.1f -> %.1f, max kinetic %.1f, final kinetic %.2f, "
-                "max density %.3f -> %.3f\n",
-                substeps, r.pe_start, r.pe_end, r.max_kinetic, r.end_kinetic, r.max_density_start,
-                r.max_density_end);
+    std::printf(
+        "dam break, %d substeps: pe %.1f -> %.1f, max kinetic %.1f, final kinetic %.2f, "
+        "max density %.3f -> %.3f\n",
+        substeps, r.pe_start, r.pe_end, r.max_kinetic, r.end_kinetic, r.max_density_start,
+        r.max_density_end);
     return r;
 }
 
@@ -129,7 +132,8 @@ TEST(FluidSolver, VorticityAndArtificialPressureCreateNoEnergy) {
     for (int f = 0; f < config.solver.frames; ++f) {
         solver.advance_frame();
         const double released = pe0 - potential_energy(solver.positions(), 9.81);
-        ASSERT_LT(kinetic_energy(solver.velocities()), std::max(released, 0.0) + 1e-3) << "frame " << f + 1;
+        ASSERT_LT(kinetic_energy(solver.velocities()), std::max(released, 0.0) + 1e-3)
+            << "frame " << f + 1;
     }
 }
 
@@ -197,17 +201,19 @@ TEST(FluidSolver, RunawaySpeedStopsNamingTheFrame) {
         "type": "fluid", "frames": 10, "solver": {"substeps": 2, "max_speed": 1.0},
         "fluid": {"spacing": 0.05}, "domain": {"min": [0, 0, 0], "max": [1, 2, 1]},
         "blocks": [{"min": [0.4, 1.4, 0.4], "max": [0.6, 1.6, 0.6]}]})",
-                                             "fall.json");
+                                            "fall.json");
     FluidSolver solver(config);
     solver.advance_frame();
     solver.advance_frame();
-    test::expect_error([&] { solver.advance_frame(); }, {"fall.json", "frame 3", "fluid solver went unstable"});
+    test::expect_error([&] { solver.advance_frame(); },
+                       {"fall.json", "frame 3", "fluid solver went unstable"});
 }
 
 TEST(FluidSolver, TooCoarseSpacingIsAnError) {
     FluidConfig config = dam_break(2);
     apply_scale(config, 0.01);
-    test::expect_error([&] { FluidSolver solver(config); }, {"dam_break.json:/fluid/spacing", "too coarse"});
+    test::expect_error([&] { FluidSolver solver(config); },
+                       {"dam_break.json:/fluid/spacing", "too coarse"});
 }
 
 }  // namespace

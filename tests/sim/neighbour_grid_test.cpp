@@ -1,11 +1,11 @@
 // The uniform-grid neighbour search against brute force.
 #include "tools/sim/neighbour_grid.h"
 
-#include <algorithm>
-#include <random>
-
-#include <glm/geometric.hpp>
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <glm/geometric.hpp>
+#include <random>
 
 namespace mstamp::sim {
 namespace {

@@ -1,10 +1,10 @@
 // Config validation: every bad key is reported at its own location.
 #include "tools/sim/sim_config.h"
 
-#include <string>
+#include <gtest/gtest.h>
 
 #include <glm/common.hpp>
-#include <gtest/gtest.h>
+#include <string>
 
 #include "core/error.h"
 #include "tests/test_util.h"
@@ -49,34 +49,56 @@ TEST(SimConfig, ShippedScenariosLoadAtDemoSize) {
 }
 
 TEST(SimConfig, BadValuesNameTheFileAndKey) {
-    test::expect_error([] { parse_fluid_config(with(kFluid, "\"spacing\": 0.05", "\"spacing\": -0.1"), "w.json"); },
-                       {"w.json:/fluid/spacing", "must be > 0, got -0.1"});
-    test::expect_error([] { parse_fluid_config(with(kFluid, "\"frames\": 10", "\"frames\": 0"), "w.json"); },
-                       {"w.json:/frames", "must be in [1"});
-    test::expect_error([] { parse_fluid_config(with(kFluid, "\"type\": \"fluid\"", "\"type\": \"smoke\""), "w.json"); },
-                       {"w.json:/type", "unknown scenario type 'smoke'"});
-    test::expect_error([] { parse_fluid_config(with(kFluid, "\"seed\": 1", "\"seed\": 1, \"colour\": 3"), "w.json"); },
-                       {"w.json:/colour", "unknown key"});
-    test::expect_error(
-        [] { parse_fluid_config(with(kFluid, "\"spacing\": 0.05", "\"spacing\": 0.05, \"visc\": 1"), "w.json"); },
-        {"w.json:/fluid/visc", "unknown key"});
-    test::expect_error([] { parse_fluid_config(with(kFluid, "\"blocks\": []", "\"blocks\": [{\"min\": [0,0,0]}]"), "w.json"); },
-                       {"w.json:/blocks/0/max", "missing"});
     test::expect_error(
         [] {
-            parse_fluid_config(with(kFluid, "\"blocks\": []", "\"colliders\": [{\"type\": \"torus\"}]"), "w.json");
+            parse_fluid_config(with(kFluid, "\"spacing\": 0.05", "\"spacing\": -0.1"), "w.json");
+        },
+        {"w.json:/fluid/spacing", "must be > 0, got -0.1"});
+    test::expect_error(
+        [] { parse_fluid_config(with(kFluid, "\"frames\": 10", "\"frames\": 0"), "w.json"); },
+        {"w.json:/frames", "must be in [1"});
+    test::expect_error(
+        [] {
+            parse_fluid_config(with(kFluid, "\"type\": \"fluid\"", "\"type\": \"smoke\""),
+                               "w.json");
+        },
+        {"w.json:/type", "unknown scenario type 'smoke'"});
+    test::expect_error(
+        [] {
+            parse_fluid_config(with(kFluid, "\"seed\": 1", "\"seed\": 1, \"colour\": 3"), "w.json");
+        },
+        {"w.json:/colour", "unknown key"});
+    test::expect_error(
+        [] {
+            parse_fluid_config(with(kFluid, "\"spacing\": 0.05", "\"spacing\": 0.05, \"visc\": 1"),
+                               "w.json");
+        },
+        {"w.json:/fluid/visc", "unknown key"});
+    test::expect_error(
+        [] {
+            parse_fluid_config(with(kFluid, "\"blocks\": []", "\"blocks\": [{\"min\": [0,0,0]}]"),
+                               "w.json");
+        },
+        {"w.json:/blocks/0/max", "missing"});
+    test::expect_error(
+        [] {
+            parse_fluid_config(
+                with(kFluid, "\"blocks\": []", "\"colliders\": [{\"type\": \"torus\"}]"), "w.json");
         },
         {"w.json:/colliders/0/type", "unknown collider type 'torus'"});
     test::expect_error(
         [] {
-            parse_fluid_config(with(kFluid, "\"blocks\": []",
-                                    "\"emitters\": [{\"type\": \"jet\", \"position\": [0,0,0], \"speed\": 1, "
-                                    "\"radius\": 0.1, \"start\": 2, \"end\": 1}]"),
-                               "w.json");
+            parse_fluid_config(
+                with(kFluid, "\"blocks\": []",
+                     "\"emitters\": [{\"type\": \"jet\", \"position\": [0,0,0], \"speed\": 1, "
+                     "\"radius\": 0.1, \"start\": 2, \"end\": 1}]"),
+                "w.json");
         },
         {"w.json:/emitters/0/end", "after start"});
-    test::expect_error([] { parse_fluid_config("{\"type\": \"fluid\", ", "w.json"); }, {"w.json", "invalid JSON"});
-    test::expect_error([] { parse_cloth_config(kFluid, "w.json"); }, {"w.json:/type", "this command simulates cloth"});
+    test::expect_error([] { parse_fluid_config("{\"type\": \"fluid\", ", "w.json"); },
+                       {"w.json", "invalid JSON"});
+    test::expect_error([] { parse_cloth_config(kFluid, "w.json"); },
+                       {"w.json:/type", "this command simulates cloth"});
 }
 
 TEST(SimConfig, BadClothValuesNameTheKey) {
@@ -85,13 +107,23 @@ TEST(SimConfig, BadClothValuesNameTheKey) {
     EXPECT_NO_THROW(parse_cloth_config(cloth, "c.json"));
     test::expect_error([&] { parse_cloth_config(with(cloth, "[10, 10]", "[1, 10]"), "c.json"); },
                        {"c.json:/cloth/grid", "[2, 4096]"});
-    test::expect_error([&] { parse_cloth_config(with(cloth, "\"uv\": [0, 0]", "\"uv\": [0, 2]"), "c.json"); },
-                       {"c.json:/handles/0/uv", "[0, 1]"});
     test::expect_error(
-        [&] { parse_cloth_config(with(cloth, "\"grid\": [10, 10]", "\"grid\": [10, 10], \"bend_compliance\": -1"), "c.json"); },
+        [&] { parse_cloth_config(with(cloth, "\"uv\": [0, 0]", "\"uv\": [0, 2]"), "c.json"); },
+        {"c.json:/handles/0/uv", "[0, 1]"});
+    test::expect_error(
+        [&] {
+            parse_cloth_config(
+                with(cloth, "\"grid\": [10, 10]", "\"grid\": [10, 10], \"bend_compliance\": -1"),
+                "c.json");
+        },
         {"c.json:/cloth/bend_compliance", "must be >= 0"});
-    test::expect_error([&] { parse_cloth_config(with(cloth, "\"frames\": 5", "\"frames\": 5, \"solver\": {\"substeps\": 0}"), "c.json"); },
-                       {"c.json:/solver/substeps", "must be in [1"});
+    test::expect_error(
+        [&] {
+            parse_cloth_config(
+                with(cloth, "\"frames\": 5", "\"frames\": 5, \"solver\": {\"substeps\": 0}"),
+                "c.json");
+        },
+        {"c.json:/solver/substeps", "must be in [1"});
 }
 
 TEST(SimConfig, ScaleTradesResolution) {

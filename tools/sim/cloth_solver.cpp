@@ -1,11 +1,11 @@
 // XPBD cloth: link construction, greedy colouring, substeps and stability checks.
 #include "tools/sim/cloth_solver.h"
 
-#include <cmath>
-#include <string>
-
-#include <glm/geometric.hpp>
 #include <tbb/parallel_for.h>
+
+#include <cmath>
+#include <glm/geometric.hpp>
+#include <string>
 
 #include "core/error.h"
 #include "tools/sim/random.h"
@@ -23,8 +23,9 @@ ClothSolver::ClothSolver(const ClothConfig& config)
     for (int j = 0; j < m_ny; ++j)
         for (int i = 0; i < m_nx; ++i) {
             const size_t k = size_t(i) + size_t(m_nx) * size_t(j);
-            m_x[k] = config.corner + du * float(i) + dv * float(j) +
-                     sheet_normal * (config.jitter * spacing * signed_unit(config.solver.seed, k, 0));
+            m_x[k] =
+                config.corner + du * float(i) + dv * float(j) +
+                sheet_normal * (config.jitter * spacing * signed_unit(config.solver.seed, k, 0));
         }
     m_rest = m_x;
     m_prev = m_x;
@@ -83,8 +84,10 @@ void ClothSolver::build_links() {
                 // The diagonal that is a triangle edge keeps its length like the grid edges;
                 // the crossing one resists shear and folds along the other diagonal.
                 const bool main_diagonal_is_edge = (i + j) % 2 == 0;
-                add(i, j, i + 1, j + 1, main_diagonal_is_edge ? c.stretch_compliance : c.shear_compliance);
-                add(i + 1, j, i, j + 1, main_diagonal_is_edge ? c.shear_compliance : c.stretch_compliance);
+                add(i, j, i + 1, j + 1,
+                    main_diagonal_is_edge ? c.stretch_compliance : c.shear_compliance);
+                add(i + 1, j, i, j + 1,
+                    main_diagonal_is_edge ? c.shear_compliance : c.stretch_compliance);
             }
             if (i + 2 < m_nx) add(i, j, i + 2, j, c.bend_compliance);
             if (j + 2 < m_ny) add(i, j, i, j + 2, c.bend_compliance);
@@ -135,17 +138,21 @@ void ClothSolver::substep(double dt) {
     if (!m_config.solver.colliders.empty()) {
         // Friction acts on the predicted (inertial) motion only: applied after the constraint
         // solve it would also undo the constraints' corrections and lock stretched edges in.
-        tbb::parallel_for(tbb::blocked_range<size_t>(0, n), [&](const tbb::blocked_range<size_t>& r) {
-            for (size_t k = r.begin(); k < r.end(); ++k)
-                if (m_inv_mass[k] > 0.0f)
-                    resolve_contacts(m_config.solver.colliders, m_config.thickness, m_prev[k], m_x[k]);
-        });
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, n),
+                          [&](const tbb::blocked_range<size_t>& r) {
+                              for (size_t k = r.begin(); k < r.end(); ++k)
+                                  if (m_inv_mass[k] > 0.0f)
+                                      resolve_contacts(m_config.solver.colliders,
+                                                       m_config.thickness, m_prev[k], m_x[k]);
+                          });
     }
     for (size_t h = 0; h < m_handle_vertex.size(); ++h) {
         const ClothHandle& handle = m_config.handles[h];
         const double w = 2.0 * M_PI * double(handle.frequency);
-        const double offset = std::sin(w * t_next + double(handle.phase)) - std::sin(double(handle.phase));
-        m_x[m_handle_vertex[h]] = m_rest[m_handle_vertex[h]] + handle.axis * float(double(handle.amplitude) * offset);
+        const double offset =
+            std::sin(w * t_next + double(handle.phase)) - std::sin(double(handle.phase));
+        m_x[m_handle_vertex[h]] =
+            m_rest[m_handle_vertex[h]] + handle.axis * float(double(handle.amplitude) * offset);
     }
     std::fill(m_lambda.begin(), m_lambda.end(), 0.0f);
     const float inv_dt2 = 1.0f / (dtf * dtf);
@@ -177,25 +184,27 @@ void ClothSolver::substep(double dt) {
             // from a handle than its distance across the flat sheet at rest. This carries the
             // handles' pull through the whole sheet at once instead of edge by edge, which
             // keeps the edges next to a point handle from stretching under the sheet's weight.
-            tbb::parallel_for(tbb::blocked_range<size_t>(0, n), [&](const tbb::blocked_range<size_t>& r) {
-                for (size_t k = r.begin(); k < r.end(); ++k) {
-                    if (m_inv_mass[k] == 0.0f) continue;
-                    for (uint32_t h : m_handle_vertex) {
-                        const float limit = glm::length(m_rest[k] - m_rest[h]);
-                        const glm::vec3 d = m_x[k] - m_x[h];
-                        const float len = glm::length(d);
-                        if (len > limit) m_x[k] = m_x[h] + d * (limit / len);
-                    }
-                }
-            });
+            tbb::parallel_for(tbb::blocked_range<size_t>(0, n),
+                              [&](const tbb::blocked_range<size_t>& r) {
+                                  for (size_t k = r.begin(); k < r.end(); ++k) {
+                                      if (m_inv_mass[k] == 0.0f) continue;
+                                      for (uint32_t h : m_handle_vertex) {
+                                          const float limit = glm::length(m_rest[k] - m_rest[h]);
+                                          const glm::vec3 d = m_x[k] - m_x[h];
+                                          const float len = glm::length(d);
+                                          if (len > limit) m_x[k] = m_x[h] + d * (limit / len);
+                                      }
+                                  }
+                              });
         }
         if (!m_config.solver.colliders.empty()) {
-            tbb::parallel_for(tbb::blocked_range<size_t>(0, n), [&](const tbb::blocked_range<size_t>& r) {
-                for (size_t k = r.begin(); k < r.end(); ++k) {
-                    if (m_inv_mass[k] == 0.0f) continue;
-                    push_out(m_config.solver.colliders, m_config.thickness, m_x[k]);
-                }
-            });
+            tbb::parallel_for(
+                tbb::blocked_range<size_t>(0, n), [&](const tbb::blocked_range<size_t>& r) {
+                    for (size_t k = r.begin(); k < r.end(); ++k) {
+                        if (m_inv_mass[k] == 0.0f) continue;
+                        push_out(m_config.solver.colliders, m_config.thickness, m_x[k]);
+                    }
+                });
         }
     }
     const float inv_dt = 1.0f / dtf;
@@ -209,16 +218,19 @@ void ClothSolver::check_stability() const {
     const float limit = m_config.solver.max_speed;
     for (size_t k = 0; k < m_x.size(); ++k) {
         const float speed = glm::length(m_v[k]);
-        const bool finite = std::isfinite(m_x[k].x) && std::isfinite(m_x[k].y) && std::isfinite(m_x[k].z) &&
-                            std::isfinite(speed);
+        const bool finite = std::isfinite(m_x[k].x) && std::isfinite(m_x[k].y) &&
+                            std::isfinite(m_x[k].z) && std::isfinite(speed);
         if (!finite || speed > limit) {
             char msg[256];
-            std::snprintf(msg, sizeof msg,
-                          "frame %d: the cloth solver went unstable (vertex %zu %s); stopped before "
-                          "writing this frame — try more substeps or larger compliances",
-                          m_frame, k, finite ? ("speed " + std::to_string(speed) + " > max_speed " +
-                                                std::to_string(limit)).c_str()
-                                             : "is not finite");
+            std::snprintf(
+                msg, sizeof msg,
+                "frame %d: the cloth solver went unstable (vertex %zu %s); stopped before "
+                "writing this frame — try more substeps or larger compliances",
+                m_frame, k,
+                finite
+                    ? ("speed " + std::to_string(speed) + " > max_speed " + std::to_string(limit))
+                          .c_str()
+                    : "is not finite");
             throw Error(m_config.solver.where, msg);
         }
     }

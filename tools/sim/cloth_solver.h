@@ -2,9 +2,8 @@
 #pragma once
 
 #include <cstdint>
-#include <vector>
-
 #include <glm/vec3.hpp>
+#include <vector>
 
 #include "core/frame.h"
 #include "tools/sim/sim_config.h"
@@ -16,7 +15,7 @@ namespace mstamp::sim {
 /// colour by colour (constraints of one colour share no vertex, so they run in parallel and
 /// the result is the same for any thread count), resolves contacts and derives velocities.
 class ClothSolver {
-public:
+  public:
     /// Builds the sheet at rest; throws mstamp::Error naming the config when a handle's uv
     /// maps to the same vertex as another handle.
     explicit ClothSolver(const ClothConfig& config);
@@ -41,7 +40,7 @@ public:
     /// Number of constraint colours (parallel batches per iteration).
     size_t colour_count() const { return m_colour_start.empty() ? 0 : m_colour_start.size() - 1; }
 
-private:
+  private:
     struct Link {
         uint32_t a, b;
         float rest;
@@ -57,9 +56,9 @@ private:
     int m_nx, m_ny;
     std::vector<glm::vec3> m_x, m_v, m_prev, m_rest;
     std::vector<float> m_inv_mass;
-    std::vector<Link> m_links;             // sorted by colour
+    std::vector<Link> m_links;  // sorted by colour
     std::vector<float> m_lambda;
-    std::vector<size_t> m_colour_start;    // m_links[m_colour_start[c] .. m_colour_start[c+1])
+    std::vector<size_t> m_colour_start;  // m_links[m_colour_start[c] .. m_colour_start[c+1])
     std::vector<glm::uvec3> m_triangles;
     std::vector<uint32_t> m_handle_vertex;
     std::vector<uint8_t> m_is_handle;

@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-
 #include <glm/geometric.hpp>
 
 namespace mstamp::sim {
@@ -85,8 +84,8 @@ void apply_friction(const Contact& contact, const glm::vec3& previous, glm::vec3
     if (t_len > 0.0f) p -= tangential * std::min(1.0f, limit / t_len);
 }
 
-Contact resolve_contacts(const std::vector<Collider>& colliders, float thickness, const glm::vec3& previous,
-                         glm::vec3& p) {
+Contact resolve_contacts(const std::vector<Collider>& colliders, float thickness,
+                         const glm::vec3& previous, glm::vec3& p) {
     const Contact contact = push_out(colliders, thickness, p);
     apply_friction(contact, previous, p);
     return contact;

@@ -1,9 +1,8 @@
 // Solid obstacles shared by the cloth and fluid simulators: planes, spheres, boxes and bumps.
 #pragma once
 
-#include <vector>
-
 #include <glm/vec3.hpp>
+#include <vector>
 
 namespace mstamp::sim {
 
@@ -14,11 +13,11 @@ enum class ColliderType { Plane, Sphere, Box, Bump };
 /// stored as the infinite cylinder whose cap it is.
 struct Collider {
     ColliderType type = ColliderType::Plane;
-    glm::vec3 center{0.0f};       ///< plane point, sphere/box centre, bump cylinder axis point
-    glm::vec3 normal{0, 1, 0};    ///< plane normal (unit); bump extrusion axis (unit)
-    glm::vec3 half_size{0.0f};    ///< box half extents
-    float radius = 0.0f;          ///< sphere radius; bump cylinder radius
-    float friction = 0.0f;        ///< Coulomb coefficient applied to contacts (0 = frictionless)
+    glm::vec3 center{0.0f};     ///< plane point, sphere/box centre, bump cylinder axis point
+    glm::vec3 normal{0, 1, 0};  ///< plane normal (unit); bump extrusion axis (unit)
+    glm::vec3 half_size{0.0f};  ///< box half extents
+    float radius = 0.0f;        ///< sphere radius; bump cylinder radius
+    float friction = 0.0f;      ///< Coulomb coefficient applied to contacts (0 = frictionless)
 
     /// Signed distance from `p` to the surface (negative inside) and the outward unit normal.
     float distance(const glm::vec3& p, glm::vec3& outward) const;
@@ -46,7 +45,7 @@ void apply_friction(const Contact& contact, const glm::vec3& previous, glm::vec3
 /// Moves `p` to at least `thickness` outside every collider (in list order, one pass), then
 /// applies position-based Coulomb friction to its displacement since `previous`: the
 /// tangential part is removed up to friction × penetration depth.
-Contact resolve_contacts(const std::vector<Collider>& colliders, float thickness, const glm::vec3& previous,
-                         glm::vec3& p);
+Contact resolve_contacts(const std::vector<Collider>& colliders, float thickness,
+                         const glm::vec3& previous, glm::vec3& p);
 
 }  // namespace mstamp::sim

@@ -1,11 +1,11 @@
 // Position-based fluids: seeding, jets, density constraints, viscosity and vorticity.
 #include "tools/sim/fluid_solver.h"
 
-#include <cmath>
-#include <string>
-
-#include <glm/geometric.hpp>
 #include <tbb/parallel_for.h>
+
+#include <cmath>
+#include <glm/geometric.hpp>
+#include <string>
 
 #include "core/error.h"
 #include "tools/sim/random.h"
@@ -17,9 +17,10 @@ constexpr float kPi = 3.14159265358979f;
 
 template <typename Body>
 void parallel_range(size_t n, Body&& body) {
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 256), [&](const tbb::blocked_range<size_t>& r) {
-        for (size_t i = r.begin(); i < r.end(); ++i) body(i);
-    });
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 256),
+                      [&](const tbb::blocked_range<size_t>& r) {
+                          for (size_t i = r.begin(); i < r.end(); ++i) body(i);
+                      });
 }
 
 /// Two unit vectors completing `d` to an orthonormal basis.
@@ -50,12 +51,14 @@ FluidSolver::FluidSolver(const FluidConfig& config)
     const glm::vec3 extent = config.domain_max - config.domain_min;
     const float s = config.spacing;
     if (!(extent.x > 2 * s && extent.y > 2 * s && extent.z > 2 * s))
-        throw Error(config.solver.where + ":/fluid/spacing",
-                    "spacing " + std::to_string(s) + " is too coarse for the domain (after --scale)");
+        throw Error(
+            config.solver.where + ":/fluid/spacing",
+            "spacing " + std::to_string(s) + " is too coarse for the domain (after --scale)");
     const double cells = double(extent.x / m_h) * double(extent.y / m_h) * double(extent.z / m_h);
     if (cells > 2e8)
-        throw Error(config.solver.where + ":/fluid/spacing",
-                    "spacing " + std::to_string(s) + " is too fine for the domain (over 2e8 grid cells)");
+        throw Error(
+            config.solver.where + ":/fluid/spacing",
+            "spacing " + std::to_string(s) + " is too fine for the domain (over 2e8 grid cells)");
     m_tiny = 1e-4f * s;
     m_tiny2 = m_tiny * m_tiny;
     m_lo = config.domain_min + glm::vec3(0.5f * s);
@@ -93,14 +96,16 @@ FluidSolver::FluidSolver(const FluidConfig& config)
 
 void FluidSolver::seed_block(const FluidBlock& block) {
     const float s = m_config.spacing;
-    const glm::ivec3 n = glm::max(glm::ivec3(glm::floor((block.max - block.min) / s)), glm::ivec3(1));
+    const glm::ivec3 n =
+        glm::max(glm::ivec3(glm::floor((block.max - block.min) / s)), glm::ivec3(1));
     for (int k = 0; k < n.z; ++k)
         for (int j = 0; j < n.y; ++j)
             for (int i = 0; i < n.x; ++i) {
                 const int64_t id = m_next_id++;
                 glm::vec3 p = block.min + s * (glm::vec3(float(i), float(j), float(k)) + 0.5f);
                 for (int a = 0; a < 3; ++a)
-                    p[a] += m_config.jitter * s * signed_unit(m_config.solver.seed, uint64_t(id), uint32_t(a));
+                    p[a] += m_config.jitter * s *
+                            signed_unit(m_config.solver.seed, uint64_t(id), uint32_t(a));
                 m_x.push_back(glm::clamp(p, m_lo, m_hi));
                 m_v.push_back(block.velocity);
                 m_ids.push_back(id);
@@ -122,10 +127,13 @@ void FluidSolver::emit(double t_end) {
             const double birth = t_end - m_travel[e] / double(jet.speed);
             for (int b = -reach; b <= reach; ++b)
                 for (int a = -reach; a <= reach; ++a) {
-                    if (float(a * a + b * b) * s * s > jet.radius * jet.radius && (a || b)) continue;
+                    if (float(a * a + b * b) * s * s > jet.radius * jet.radius && (a || b))
+                        continue;
                     const int64_t id = m_next_id++;
-                    const float ja = m_config.jitter * signed_unit(m_config.solver.seed, uint64_t(id), 0);
-                    const float jb = m_config.jitter * signed_unit(m_config.solver.seed, uint64_t(id), 1);
+                    const float ja =
+                        m_config.jitter * signed_unit(m_config.solver.seed, uint64_t(id), 0);
+                    const float jb =
+                        m_config.jitter * signed_unit(m_config.solver.seed, uint64_t(id), 1);
                     const glm::vec3 p = jet.position + jet.direction * along +
                                         s * ((float(a) + ja) * e1 + (float(b) + jb) * e2);
                     m_x.push_back(glm::clamp(p, m_lo, m_hi));
@@ -175,7 +183,8 @@ void FluidSolver::substep(double dt) {
                 // Coincident pairs get a gradient of the same size as in the Δp pass.
                 const float r = std::max(std::sqrt(r2), m_tiny);
                 const float g = m_spiky_grad * (m_h - r) * (m_h - r) * inv_rho0;
-                const glm::vec3 grad = r2 > m_tiny2 ? (g / r) * d : g * separation_direction(m_ids[i], m_ids[*j]);
+                const glm::vec3 grad =
+                    r2 > m_tiny2 ? (g / r) * d : g * separation_direction(m_ids[i], m_ids[*j]);
                 grad_i += grad;
                 grad_sum += g * g;
             }
@@ -201,7 +210,8 @@ void FluidSolver::substep(double dt) {
                 const float q = m_h2 - r * r;
                 const float ratio = m_poly6 * q * q * q / m_scorr_w;
                 const float scorr = -m_artificial_scale * (ratio * ratio) * (ratio * ratio);
-                dp += (m_lambda[i] + m_lambda[*j] + scorr) * (m_spiky_grad * (m_h - r) * (m_h - r) / r) * dir;
+                dp += (m_lambda[i] + m_lambda[*j] + scorr) *
+                      (m_spiky_grad * (m_h - r) * (m_h - r) / r) * dir;
             }
             dp *= inv_rho0;
             // A violent impact (a sheet slamming into a wall) can ask for a correction larger
@@ -243,10 +253,12 @@ void FluidSolver::substep(double dt) {
                 const float r2 = glm::dot(d, d);
                 if (r2 >= m_h2 || r2 <= 1e-12f) continue;
                 const float r = std::sqrt(r2);
-                eta += (glm::length(m_omega[*j]) - wi) * -(m_spiky_grad * (m_h - r) * (m_h - r) / r) * d;
+                eta += (glm::length(m_omega[*j]) - wi) *
+                       -(m_spiky_grad * (m_h - r) * (m_h - r) / r) * d;
             }
             const float len = glm::length(eta);
-            m_dp[i] = len > 1e-9f ? vort * dtf * glm::cross(eta / len, m_omega[i]) : glm::vec3(0.0f);
+            m_dp[i] =
+                len > 1e-9f ? vort * dtf * glm::cross(eta / len, m_omega[i]) : glm::vec3(0.0f);
         });
         parallel_range(n, [&](size_t i) { m_v[i] += m_dp[i]; });
     }
@@ -272,15 +284,17 @@ void FluidSolver::check_stability() const {
     const float limit = m_config.solver.max_speed;
     for (size_t i = 0; i < m_x.size(); ++i) {
         const float speed = glm::length(m_v[i]);
-        const bool finite = std::isfinite(m_x[i].x) && std::isfinite(m_x[i].y) && std::isfinite(m_x[i].z) &&
-                            std::isfinite(speed);
+        const bool finite = std::isfinite(m_x[i].x) && std::isfinite(m_x[i].y) &&
+                            std::isfinite(m_x[i].z) && std::isfinite(speed);
         if (!finite || speed > limit) {
-            const std::string what = finite ? "speed " + std::to_string(speed) + " > max_speed " + std::to_string(limit)
-                                            : std::string("is not finite");
-            throw Error(m_config.solver.where,
-                        "frame " + std::to_string(m_frame) + ": the fluid solver went unstable (particle " +
-                            std::to_string(m_ids[i]) + " " + what +
-                            "); stopped before writing this frame — try more substeps or iterations");
+            const std::string what =
+                finite ? "speed " + std::to_string(speed) + " > max_speed " + std::to_string(limit)
+                       : std::string("is not finite");
+            throw Error(
+                m_config.solver.where,
+                "frame " + std::to_string(m_frame) + ": the fluid solver went unstable (particle " +
+                    std::to_string(m_ids[i]) + " " + what +
+                    "); stopped before writing this frame — try more substeps or iterations");
         }
     }
 }

@@ -2,9 +2,8 @@
 #pragma once
 
 #include <cstdint>
-#include <vector>
-
 #include <glm/vec3.hpp>
+#include <vector>
 
 #include "core/frame.h"
 #include "tools/sim/neighbour_grid.h"
@@ -16,7 +15,7 @@ namespace mstamp::sim {
 /// neighbour lists in a fixed order, so a run gives the same bytes for any thread count.
 /// Particles never leave the domain box (they are clamped half a spacing inside its walls).
 class FluidSolver {
-public:
+  public:
     /// The SPH kernel radius in particle spacings.
     static constexpr float kKernelRadiusInSpacings = 2.0f;
     /// The largest position correction one constraint iteration applies, in spacings.
@@ -45,7 +44,7 @@ public:
     /// The kernel sum Σ W of a particle inside a perfect lattice at the spacing: the rest density.
     float rest_density() const { return m_rest_density; }
 
-private:
+  private:
     void seed_block(const FluidBlock& block);
     void emit(double t_end);
     void apply_boundaries(glm::vec3& p, const glm::vec3& previous) const;
@@ -56,11 +55,11 @@ private:
     float m_h, m_h2;
     float m_poly6, m_spiky_grad;
     float m_rest_density;
-    float m_epsilon;            // constraint regularisation
-    float m_scorr_w;            // W at the artificial-pressure reference distance
-    float m_artificial_scale;   // s_corr strength in λ units
-    float m_tiny, m_tiny2;      // distance below which two particles count as coincident
-    glm::vec3 m_lo, m_hi;       // the domain shrunk by the particle radius
+    float m_epsilon;           // constraint regularisation
+    float m_scorr_w;           // W at the artificial-pressure reference distance
+    float m_artificial_scale;  // s_corr strength in λ units
+    float m_tiny, m_tiny2;     // distance below which two particles count as coincident
+    glm::vec3 m_lo, m_hi;      // the domain shrunk by the particle radius
     std::vector<glm::vec3> m_x, m_v, m_p, m_dp, m_omega;
     std::vector<float> m_lambda;
     std::vector<double> m_birth_seconds;

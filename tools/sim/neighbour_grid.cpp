@@ -1,11 +1,11 @@
 // Uniform-grid neighbour search: counting sort by cell, parallel gather of neighbour lists.
 #include "tools/sim/neighbour_grid.h"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
-
 #include <glm/geometric.hpp>
-#include <tbb/parallel_for.h>
 
 #include "core/error.h"
 
@@ -33,7 +33,8 @@ uint32_t NeighbourGrid::cell_of(const glm::vec3& p) const {
 }
 
 template <typename Visit>
-void NeighbourGrid::visit_neighbours(const glm::vec3& p, uint32_t home, size_t self, Visit&& visit) const {
+void NeighbourGrid::visit_neighbours(const glm::vec3& p, uint32_t home, size_t self,
+                                     Visit&& visit) const {
     const float r2 = m_cell * m_cell;
     const int cx = int(home % uint32_t(m_dims[0]));
     const int cy = int((home / uint32_t(m_dims[0])) % uint32_t(m_dims[1]));
@@ -57,9 +58,11 @@ void NeighbourGrid::visit_neighbours(const glm::vec3& p, uint32_t home, size_t s
 void NeighbourGrid::sort_by_cell(const std::vector<glm::vec3>& points) {
     const size_t n = points.size();
     m_point_cell.resize(n);
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096), [&](const tbb::blocked_range<size_t>& r) {
-        for (size_t i = r.begin(); i < r.end(); ++i) m_point_cell[i] = cell_of(points[i]);
-    });
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096),
+                      [&](const tbb::blocked_range<size_t>& r) {
+                          for (size_t i = r.begin(); i < r.end(); ++i)
+                              m_point_cell[i] = cell_of(points[i]);
+                      });
     // Counting sort by cell, stable in point index.
     std::fill(m_cell_start.begin(), m_cell_start.end(), 0);
     for (size_t i = 0; i < n; ++i) ++m_cell_start[m_point_cell[i] + 1];
@@ -73,31 +76,37 @@ void NeighbourGrid::build(const std::vector<glm::vec3>& points) {
     sort_by_cell(points);
     const size_t n = points.size();
     m_sorted_points.resize(n);
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096), [&](const tbb::blocked_range<size_t>& r) {
-        for (size_t s = r.begin(); s < r.end(); ++s) m_sorted_points[s] = points[m_sorted[s]];
-    });
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096),
+                      [&](const tbb::blocked_range<size_t>& r) {
+                          for (size_t s = r.begin(); s < r.end(); ++s)
+                              m_sorted_points[s] = points[m_sorted[s]];
+                      });
     // One query pass into fixed chunks of points (their size does not depend on the thread
     // count), then the chunks are concatenated in order.
     const size_t chunks = (n + kChunk - 1) / kChunk;
     m_chunk_lists.resize(std::max(m_chunk_lists.size(), chunks));
     m_offsets.assign(n + 1, 0);
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, chunks, 1), [&](const tbb::blocked_range<size_t>& r) {
-        for (size_t c = r.begin(); c < r.end(); ++c) {
-            std::vector<uint32_t>& list = m_chunk_lists[c];
-            list.clear();
-            for (size_t i = c * kChunk; i < std::min(n, (c + 1) * kChunk); ++i) {
-                const size_t before = list.size();
-                visit_neighbours(points[i], m_point_cell[i], i, [&](uint32_t j) { list.push_back(j); });
-                m_offsets[i + 1] = list.size() - before;
-            }
-        }
-    });
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, chunks, 1),
+                      [&](const tbb::blocked_range<size_t>& r) {
+                          for (size_t c = r.begin(); c < r.end(); ++c) {
+                              std::vector<uint32_t>& list = m_chunk_lists[c];
+                              list.clear();
+                              for (size_t i = c * kChunk; i < std::min(n, (c + 1) * kChunk); ++i) {
+                                  const size_t before = list.size();
+                                  visit_neighbours(points[i], m_point_cell[i], i,
+                                                   [&](uint32_t j) { list.push_back(j); });
+                                  m_offsets[i + 1] = list.size() - before;
+                              }
+                          }
+                      });
     for (size_t i = 0; i < n; ++i) m_offsets[i + 1] += m_offsets[i];
     m_list.resize(m_offsets[n]);
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, chunks, 1), [&](const tbb::blocked_range<size_t>& r) {
-        for (size_t c = r.begin(); c < r.end(); ++c)
-            std::copy(m_chunk_lists[c].begin(), m_chunk_lists[c].end(), m_list.begin() + long(m_offsets[c * kChunk]));
-    });
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, chunks, 1),
+                      [&](const tbb::blocked_range<size_t>& r) {
+                          for (size_t c = r.begin(); c < r.end(); ++c)
+                              std::copy(m_chunk_lists[c].begin(), m_chunk_lists[c].end(),
+                                        m_list.begin() + long(m_offsets[c * kChunk]));
+                      });
 }
 
 }  // namespace mstamp::sim

@@ -2,9 +2,8 @@
 #pragma once
 
 #include <cstdint>
-#include <vector>
-
 #include <glm/vec3.hpp>
+#include <vector>
 
 namespace mstamp::sim {
 
@@ -12,7 +11,7 @@ namespace mstamp::sim {
 /// cell size. Lists are ordered by cell (x fastest) and then by point index, so they are
 /// identical for any thread count. Points outside the box are binned into its border cells.
 class NeighbourGrid {
-public:
+  public:
     NeighbourGrid(const glm::vec3& min, const glm::vec3& max, float cell_size);
 
     /// Rebuilds the lists for `points` (counting sort by cell, then a parallel query in chunks).
@@ -25,7 +24,7 @@ public:
     size_t count(size_t i) const { return m_offsets[i + 1] - m_offsets[i]; }
     float cell_size() const { return m_cell; }
 
-private:
+  private:
     uint32_t cell_of(const glm::vec3& p) const;
     void sort_by_cell(const std::vector<glm::vec3>& points);
     static constexpr size_t kChunk = 512;  // points per query task
@@ -38,7 +37,8 @@ private:
     float m_inv_cell;
     int m_dims[3];
     std::vector<uint32_t> m_point_cell;
-    std::vector<uint32_t> m_cell_start;  // sorted[m_cell_start[c] .. m_cell_start[c+1]) lie in cell c
+    std::vector<uint32_t>
+        m_cell_start;  // sorted[m_cell_start[c] .. m_cell_start[c+1]) lie in cell c
     std::vector<uint32_t> m_sorted;
     std::vector<glm::vec3> m_sorted_points;  // points in m_sorted order
     std::vector<std::vector<uint32_t>> m_chunk_lists;

@@ -4,10 +4,9 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <set>
-
 #include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -19,7 +18,7 @@ using json = nlohmann::json;
 
 /// A JSON object being read: remembers its location and which keys were consumed.
 class Reader {
-public:
+  public:
     Reader(const json& j, std::string file, std::string pointer)
         : m_json(j), m_file(std::move(file)), m_pointer(std::move(pointer)) {
         if (!m_json.is_object()) fail_here("expected an object");
@@ -69,8 +68,8 @@ public:
         if (!j->is_number_integer()) fail(key, "expected an integer, got " + j->dump());
         const int64_t i = j->get<int64_t>();
         if (i < min || i > max)
-            fail(key, "must be in [" + std::to_string(min) + ", " + std::to_string(max) + "], got " +
-                          std::to_string(i));
+            fail(key, "must be in [" + std::to_string(min) + ", " + std::to_string(max) +
+                          "], got " + std::to_string(i));
         return int(i);
     }
     std::string string(const std::string& key, const std::string& fallback) {
@@ -129,7 +128,7 @@ public:
         return buf;
     }
 
-private:
+  private:
     const json& m_json;
     std::string m_file;
     std::string m_pointer;
@@ -144,14 +143,17 @@ json parse_json(const std::string& text, const std::string& where) {
     }
 }
 
-std::string stem_of(const std::string& where) { return std::filesystem::path(where).stem().string(); }
+std::string stem_of(const std::string& where) {
+    return std::filesystem::path(where).stem().string();
+}
 
 void read_type(Reader& root, const std::string& expected) {
     if (!root.has("type")) root.fail("type", "missing (\"cloth\" or \"fluid\")");
     const std::string type = root.string("type", "");
     if (type != "cloth" && type != "fluid")
         root.fail("type", "unknown scenario type '" + type + "' (expected \"cloth\" or \"fluid\")");
-    if (type != expected) root.fail("type", "is '" + type + "', this command simulates " + expected);
+    if (type != expected)
+        root.fail("type", "is '" + type + "', this command simulates " + expected);
 }
 
 Collider read_collider(Reader& r) {
@@ -180,7 +182,8 @@ Collider read_collider(Reader& r) {
         if (std::abs(axis.y) > 1e-4f) r.fail("axis", "must be horizontal (y = 0)");
         c = make_bump(base, height, width, axis);
     } else {
-        r.fail("type", "unknown collider type '" + type + "' (expected plane, sphere, box or bump)");
+        r.fail("type",
+               "unknown collider type '" + type + "' (expected plane, sphere, box or bump)");
     }
     c.friction = float(r.non_negative("friction", 0.0));
     r.finish();
@@ -214,7 +217,8 @@ void read_common(Reader& root, SolverSettings& s, const std::string& where) {
 /// A default instability threshold: ten times the fastest speed the scene can reach by
 /// falling through its height plus the speeds it is given.
 float default_max_speed(const SolverSettings& s, float height, float given_speed) {
-    return 10.0f * (given_speed + std::sqrt(2.0f * glm::length(s.gravity) * std::max(height, 0.0f)) + 1.0f);
+    return 10.0f *
+           (given_speed + std::sqrt(2.0f * glm::length(s.gravity) * std::max(height, 0.0f)) + 1.0f);
 }
 
 }  // namespace
@@ -223,10 +227,12 @@ std::string scenario_type(const std::string& path) {
     const json j = parse_json(core::read_file(path), path);
     if (!j.is_object()) throw Error(path + ":/", "expected an object");
     if (!j.contains("type")) throw Error(path + ":/type", "missing (\"cloth\" or \"fluid\")");
-    if (!j["type"].is_string()) throw Error(path + ":/type", "expected a string, got " + j["type"].dump());
+    if (!j["type"].is_string())
+        throw Error(path + ":/type", "expected a string, got " + j["type"].dump());
     const std::string type = j["type"].get<std::string>();
     if (type != "cloth" && type != "fluid")
-        throw Error(path + ":/type", "unknown scenario type '" + type + "' (expected \"cloth\" or \"fluid\")");
+        throw Error(path + ":/type",
+                    "unknown scenario type '" + type + "' (expected \"cloth\" or \"fluid\")");
     return type;
 }
 
@@ -262,7 +268,8 @@ ClothConfig parse_cloth_config(const std::string& text, const std::string& where
     for (Reader& h : root.array("handles")) {
         ClothHandle handle;
         if (const json* j_uv = h.find("uv")) {
-            if (!j_uv->is_array() || j_uv->size() != 2 || !(*j_uv)[0].is_number() || !(*j_uv)[1].is_number())
+            if (!j_uv->is_array() || j_uv->size() != 2 || !(*j_uv)[0].is_number() ||
+                !(*j_uv)[1].is_number())
                 h.fail("uv", "expected [u, v] in [0, 1], got " + j_uv->dump());
             handle.uv = {(*j_uv)[0].get<float>(), (*j_uv)[1].get<float>()};
             if (handle.uv.x < 0 || handle.uv.x > 1 || handle.uv.y < 0 || handle.uv.y > 1)
@@ -275,13 +282,15 @@ ClothConfig parse_cloth_config(const std::string& text, const std::string& where
         handle.frequency = float(h.non_negative("frequency", 0.0));
         handle.phase = float(h.number("phase", 0.0));
         h.finish();
-        handle_speed = std::max(handle_speed, handle.amplitude * 2.0f * float(M_PI) * handle.frequency);
+        handle_speed =
+            std::max(handle_speed, handle.amplitude * 2.0f * float(M_PI) * handle.frequency);
         c.handles.push_back(handle);
     }
     root.finish();
     if (c.solver.max_speed == 0.0f) {
         const float extent = glm::length(c.u) + glm::length(c.v) + std::abs(c.corner.y);
-        c.solver.max_speed = default_max_speed(c.solver, extent, handle_speed + glm::length(c.velocity));
+        c.solver.max_speed =
+            default_max_speed(c.solver, extent, handle_speed + glm::length(c.velocity));
     }
     return c;
 }
@@ -340,13 +349,18 @@ FluidConfig parse_fluid_config(const std::string& text, const std::string& where
         c.emitters.push_back(jet);
     }
     root.finish();
-    if (c.solver.max_speed == 0.0f) c.solver.max_speed = default_max_speed(c.solver, extent.y, given_speed);
+    if (c.solver.max_speed == 0.0f)
+        c.solver.max_speed = default_max_speed(c.solver, extent.y, given_speed);
     return c;
 }
 
-ClothConfig load_cloth_config(const std::string& path) { return parse_cloth_config(core::read_file(path), path); }
+ClothConfig load_cloth_config(const std::string& path) {
+    return parse_cloth_config(core::read_file(path), path);
+}
 
-FluidConfig load_fluid_config(const std::string& path) { return parse_fluid_config(core::read_file(path), path); }
+FluidConfig load_fluid_config(const std::string& path) {
+    return parse_fluid_config(core::read_file(path), path);
+}
 
 void apply_scale(ClothConfig& config, double scale) {
     MSTAMP_CHECK(scale > 0);

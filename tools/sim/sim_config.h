@@ -2,11 +2,10 @@
 #pragma once
 
 #include <cstdint>
-#include <string>
-#include <vector>
-
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
+#include <string>
+#include <vector>
 
 #include "tools/sim/colliders.h"
 
@@ -14,43 +13,46 @@ namespace mstamp::sim {
 
 /// Settings shared by both solvers.
 struct SolverSettings {
-    std::string where;                 ///< the config file, for messages
-    std::string name;                  ///< scenario name (the file's stem unless given)
-    int frames = 120;                  ///< frames to simulate (output frames 1..frames)
-    double fps = 24.0;                 ///< frames per second
-    uint64_t seed = 1;                 ///< seeds the small symmetry-breaking jitter
-    int substeps = 10;                 ///< solver steps per frame
-    int iterations = 2;                ///< constraint iterations per substep
+    std::string where;   ///< the config file, for messages
+    std::string name;    ///< scenario name (the file's stem unless given)
+    int frames = 120;    ///< frames to simulate (output frames 1..frames)
+    double fps = 24.0;   ///< frames per second
+    uint64_t seed = 1;   ///< seeds the small symmetry-breaking jitter
+    int substeps = 10;   ///< solver steps per frame
+    int iterations = 2;  ///< constraint iterations per substep
     glm::vec3 gravity{0.0f, -9.81f, 0.0f};
-    float damping = 0.0f;              ///< velocity damping rate, 1/s
-    float max_speed = 0.0f;            ///< speed above which the run is declared unstable
+    float damping = 0.0f;    ///< velocity damping rate, 1/s
+    float max_speed = 0.0f;  ///< speed above which the run is declared unstable
     std::vector<Collider> colliders;
 };
 
 /// A cloth vertex driven along a path starting where the vertex rests:
 /// rest + axis · amplitude · (sin(2π frequency t + phase) − sin(phase)). Amplitude 0 pins it.
 struct ClothHandle {
-    glm::vec2 uv{0.0f};        ///< position on the sheet in [0,1]²; the nearest vertex is held
-    glm::vec3 axis{0, 1, 0};   ///< unit direction of the motion
-    float amplitude = 0.0f;    ///< scene units
-    float frequency = 0.0f;    ///< Hz
-    float phase = 0.0f;        ///< radians
+    glm::vec2 uv{0.0f};       ///< position on the sheet in [0,1]²; the nearest vertex is held
+    glm::vec3 axis{0, 1, 0};  ///< unit direction of the motion
+    float amplitude = 0.0f;   ///< scene units
+    float frequency = 0.0f;   ///< Hz
+    float phase = 0.0f;       ///< radians
 };
 
 /// A rectangular sheet: vertex (i, j) starts at corner + u·i/(nx−1) + v·j/(ny−1).
 struct ClothConfig {
     SolverSettings solver;
-    glm::ivec2 grid{100, 100};         ///< vertices along u and v (≥ 2 each)
+    glm::ivec2 grid{100, 100};  ///< vertices along u and v (≥ 2 each)
     glm::vec3 corner{0.0f};
     glm::vec3 u{1, 0, 0};
     glm::vec3 v{0, 0, 1};
-    float density = 0.2f;              ///< kg per square scene unit
-    float stretch_compliance = 0.0f;   ///< XPBD compliance (m/N) of the triangle edges (0 = inextensible)
-    float shear_compliance = 1.0f;     ///< compliance of the quad diagonals that are not triangle edges
-    float bend_compliance = 1.0f;      ///< compliance of the skip-one bending links along rows and columns
-    float thickness = 0.01f;           ///< collision offset from obstacles
-    float jitter = 0.0f;               ///< initial random normal offset, in grid spacings
-    glm::vec3 velocity{0.0f};          ///< initial velocity of every free vertex
+    float density = 0.2f;  ///< kg per square scene unit
+    float stretch_compliance =
+        0.0f;  ///< XPBD compliance (m/N) of the triangle edges (0 = inextensible)
+    float shear_compliance =
+        1.0f;  ///< compliance of the quad diagonals that are not triangle edges
+    float bend_compliance =
+        1.0f;                  ///< compliance of the skip-one bending links along rows and columns
+    float thickness = 0.01f;   ///< collision offset from obstacles
+    float jitter = 0.0f;       ///< initial random normal offset, in grid spacings
+    glm::vec3 velocity{0.0f};  ///< initial velocity of every free vertex
     std::vector<ClothHandle> handles;
 };
 
@@ -65,7 +67,7 @@ struct FluidBlock {
 /// while start ≤ t < end (seconds).
 struct JetEmitter {
     glm::vec3 position{0.0f};
-    glm::vec3 direction{1, 0, 0};   ///< unit
+    glm::vec3 direction{1, 0, 0};  ///< unit
     float speed = 1.0f;
     float radius = 0.1f;
     double start = 0.0;
@@ -75,12 +77,13 @@ struct JetEmitter {
 /// A position-based fluid in a closed box.
 struct FluidConfig {
     SolverSettings solver;
-    float spacing = 0.05f;             ///< rest particle spacing; the kernel radius is 2 spacings
-    glm::vec3 domain_min{0.0f};        ///< the container: no particle ever leaves it
+    float spacing = 0.05f;       ///< rest particle spacing; the kernel radius is 2 spacings
+    glm::vec3 domain_min{0.0f};  ///< the container: no particle ever leaves it
     glm::vec3 domain_max{1.0f};
-    float viscosity = 0.01f;           ///< XSPH viscosity coefficient
-    float relaxation = 1.0f;           ///< constraint regularisation ε, relative to a rest particle's Σ|∇C|²
-    float artificial_pressure = 0.0f;  ///< s_corr strength k (Macklin & Müller 2013, eq. 13), in units of a rest compression
+    float viscosity = 0.01f;  ///< XSPH viscosity coefficient
+    float relaxation = 1.0f;  ///< constraint regularisation ε, relative to a rest particle's Σ|∇C|²
+    float artificial_pressure = 0.0f;  ///< s_corr strength k (Macklin & Müller 2013, eq. 13), in
+                                       ///< units of a rest compression
     float vorticity = 0.0f;            ///< vorticity confinement strength ε (eq. 16), 1/s units
     float jitter = 0.02f;              ///< random offset of seeded particles, in spacings
     std::vector<FluidBlock> blocks;

@@ -38,7 +38,8 @@ RunSummary run(const Config& config, const RunOptions& options, const std::strin
         summary.max_points = std::max(summary.max_points, frame.size());
         if (options.on_frame) options.on_frame(f);
     }
-    summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    summary.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return summary;
 }
 

@@ -11,17 +11,17 @@ namespace mstamp::sim {
 
 /// Where and how a run writes its frames.
 struct RunOptions {
-    std::string out_dir;                        ///< created when missing
-    std::function<void(int frame)> on_frame;    ///< called after each frame is written
+    std::string out_dir;                      ///< created when missing
+    std::function<void(int frame)> on_frame;  ///< called after each frame is written
 };
 
 /// What a finished run produced.
 struct RunSummary {
-    std::string pattern;     ///< e.g. "out/cloth.####.ply"
+    std::string pattern;  ///< e.g. "out/cloth.####.ply"
     int frames = 0;
-    size_t points = 0;       ///< points in the last frame
-    size_t max_points = 0;   ///< most points in any frame
-    double seconds = 0.0;    ///< wall time of solving and writing
+    size_t points = 0;      ///< points in the last frame
+    size_t max_points = 0;  ///< most points in any frame
+    double seconds = 0.0;   ///< wall time of solving and writing
 };
 
 /// Simulates config.solver.frames frames and writes DIR/cloth.0001.ply … (positions,
