@@ -32,9 +32,8 @@ uint32_t NeighbourGrid::cell_of(const glm::vec3& p) const {
     return uint32_t(c[0] + m_dims[0] * (c[1] + m_dims[1] * c[2]));
 }
 
-template <typename Visit>
-void NeighbourGrid::visit_neighbours(const glm::vec3& p, uint32_t home, size_t self,
-                                     Visit&& visit) const {
+void NeighbourGrid::append_neighbours(const glm::vec3& p, uint32_t home, uint32_t self,
+                                      std::vector<uint32_t>& list) const {
     const float r2 = m_cell * m_cell;
     const int cx = int(home % uint32_t(m_dims[0]));
     const int cy = int((home / uint32_t(m_dims[0])) % uint32_t(m_dims[1]));
@@ -42,16 +41,21 @@ void NeighbourGrid::visit_neighbours(const glm::vec3& p, uint32_t home, size_t s
     for (int z = std::max(0, cz - 1); z <= std::min(m_dims[2] - 1, cz + 1); ++z)
         for (int y = std::max(0, cy - 1); y <= std::min(m_dims[1] - 1, cy + 1); ++y) {
             const uint32_t row = uint32_t(m_dims[0] * (y + m_dims[1] * z));
-            const uint32_t first = row + uint32_t(std::max(0, cx - 1));
-            const uint32_t last = row + uint32_t(std::min(m_dims[0] - 1, cx + 1));
-            // Cells first..last are contiguous in the sorted order, and so are their
-            // positions: the scan reads memory in sequence.
-            for (uint32_t s = m_cell_start[first]; s < m_cell_start[last + 1]; ++s) {
+            const uint32_t first = m_cell_start[row + uint32_t(std::max(0, cx - 1))];
+            const uint32_t end = m_cell_start[row + uint32_t(std::min(m_dims[0] - 1, cx + 1)) + 1];
+            // Cells of one row are contiguous in the sorted order, and so are their positions.
+            // Every candidate is written and kept only when it is a neighbour: a branch here
+            // would be mispredicted for most of them.
+            size_t count = list.size();
+            list.resize(count + (end - first));
+            uint32_t* out = list.data();
+            for (uint32_t s = first; s < end; ++s) {
                 const uint32_t j = m_sorted[s];
-                if (j == self) continue;
                 const glm::vec3 d = p - m_sorted_points[s];
-                if (glm::dot(d, d) < r2) visit(j);
+                out[count] = j;
+                count += size_t((glm::dot(d, d) < r2) & (j != self));
             }
+            list.resize(count);
         }
 }
 
@@ -93,8 +97,7 @@ void NeighbourGrid::build(const std::vector<glm::vec3>& points) {
                               list.clear();
                               for (size_t i = c * kChunk; i < std::min(n, (c + 1) * kChunk); ++i) {
                                   const size_t before = list.size();
-                                  visit_neighbours(points[i], m_point_cell[i], i,
-                                                   [&](uint32_t j) { list.push_back(j); });
+                                  append_neighbours(points[i], m_point_cell[i], uint32_t(i), list);
                                   m_offsets[i + 1] = list.size() - before;
                               }
                           }

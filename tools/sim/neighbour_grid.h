@@ -29,8 +29,9 @@ class NeighbourGrid {
     void sort_by_cell(const std::vector<glm::vec3>& points);
     static constexpr size_t kChunk = 512;  // points per query task
 
-    template <typename Visit>
-    void visit_neighbours(const glm::vec3& p, uint32_t home, size_t self, Visit&& visit) const;
+    /// Appends the neighbours of a point at `p` in cell `home` (excluding `self`) to `list`.
+    void append_neighbours(const glm::vec3& p, uint32_t home, uint32_t self,
+                           std::vector<uint32_t>& list) const;
 
     glm::vec3 m_min;
     float m_cell;
