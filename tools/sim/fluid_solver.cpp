@@ -207,9 +207,12 @@ void FluidSolver::substep(double dt) {
                     dir = separation_direction(m_ids[i], m_ids[*j]) * m_tiny;
                     r = m_tiny;
                 }
-                const float q = m_h2 - r * r;
-                const float ratio = m_poly6 * q * q * q / m_scorr_w;
-                const float scorr = -m_artificial_scale * (ratio * ratio) * (ratio * ratio);
+                float scorr = 0.0f;
+                if (m_artificial_scale > 0.0f) {
+                    const float q = m_h2 - r * r;
+                    const float ratio = m_poly6 * q * q * q / m_scorr_w;
+                    scorr = -m_artificial_scale * (ratio * ratio) * (ratio * ratio);
+                }
                 dp += (m_lambda[i] + m_lambda[*j] + scorr) *
                       (m_spiky_grad * (m_h - r) * (m_h - r) / r) * dir;
             }
