@@ -36,6 +36,16 @@ add_executable(stamps_tests
 target_compile_definitions(stamps_tests PRIVATE MSTAMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(stamps_tests PRIVATE mstamp_stamps mstamp_warnings TBB::tbb GTest::gtest_main)
 gtest_discover_tests(stamps_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
+# Unit tests of the demo simulators (tools/sim); links mstamp_sim alone.
+add_executable(sim_tests
+    sim/cloth_solver_test.cpp
+    sim/fluid_solver_test.cpp
+    sim/neighbour_grid_test.cpp
+    sim/sim_config_test.cpp
+)
+target_compile_definitions(sim_tests PRIVATE MSTAMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(sim_tests PRIVATE mstamp_sim mstamp_warnings TBB::tbb GTest::gtest_main)
+gtest_discover_tests(sim_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
 
 # End-to-end tests of the command line: run the mstamp binary, check exit codes and output.
 add_executable(cli_tests
@@ -44,6 +54,7 @@ add_executable(cli_tests
     cli/input_cli_test.cpp
     cli/cluster_cli_test.cpp
     cli/diff_cli_test.cpp
+    cli/simulate_test.cpp
 )
 target_compile_definitions(cli_tests PRIVATE
     MSTAMP_BINARY="$<TARGET_FILE:mstamp>"

@@ -1,3 +1,5 @@
+add_subdirectory(sim)
+
 add_executable(mstamp
     main.cpp
     args.cpp
@@ -7,5 +9,6 @@ add_executable(mstamp
     cmd_info.cpp
     cmd_make_brushes.cpp
     cmd_pose.cpp
+    cmd_simulate.cpp
 )
-target_link_libraries(mstamp PRIVATE mstamp_scenes mstamp_render mstamp_stamps mstamp_core mstamp_warnings TBB::tbb)
+target_link_libraries(mstamp PRIVATE mstamp_scenes mstamp_render mstamp_stamps mstamp_sim mstamp_core mstamp_warnings TBB::tbb)

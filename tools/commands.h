@@ -26,4 +26,7 @@ extern const char* const kMakeBrushesHelp;
 int run_diff(Args& args);
 extern const char* const kDiffHelp;
 
+int run_simulate(Args& args);
+extern const char* const kSimulateHelp;
+
 }  // namespace mstamp::tools
