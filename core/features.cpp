@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-
 #include <glm/geometric.hpp>
 
 #include "core/error.h"
@@ -31,9 +30,9 @@ std::string known_list(const Frame& frame) {
 }  // namespace
 
 const std::vector<std::string>& standard_feature_names() {
-    static const std::vector<std::string> kNames = {"P.x", "P.y", "P.z", "V.x",   "V.y",  "V.z",
-                                                    "speed", "N.x", "N.y", "N.z", "frame", "time",
-                                                    "age", "curvature"};
+    static const std::vector<std::string> kNames = {"P.x",   "P.y",   "P.z", "V.x",      "V.y",
+                                                    "V.z",   "speed", "N.x", "N.y",      "N.z",
+                                                    "frame", "time",  "age", "curvature", "id"};
     return kNames;
 }
 
@@ -104,6 +103,10 @@ void FeatureExtractor::add_column(FeatureTable& table, const Frame& frame, const
         if (!frame.is_mesh())
             throw Error(where, "feature 'curvature' needs a mesh and the frame has no faces");
         values = mean_curvature(frame.positions, frame.triangles, normals(frame));
+    } else if (name == "id") {
+        if (!frame.has_ids()) throw Error(where, "feature 'id' needs ids and the frame has none");
+        values.resize(n);
+        for (size_t i = 0; i < n; ++i) values[i] = float(frame.ids[i]);
     } else {
         throw Error(where, "unknown feature '" + name + "' (known: " + known_list(frame) + ")");
     }
@@ -126,14 +129,16 @@ FeatureTable FeatureExtractor::extract(const Frame& frame, const std::string& wh
     table.point_count = frame.size();
     if (!m_names.empty()) {
         for (const std::string& name : m_names) {
-            const bool is_duplicate = std::any_of(table.columns.begin(), table.columns.end(),
-                                                  [&](const Attribute& c) { return c.name == name; });
+            const bool is_duplicate =
+                std::any_of(table.columns.begin(), table.columns.end(),
+                            [&](const Attribute& c) { return c.name == name; });
             if (!is_duplicate) add_column(table, frame, name, where);
         }
     } else {
         for (const std::string& name : standard_feature_names()) {
             if (frame.attribute(name)) continue;  // listed with the attributes below
             if (name == "curvature" && !frame.is_mesh()) continue;
+            if (name == "id" && !frame.has_ids()) continue;
             if ((name[0] == 'V' || name == "speed") && !frame.has_velocities()) continue;
             add_column(table, frame, name, where);
         }

@@ -11,8 +11,8 @@
 namespace mstamp::core {
 
 /// Feature columns of one frame, one value per point. Standard names: `P.x P.y P.z`,
-/// `V.x V.y V.z`, `speed`, `N.x N.y N.z`, `frame`, `time`, `age`, `curvature` (meshes), and
-/// every attribute of the frame under its own name.
+/// `V.x V.y V.z`, `speed`, `N.x N.y N.z`, `frame`, `time`, `age`, `curvature` (meshes), `id`
+/// (particles with ids), and every attribute of the frame under its own name.
 struct FeatureTable {
     int frame = 0;
     double time_seconds = 0.0;
@@ -45,9 +45,10 @@ bool is_standard_feature(std::string_view name);
 ///   writes seconds), else frames since the point's id was first fed (vertex index when there
 ///   are no ids), 0 at its first frame.
 /// - `curvature`: signed mean curvature (1/units) by the cotangent Laplacian; meshes only.
+/// - `id`: the point's id as a float (exact below 2^24); frames with ids only.
 /// - every attribute under its own name.
 class FeatureExtractor {
-public:
+  public:
     /// `fps` converts frames to seconds. `names` restricts the columns computed (in that
     /// order); empty means every standard feature the frame supports plus every attribute.
     explicit FeatureExtractor(double fps = 24.0, std::vector<std::string> names = {});
@@ -61,7 +62,7 @@ public:
     /// The requested names (empty: all).
     const std::vector<std::string>& names() const { return m_names; }
 
-private:
+  private:
     void add_column(FeatureTable& table, const Frame& frame, const std::string& name,
                     const std::string& where);
     const std::vector<glm::vec3>& normals(const Frame& frame);
@@ -72,7 +73,8 @@ private:
     bool m_has_fed = false;
     int m_last_frame = 0;
     int m_first_frame = 0;
-    std::unordered_map<int64_t, int> m_id_birth;  // id -> first frame it was fed in
+    // id -> first frame it was fed in; holds every id seen so far (12 bytes and a node each).
+    std::unordered_map<int64_t, int> m_id_birth;
     // Normals computed for the frame being extracted (meshes without normals).
     std::vector<glm::vec3> m_normals;
     bool m_normals_ready = false;

@@ -13,7 +13,8 @@ std::vector<glm::vec3> vertex_normals(const std::vector<glm::vec3>& positions,
     for (const glm::uvec3& t : triangles) {
         MSTAMP_CHECK(t.x < positions.size() && t.y < positions.size() && t.z < positions.size());
         // The cross product's length is twice the area: summing it weights by area.
-        const glm::vec3 n = glm::cross(positions[t.y] - positions[t.x], positions[t.z] - positions[t.x]);
+        const glm::vec3 n =
+            glm::cross(positions[t.y] - positions[t.x], positions[t.z] - positions[t.x]);
         normals[t.x] += n;
         normals[t.y] += n;
         normals[t.z] += n;
@@ -58,7 +59,8 @@ std::vector<float> mean_curvature(const std::vector<glm::vec3>& positions,
         const bool any_obtuse = is_obtuse[0] || is_obtuse[1] || is_obtuse[2];
         for (int k = 0; k < 3; ++k) {
             if (!any_obtuse) {
-                // Voronoi area of corner k: the two edges at k weighted by their opposite cotangents.
+                // Voronoi area of corner k: the two edges at k weighted by their opposite
+                // cotangents.
                 const int i = (k + 1) % 3, j = (k + 2) % 3;
                 const double e_ki = glm::dot(p[i] - p[k], p[i] - p[k]);
                 const double e_kj = glm::dot(p[j] - p[k], p[j] - p[k]);

@@ -1,9 +1,8 @@
 // Differential geometry of triangle meshes: area-weighted vertex normals, cotangent mean curvature.
 #pragma once
 
-#include <vector>
-
 #include <glm/vec3.hpp>
+#include <vector>
 
 namespace mstamp::core {
 

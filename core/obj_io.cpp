@@ -4,9 +4,8 @@
 #include <array>
 #include <charconv>
 #include <cmath>
-#include <string_view>
-
 #include <glm/geometric.hpp>
+#include <string_view>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -33,18 +32,18 @@ void split_words(std::string_view line, std::vector<std::string_view>& words) {
 /// Statements that carry nothing a frame holds (grouping, materials, curves, display hints).
 bool is_ignored_statement(std::string_view s) {
     static constexpr std::array<std::string_view, 35> kIgnored = {
-        "o",    "g",      "s",     "mg",       "usemtl",   "mtllib",     "usemap",
-        "maplib", "l",    "p",     "vp",       "cstype",   "deg",        "bmat",
-        "step", "curv",   "curv2", "surf",     "parm",     "trim",       "hole",
-        "scrv", "sp",     "end",   "con",      "lod",      "bevel",      "c_interp",
-        "d_interp", "shadow_obj", "trace_obj", "ctech", "stech", "call", "csh"};
+        "o",        "g",          "s",         "mg",    "usemtl", "mtllib", "usemap",
+        "maplib",   "l",          "p",         "vp",    "cstype", "deg",    "bmat",
+        "step",     "curv",       "curv2",     "surf",  "parm",   "trim",   "hole",
+        "scrv",     "sp",         "end",       "con",   "lod",    "bevel",  "c_interp",
+        "d_interp", "shadow_obj", "trace_obj", "ctech", "stech",  "call",   "csh"};
     for (std::string_view k : kIgnored)
         if (s == k) return true;
     return false;
 }
 
 class ObjParser {
-public:
+  public:
     explicit ObjParser(const std::string& where) : m_where(where) {}
 
     Frame parse(const std::string& text) {
@@ -62,7 +61,8 @@ public:
                 std::string_view piece(text.data() + pos, end - pos);
                 pos = end + 1;
                 ++line_no;
-                while (!piece.empty() && (piece.back() == '\r' || is_space(piece.back()))) piece.remove_suffix(1);
+                while (!piece.empty() && (piece.back() == '\r' || is_space(piece.back())))
+                    piece.remove_suffix(1);
                 continues = !piece.empty() && piece.back() == '\\';
                 if (continues) piece.remove_suffix(1);
                 joined.append(piece);
@@ -78,7 +78,7 @@ public:
         return finish();
     }
 
-private:
+  private:
     [[noreturn]] void fail(const std::string& message) const {
         throw Error(m_where + ":" + std::to_string(m_line), message);
     }
@@ -89,7 +89,8 @@ private:
         const char* last = word.data() + word.size();
         if (!word.empty() && word.front() == '+') ++first;  // from_chars rejects a leading '+'
         const auto [ptr, ec] = std::from_chars(first, last, v);
-        if (ec != std::errc() || ptr != last) fail("expected a number, got '" + std::string(word) + "'");
+        if (ec != std::errc() || ptr != last)
+            fail("expected a number, got '" + std::string(word) + "'");
         if (!std::isfinite(v)) fail("expected a finite number, got '" + std::string(word) + "'");
         return v;
     }
@@ -103,7 +104,8 @@ private:
         const size_t args = m_words.size() - 1;
         if (key == "v") {
             if (args != 3 && args != 4 && args != 6 && args != 7)
-                fail("'v' takes 3 or 4 coordinates (or 3 plus an r g b colour), got " + std::to_string(args));
+                fail("'v' takes 3 or 4 coordinates (or 3 plus an r g b colour), got " +
+                     std::to_string(args));
             m_positions.push_back(vec3_at(1));
             if (args == 4) number(m_words[4]);  // the rational weight is validated, then unused
             if (args >= 6) {
@@ -117,7 +119,8 @@ private:
             if (args != 3) fail("'vn' takes 3 components, got " + std::to_string(args));
             m_file_normals.push_back(vec3_at(1));
         } else if (key == "vt") {
-            if (args < 1 || args > 3) fail("'vt' takes 1 to 3 coordinates, got " + std::to_string(args));
+            if (args < 1 || args > 3)
+                fail("'vt' takes 1 to 3 coordinates, got " + std::to_string(args));
             for (size_t i = 1; i <= args; ++i) number(m_words[i]);
             ++m_texcoord_count;
         } else if (key == "f") {
@@ -151,7 +154,8 @@ private:
             std::string_view vt, vn;
             if (s1 != std::string_view::npos) {
                 const size_t s2 = w.find('/', s1 + 1);
-                vt = w.substr(s1 + 1, s2 == std::string_view::npos ? std::string_view::npos : s2 - s1 - 1);
+                vt = w.substr(s1 + 1,
+                              s2 == std::string_view::npos ? std::string_view::npos : s2 - s1 - 1);
                 if (s2 == std::string_view::npos && vt.empty())
                     fail("malformed face corner '" + std::string(w) + "'");
                 if (s2 != std::string_view::npos) {
@@ -224,7 +228,9 @@ private:
 
 }  // namespace
 
-Frame parse_obj(const std::string& text, const std::string& where) { return ObjParser(where).parse(text); }
+Frame parse_obj(const std::string& text, const std::string& where) {
+    return ObjParser(where).parse(text);
+}
 
 Frame read_obj(const std::string& path) { return parse_obj(read_file(path), path); }
 

@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
@@ -27,9 +26,12 @@ constexpr OpName kOps[] = {{"lt", CompareOp::Lt}, {"le", CompareOp::Le}, {"gt", 
 std::string pointer_token(const std::string& key) {
     std::string out;
     for (char c : key) {
-        if (c == '~') out += "~0";
-        else if (c == '/') out += "~1";
-        else out += c;
+        if (c == '~')
+            out += "~0";
+        else if (c == '/')
+            out += "~1";
+        else
+            out += c;
     }
     return out;
 }
@@ -37,7 +39,7 @@ std::string pointer_token(const std::string& key) {
 std::string type_name(const json& j) { return j.type_name(); }
 
 class JsonRuleParser {
-public:
+  public:
     explicit JsonRuleParser(std::string file) : m_file(std::move(file)) {}
 
     Rule parse(const json& j, const std::string& pointer) const {
@@ -46,23 +48,26 @@ public:
             if (!j.contains(combinator)) continue;
             for (const auto& [key, value] : j.items())
                 if (key != combinator)
-                    fail(pointer + "/" + pointer_token(key), "unexpected key '" + key + "' beside '" +
-                                                                 combinator + "'");
+                    fail(pointer + "/" + pointer_token(key),
+                         "unexpected key '" + key + "' beside '" + combinator + "'");
             return parse_combination(combinator, j.at(combinator), pointer + "/" + combinator);
         }
         if (!j.contains("feature"))
-            fail(pointer, "a rule needs 'feature' (with lt, le, gt, ge, eq, ne or in), 'all', 'any' or 'not'");
+            fail(pointer,
+                 "a rule needs 'feature' (with lt, le, gt, ge, eq, ne or in), 'all', 'any' or "
+                 "'not'");
         return parse_comparison(j, pointer);
     }
 
-private:
+  private:
     [[noreturn]] void fail(const std::string& pointer, const std::string& message) const {
         throw Error(m_file + ":" + (pointer.empty() ? "/" : pointer), message);
     }
 
     std::string where(const std::string& pointer) const { return m_file + ":" + pointer; }
 
-    Rule parse_combination(const std::string& kind, const json& value, const std::string& pointer) const {
+    Rule parse_combination(const std::string& kind, const json& value,
+                           const std::string& pointer) const {
         Rule r;
         r.where = where(pointer);
         if (kind == "not") {
@@ -71,8 +76,10 @@ private:
             return r;
         }
         r.kind = kind == "all" ? Rule::Kind::All : Rule::Kind::Any;
-        if (!value.is_array()) fail(pointer, "'" + kind + "' takes an array of rules, got " + type_name(value));
-        for (size_t i = 0; i < value.size(); ++i) r.children.push_back(parse(value[i], pointer + "/" + std::to_string(i)));
+        if (!value.is_array())
+            fail(pointer, "'" + kind + "' takes an array of rules, got " + type_name(value));
+        for (size_t i = 0; i < value.size(); ++i)
+            r.children.push_back(parse(value[i], pointer + "/" + std::to_string(i)));
         return r;
     }
 
@@ -85,7 +92,8 @@ private:
 
     Rule parse_comparison(const json& j, const std::string& pointer) const {
         const json& f = j.at("feature");
-        if (!f.is_string()) fail(pointer + "/feature", "expected a feature name, got " + type_name(f));
+        if (!f.is_string())
+            fail(pointer + "/feature", "expected a feature name, got " + type_name(f));
         const std::string feature = f.get<std::string>();
         if (feature.empty()) fail(pointer + "/feature", "the feature name is empty");
 
@@ -93,7 +101,8 @@ private:
         for (const auto& [key, value] : j.items()) {
             if (key == "feature") continue;
             const std::string p = pointer + "/" + pointer_token(key);
-            const auto op = std::find_if(std::begin(kOps), std::end(kOps), [&](const OpName& o) { return key == o.key; });
+            const auto op = std::find_if(std::begin(kOps), std::end(kOps),
+                                         [&](const OpName& o) { return key == o.key; });
             if (op == std::end(kOps))
                 fail(p, "unknown key '" + key + "' (expected lt, le, gt, ge, eq, ne or in)");
             Rule leaf;
@@ -112,7 +121,9 @@ private:
             }
             leaves.push_back(std::move(leaf));
         }
-        if (leaves.empty()) fail(pointer, "rule on '" + feature + "' has no comparison (lt, le, gt, ge, eq, ne or in)");
+        if (leaves.empty())
+            fail(pointer,
+                 "rule on '" + feature + "' has no comparison (lt, le, gt, ge, eq, ne or in)");
         if (leaves.size() == 1) return std::move(leaves.front());
         Rule all;
         all.kind = Rule::Kind::All;
@@ -175,7 +186,9 @@ Rule parse_compact_comparison(std::string_view text, const std::string& where) {
     } else {
         const size_t op_pos = s.find_first_of("<>=!");
         if (op_pos == std::string_view::npos)
-            throw Error(loc, "expected FEATURE OP NUMBER with OP one of < <= > >= == != (or FEATURE in A..B)");
+            throw Error(
+                loc,
+                "expected FEATURE OP NUMBER with OP one of < <= > >= == != (or FEATURE in A..B)");
         leaf.feature = std::string(trim(s.substr(0, op_pos)));
         std::string_view rest = s.substr(op_pos);
         struct Sym {
@@ -183,8 +196,9 @@ Rule parse_compact_comparison(std::string_view text, const std::string& where) {
             CompareOp op;
         };
         // Two-character operators first so "<=" is not read as "<".
-        constexpr Sym kSyms[] = {{"<=", CompareOp::Le}, {">=", CompareOp::Ge}, {"==", CompareOp::Eq},
-                                 {"!=", CompareOp::Ne}, {"<", CompareOp::Lt},  {">", CompareOp::Gt},
+        constexpr Sym kSyms[] = {{"<=", CompareOp::Le}, {">=", CompareOp::Ge},
+                                 {"==", CompareOp::Eq}, {"!=", CompareOp::Ne},
+                                 {"<", CompareOp::Lt},  {">", CompareOp::Gt},
                                  {"=", CompareOp::Eq}};
         const Sym* sym = nullptr;
         for (const Sym& k : kSyms)
@@ -244,13 +258,27 @@ void evaluate_compare(const Rule& r, const FeatureTable& table, uint8_t* out, Co
     // Compare in float: a column value written as 0.4 equals the rule's 0.4.
     const float a = float(r.value), b = float(r.high);
     switch (r.op) {
-        case CompareOp::Lt: apply(v, out, n, mode, [a](float x) { return x < a; }); break;
-        case CompareOp::Le: apply(v, out, n, mode, [a](float x) { return x <= a; }); break;
-        case CompareOp::Gt: apply(v, out, n, mode, [a](float x) { return x > a; }); break;
-        case CompareOp::Ge: apply(v, out, n, mode, [a](float x) { return x >= a; }); break;
-        case CompareOp::Eq: apply(v, out, n, mode, [a](float x) { return x == a; }); break;
-        case CompareOp::Ne: apply(v, out, n, mode, [a](float x) { return !(x == a); }); break;
-        case CompareOp::In: apply(v, out, n, mode, [a, b](float x) { return (x >= a) & (x <= b); }); break;
+        case CompareOp::Lt:
+            apply(v, out, n, mode, [a](float x) { return x < a; });
+            break;
+        case CompareOp::Le:
+            apply(v, out, n, mode, [a](float x) { return x <= a; });
+            break;
+        case CompareOp::Gt:
+            apply(v, out, n, mode, [a](float x) { return x > a; });
+            break;
+        case CompareOp::Ge:
+            apply(v, out, n, mode, [a](float x) { return x >= a; });
+            break;
+        case CompareOp::Eq:
+            apply(v, out, n, mode, [a](float x) { return x == a; });
+            break;
+        case CompareOp::Ne:
+            apply(v, out, n, mode, [a](float x) { return !(x == a); });
+            break;
+        case CompareOp::In:
+            apply(v, out, n, mode, [a, b](float x) { return (x >= a) & (x <= b); });
+            break;
     }
 }
 
@@ -284,13 +312,15 @@ void evaluate_into(const Rule& r, const FeatureTable& table, uint8_t* out, Combi
             evaluate_into(r.children.front(), table, out, Combine::Set);
             for (size_t i = 0; i < n; ++i) out[i] ^= uint8_t(1);
             break;
-        case Rule::Kind::Compare: break;
+        case Rule::Kind::Compare:
+            break;
     }
 }
 
 }  // namespace
 
-Rule parse_rule_json(const std::string& json_text, const std::string& file, const std::string& base_pointer) {
+Rule parse_rule_json(const std::string& json_text, const std::string& file,
+                     const std::string& base_pointer) {
     json j;
     try {
         j = json::parse(json_text, nullptr, /*allow_exceptions=*/true, /*ignore_comments=*/true);
@@ -312,8 +342,10 @@ Rule parse_rule(const std::string& text, const std::string& where) {
         Rule any;
         any.kind = Rule::Kind::Any;
         any.where = where;
-        for (std::string_view alt : split(term, '|')) any.children.push_back(parse_compact_comparison(alt, where));
-        all.children.push_back(any.children.size() == 1 ? std::move(any.children.front()) : std::move(any));
+        for (std::string_view alt : split(term, '|'))
+            any.children.push_back(parse_compact_comparison(alt, where));
+        all.children.push_back(any.children.size() == 1 ? std::move(any.children.front())
+                                                        : std::move(any));
     }
     return all.children.size() == 1 ? std::move(all.children.front()) : all;
 }

@@ -13,8 +13,9 @@ namespace mstamp::core {
 enum class CompareOp { Lt, Le, Gt, Ge, Eq, Ne, In };
 
 /// One node of a selection rule: a comparison leaf or a combination of child rules.
-/// `where` locates the node in its source ("scene.json:/layers/0/select/all/1" or
-/// "--select 'P.y>0.4'") so later checks can report at the right place.
+/// `where` locates the node in its source so later checks report at the right place: for a
+/// comparison parsed from JSON, its feature key ("scene.json:/layers/0/select/all/1/feature");
+/// for the compact form, the term ("--select 'P.y>0.4'"); for combinations, the node itself.
 struct Rule {
     enum class Kind { Compare, All, Any, Not };
     Kind kind = Kind::All;
@@ -45,7 +46,7 @@ Rule parse_rule_json(const std::string& json_text, const std::string& file,
 /// Errors are located at `where` (e.g. "--select").
 Rule parse_rule(const std::string& text, const std::string& where = "--select");
 
-/// The features a rule reads, each once, in order of first use.
+/// The features a rule reads, each once, in order of first use: what to ask a FeatureExtractor.
 std::vector<std::string> rule_features(const Rule& rule);
 
 /// Throws mstamp::Error at the leaf's location, "…/feature: unknown feature 'P.w'", for the

@@ -1,16 +1,16 @@
 // PointDataGrid decoding; the only place in core/ that includes the OpenVDB points headers.
 #include "core/vdb_points.h"
 
-#include <algorithm>
-#include <filesystem>
-#include <fstream>
-#include <mutex>
-
 #include <openvdb/io/Stream.h>
 #include <openvdb/openvdb.h>
 #include <openvdb/points/AttributeArrayString.h>
 #include <openvdb/points/AttributeGroup.h>
 #include <openvdb/points/PointDataGrid.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
 
 #include "core/error.h"
 
@@ -38,14 +38,16 @@ openvdb::GridPtrVecPtr open_grids(const std::string& path, bool metadata_only) {
             file.close();
             return grids;
         }
-        // Read through our own stream: OpenVDB can stop early on a truncated file without
-        // throwing, and only the stream's state tells.
+        // Read through our own stream, which throws on a short read: OpenVDB alone may stop
+        // early on a truncated file without a word, or trip an internal assertion on the
+        // zeros a failed read leaves behind.
         std::ifstream in(path, std::ios::binary);
         if (!in) throw Error(path, "cannot open the file");
+        in.exceptions(std::ios::failbit | std::ios::badbit);
         openvdb::io::Stream stream(in, /*delayLoad=*/false);
-        openvdb::GridPtrVecPtr grids = stream.getGrids();
-        if (in.fail()) throw Error(path, "the file ends inside its grid data (truncated?)");
-        return grids;
+        return stream.getGrids();
+    } catch (const std::ios_base::failure&) {
+        throw Error(path, "the file ends inside its grid data (truncated?)");
     } catch (const openvdb::Exception& e) {
         throw Error(path, std::string("cannot read VDB file: ") + e.what());
     } catch (const std::bad_alloc&) {
@@ -85,7 +87,8 @@ bool is_integer_type(const vp::AttributeArray& a) {
 }
 
 bool is_scalar_type(const vp::AttributeArray& a) {
-    return a.hasValueType<float>() || a.hasValueType<double>() || a.hasValueType<bool>() || is_integer_type(a);
+    return a.hasValueType<float>() || a.hasValueType<double>() || a.hasValueType<bool>() ||
+           is_integer_type(a);
 }
 
 template <typename T>
@@ -98,9 +101,9 @@ bool read_ids(const vp::AttributeArray& array, std::vector<int64_t>& out, size_t
 
 void read_any_ids(const vp::AttributeArray& array, std::vector<int64_t>& out, size_t base) {
     (void)(read_ids<int64_t>(array, out, base) || read_ids<int32_t>(array, out, base) ||
-        read_ids<int16_t>(array, out, base) || read_ids<int8_t>(array, out, base) ||
-        read_ids<uint64_t>(array, out, base) || read_ids<uint32_t>(array, out, base) ||
-        read_ids<uint16_t>(array, out, base) || read_ids<uint8_t>(array, out, base));
+           read_ids<int16_t>(array, out, base) || read_ids<int8_t>(array, out, base) ||
+           read_ids<uint64_t>(array, out, base) || read_ids<uint32_t>(array, out, base) ||
+           read_ids<uint16_t>(array, out, base) || read_ids<uint8_t>(array, out, base));
 }
 
 bool is_vector_type(const vp::AttributeArray& a) {
@@ -120,7 +123,8 @@ bool read_vector(const vp::AttributeArray& array, std::vector<glm::vec3>& out, s
 }
 
 void read_any_vector(const vp::AttributeArray& array, std::vector<glm::vec3>& out, size_t base) {
-    if (!read_vector<openvdb::Vec3f>(array, out, base) && !read_vector<openvdb::Vec3d>(array, out, base))
+    if (!read_vector<openvdb::Vec3f>(array, out, base) &&
+        !read_vector<openvdb::Vec3d>(array, out, base))
         read_vector<openvdb::Vec3i>(array, out, base);
 }
 
@@ -128,8 +132,8 @@ struct Channel {
     std::string name;
     size_t index = 0;  // position in the attribute set
     Target target = Target::Skip;
-    std::vector<float> scalars;     // Scalar
-    std::vector<glm::vec3> vectors; // Position, Velocity, Normal, Vector
+    std::vector<float> scalars;      // Scalar
+    std::vector<glm::vec3> vectors;  // Position, Velocity, Normal, Vector
 };
 
 Frame decode_points(const vp::PointDataGrid& grid, const std::string& where) {
@@ -167,24 +171,31 @@ Frame decode_points(const vp::PointDataGrid& grid, const std::string& where) {
         channels.push_back(std::move(c));
     }
     // The attribute set's own order, so attributes list as the writer made them.
-    std::sort(channels.begin(), channels.end(), [](const Channel& a, const Channel& b) { return a.index < b.index; });
-    const auto has_position = std::any_of(channels.begin(), channels.end(),
-                                          [](const Channel& c) { return c.target == Target::Position; });
-    if (!has_position) throw Error(where, "points grid '" + grid.getName() + "' has no 'P' attribute");
+    std::sort(channels.begin(), channels.end(),
+              [](const Channel& a, const Channel& b) { return a.index < b.index; });
+    const auto has_position = std::any_of(channels.begin(), channels.end(), [](const Channel& c) {
+        return c.target == Target::Position;
+    });
+    if (!has_position)
+        throw Error(where, "points grid '" + grid.getName() + "' has no 'P' attribute");
 
     size_t total = 0;
     for (auto leaf = tree.cbeginLeaf(); leaf; ++leaf) total += leaf->pointCount();
     for (Channel& c : channels) {
-        if (c.target == Target::Scalar) c.scalars.resize(total);
-        else if (c.target == Target::Id) frame.ids.resize(total);
-        else c.vectors.resize(total);
+        if (c.target == Target::Scalar)
+            c.scalars.resize(total);
+        else if (c.target == Target::Id)
+            frame.ids.resize(total);
+        else
+            c.vectors.resize(total);
     }
 
     const openvdb::math::Transform& xform = grid.transform();
     size_t base = 0;
     for (auto leaf = tree.cbeginLeaf(); leaf; ++leaf) {
         if (leaf->attributeSet().descriptor().map() != descriptor.map())
-            throw Error(where, "points grid '" + grid.getName() + "' has leaves with different attributes");
+            throw Error(
+                where, "points grid '" + grid.getName() + "' has leaves with different attributes");
         for (Channel& c : channels) {
             const vp::AttributeArray& array = leaf->constAttributeArray(c.index);
             if (c.target == Target::Position) {
@@ -192,7 +203,8 @@ Frame decode_points(const vp::PointDataGrid& grid, const std::string& where) {
                 read_any_vector(array, c.vectors, base);
                 for (auto it = leaf->beginIndexAll(); it; ++it) {
                     glm::vec3& p = c.vectors[base + *it];
-                    const openvdb::Vec3d index_space = it.getCoord().asVec3d() + openvdb::Vec3d(p.x, p.y, p.z);
+                    const openvdb::Vec3d index_space =
+                        it.getCoord().asVec3d() + openvdb::Vec3d(p.x, p.y, p.z);
                     const openvdb::Vec3d world = xform.indexToWorld(index_space);
                     p = glm::vec3(float(world[0]), float(world[1]), float(world[2]));
                 }
@@ -210,10 +222,18 @@ Frame decode_points(const vp::PointDataGrid& grid, const std::string& where) {
 
     for (Channel& c : channels) {
         switch (c.target) {
-            case Target::Position: frame.positions = std::move(c.vectors); break;
-            case Target::Velocity: frame.velocities = std::move(c.vectors); break;
-            case Target::Normal: frame.normals = std::move(c.vectors); break;
-            case Target::Scalar: frame.attributes.push_back({c.name, std::move(c.scalars)}); break;
+            case Target::Position:
+                frame.positions = std::move(c.vectors);
+                break;
+            case Target::Velocity:
+                frame.velocities = std::move(c.vectors);
+                break;
+            case Target::Normal:
+                frame.normals = std::move(c.vectors);
+                break;
+            case Target::Scalar:
+                frame.attributes.push_back({c.name, std::move(c.scalars)});
+                break;
             case Target::Vector: {
                 const char* suffix[3] = {".x", ".y", ".z"};
                 for (int k = 0; k < 3; ++k) {
@@ -224,7 +244,8 @@ Frame decode_points(const vp::PointDataGrid& grid, const std::string& where) {
                 break;
             }
             case Target::Id:
-            case Target::Skip: break;
+            case Target::Skip:
+                break;
         }
     }
     return frame;
@@ -233,8 +254,9 @@ Frame decode_points(const vp::PointDataGrid& grid, const std::string& where) {
 std::string grid_list(const openvdb::GridPtrVec& grids) {
     std::string list;
     for (const openvdb::GridBase::Ptr& g : grids)
-        list += (list.empty() ? "" : ", ") + (g->getName().empty() ? std::string("(unnamed)") : g->getName()) +
-                " (" + g->valueType() + ")";
+        list += (list.empty() ? "" : ", ") +
+                (g->getName().empty() ? std::string("(unnamed)") : g->getName()) + " (" +
+                g->valueType() + ")";
     return list.empty() ? "no grids" : "grids: " + list;
 }
 
@@ -260,7 +282,8 @@ Frame read_vdb_points(const std::string& path) {
 std::vector<VdbGridSummary> list_vdb_grids(const std::string& path) {
     const openvdb::GridPtrVecPtr grids = open_grids(path, true);
     std::vector<VdbGridSummary> out;
-    for (const openvdb::GridBase::Ptr& g : *grids) out.push_back({g->getName(), g->valueType(), g->isType<vp::PointDataGrid>()});
+    for (const openvdb::GridBase::Ptr& g : *grids)
+        out.push_back({g->getName(), g->valueType(), g->isType<vp::PointDataGrid>()});
     return out;
 }
 

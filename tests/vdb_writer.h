@@ -1,14 +1,14 @@
 // Writing small OpenVDB files for tests, the way Houdini lays out point attributes.
 #pragma once
 
-#include <string>
-#include <vector>
-
 #include <openvdb/openvdb.h>
 #include <openvdb/points/PointConversion.h>
 #include <openvdb/points/PointDataGrid.h>
 #include <openvdb/points/PointGroup.h>
 #include <openvdb/tools/PointIndexGrid.h>
+
+#include <string>
+#include <vector>
 
 namespace mstamp::test {
 
@@ -21,6 +21,7 @@ struct VdbPoints {
     std::vector<float> age;             ///< "age", plain float, if not empty
     std::vector<float> pscale;          ///< "pscale", truncated to half, if not empty
     std::vector<openvdb::Vec3f> Cd;     ///< "Cd", plain vec3, if not empty
+    std::vector<openvdb::Vec3f> N;      ///< "N", unit vectors (UnitVecCodec), if not empty
     std::vector<int32_t> splash_group;  ///< membership of group "splash", if not empty
     double voxel_size = 0.25;
 };
@@ -31,8 +32,10 @@ inline openvdb::points::PointDataGrid::Ptr make_point_grid(const VdbPoints& in) 
     openvdb::initialize();
     const auto xform = openvdb::math::Transform::createLinearTransform(in.voxel_size);
     const vp::PointAttributeVector<openvdb::Vec3f> positions(in.P);
-    const auto index = openvdb::tools::createPointIndexGrid<openvdb::tools::PointIndexGrid>(positions, *xform);
-    auto grid = vp::createPointDataGrid<vp::FixedPointCodec<false>, vp::PointDataGrid>(*index, positions, *xform);
+    const auto index =
+        openvdb::tools::createPointIndexGrid<openvdb::tools::PointIndexGrid>(positions, *xform);
+    auto grid = vp::createPointDataGrid<vp::FixedPointCodec<false>, vp::PointDataGrid>(
+        *index, positions, *xform);
     auto& tree = grid->tree();
     const auto& itree = index->tree();
     if (!in.id.empty()) {
@@ -58,6 +61,10 @@ inline openvdb::points::PointDataGrid::Ptr make_point_grid(const VdbPoints& in) 
     if (!in.Cd.empty()) {
         vp::appendAttribute<openvdb::Vec3f>(tree, "Cd");
         vp::populateAttribute(tree, itree, "Cd", vp::PointAttributeVector<openvdb::Vec3f>(in.Cd));
+    }
+    if (!in.N.empty()) {
+        vp::appendAttribute<openvdb::Vec3f, vp::UnitVecCodec>(tree, "N");
+        vp::populateAttribute(tree, itree, "N", vp::PointAttributeVector<openvdb::Vec3f>(in.N));
     }
     if (!in.splash_group.empty()) {
         vp::appendGroup(tree, "splash");

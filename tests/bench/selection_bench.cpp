@@ -1,7 +1,7 @@
 // Selection speed on a 500k-point frame: rule evaluation alone, and with the columns it reads.
-#include <random>
-
 #include <benchmark/benchmark.h>
+
+#include <random>
 
 #include "core/features.h"
 #include "core/selection.h"
@@ -31,7 +31,8 @@ Frame particle_frame(size_t n) {
     return f;
 }
 
-const char* const kSceneRule = R"({"all": [{"feature": "P.y", "gt": 0.4}, {"feature": "frame", "ge": 10}]})";
+const char* const kSceneRule =
+    R"({"all": [{"feature": "P.y", "gt": 0.4}, {"feature": "frame", "ge": 10}]})";
 const char* const kNestedRule = R"({"all": [{"feature": "P.y", "in": [-0.5, 0.8]},
     {"any": [{"feature": "speed", "gt": 1.5}, {"feature": "temperature", "lt": 280}]},
     {"not": {"feature": "P.x", "lt": -0.9}}, {"feature": "age", "le": 30}]})";
@@ -50,9 +51,15 @@ void run_rule(benchmark::State& state, const Rule& rule) {
     state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(kPoints));
 }
 
-void BM_EvaluateSceneRule(benchmark::State& state) { run_rule(state, parse_rule_json(kSceneRule, "bench")); }
-void BM_EvaluateNestedRule(benchmark::State& state) { run_rule(state, parse_rule_json(kNestedRule, "bench")); }
-void BM_EvaluateCompactRule(benchmark::State& state) { run_rule(state, parse_rule("P.y>0.4,speed<=2")); }
+void BM_EvaluateSceneRule(benchmark::State& state) {
+    run_rule(state, parse_rule_json(kSceneRule, "bench"));
+}
+void BM_EvaluateNestedRule(benchmark::State& state) {
+    run_rule(state, parse_rule_json(kNestedRule, "bench"));
+}
+void BM_EvaluateCompactRule(benchmark::State& state) {
+    run_rule(state, parse_rule("P.y>0.4,speed<=2"));
+}
 
 /// Extracting the columns the rule reads, then evaluating it: the whole per-frame cost.
 void BM_ExtractAndEvaluateNestedRule(benchmark::State& state) {

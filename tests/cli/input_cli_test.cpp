@@ -1,9 +1,9 @@
 // mstamp info on OBJ and OpenVDB input: descriptions, and one-line errors with exit code 2.
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <fstream>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "tests/cli_util.h"
 #include "tests/test_util.h"
@@ -12,7 +12,9 @@
 namespace mstamp {
 namespace {
 
-bool has(const test::CliResult& r, const std::string& s) { return r.output.find(s) != std::string::npos; }
+bool has(const test::CliResult& r, const std::string& s) {
+    return r.output.find(s) != std::string::npos;
+}
 
 /// Exit code 2 and exactly one line containing `expected`.
 void expect_one_line_error(const std::string& args, const std::string& expected) {
@@ -52,7 +54,8 @@ TEST(CliInput, InfoDescribesAVdbPointsFile) {
     EXPECT_TRUE(has(r, "points (points)")) << r.output;
     EXPECT_TRUE(has(r, "density (float)")) << r.output;
     EXPECT_TRUE(has(r, "channels   position, id")) << r.output;
-    for (const char* name : {"age", "Cd.x", "Cd.z", "id"}) EXPECT_TRUE(has(r, std::string("    ") + name)) << name;
+    for (const char* name : {"age", "Cd.x", "Cd.z", "id"})
+        EXPECT_TRUE(has(r, std::string("    ") + name)) << name;
     EXPECT_TRUE(has(r, "age                         0 .. 19")) << r.output;
 }
 
@@ -62,10 +65,12 @@ TEST(CliInput, InfoBadObjAndVdbExitTwoWithOneLine) {
     test::write_text(dir / "bad.obj", "v 0 0 0\nv 1 0 0\nv 0 x 0\nf 1 2 3\n");
     expect_one_line_error("info " + (dir / "bad.obj"), "bad.obj:3: expected a number, got 'x'");
     test::write_text(dir / "range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");
-    expect_one_line_error("info " + (dir / "range.obj"), "range.obj:4: vertex index 9 is out of range");
+    expect_one_line_error("info " + (dir / "range.obj"),
+                          "range.obj:4: vertex index 9 is out of range");
 
     test::write_density_vdb(dir / "smoke.vdb");
-    expect_one_line_error("info " + (dir / "smoke.vdb"), "smoke.vdb: no PointDataGrid in the file (grids: density (float))");
+    expect_one_line_error("info " + (dir / "smoke.vdb"),
+                          "smoke.vdb: no PointDataGrid in the file (grids: density (float))");
     expect_one_line_error("info " + (dir / "gone.vdb"), "gone.vdb: no such file");
     test::write_text(dir / "junk.vdb", "not a vdb\n");
     expect_one_line_error("info " + (dir / "junk.vdb"), "junk.vdb: cannot read VDB file");

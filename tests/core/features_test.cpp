@@ -1,9 +1,9 @@
 // Feature extraction: standard columns, streamed age, normals and curvature, subsets, errors.
 #include "core/features.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "tests/core/test_meshes.h"
 #include "tests/test_util.h"
@@ -37,8 +37,10 @@ TEST(Features, ParticleColumns) {
     EXPECT_DOUBLE_EQ(t.time_seconds, 0.5);
     EXPECT_EQ(t.point_count, 3u);
     // No curvature for particles; attributes follow the standard features.
-    EXPECT_EQ(column_names(t), (std::vector<std::string>{"P.x", "P.y", "P.z", "V.x", "V.y", "V.z", "speed", "N.x",
-                                                         "N.y", "N.z", "frame", "time", "age", "temperature"}));
+    EXPECT_EQ(column_names(t),
+              (std::vector<std::string>{"P.x", "P.y", "P.z", "V.x", "V.y", "V.z", "speed", "N.x",
+                                        "N.y", "N.z", "frame", "time", "age", "id", "temperature"}));
+    EXPECT_EQ(t.find("id")->values, (std::vector<float>{5, 6, 7}));
     EXPECT_EQ(t.find("P.y")->values, (std::vector<float>{0, 2, 4}));
     EXPECT_EQ(t.find("P.z")->values, (std::vector<float>{0, -1, -2}));
     EXPECT_EQ(t.find("V.y")->values, (std::vector<float>{0, 4, 8}));
@@ -54,7 +56,8 @@ TEST(Features, AgeCountsFramesSinceAnIdFirstAppeared) {
     EXPECT_EQ(fx.extract(particles(10, {1, 2})).find("age")->values, (std::vector<float>{0, 0}));
     EXPECT_EQ(fx.extract(particles(11, {2, 3})).find("age")->values, (std::vector<float>{1, 0}));
     // A gap in the frames still counts frame numbers; a returning id keeps its first birth.
-    EXPECT_EQ(fx.extract(particles(13, {1, 3, 4})).find("age")->values, (std::vector<float>{3, 2, 0}));
+    EXPECT_EQ(fx.extract(particles(13, {1, 3, 4})).find("age")->values,
+              (std::vector<float>{3, 2, 0}));
 }
 
 TEST(Features, AgeAttributeWins) {
@@ -96,7 +99,8 @@ TEST(Features, MeshNormalsAndCurvature) {
     const FeatureTable t = fx.extract(f);
     for (size_t i = 0; i < f.size(); ++i) {
         EXPECT_NEAR(t.find("curvature")->values[i], 1.0f / r, 0.02f / r) << i;
-        const glm::vec3 n(t.find("N.x")->values[i], t.find("N.y")->values[i], t.find("N.z")->values[i]);
+        const glm::vec3 n(t.find("N.x")->values[i], t.find("N.y")->values[i],
+                          t.find("N.z")->values[i]);
         EXPECT_GT(glm::dot(n, glm::normalize(f.positions[i])), 0.999f) << i;
     }
     // Without a request, a mesh lists curvature too.
@@ -128,10 +132,14 @@ TEST(Features, ErrorsNameTheFrameAndFeature) {
     FeatureExtractor speed(24.0, {"speed"});
     Frame still;
     still.positions = {{0, 0, 0}};
-    test::expect_error([&] { speed.extract(still, "a.ply"); }, {"a.ply: feature 'speed' needs velocities"});
+    test::expect_error([&] { speed.extract(still, "a.ply"); },
+                       {"a.ply: feature 'speed' needs velocities"});
+    FeatureExtractor ids(24.0, {"id"});
+    test::expect_error([&] { ids.extract(still, "c.obj"); }, {"c.obj: feature 'id' needs ids"});
     FeatureExtractor order(24.0, {"P.x"});
     order.extract(particles(5, {1}));
-    test::expect_error([&] { order.extract(particles(4, {1}), "b.ply"); }, {"b.ply: frame 4 fed after frame 5"});
+    test::expect_error([&] { order.extract(particles(4, {1}), "b.ply"); },
+                       {"b.ply: frame 4 fed after frame 5"});
     test::expect_error([] { FeatureExtractor bad(0.0); }, {"fps must be > 0"});
 }
 
@@ -139,7 +147,7 @@ TEST(Features, StandardNames) {
     EXPECT_TRUE(is_standard_feature("curvature"));
     EXPECT_TRUE(is_standard_feature("V.z"));
     EXPECT_FALSE(is_standard_feature("temperature"));
-    EXPECT_EQ(standard_feature_names().size(), 14u);
+    EXPECT_EQ(standard_feature_names().size(), 15u);
 }
 
 }  // namespace

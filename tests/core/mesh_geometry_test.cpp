@@ -1,11 +1,11 @@
 // Vertex normals and mean curvature against shapes whose answer is known analytically.
 #include "core/mesh_geometry.h"
 
-#include <cmath>
-#include <map>
-
-#include <glm/geometric.hpp>
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <glm/geometric.hpp>
+#include <map>
 
 #include "tests/core/test_meshes.h"
 
@@ -19,7 +19,8 @@ TEST(MeshGeometry, SphereCurvatureIsOneOverRadius) {
         const auto h = mean_curvature(m.positions, m.triangles, normals);
         ASSERT_EQ(h.size(), m.positions.size());
         for (size_t i = 0; i < h.size(); ++i)
-            EXPECT_NEAR(h[i], 1.0f / radius, 0.02f / radius) << "vertex " << i << " radius " << radius;
+            EXPECT_NEAR(h[i], 1.0f / radius, 0.02f / radius)
+                << "vertex " << i << " radius " << radius;
     }
 }
 
@@ -33,7 +34,8 @@ TEST(MeshGeometry, SphereNormalsPointOutwards) {
 TEST(MeshGeometry, InvertedSphereHasNegativeCurvature) {
     test::Mesh m = test::icosphere(1.0f, 2);
     for (glm::uvec3& t : m.triangles) std::swap(t.y, t.z);
-    const auto h = mean_curvature(m.positions, m.triangles, vertex_normals(m.positions, m.triangles));
+    const auto h =
+        mean_curvature(m.positions, m.triangles, vertex_normals(m.positions, m.triangles));
     for (float v : h) EXPECT_NEAR(v, -1.0f, 0.02f);
 }
 
@@ -41,7 +43,8 @@ TEST(MeshGeometry, CylinderCurvatureIsHalfOverRadius) {
     // A cylinder of radius r has principal curvatures 1/r and 0: mean curvature 1/(2r).
     const float r = 0.8f;
     const test::Mesh m = test::cylinder(r, 64, 12, 2.0f);
-    const auto h = mean_curvature(m.positions, m.triangles, vertex_normals(m.positions, m.triangles));
+    const auto h =
+        mean_curvature(m.positions, m.triangles, vertex_normals(m.positions, m.triangles));
     for (size_t i = 0; i < h.size(); ++i) {
         const float z = m.positions[i].z;
         if (z < 0.01f || z > 1.99f) continue;  // open rims: the Laplacian is one-sided there

@@ -39,7 +39,8 @@ TEST(Obj, AllCornerFormsAndNegativeIndices) {
         "f -4/-3/-1 -3/-2/-1 -1/-1/-1\n",
         "b.obj");
     ASSERT_EQ(f.size(), 4u);
-    const std::vector<glm::uvec3> expected = {{0, 1, 2}, {0, 1, 2}, {0, 1, 2}, {0, 1, 3}, {0, 1, 3}};
+    const std::vector<glm::uvec3> expected = {
+        {0, 1, 2}, {0, 1, 2}, {0, 1, 2}, {0, 1, 3}, {0, 1, 3}};
     EXPECT_EQ(f.triangles, expected);
     ASSERT_TRUE(f.has_normals());
     EXPECT_EQ(f.normals[0], glm::vec3(0, 0, 1));
@@ -63,7 +64,8 @@ TEST(Obj, NormalsAreAveragedPerVertexAndFilledWhereMissing) {
 }
 
 TEST(Obj, VertexColoursBecomeAttributesAndContinuationLinesJoin) {
-    const Frame f = parse_obj("v 0 0 0 1 0.5 0.25\nv 1 0 0 0 0 1\nv 0 1 \\\n  0 0.2 0.2 0.2\nf 1 2 3\n", "d.obj");
+    const Frame f = parse_obj(
+        "v 0 0 0 1 0.5 0.25\nv 1 0 0 0 0 1\nv 0 1 \\\n  0 0.2 0.2 0.2\nf 1 2 3\n", "d.obj");
     ASSERT_EQ(f.size(), 3u);
     EXPECT_EQ(f.positions[2], glm::vec3(0, 1, 0));
     ASSERT_NE(f.attribute("Cd.g"), nullptr);
@@ -100,7 +102,8 @@ TEST(Obj, MalformedLinesNameFileAndLine) {
     bad("f a 2 3\n", {"bad.obj:4: ", "expected a vertex index, got 'a'"});
     bad("vn 0 1\n", {"bad.obj:4: ", "'vn' takes 3 components"});
     bad("bogus 1 2\n", {"bad.obj:4: ", "unknown statement 'bogus'"});
-    bad("v 0 0 0 1 1 1\n", {"bad.obj:4: ", "vertex colours must be given for every vertex or none"});
+    bad("v 0 0 0 1 1 1\n",
+        {"bad.obj:4: ", "vertex colours must be given for every vertex or none"});
     bad("v 1 2 nan\n", {"bad.obj:4: ", "expected a finite number, got 'nan'"});
 }
 

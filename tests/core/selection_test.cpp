@@ -1,10 +1,10 @@
 // Selection rules: JSON and compact forms select exactly the expected points; errors are located.
 #include "core/selection.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <limits>
-
-#include <gtest/gtest.h>
 
 #include "tests/test_util.h"
 
@@ -39,7 +39,9 @@ std::vector<int> select_json(const std::string& json) {
     return picked(evaluate_rule(parse_rule_json(json, "scene.json", "/select"), table()));
 }
 
-std::vector<int> select_compact(const std::string& text) { return picked(evaluate_rule(parse_rule(text), table())); }
+std::vector<int> select_compact(const std::string& text) {
+    return picked(evaluate_rule(parse_rule(text), table()));
+}
 
 using V = std::vector<int>;
 
@@ -59,11 +61,15 @@ TEST(Selection, EachComparison) {
 }
 
 TEST(Selection, Combinations) {
-    EXPECT_EQ(select_json(R"({"all": [{"feature": "P.y", "gt": 0.4}, {"feature": "frame", "ge": 10}]})"),
-              (V{5, 6, 7, 8, 9}));
-    EXPECT_EQ(select_json(R"({"all": [{"feature": "P.y", "gt": 0.4}, {"feature": "frame", "ge": 13}]})"), (V{}));
-    EXPECT_EQ(select_json(R"({"any": [{"feature": "speed", "lt": 2}, {"feature": "speed", "gt": 7}]})"),
-              (V{0, 1, 8, 9}));
+    EXPECT_EQ(
+        select_json(R"({"all": [{"feature": "P.y", "gt": 0.4}, {"feature": "frame", "ge": 10}]})"),
+        (V{5, 6, 7, 8, 9}));
+    EXPECT_EQ(
+        select_json(R"({"all": [{"feature": "P.y", "gt": 0.4}, {"feature": "frame", "ge": 13}]})"),
+        (V{}));
+    EXPECT_EQ(
+        select_json(R"({"any": [{"feature": "speed", "lt": 2}, {"feature": "speed", "gt": 7}]})"),
+        (V{0, 1, 8, 9}));
     EXPECT_EQ(select_json(R"({"not": {"feature": "tag", "eq": 1}})"), (V{1, 3, 5, 7, 9}));
     EXPECT_EQ(select_json(R"(
         // comments are allowed, as in scene files
@@ -99,38 +105,51 @@ TEST(Selection, NaNIsNeverInsideAComparison) {
 }
 
 TEST(Selection, ScoresThreshold) {
-    const std::vector<float> scores = {0.1f, 0.5f, 0.9f, std::numeric_limits<float>::quiet_NaN(), 0.49f};
+    const std::vector<float> scores = {0.1f, 0.5f, 0.9f, std::numeric_limits<float>::quiet_NaN(),
+                                       0.49f};
     EXPECT_EQ(picked(select_by_score(scores, 0.5)), (V{1, 2}));
     EXPECT_EQ(selected_count(select_by_score(scores, 0.0)), 4u);
 }
 
 TEST(Selection, JsonErrorsCarryThePointer) {
     auto bad = [](const std::string& json, const std::string& expected) {
-        test::expect_error([&] { parse_rule_json(json, "scene.json", "/layers/0/select"); }, {expected});
+        test::expect_error([&] { parse_rule_json(json, "scene.json", "/layers/0/select"); },
+                           {expected});
     };
     bad(R"({"feature": "P.y", "gte": 1})", "scene.json:/layers/0/select/gte: unknown key 'gte'");
     bad(R"({"all": [{"feature": "P.y", "gt": 1}, {"feature": "P.y", "gt": "high"}]})",
         "scene.json:/layers/0/select/all/1/gt: expected a number, got string");
-    bad(R"({"all": [{"feature": "P.y"}]})", "scene.json:/layers/0/select/all/0: rule on 'P.y' has no comparison");
-    bad(R"({"any": {"feature": "P.y", "gt": 1}})", "scene.json:/layers/0/select/any: 'any' takes an array");
+    bad(R"({"all": [{"feature": "P.y"}]})",
+        "scene.json:/layers/0/select/all/0: rule on 'P.y' has no comparison");
+    bad(R"({"any": {"feature": "P.y", "gt": 1}})",
+        "scene.json:/layers/0/select/any: 'any' takes an array");
     bad(R"({"not": [1]})", "scene.json:/layers/0/select/not: a rule must be an object, got array");
-    bad(R"({"all": [], "feature": "x"})", "scene.json:/layers/0/select/feature: unexpected key 'feature' beside 'all'");
-    bad(R"({"feature": 3, "gt": 1})", "scene.json:/layers/0/select/feature: expected a feature name, got number");
-    bad(R"({"feature": "", "gt": 1})", "scene.json:/layers/0/select/feature: the feature name is empty");
+    bad(R"({"all": [], "feature": "x"})",
+        "scene.json:/layers/0/select/feature: unexpected key 'feature' beside 'all'");
+    bad(R"({"feature": 3, "gt": 1})",
+        "scene.json:/layers/0/select/feature: expected a feature name, got number");
+    bad(R"({"feature": "", "gt": 1})",
+        "scene.json:/layers/0/select/feature: the feature name is empty");
     bad(R"({"feature": "x", "in": [1]})", "scene.json:/layers/0/select/in: 'in' takes [low, high]");
-    bad(R"({"feature": "x", "in": [1, "b"]})", "scene.json:/layers/0/select/in/1: expected a number");
+    bad(R"({"feature": "x", "in": [1, "b"]})",
+        "scene.json:/layers/0/select/in/1: expected a number");
     bad(R"({"feature": "x", "in": [3, 1]})", "scene.json:/layers/0/select/in: 'in' range is empty");
     bad(R"({"speed": 3})", "scene.json:/layers/0/select: a rule needs 'feature'");
     bad(R"({"a/b~": 3, "feature": "x"})", "scene.json:/layers/0/select/a~1b~0: unknown key 'a/b~'");
     bad(R"({"feature": "x", "gt": 1)", "scene.json:/layers/0/select: invalid JSON rule at byte");
-    test::expect_error([] { parse_rule_json("[1]", "s.json"); }, {"s.json:/: a rule must be an object"});
+    test::expect_error([] { parse_rule_json("[1]", "s.json"); },
+                       {"s.json:/: a rule must be an object"});
 }
 
 TEST(Selection, UnknownFeaturesAreReportedAtTheirKey) {
-    const Rule r = parse_rule_json(R"({"all": [{"feature": "P.y", "gt": 0.4}, {"feature": "P.w", "ge": 10}]})",
-                                   "scene.json", "/layers/0/select");
-    test::expect_error([&] { check_rule_features(r, {"P.x", "P.y", "P.z"}); },
-                       {"scene.json:/layers/0/select/all/1/feature: unknown feature 'P.w'"});
+    const Rule r =
+        parse_rule_json(R"({"all": [{"feature": "P.y", "gt": 0.4}, {"feature": "P.w", "ge": 10}]})",
+                        "scene.json", "/layers/0/select");
+    test::expect_error(
+        [&] {
+            check_rule_features(r, {"P.x", "P.y", "P.z"});
+        },
+        {"scene.json:/layers/0/select/all/1/feature: unknown feature 'P.w'"});
     check_rule_features(r, {"P.y", "P.w"});
     test::expect_error([&] { evaluate_rule(r, table()); },
                        {"scene.json:/layers/0/select/all/1/feature: unknown feature 'P.w'"});

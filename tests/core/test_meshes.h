@@ -2,12 +2,11 @@
 #pragma once
 
 #include <cmath>
+#include <glm/geometric.hpp>
+#include <glm/vec3.hpp>
 #include <map>
 #include <utility>
 #include <vector>
-
-#include <glm/geometric.hpp>
-#include <glm/vec3.hpp>
 
 namespace mstamp::test {
 
@@ -19,8 +18,9 @@ struct Mesh {
 /// An icosahedron subdivided `levels` times, vertices projected on the sphere of `radius`.
 inline Mesh icosphere(float radius, int levels) {
     const float t = (1.0f + std::sqrt(5.0f)) / 2.0f;
-    std::vector<glm::vec3> p = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                                {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+    std::vector<glm::vec3> p = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},
+                                {0, -1, t}, {0, 1, t}, {0, -1, -t}, {0, 1, -t},
+                                {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
     std::vector<glm::uvec3> f = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
                                  {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
                                  {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
@@ -37,7 +37,8 @@ inline Mesh icosphere(float radius, int levels) {
         };
         std::vector<glm::uvec3> next;
         for (const glm::uvec3& tri : f) {
-            const unsigned a = midpoint(tri.x, tri.y), b = midpoint(tri.y, tri.z), c = midpoint(tri.z, tri.x);
+            const unsigned a = midpoint(tri.x, tri.y), b = midpoint(tri.y, tri.z),
+                           c = midpoint(tri.z, tri.x);
             next.push_back({tri.x, a, c});
             next.push_back({tri.y, b, a});
             next.push_back({tri.z, c, b});
@@ -55,11 +56,13 @@ inline Mesh cylinder(float radius, int around, int rings, float height) {
     for (int j = 0; j <= rings; ++j)
         for (int i = 0; i < around; ++i) {
             const float a = 2.0f * float(M_PI) * float(i) / float(around);
-            m.positions.push_back({radius * std::cos(a), radius * std::sin(a), height * float(j) / float(rings)});
+            m.positions.push_back(
+                {radius * std::cos(a), radius * std::sin(a), height * float(j) / float(rings)});
         }
     for (int j = 0; j < rings; ++j)
         for (int i = 0; i < around; ++i) {
-            const unsigned a = unsigned(j * around + i), b = unsigned(j * around + (i + 1) % around);
+            const unsigned a = unsigned(j * around + i),
+                           b = unsigned(j * around + (i + 1) % around);
             const unsigned c = a + unsigned(around), d = b + unsigned(around);
             m.triangles.push_back({a, b, d});
             m.triangles.push_back({a, d, c});
@@ -71,7 +74,8 @@ inline Mesh cylinder(float radius, int around, int rings, float height) {
 inline Mesh grid(int nx, int ny, float step) {
     Mesh m;
     for (int j = 0; j < ny; ++j)
-        for (int i = 0; i < nx; ++i) m.positions.push_back({step * float(i), step * float(j), 0.0f});
+        for (int i = 0; i < nx; ++i)
+            m.positions.push_back({step * float(i), step * float(j), 0.0f});
     for (int j = 0; j + 1 < ny; ++j)
         for (int i = 0; i + 1 < nx; ++i) {
             const unsigned a = unsigned(j * nx + i), b = a + 1, c = a + unsigned(nx), d = c + 1;

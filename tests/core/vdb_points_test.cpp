@@ -1,12 +1,12 @@
 // OpenVDB PointDataGrid reader: Houdini-style attributes written by OpenVDB itself, read back.
 #include "core/vdb_points.h"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <filesystem>
 #include <map>
 #include <random>
-
-#include <gtest/gtest.h>
 
 #include "core/frame_reader.h"
 #include "core/sequence.h"
@@ -27,6 +27,8 @@ test::VdbPoints random_points(size_t n, unsigned seed) {
         in.age.push_back(0.125f * float(i));
         in.pscale.push_back(0.01f * float(i % 10) + 0.05f);
         in.Cd.push_back({float(i % 3) * 0.5f, 1.0f, 0.25f});
+        const openvdb::Vec3f n(u(rng), u(rng), 1.0f);
+        in.N.push_back(n / n.length());
         in.splash_group.push_back(int32_t(i % 2));
     }
     return in;
@@ -48,15 +50,16 @@ TEST(VdbPoints, HoudiniStyleAttributesRoundTrip) {
     ASSERT_EQ(f.size(), in.P.size());
     ASSERT_TRUE(f.has_ids());
     ASSERT_TRUE(f.has_velocities());
-    EXPECT_FALSE(f.has_normals());
+    ASSERT_TRUE(f.has_normals());
     std::vector<std::string> names;
     for (const Attribute& a : f.attributes) names.push_back(a.name);
-    // Groups are not attributes; vectors split into components; P, v and id are channels.
+    // Groups are not attributes; vectors split into components; P, v, N and id are channels.
     EXPECT_EQ(names, (std::vector<std::string>{"age", "pscale", "Cd.x", "Cd.y", "Cd.z"}));
 
     const auto index = by_id(f);
     ASSERT_EQ(index.size(), in.P.size());
-    const float position_tolerance = float(in.voxel_size) / 30000.0f;  // 16-bit fixed point per voxel
+    const float position_tolerance =
+        float(in.voxel_size) / 30000.0f;  // 16-bit fixed point per voxel
     for (size_t k = 0; k < in.P.size(); ++k) {
         const auto it = index.find(in.id[k]);
         ASSERT_NE(it, index.end()) << "id " << in.id[k];
@@ -64,13 +67,18 @@ TEST(VdbPoints, HoudiniStyleAttributesRoundTrip) {
         for (int c = 0; c < 3; ++c) {
             EXPECT_NEAR(f.positions[i][c], in.P[k][c], position_tolerance) << k;
             // Velocities were stored as half floats: 11 significant bits.
-            EXPECT_NEAR(f.velocities[i][c], in.v[k][c], std::abs(in.v[k][c]) / 1024.0f + 1e-6f) << k;
+            EXPECT_NEAR(f.velocities[i][c], in.v[k][c], std::abs(in.v[k][c]) / 1024.0f + 1e-6f)
+                << k;
         }
         EXPECT_EQ(f.attribute("age")->values[i], in.age[k]);
         EXPECT_NEAR(f.attribute("pscale")->values[i], in.pscale[k], in.pscale[k] / 1024.0f);
         EXPECT_EQ(f.attribute("Cd.x")->values[i], in.Cd[k].x());
         EXPECT_EQ(f.attribute("Cd.y")->values[i], in.Cd[k].y());
         EXPECT_EQ(f.attribute("Cd.z")->values[i], in.Cd[k].z());
+        // Unit vectors were stored in 16 bits (UnitVecCodec: 126 levels across an octant, about
+        // 0.7 degrees a step); rounding at a level boundary may cost one more step.
+        const openvdb::Vec3f n(f.normals[i].x, f.normals[i].y, f.normals[i].z);
+        EXPECT_GT(n.dot(in.N[k]), std::cos(2.5f * float(M_PI) / 180.0f)) << k;
     }
 }
 
@@ -118,9 +126,10 @@ TEST(VdbPoints, GridListComesFromMetadata) {
                                            return g;
                                        }()});
     std::map<std::string, std::pair<std::string, bool>> grids;
-    for (const VdbGridSummary& g : list_vdb_grids(dir / "both.vdb")) grids[g.name] = {g.value_type, g.is_points};
-    EXPECT_EQ(grids, (std::map<std::string, std::pair<std::string, bool>>{{"points", {"ptdataidx32", true}},
-                                                                          {"density", {"float", false}}}));
+    for (const VdbGridSummary& g : list_vdb_grids(dir / "both.vdb"))
+        grids[g.name] = {g.value_type, g.is_points};
+    EXPECT_EQ(grids, (std::map<std::string, std::pair<std::string, bool>>{
+                         {"points", {"ptdataidx32", true}}, {"density", {"float", false}}}));
     EXPECT_EQ(read_vdb_points(dir / "both.vdb").size(), 5u);
 }
 
@@ -135,10 +144,13 @@ TEST(VdbPoints, BadInputNamesTheFile) {
     test::write_density_vdb(dir / "smoke.vdb");
     test::expect_error([&] { read_frame_file(dir / "smoke.vdb"); },
                        {"smoke.vdb: no PointDataGrid in the file (grids: density (float))"});
-    test::expect_error([&] { read_frame_file(dir / "missing.vdb"); }, {"missing.vdb: no such file"});
+    test::expect_error([&] { read_frame_file(dir / "missing.vdb"); },
+                       {"missing.vdb: no such file"});
     test::write_text(dir / "junk.vdb", "this is not a vdb file at all, just text\n");
-    test::expect_error([&] { read_frame_file(dir / "junk.vdb"); }, {"junk.vdb: cannot read VDB file"});
-    test::expect_error([&] { list_vdb_grids(dir / "junk.vdb"); }, {"junk.vdb: cannot read VDB file"});
+    test::expect_error([&] { read_frame_file(dir / "junk.vdb"); },
+                       {"junk.vdb: cannot read VDB file"});
+    test::expect_error([&] { list_vdb_grids(dir / "junk.vdb"); },
+                       {"junk.vdb: cannot read VDB file"});
 
     // Truncated in the middle of the point data.
     test::write_point_vdb(dir / "full.vdb", random_points(2000, 4));
@@ -151,6 +163,13 @@ TEST(VdbPoints, BadInputNamesTheFile) {
     for (int percent = 2; percent < 100; percent += 4) {
         test::write_text(dir / "cut.vdb", bytes.substr(0, bytes.size() * size_t(percent) / 100));
         SCOPED_TRACE(percent);
+        test::expect_error([&] { read_frame_file(dir / "cut.vdb"); }, {"cut.vdb: "});
+    }
+    // Fine-grained: every cut point in the first 600 bytes (header, metadata, descriptors,
+    // attribute headers), each must be an error, never an abort.
+    for (size_t cut = 0; cut < std::min<size_t>(600, bytes.size()); cut += 3) {
+        test::write_text(dir / "cut.vdb", bytes.substr(0, cut));
+        SCOPED_TRACE(cut);
         test::expect_error([&] { read_frame_file(dir / "cut.vdb"); }, {"cut.vdb: "});
     }
 }
