@@ -25,22 +25,15 @@ void initialize_openvdb() {
     std::call_once(once, [] { openvdb::initialize(); });
 }
 
-/// Reads every grid of a .vdb file (only their metadata when `metadata_only`).
-openvdb::GridPtrVecPtr open_grids(const std::string& path, bool metadata_only) {
+/// Reads every grid of a .vdb file.
+openvdb::GridPtrVecPtr read_grids(const std::string& path) {
     initialize_openvdb();
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec)) throw Error(path, "no such file");
     try {
-        if (metadata_only) {
-            openvdb::io::File file(path);
-            file.open(/*delayLoad=*/false);
-            openvdb::GridPtrVecPtr grids = file.readAllGridMetadata();
-            file.close();
-            return grids;
-        }
-        // Read through our own stream, which throws on a short read: OpenVDB alone may stop
-        // early on a truncated file without a word, or trip an internal assertion on the
-        // zeros a failed read leaves behind.
+        // Through our own stream, set to throw on a short read. Alone, OpenVDB may stop early on
+        // a truncated file without a word, or trip an internal assertion on the zeros a failed
+        // read leaves behind; openvdb::io::File's descriptor walk can even loop.
         std::ifstream in(path, std::ios::binary);
         if (!in) throw Error(path, "cannot open the file");
         in.exceptions(std::ios::failbit | std::ios::badbit);
@@ -263,7 +256,7 @@ std::string grid_list(const openvdb::GridPtrVec& grids) {
 }  // namespace
 
 Frame read_vdb_points(const std::string& path) {
-    const openvdb::GridPtrVecPtr grids = open_grids(path, false);
+    const openvdb::GridPtrVecPtr grids = read_grids(path);
     for (const openvdb::GridBase::Ptr& g : *grids) {
         if (const auto points = openvdb::gridConstPtrCast<vp::PointDataGrid>(g)) {
             Frame frame;
@@ -280,7 +273,7 @@ Frame read_vdb_points(const std::string& path) {
 }
 
 std::vector<VdbGridSummary> list_vdb_grids(const std::string& path) {
-    const openvdb::GridPtrVecPtr grids = open_grids(path, true);
+    const openvdb::GridPtrVecPtr grids = read_grids(path);
     std::vector<VdbGridSummary> out;
     for (const openvdb::GridBase::Ptr& g : *grids)
         out.push_back({g->getName(), g->valueType(), g->isType<vp::PointDataGrid>()});

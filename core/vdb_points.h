@@ -24,7 +24,8 @@ struct VdbGridSummary {
     bool is_points = false;  ///< a PointDataGrid
 };
 
-/// The grids a .vdb file holds, from its metadata only (no voxel data is read).
+/// The grids a .vdb file holds. Reads the whole file (OpenVDB's metadata-only path is not
+/// safe on truncated files); throws mstamp::Error naming the file like read_vdb_points.
 std::vector<VdbGridSummary> list_vdb_grids(const std::string& path);
 
 }  // namespace mstamp::core

@@ -1,6 +1,13 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# Sanitizer builds: silence leaks that are OpenVDB's own (see lsan.supp), nothing else.
+set(MSTAMP_TEST_PROPERTIES "")
+if(MSTAMP_SANITIZE)
+    set(MSTAMP_TEST_PROPERTIES PROPERTIES ENVIRONMENT
+        "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+endif()
+
 # Unit tests of the core library; links mstamp_core alone.
 # OpenVDB is linked only to write .vdb fixtures in the tests (tests/vdb_writer.h).
 add_executable(core_tests
@@ -14,7 +21,8 @@ add_executable(core_tests
     core/vdb_points_test.cpp
 )
 target_link_libraries(core_tests PRIVATE mstamp_core mstamp_warnings GTest::gtest_main OpenVDB::openvdb)
-gtest_discover_tests(core_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(core_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60
+    ${MSTAMP_TEST_PROPERTIES})
 
 # End-to-end tests of the command line: run the mstamp binary, check exit codes and output.
 add_executable(cli_tests
@@ -26,7 +34,8 @@ target_compile_definitions(cli_tests PRIVATE
     MSTAMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(cli_tests PRIVATE mstamp_core mstamp_warnings GTest::gtest_main OpenVDB::openvdb)
 add_dependencies(cli_tests mstamp)
-gtest_discover_tests(cli_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(cli_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60
+    ${MSTAMP_TEST_PROPERTIES})
 
 if(MSTAMP_BUILD_BENCH)
     add_subdirectory(bench)

@@ -164,6 +164,7 @@ TEST(VdbPoints, BadInputNamesTheFile) {
         test::write_text(dir / "cut.vdb", bytes.substr(0, bytes.size() * size_t(percent) / 100));
         SCOPED_TRACE(percent);
         test::expect_error([&] { read_frame_file(dir / "cut.vdb"); }, {"cut.vdb: "});
+        test::expect_error([&] { list_vdb_grids(dir / "cut.vdb"); }, {"cut.vdb: "});
     }
     // Fine-grained: every cut point in the first 600 bytes (header, metadata, descriptors,
     // attribute headers), each must be an error, never an abort.
@@ -171,6 +172,7 @@ TEST(VdbPoints, BadInputNamesTheFile) {
         test::write_text(dir / "cut.vdb", bytes.substr(0, cut));
         SCOPED_TRACE(cut);
         test::expect_error([&] { read_frame_file(dir / "cut.vdb"); }, {"cut.vdb: "});
+        test::expect_error([&] { list_vdb_grids(dir / "cut.vdb"); }, {"cut.vdb: "});
     }
 }
 
