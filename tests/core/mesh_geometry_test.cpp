@@ -24,6 +24,14 @@ TEST(MeshGeometry, SphereCurvatureIsOneOverRadius) {
     }
 }
 
+TEST(MeshGeometry, LatLongSphereCurvatureIsOneOverRadius) {
+    const float radius = 3.0f;
+    const test::Mesh m = test::uv_sphere(radius, 48, 24);
+    const auto h =
+        mean_curvature(m.positions, m.triangles, vertex_normals(m.positions, m.triangles));
+    for (size_t i = 0; i < h.size(); ++i) EXPECT_NEAR(h[i], 1.0f / radius, 0.02f / radius) << i;
+}
+
 TEST(MeshGeometry, SphereNormalsPointOutwards) {
     const test::Mesh m = test::icosphere(1.5f, 2);
     const auto normals = vertex_normals(m.positions, m.triangles);

@@ -50,6 +50,33 @@ inline Mesh icosphere(float radius, int levels) {
     return {p, f};
 }
 
+/// A latitude-longitude sphere: `around` segments, `rows` bands, one vertex at each pole.
+/// Skinny triangles near the poles, high-valence pole vertices.
+inline Mesh uv_sphere(float radius, int around, int rows) {
+    Mesh m;
+    m.positions.push_back({0, 0, radius});
+    for (int j = 1; j < rows; ++j)
+        for (int i = 0; i < around; ++i) {
+            const float theta = float(M_PI) * float(j) / float(rows);
+            const float phi = 2.0f * float(M_PI) * float(i) / float(around);
+            m.positions.push_back({radius * std::sin(theta) * std::cos(phi),
+                                   radius * std::sin(theta) * std::sin(phi),
+                                   radius * std::cos(theta)});
+        }
+    m.positions.push_back({0, 0, -radius});
+    auto at = [&](int j, int i) { return unsigned(1 + (j - 1) * around + (i % around)); };
+    const unsigned south = unsigned(m.positions.size() - 1);
+    for (int i = 0; i < around; ++i) m.triangles.push_back({0, at(1, i), at(1, i + 1)});
+    for (int j = 1; j + 1 < rows; ++j)
+        for (int i = 0; i < around; ++i) {
+            m.triangles.push_back({at(j, i), at(j + 1, i), at(j + 1, i + 1)});
+            m.triangles.push_back({at(j, i), at(j + 1, i + 1), at(j, i + 1)});
+        }
+    for (int i = 0; i < around; ++i)
+        m.triangles.push_back({south, at(rows - 1, i + 1), at(rows - 1, i)});
+    return m;
+}
+
 /// An open cylinder around z from 0 to `height`, `around` segments by `rings` rows of quads.
 inline Mesh cylinder(float radius, int around, int rings, float height) {
     Mesh m;
