@@ -121,6 +121,11 @@ void read_any_vector(const vp::AttributeArray& array, std::vector<glm::vec3>& ou
         read_vector<openvdb::Vec3i>(array, out, base);
 }
 
+std::string coord_text(const openvdb::Coord& c) {
+    return "(" + std::to_string(c.x()) + ", " + std::to_string(c.y()) + ", " +
+           std::to_string(c.z()) + ")";
+}
+
 struct Channel {
     std::string name;
     size_t index = 0;  // position in the attribute set
@@ -186,15 +191,25 @@ Frame decode_points(const vp::PointDataGrid& grid, const std::string& where) {
     const openvdb::math::Transform& xform = grid.transform();
     size_t base = 0;
     for (auto leaf = tree.cbeginLeaf(); leaf; ++leaf) {
-        if (leaf->attributeSet().descriptor().map() != descriptor.map())
+        if (!(leaf->attributeSet().descriptor() == descriptor))
             throw Error(
                 where, "points grid '" + grid.getName() + "' has leaves with different attributes");
+        const size_t count = leaf->pointCount();
         for (Channel& c : channels) {
             const vp::AttributeArray& array = leaf->constAttributeArray(c.index);
+            // Sizes come from the file: check them before writing through them.
+            if (array.size() != count)
+                throw Error(where, "corrupt points leaf at " + coord_text(leaf->origin()) +
+                                       ": attribute '" + c.name + "' has " +
+                                       std::to_string(array.size()) + " values for " +
+                                       std::to_string(count) + " points");
             if (c.target == Target::Position) {
                 // Positions are voxel-local offsets: add the voxel, then go to world space.
                 read_any_vector(array, c.vectors, base);
                 for (auto it = leaf->beginIndexAll(); it; ++it) {
+                    if (*it >= count)
+                        throw Error(where, "corrupt points leaf at " + coord_text(leaf->origin()) +
+                                               ": point index past its point count");
                     glm::vec3& p = c.vectors[base + *it];
                     const openvdb::Vec3d index_space =
                         it.getCoord().asVec3d() + openvdb::Vec3d(p.x, p.y, p.z);
@@ -210,7 +225,7 @@ Frame decode_points(const vp::PointDataGrid& grid, const std::string& where) {
                 read_any_vector(array, c.vectors, base);
             }
         }
-        base += leaf->pointCount();
+        base += count;
     }
 
     for (Channel& c : channels) {

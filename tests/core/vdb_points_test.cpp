@@ -139,6 +139,23 @@ TEST(VdbPoints, EmptyPointGridGivesAnEmptyFrame) {
     EXPECT_EQ(read_vdb_points(dir / "empty.vdb").size(), 0u);
 }
 
+TEST(VdbPoints, LeafWithMoreValuesThanPointsIsAnError) {
+    // Build a grid, then give one leaf an `age` array longer than its point count, as a corrupt
+    // file would; the reader must refuse it rather than write past its buffers.
+    test::ScratchDir dir;
+    test::VdbPoints in = random_points(40, 5);
+    auto grid = test::make_point_grid(in);
+    auto leaf = grid->tree().beginLeaf();
+    ASSERT_TRUE(leaf);
+    auto* set = new openvdb::points::AttributeSet(leaf->attributeSet());
+    set->replace("age",
+                 openvdb::points::TypedAttributeArray<float>::create(leaf->pointCount() + 7));
+    leaf->replaceAttributeSet(set, /*allowMismatchingDescriptors=*/true);
+    test::write_vdb(dir / "bad_leaf.vdb", {grid});
+    test::expect_error([&] { read_vdb_points(dir / "bad_leaf.vdb"); },
+                       {"bad_leaf.vdb: corrupt points leaf at (", "attribute 'age' has"});
+}
+
 TEST(VdbPoints, BadInputNamesTheFile) {
     test::ScratchDir dir;
     test::write_density_vdb(dir / "smoke.vdb");
