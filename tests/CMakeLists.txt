@@ -5,7 +5,7 @@ include(GoogleTest)
 set(MSTAMP_TEST_PROPERTIES "")
 if(MSTAMP_SANITIZE)
     set(MSTAMP_TEST_PROPERTIES PROPERTIES ENVIRONMENT
-        "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+        "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
 endif()
 
 # Unit tests of the core library; links mstamp_core alone.
