@@ -1,6 +1,13 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# Sanitizer builds: silence leaks that are OpenVDB's own (see lsan.supp), nothing else.
+set(MSTAMP_TEST_PROPERTIES "")
+if(MSTAMP_SANITIZE)
+    set(MSTAMP_TEST_PROPERTIES PROPERTIES ENVIRONMENT
+        "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
+endif()
+
 # Unit tests of the core library; links mstamp_core alone.
 # OpenVDB is linked only to write .vdb fixtures in the tests (tests/vdb_writer.h).
 add_executable(core_tests
@@ -20,7 +27,8 @@ add_executable(core_tests
 )
 target_link_libraries(core_tests PRIVATE mstamp_core mstamp_warnings GTest::gtest_main OpenVDB::openvdb)
 target_compile_definitions(core_tests PRIVATE MSTAMP_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-gtest_discover_tests(core_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(core_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60
+    ${MSTAMP_TEST_PROPERTIES})
 
 # Unit tests of the stamps library (brushes, pose cache, motion shaders, sandbox, stamp engine).
 add_executable(stamps_tests
@@ -36,6 +44,7 @@ add_executable(stamps_tests
 target_compile_definitions(stamps_tests PRIVATE MSTAMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(stamps_tests PRIVATE mstamp_stamps mstamp_warnings TBB::tbb GTest::gtest_main)
 gtest_discover_tests(stamps_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
+
 # Unit tests of the demo simulators (tools/sim); links mstamp_sim alone.
 add_executable(sim_tests
     sim/cloth_solver_test.cpp
@@ -61,7 +70,8 @@ target_compile_definitions(cli_tests PRIVATE
     MSTAMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(cli_tests PRIVATE mstamp_render mstamp_core mstamp_warnings GTest::gtest_main OpenVDB::openvdb)
 add_dependencies(cli_tests mstamp)
-gtest_discover_tests(cli_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(cli_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60
+    ${MSTAMP_TEST_PROPERTIES})
 
 if(MSTAMP_BUILD_BENCH)
     add_subdirectory(bench)
