@@ -64,6 +64,7 @@ add_executable(cli_tests
     cli/cluster_cli_test.cpp
     cli/diff_cli_test.cpp
     cli/simulate_test.cpp
+    cli/scene_cli_test.cpp
 )
 target_compile_definitions(cli_tests PRIVATE
     MSTAMP_BINARY="$<TARGET_FILE:mstamp>"

@@ -10,5 +10,6 @@ add_executable(mstamp
     cmd_make_brushes.cpp
     cmd_pose.cpp
     cmd_simulate.cpp
+    cmd_stamps.cpp
 )
 target_link_libraries(mstamp PRIVATE mstamp_scenes mstamp_render mstamp_stamps mstamp_sim mstamp_core mstamp_warnings TBB::tbb)

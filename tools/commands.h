@@ -27,6 +27,8 @@ int run_diff(Args& args);
 extern const char* const kDiffHelp;
 
 int run_simulate(Args& args);
+int run_stamps(Args& args);
+extern const char* const kStampsHelp;
 extern const char* const kSimulateHelp;
 
 }  // namespace mstamp::tools

@@ -26,6 +26,8 @@ const std::vector<Command>& commands() {
          mstamp::tools::run_make_brushes},
         {"diff", "compare two images (FLIP, RMSE, PSNR); exit 1 over --max", mstamp::tools::kDiffHelp, {},
          mstamp::tools::run_diff},
+        {"stamps", "run the motion shaders over cluster tracks into stamps.json", mstamp::tools::kStampsHelp, {},
+         mstamp::tools::run_stamps},
         {"simulate", "run a demo cloth or fluid simulation to a PLY sequence", mstamp::tools::kSimulateHelp, {},
          mstamp::tools::run_simulate},
     };

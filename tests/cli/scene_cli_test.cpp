@@ -1,0 +1,92 @@
+// The scene forms of mstamp cluster and mstamp stamps, and scene-file errors.
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "core/tracks_io.h"
+#include "tests/cli_util.h"
+#include "tests/test_util.h"
+
+namespace mstamp {
+namespace {
+
+const std::string kScene = std::string(MSTAMP_SOURCE_DIR) + "/scenes/demo/butterflies.json";
+
+std::string slurp(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+TEST(SceneCli, ClusterThenStampsMatchesStampsInOneGo) {
+    test::ScratchDir dir;
+    test::CliResult r = test::mstamp_cli("cluster " + kScene + " --out " + (dir / "tracks.json"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    const core::Tracks tracks = core::read_tracks(dir / "tracks.json");
+    EXPECT_EQ(tracks.first_frame, 1);
+    EXPECT_EQ(tracks.last_frame, 12);
+    ASSERT_FALSE(tracks.clusters.empty());
+    // The layer selects P.y > 0.06: every cluster centre sits on a crest.
+    for (const core::ClusterTrack& t : tracks.clusters)
+        for (const core::ClusterSample& s : t.samples) EXPECT_GT(s.center.y, 0.06f) << t.id;
+
+    r = test::mstamp_cli("stamps " + kScene + " --tracks " + (dir / "tracks.json") + " --out " + (dir / "a.json"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    r = test::mstamp_cli("stamps " + kScene + " --out " + (dir / "b.json") + " --threads 1");
+    ASSERT_EQ(r.code, 0) << r.output;
+    const std::string a = slurp(dir / "a.json");
+    EXPECT_EQ(a, slurp(dir / "b.json"));
+    EXPECT_NE(a.find("\"brush\": \"butterfly\""), std::string::npos);
+    EXPECT_NE(a.find("\"clip\": \"takeoff\""), std::string::npos);
+
+    // Standalone form over the same tracks gives the same stamps.
+    r = test::mstamp_cli("stamps --tracks " + (dir / "tracks.json") + " --shader " + std::string(MSTAMP_SOURCE_DIR) +
+                         "/scenes/shaders/butterfly.lua --layer butterflies --brushes " +
+                         std::string(MSTAMP_SOURCE_DIR) + "/scenes/brushes --out " + (dir / "c.json"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_EQ(a, slurp(dir / "c.json"));
+}
+
+TEST(SceneCli, SceneErrorsAreListedWithPointers) {
+    test::ScratchDir dir;
+    const std::string demo = std::string(MSTAMP_SOURCE_DIR) + "/scenes/demo/";
+    test::write_text(dir / "bad.json", R"({
+        "format": "mstamp.scene/1",
+        "frames": {"start": 10, "end": 2},
+        "input": {"type": "mesh", "path": ")" + demo + R"(wave.####.ply"},
+        "layers": [{"name": "b", "cluster": {"radius": -1, "tolerence": 0.3, "max_velocity": 1},
+                    "brushes": {"butterfly": {"path": "missing.glb"}},
+                    "shader": {"path": ")" + demo + R"(../shaders/butterfly.lua"}}]
+    })");
+    const test::CliResult r = test::mstamp_cli("cluster " + (dir / "bad.json") + " --out " + (dir / "t.json"));
+    EXPECT_EQ(r.code, 2);
+    for (const char* expected : {"bad.json:/frames: frame range is reversed",
+                                 "bad.json:/layers/0/cluster/radius: must be > 0, got -1",
+                                 "bad.json:/layers/0/cluster/tolerence: unknown key 'tolerence' (did you mean 'tolerance'?)",
+                                 "bad.json:/layers/0/brushes/butterfly/path: no such file"})
+        EXPECT_NE(r.output.find(expected), std::string::npos) << expected << "\n" << r.output;
+    EXPECT_FALSE(std::filesystem::exists(dir / "t.json"));
+}
+
+TEST(SceneCli, BrokenShaderStopsTheRunAndWritesNothing) {
+    test::ScratchDir dir;
+    const std::string demo = std::string(MSTAMP_SOURCE_DIR) + "/scenes/demo/";
+    test::write_text(dir / "broken.lua", "function shade(cluster, stamp)\n  stamp.brush = \"butterfly\"\n"
+                                         "  stamp.scale = \"big\"\nend\n");
+    test::write_text(dir / "s.json", R"({"format": "mstamp.scene/1", "frames": {"start": 1, "end": 12},
+        "input": {"type": "mesh", "path": ")" + demo + R"(wave.####.ply"},
+        "layers": [{"name": "b", "select": {"feature": "P.y", "gt": 0.06},
+                    "cluster": {"radius": 0.2, "tolerance": 0.3, "max_velocity": 3},
+                    "brushes": {"butterfly": {"path": ")" + demo + R"(../brushes/butterfly.glb"}},
+                    "shader": {"path": "broken.lua"}}]})");
+    const test::CliResult r = test::mstamp_cli("stamps " + (dir / "s.json") + " --out " + (dir / "st.json"));
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("broken.lua:3:"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("(layer b, cluster 0, frame"), std::string::npos) << r.output;
+    EXPECT_FALSE(std::filesystem::exists(dir / "st.json"));
+}
+
+}  // namespace
+}  // namespace mstamp
