@@ -23,6 +23,10 @@ void write_file_atomically(const std::string& path,
     const fs::path tmp = final_path.parent_path() /
                          ("." + final_path.filename().string() + ".tmp" +
                           std::to_string(::getpid()) + "_" + std::to_string(counter++));
+    if (!final_path.parent_path().empty()) {
+        std::error_code ec;
+        fs::create_directories(final_path.parent_path(), ec);  // a failure shows at open below
+    }
     try {
         std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
         if (!out) throw Error(path, std::string("cannot write: ") + std::strerror(errno));

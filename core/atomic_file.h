@@ -7,8 +7,8 @@
 
 namespace mstamp::core {
 
-/// Writes through `write` to a temporary file beside `path`, flushes, then renames it over
-/// `path`. On any failure (the writer throws, the disk fills, the folder is not writable) the
+/// Writes through `write` to a temporary file beside `path` (creating missing parent
+/// folders), flushes, then renames it over `path`. On any failure (the writer throws, the disk fills, the folder is not writable) the
 /// temporary is removed, `path` is left as it was, and mstamp::Error names `path`.
 void write_file_atomically(const std::string& path,
                            const std::function<void(std::ostream&)>& write);

@@ -11,7 +11,11 @@
 #include "core/gltf_asset.h"
 #include "core/gltf_source.h"
 #include "core/sequence.h"
+#include "core/tracks_io.h"
 #include "core/vdb_points.h"
+#include "core/atomic_file.h"
+#include "core/cluster_sequence.h"
+#include "stamps/stamps_io.h"
 #include "stamps/gltf_brush.h"
 #include "render/image_io.h"
 #include "tools/commands.h"
@@ -26,7 +30,9 @@ const char* const kInfoHelp =
     "grids the first file holds (points are read from its first PointDataGrid). For a glTF\n"
     "asset (.gltf/.glb): meshes, skins, morph targets, materials, animation clips with their\n"
     "durations, and the brush frame (rest-pose bounding centre and radius, forward and up\n"
-    "axes). For an EXR image: resolution, channels with their value ranges, and metadata.\n";
+    "axes). For an EXR image: resolution, channels with their value ranges, and metadata.\n"
+    "For tracks.json: frames, parameters, clusters, births, deaths, splits, merges, radii.\n"
+    "For stamps.json: frames, stamp instances, layers, brushes and clips.\n";
 
 namespace {
 
@@ -200,11 +206,75 @@ bool has_image_extension(const std::string& path) {
 
 }  // namespace
 
+namespace {
+
+int info_tracks(const std::string& path) {
+    const core::Tracks t = core::read_tracks(path);
+    const core::ClusterSummary s = core::summarize(t);
+    size_t samples = 0;
+    float rmin = 0, rmax = 0;
+    for (const core::ClusterTrack& c : t.clusters)
+        for (const core::ClusterSample& x : c.samples) {
+            rmin = samples ? std::min(rmin, x.radius) : x.radius;
+            rmax = samples ? std::max(rmax, x.radius) : x.radius;
+            ++samples;
+        }
+    std::printf("%s (mstamp.tracks/1)\n", path.c_str());
+    std::printf("  frames     %d-%d at %g fps\n", t.first_frame, t.last_frame, t.fps);
+    std::printf("  params     radius %g, tolerance %g, max velocity %g, velocity %s, min points %d\n",
+                t.params.radius, t.params.tolerance, t.params.max_velocity,
+                t.params.velocity == core::VelocityMode::Points ? "points" : "cluster", t.params.min_points);
+    std::printf("  clusters   %zu (%zu samples): %zu births, %zu deaths, %zu splits, %zu merges\n", s.clusters,
+                samples, s.births, s.deaths, s.splits, s.merges);
+    if (samples)
+        std::printf("  radius     %g .. %g, mean %g\n", double(rmin), double(rmax), s.mean_radius);
+    std::string features;
+    for (const std::string& f : t.feature_names) features += (features.empty() ? "" : ", ") + f;
+    if (!features.empty()) std::printf("  features   %s\n", features.c_str());
+    return 0;
+}
+
+int info_stamps(const std::string& path) {
+    const stamps::StampSet set = stamps::read_stamps(path);
+    std::map<std::string, size_t> per_brush, per_layer, per_clip;
+    for (const stamps::StampInstance& st : set.stamps) {
+        ++per_brush[set.name(st.brush)];
+        ++per_layer[set.name(st.layer)];
+        ++per_clip[set.name(st.brush) + (st.clip ? "/" + set.name(st.clip) : std::string("/(rest)"))];
+    }
+    std::printf("%s (mstamp.stamps/1)\n", path.c_str());
+    if (!set.frames.empty())
+        std::printf("  frames     %d-%d (%zu) at %g fps\n", set.frames.front().frame, set.frames.back().frame,
+                    set.frames.size(), set.fps);
+    std::printf("  stamps     %zu instances\n", set.instance_count());
+    auto list = [](const char* label, const std::map<std::string, size_t>& m) {
+        std::printf("  %-10s", label);
+        bool first = true;
+        for (const auto& [k, n] : m) {
+            std::printf("%s%s %zu", first ? " " : ", ", k.c_str(), n);
+            first = false;
+        }
+        std::printf("\n");
+    };
+    list("layers", per_layer);
+    list("brushes", per_brush);
+    list("clips", per_clip);
+    return 0;
+}
+
+}  // namespace
+
 int run_info(Args& args) {
     const std::string path = args.positional(0, "FILE");
     args.finish(1);
     if (core::is_gltf_path(path)) return info_gltf(path);
     if (has_image_extension(path)) return info_image(path);
+    if (std::filesystem::path(path).extension() == ".json") {
+        const std::string text = core::read_file(path);
+        if (text.find("\"mstamp.tracks/1\"") != std::string::npos) return info_tracks(path);
+        if (text.find("\"mstamp.stamps/1\"") != std::string::npos) return info_stamps(path);
+        throw Error(path, "not a tracks or stamps file (no \"format\": \"mstamp.tracks/1\" or \"mstamp.stamps/1\")");
+    }
     return info_sequence(path);
 }
 

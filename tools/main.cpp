@@ -16,20 +16,20 @@ using mstamp::tools::Command;
 
 const std::vector<Command>& commands() {
     static const std::vector<Command> table = {
-        {"cluster", "cluster a point or mesh sequence into tracks", mstamp::tools::kClusterHelp, {},
-         mstamp::tools::run_cluster},
+        {"simulate", "run a demo cloth or fluid simulation to a PLY sequence", mstamp::tools::kSimulateHelp, {},
+         mstamp::tools::run_simulate},
         {"info", "describe an animation, asset, image or tracks file", mstamp::tools::kInfoHelp, {},
          mstamp::tools::run_info},
+        {"cluster", "cluster a point or mesh sequence into tracks", mstamp::tools::kClusterHelp, {},
+         mstamp::tools::run_cluster},
+        {"stamps", "run the motion shaders over cluster tracks into stamps.json", mstamp::tools::kStampsHelp, {},
+         mstamp::tools::run_stamps},
         {"pose", "write one posed brush mesh (PLY/OBJ) for inspection", mstamp::tools::kPoseHelp, {},
          mstamp::tools::run_pose},
         {"make-brushes", "write the shipped glTF brushes (fish, butterfly, bird)", mstamp::tools::kMakeBrushesHelp, {},
          mstamp::tools::run_make_brushes},
         {"diff", "compare two images (FLIP, RMSE, PSNR); exit 1 over --max", mstamp::tools::kDiffHelp, {},
          mstamp::tools::run_diff},
-        {"stamps", "run the motion shaders over cluster tracks into stamps.json", mstamp::tools::kStampsHelp, {},
-         mstamp::tools::run_stamps},
-        {"simulate", "run a demo cloth or fluid simulation to a PLY sequence", mstamp::tools::kSimulateHelp, {},
-         mstamp::tools::run_simulate},
     };
     return table;
 }

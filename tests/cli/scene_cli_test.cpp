@@ -41,6 +41,13 @@ TEST(SceneCli, ClusterThenStampsMatchesStampsInOneGo) {
     EXPECT_NE(a.find("\"brush\": \"butterfly\""), std::string::npos);
     EXPECT_NE(a.find("\"clip\": \"takeoff\""), std::string::npos);
 
+    r = test::mstamp_cli("info " + (dir / "tracks.json"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("clusters   " + std::to_string(tracks.clusters.size()) + " "), std::string::npos) << r.output;
+    r = test::mstamp_cli("info " + (dir / "a.json"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("layers     butterflies"), std::string::npos) << r.output;
+
     // Standalone form over the same tracks gives the same stamps.
     r = test::mstamp_cli("stamps --tracks " + (dir / "tracks.json") + " --shader " + std::string(MSTAMP_SOURCE_DIR) +
                          "/scenes/shaders/butterfly.lua --layer butterflies --brushes " +
