@@ -87,6 +87,7 @@ stamps::StampSet shade_layers(const SceneDesc& scene, const std::vector<core::Tr
         layer.shader = {l.shader.path, core::read_file(l.shader.path)};
         layer.tracks = &tracks[i];
         layer.brushes = &brushes[i]->catalog;
+        layer.params = l.shader.params;
         layers.push_back(std::move(layer));
     }
     return stamps::evaluate_stamps(layers);

@@ -9,6 +9,7 @@
 #include <glm/vec3.hpp>
 
 #include "core/tracks.h"
+#include "stamps/lua_shader.h"
 
 namespace mstamp::scenes {
 
@@ -49,8 +50,7 @@ struct BrushDesc {
 /// The motion shader of a layer.
 struct ShaderDesc {
     std::string path;         ///< absolute path of the .lua file
-    std::string params_json;  ///< the "params" object as JSON text ("{}" when absent)
-    std::vector<std::string> param_names;
+    std::vector<stamps::ShaderParam> params;  ///< `params.NAME` in the script
     std::string where;
 };
 

@@ -129,12 +129,13 @@ ShaderDesc parse_shader(JsonNode node, const std::string& dir) {
     s.path = resolve(dir, node.string("path", ""));
     if (s.path.empty()) node.error("missing key 'path'");
     else check_exists(node, "path", s.path);
-    s.params_json = "{}";
     if (auto params = node.get("params")) {
-        if (!params->is_object()) params->error("must be an object");
-        else {
-            s.params_json = params->json().dump();
-            for (auto& [k, v] : params->members()) s.param_names.push_back(k);
+        for (auto& [name, value] : params->members()) {
+            const nlohmann::json& j = value.json();
+            if (j.is_number()) s.params.push_back({name, j.get<double>()});
+            else if (j.is_boolean()) s.params.push_back({name, j.get<bool>()});
+            else if (j.is_string()) s.params.push_back({name, j.get<std::string>()});
+            else value.error("a shader parameter must be a number, a boolean or a string");
         }
     }
     node.finish();

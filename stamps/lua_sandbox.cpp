@@ -278,6 +278,11 @@ void LuaSandbox::set_library_value(const char* name) {
     lua_pop(m_state, 1);
 }
 
+void LuaSandbox::set_readonly_library_table(const char* name) {
+    make_readonly_proxy(m_state, name);
+    set_library_value(name);
+}
+
 bool LuaSandbox::compile(const std::string& display_path, const std::string& source, LuaFailure* failure) {
     m_display_path = display_path;
     const size_t slash = display_path.find_last_of('/');

@@ -51,6 +51,8 @@ public:
     /// Pops the value on top of the stack into the library every environment reads from
     /// (for an API's functions and constants). Call before scripts run.
     void set_library_value(const char* name);
+    /// Like set_library_value for a table, which scripts may read but never change.
+    void set_readonly_library_table(const char* name);
 
     /// Compiles `source`, reported as `display_path` in messages, and pushes the chunk; on a
     /// syntax error pushes nothing and fills `failure`.

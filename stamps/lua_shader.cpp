@@ -113,6 +113,14 @@ ShaderRuntime::ShaderRuntime(const ShaderLayer& layer) : m_layer(layer), m_state
     }
     lua_pushnumber(L, s.fps);  // frames per second of the scene, as a global
     sb.set_library_value("fps");
+    lua_createtable(L, 0, int(layer.params.size()));  // the scene's shader parameters
+    for (const ShaderParam& p : layer.params) {
+        if (const double* d = std::get_if<double>(&p.value)) lua_pushnumber(L, *d);
+        else if (const bool* b = std::get_if<bool>(&p.value)) lua_pushboolean(L, *b);
+        else lua_pushstring(L, std::get<std::string>(p.value).c_str());
+        lua_setfield(L, -2, p.name.c_str());
+    }
+    sb.set_readonly_library_table("params");
     const std::string context = "layer " + layer.name;
     LuaFailure failure;
     if (!sb.compile(layer.shader.path, layer.shader.text, &failure)) throw to_error(failure, context);

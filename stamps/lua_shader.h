@@ -7,6 +7,7 @@
 #include <string>
 #include <unordered_map>
 #include <utility>
+#include <variant>
 #include <vector>
 
 #include "core/tracks.h"
@@ -22,6 +23,12 @@ struct ShaderSource {
     std::string text;
 };
 
+/// A shader parameter from the scene (`shader.params`), read in the script as `params.NAME`.
+struct ShaderParam {
+    std::string name;
+    std::variant<double, bool, std::string> value;
+};
+
 /// What one layer's shader runs against. Every pointer must outlive the runtimes using it.
 struct ShaderLayer {
     std::string name;                      ///< layer name, in stamps and in messages
@@ -29,6 +36,7 @@ struct ShaderLayer {
     const core::Tracks* tracks = nullptr;
     const BrushCatalog* brushes = nullptr;
     SandboxLimits limits;
+    std::vector<ShaderParam> params{};     ///< the read-only global table `params`
 };
 
 /// Name ids of a layer, its brushes and their clips in the StampSet being built.

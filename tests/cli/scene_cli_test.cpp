@@ -95,5 +95,39 @@ TEST(SceneCli, BrokenShaderStopsTheRunAndWritesNothing) {
     EXPECT_FALSE(std::filesystem::exists(dir / "st.json"));
 }
 
+TEST(SceneCli, ShaderParamsReachTheScriptReadOnly) {
+    test::ScratchDir dir;
+    const std::string demo = std::string(MSTAMP_SOURCE_DIR) + "/scenes/demo/";
+    test::write_text(dir / "sized.lua", "function shade(cluster, stamp)\n  stamp.brush = params.brush\n"
+                                        "  stamp.scale = params.size\n  stamp.visible = params.show\nend\n");
+    test::write_text(dir / "writes.lua", "function shade(cluster, stamp)\n  params.size = 2\nend\n");
+    auto scene = [&](const std::string& shader, const std::string& params) {
+        return R"({"format": "mstamp.scene/1", "frames": {"start": 1, "end": 12},
+        "input": {"type": "mesh", "path": ")" + demo + R"(wave.####.ply"},
+        "layers": [{"name": "b", "select": {"feature": "P.y", "gt": 0.06},
+                    "cluster": {"radius": 0.2, "tolerance": 0.3, "max_velocity": 3},
+                    "brushes": {"butterfly": {"path": ")" + demo + R"(../brushes/butterfly.glb"}},
+                    "shader": {"path": ")" + shader + R"(", "params": )" + params + "}}]}";
+    };
+    test::write_text(dir / "a.json", scene("sized.lua", R"({"brush": "butterfly", "size": 0.5, "show": true})"));
+    test::CliResult r = test::mstamp_cli("stamps " + (dir / "a.json") + " --out " + (dir / "a.stamps.json"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    const std::string a = slurp(dir / "a.stamps.json");
+    EXPECT_NE(a.find("\"scale\": [0.5, 0.5, 0.5]"), std::string::npos);
+    EXPECT_EQ(a.find("\"scale\": [1, 1, 1]"), std::string::npos);
+
+    test::write_text(dir / "b.json", scene("writes.lua", R"({"size": 1})"));
+    r = test::mstamp_cli("stamps " + (dir / "b.json") + " --out " + (dir / "b.stamps.json"));
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("writes.lua:2:"), std::string::npos) << r.output;
+    EXPECT_FALSE(std::filesystem::exists(dir / "b.stamps.json"));
+
+    test::write_text(dir / "c.json", scene("sized.lua", R"({"size": [1, 2]})"));
+    r = test::mstamp_cli("stamps " + (dir / "c.json") + " --out " + (dir / "c.stamps.json"));
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("c.json:/layers/0/shader/params/size: a shader parameter must be"), std::string::npos)
+        << r.output;
+}
+
 }  // namespace
 }  // namespace mstamp
