@@ -1,6 +1,7 @@
-# The renderer: Embree scene, camera, sampler, materials, lights, integrator, film, image I/O.
+# The renderer: Embree scene and shot assembly (prototype cache, brush geometry), fluid surfacing, camera, sampler, materials, lights, integrator, film, image I/O.
 add_library(mstamp_render
     area_light.cpp
+    brush_geometry.cpp
     bsdf.cpp
     camera.cpp
     dielectric_bsdf.cpp
@@ -13,13 +14,17 @@ add_library(mstamp_render
     image_io.cpp
     integrator.cpp
     material.cpp
+    prototype.cpp
+    prototype_cache.cpp
     renderer.cpp
     sampler.cpp
     scene.cpp
+    shot_frame.cpp
     sun_light.cpp
+    surfacing.cpp
     texture.cpp
 )
 target_include_directories(mstamp_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mstamp_render
-    PUBLIC mstamp_core glm::glm
-    PRIVATE mstamp_warnings embree TBB::tbb PkgConfig::OIIO)
+    PUBLIC mstamp_core mstamp_stamps glm::glm
+    PRIVATE mstamp_warnings embree TBB::tbb PkgConfig::OIIO OpenVDB::openvdb)

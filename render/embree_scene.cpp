@@ -12,19 +12,10 @@
 
 namespace mstamp::render {
 
-struct EmbreeScene::Impl {
-    std::shared_ptr<EmbreeDevice> device;
-    RTCScene top = nullptr;
-    std::vector<RTCScene> prototypes;
+namespace {
 
-    ~Impl() {
-        if (top) rtcReleaseScene(top);
-        for (RTCScene s : prototypes)
-            if (s) rtcReleaseScene(s);
-    }
-
-    void add_geometries(RTCScene scene, const GeometryList& list, const std::string& where) {
-        RTCDevice dev = device->handle();
+void add_geometries(EmbreeDevice& device, RTCScene scene, const GeometryList& list, const std::string& where) {
+        RTCDevice dev = device.handle();
         unsigned id = 0;
         for (const MeshDesc* mesh : list.meshes) {
             RTCGeometry g = rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_TRIANGLE);
@@ -39,7 +30,7 @@ struct EmbreeScene::Impl {
             rtcCommitGeometry(g);
             rtcAttachGeometryByID(scene, g, id++);
             rtcReleaseGeometry(g);
-            device->check(where + "mesh '" + mesh->name + "'");
+            device.check(where + "mesh '" + mesh->name + "'");
         }
         for (const SphereSetDesc* spheres : list.spheres) {
             RTCGeometry g = rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_SPHERE_POINT);
@@ -55,34 +46,56 @@ struct EmbreeScene::Impl {
             rtcCommitGeometry(g);
             rtcAttachGeometryByID(scene, g, id++);
             rtcReleaseGeometry(g);
-            device->check(where + "spheres '" + spheres->name + "'");
+            device.check(where + "spheres '" + spheres->name + "'");
         }
+}
+
+}  // namespace
+
+struct EmbreePrototype::Impl {
+    std::shared_ptr<EmbreeDevice> device;
+    RTCScene scene = nullptr;
+    ~Impl() {
+        if (scene) rtcReleaseScene(scene);
+    }
+};
+
+EmbreePrototype::EmbreePrototype(std::shared_ptr<EmbreeDevice> device, const GeometryList& list,
+                                 const std::string& where)
+    : m_impl(std::make_unique<Impl>()) {
+    m_impl->device = std::move(device);
+    m_impl->scene = rtcNewScene(m_impl->device->handle());
+    rtcSetSceneBuildQuality(m_impl->scene, RTC_BUILD_QUALITY_HIGH);
+    add_geometries(*m_impl->device, m_impl->scene, list, where + ", ");
+    rtcCommitScene(m_impl->scene);
+    m_impl->device->check(where);
+}
+
+EmbreePrototype::~EmbreePrototype() = default;
+
+struct EmbreeScene::Impl {
+    std::shared_ptr<EmbreeDevice> device;
+    RTCScene top = nullptr;
+    ~Impl() {
+        if (top) rtcReleaseScene(top);
     }
 };
 
 EmbreeScene::EmbreeScene(std::shared_ptr<EmbreeDevice> device, const GeometryList& world,
-                         const std::vector<GeometryList>& prototypes, const std::vector<InstanceDesc>& instances)
+                         const std::vector<const EmbreePrototype*>& prototypes, const std::vector<InstanceDesc>& instances)
     : m_impl(std::make_unique<Impl>()) {
     m_impl->device = std::move(device);
     RTCDevice dev = m_impl->device->handle();
-    for (size_t p = 0; p < prototypes.size(); ++p) {
-        RTCScene s = rtcNewScene(dev);
-        m_impl->prototypes.push_back(s);
-        rtcSetSceneBuildQuality(s, RTC_BUILD_QUALITY_HIGH);
-        m_impl->add_geometries(s, prototypes[p], "prototype " + std::to_string(p) + ", ");
-        rtcCommitScene(s);
-        m_impl->device->check("prototype " + std::to_string(p));
-    }
     m_impl->top = rtcNewScene(dev);
     const bool has_instances = !instances.empty();
     rtcSetSceneBuildQuality(m_impl->top, has_instances ? RTC_BUILD_QUALITY_LOW : RTC_BUILD_QUALITY_MEDIUM);
     if (has_instances) rtcSetSceneFlags(m_impl->top, RTC_SCENE_FLAG_DYNAMIC);
-    m_impl->add_geometries(m_impl->top, world, "");
+    add_geometries(*m_impl->device, m_impl->top, world, "");
     unsigned id = unsigned(world.meshes.size() + world.spheres.size());
     for (size_t i = 0; i < instances.size(); ++i) {
         const InstanceDesc& inst = instances[i];
         RTCGeometry g = rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_INSTANCE);
-        rtcSetGeometryInstancedScene(g, m_impl->prototypes[size_t(inst.prototype)]);
+        rtcSetGeometryInstancedScene(g, prototypes[size_t(inst.prototype)]->m_impl->scene);
         rtcSetGeometryTransform(g, 0, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR, glm::value_ptr(inst.transform));
         rtcCommitGeometry(g);
         rtcAttachGeometryByID(m_impl->top, g, id++);

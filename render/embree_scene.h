@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "render/math.h"
@@ -42,13 +43,30 @@ struct GeometryList {
     std::vector<const SphereSetDesc*> spheres;
 };
 
-/// A committed Embree scene: world geometry plus one instance geometry per InstanceDesc
-/// (prototypes built once at high quality, the top level at low quality as a dynamic scene).
-/// Data must be validated before (Embree drops NaN primitives silently). Thread safe queries.
+/// A committed Embree scene placed by instances (a BLAS), built once at high quality and
+/// shared by the top-level scenes of any number of frames. Data must be validated before.
+class EmbreePrototype {
+public:
+    /// Builds and commits the scene of `list`; `where` names it in Embree error messages.
+    EmbreePrototype(std::shared_ptr<EmbreeDevice> device, const GeometryList& list, const std::string& where);
+    ~EmbreePrototype();
+    EmbreePrototype(const EmbreePrototype&) = delete;
+    EmbreePrototype& operator=(const EmbreePrototype&) = delete;
+
+private:
+    friend class EmbreeScene;
+    struct Impl;
+    std::unique_ptr<Impl> m_impl;
+};
+
+/// A committed Embree scene: world geometry plus one instance geometry per InstanceDesc, whose
+/// `prototype` indexes `prototypes` (built before, kept alive by the caller while this scene
+/// lives); the top level is built at low quality as a dynamic scene. Data must be validated
+/// before (Embree drops NaN primitives silently). Thread safe queries.
 class EmbreeScene {
 public:
     EmbreeScene(std::shared_ptr<EmbreeDevice> device, const GeometryList& world,
-                const std::vector<GeometryList>& prototypes, const std::vector<InstanceDesc>& instances);
+                const std::vector<const EmbreePrototype*>& prototypes, const std::vector<InstanceDesc>& instances);
     ~EmbreeScene();
     EmbreeScene(const EmbreeScene&) = delete;
     EmbreeScene& operator=(const EmbreeScene&) = delete;

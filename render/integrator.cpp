@@ -91,7 +91,7 @@ PathResult trace_path(const Scene& scene, const vec2& raster, Sampler& sampler) 
         }
 
         // Stochastic transparency: pass through without counting a bounce.
-        const float opacity = material.opacity(sp.uv);
+        const float opacity = material.opacity(sp.uv) * sp.opacity;
         if (opacity < 1) {
             sampler.set_dimension(kOpacityDimensionBase + uint32_t(crossings));
             if (sampler.get_1d() >= opacity && crossings < kMaxTransparentCrossings) {
@@ -121,7 +121,7 @@ PathResult trace_path(const Scene& scene, const vec2& raster, Sampler& sampler) 
         }
         if (depth >= settings.max_depth) break;
 
-        const Bsdf bsdf = material.bsdf(sp.uv);
+        const Bsdf bsdf = material.bsdf(sp.uv, sp.tint);
         if (depth == 0) result.albedo = bsdf.albedo();
 
         // Shading frame: reflective materials are two-sided (turned to the viewer); dielectrics

@@ -34,8 +34,8 @@ Material::Material(const MaterialDesc& desc, TextureCache& cache, const std::str
     m_is_emissive = max_component(desc.emission) > 0;
 }
 
-Bsdf Material::bsdf(const vec2& uv) const {
-    vec3 base = m_desc.base_color;
+Bsdf Material::bsdf(const vec2& uv, const vec3& tint) const {
+    vec3 base = m_desc.base_color * tint;
     if (m_base) base *= vec3(m_base->lookup(uv));
     switch (m_desc.type) {
         case MaterialDesc::Type::Lambert: return Bsdf::lambert(base);

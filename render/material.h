@@ -15,8 +15,8 @@ public:
     /// Validates `desc` (throws mstamp::Error at `where`) and loads its textures through `cache`.
     Material(const MaterialDesc& desc, TextureCache& cache, const std::string& where);
 
-    /// The BSDF at texture coordinate `uv`.
-    Bsdf bsdf(const vec2& uv) const;
+    /// The BSDF at texture coordinate `uv`; `tint` multiplies the base colour (a stamp's tint).
+    Bsdf bsdf(const vec2& uv, const vec3& tint = vec3(1.0f)) const;
     /// Emitted radiance at `uv` (front side).
     vec3 emission(const vec2& uv) const;
     /// Probability that a ray stops here (1 = opaque).

@@ -19,6 +19,7 @@ inline constexpr float kInvPi = 1.0f / kPi;
 inline float sqr(float x) { return x * x; }
 inline float luminance(const vec3& c) { return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z; }
 inline float max_component(const vec3& c) { return std::max(c.x, std::max(c.y, c.z)); }
+inline float min_component(const vec3& c) { return std::min(c.x, std::min(c.y, c.z)); }
 inline bool is_finite(const vec3& v) {
     return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }

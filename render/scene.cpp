@@ -11,60 +11,13 @@ namespace mstamp::render {
 
 namespace {
 
-std::string vec_str(const glm::vec3& v) {
-    char buf[96];
-    std::snprintf(buf, sizeof buf, "(%g, %g, %g)", double(v.x), double(v.y), double(v.z));
-    return buf;
-}
-
 std::string named(const std::string& kind, size_t i, const std::string& name) {
     return kind + "/" + std::to_string(i) + (name.empty() ? "" : " (" + name + ")");
 }
 
 }  // namespace
 
-void Scene::validate_mesh(const MeshDesc& m, const std::string& where) const {
-    const size_t n = m.positions.size();
-    if (m.material < 0 || size_t(m.material) >= m_materials.size())
-        throw Error(where, "material " + std::to_string(m.material) + " does not exist (" +
-                               std::to_string(m_materials.size()) + " materials)");
-    for (size_t i = 0; i < n; ++i)
-        if (!is_finite(m.positions[i]) || std::abs(max_component(glm::abs(m.positions[i]))) > 1e18f)
-            throw Error(where, "vertex " + std::to_string(i) + " position " + vec_str(m.positions[i]) +
-                                   " is not finite (Embree would drop its triangles)");
-    if (!m.normals.empty() && m.normals.size() != n)
-        throw Error(where, std::to_string(m.normals.size()) + " normals for " + std::to_string(n) + " vertices");
-    if (!m.uvs.empty() && m.uvs.size() != n)
-        throw Error(where, std::to_string(m.uvs.size()) + " uvs for " + std::to_string(n) + " vertices");
-    for (size_t i = 0; i < m.normals.size(); ++i)
-        if (!is_finite(m.normals[i]) || glm::length(m.normals[i]) == 0)
-            throw Error(where, "vertex " + std::to_string(i) + " normal " + vec_str(m.normals[i]) +
-                                   " is not a finite non-zero vector");
-    for (size_t i = 0; i < m.uvs.size(); ++i)
-        if (!std::isfinite(m.uvs[i].x) || !std::isfinite(m.uvs[i].y))
-            throw Error(where, "vertex " + std::to_string(i) + " uv is not finite");
-    for (size_t t = 0; t < m.triangles.size(); ++t)
-        for (int k = 0; k < 3; ++k)
-            if (m.triangles[t][k] >= n)
-                throw Error(where, "triangle " + std::to_string(t) + " uses vertex " +
-                                       std::to_string(m.triangles[t][k]) + " of " + std::to_string(n));
-}
-
-void Scene::validate_spheres(const SphereSetDesc& s, const std::string& where) const {
-    if (s.material < 0 || size_t(s.material) >= m_materials.size())
-        throw Error(where, "material " + std::to_string(s.material) + " does not exist");
-    if (s.radii.size() != s.centers.size())
-        throw Error(where, std::to_string(s.radii.size()) + " radii for " + std::to_string(s.centers.size()) +
-                               " centres");
-    for (size_t i = 0; i < s.centers.size(); ++i) {
-        if (!is_finite(s.centers[i]))
-            throw Error(where, "sphere " + std::to_string(i) + " centre " + vec_str(s.centers[i]) + " is not finite");
-        if (!std::isfinite(s.radii[i]) || s.radii[i] <= 0)
-            throw Error(where, "sphere " + std::to_string(i) + " radius must be finite and > 0");
-    }
-}
-
-Scene::Scene(SceneDesc desc) : m_desc(std::move(desc)) {
+Scene::Scene(SceneDesc desc, std::vector<std::shared_ptr<const Prototype>> shared) : m_desc(std::move(desc)) {
     const RenderSettings& rs = m_desc.settings;
     if (rs.width <= 0 || rs.height <= 0)
         throw Error("render/resolution", "must be positive, got " + std::to_string(rs.width) + "x" +
@@ -77,7 +30,7 @@ Scene::Scene(SceneDesc desc) : m_desc(std::move(desc)) {
     m_camera = std::make_unique<Camera>(m_desc.camera, rs.width, rs.height, "camera");
 
     for (size_t i = 0; i < m_desc.materials.size(); ++i) {
-        m_materials.push_back(std::make_unique<Material>(m_desc.materials[i], m_textures,
+        m_materials.push_back(std::make_shared<const Material>(m_desc.materials[i], m_textures,
                                                          named("materials", i, m_desc.materials[i].name)));
         if (m_materials.back()->has_transparency()) m_has_transparency = true;
     }
@@ -87,7 +40,7 @@ Scene::Scene(SceneDesc desc) : m_desc(std::move(desc)) {
     std::vector<EmissiveTriangle> emitters;
     for (size_t i = 0; i < m_desc.meshes.size(); ++i) {
         const MeshDesc& m = m_desc.meshes[i];
-        validate_mesh(m, named("meshes", i, m.name));
+        validate_mesh(m, m_materials.size(), named("meshes", i, m.name));
         GeometryRecord rec;
         rec.mesh = &m;
         rec.material = m_materials[size_t(m.material)].get();
@@ -115,7 +68,7 @@ Scene::Scene(SceneDesc desc) : m_desc(std::move(desc)) {
     }
     for (size_t i = 0; i < m_desc.spheres.size(); ++i) {
         const SphereSetDesc& s = m_desc.spheres[i];
-        validate_spheres(s, named("spheres", i, s.name));
+        validate_spheres(s, m_materials.size(), named("spheres", i, s.name));
         GeometryRecord rec;
         rec.spheres = &s;
         rec.material = m_materials[size_t(s.material)].get();
@@ -124,29 +77,19 @@ Scene::Scene(SceneDesc desc) : m_desc(std::move(desc)) {
     }
     // m_world now holds meshes, then spheres: the order of Embree geometry ids.
 
-    std::vector<GeometryList> prototypes(m_desc.prototypes.size());
-    for (size_t p = 0; p < m_desc.prototypes.size(); ++p) {
-        const PrototypeDesc& proto = m_desc.prototypes[p];
-        const std::string where = named("prototypes", p, proto.name);
-        std::vector<GeometryRecord> recs;
-        for (size_t i = 0; i < proto.meshes.size(); ++i) {
-            validate_mesh(proto.meshes[i], where + "/" + named("meshes", i, proto.meshes[i].name));
-            GeometryRecord rec;
-            rec.mesh = &proto.meshes[i];
-            rec.material = m_materials[size_t(proto.meshes[i].material)].get();
-            recs.push_back(rec);
-            prototypes[p].meshes.push_back(&proto.meshes[i]);
-        }
-        for (size_t i = 0; i < proto.spheres.size(); ++i) {
-            validate_spheres(proto.spheres[i], where + "/" + named("spheres", i, proto.spheres[i].name));
-            GeometryRecord rec;
-            rec.spheres = &proto.spheres[i];
-            rec.material = m_materials[size_t(proto.spheres[i].material)].get();
-            recs.push_back(rec);
-            prototypes[p].spheres.push_back(&proto.spheres[i]);
-        }
-        m_prototypes.push_back(std::move(recs));
+    for (size_t p = 0; p < m_desc.prototypes.size(); ++p)
+        m_prototypes.push_back(std::make_shared<const Prototype>(m_desc.prototypes[p], m_materials,
+                                                                 named("prototypes", p, m_desc.prototypes[p].name)));
+    for (std::shared_ptr<const Prototype>& p : shared) {
+        MSTAMP_CHECK(p != nullptr);
+        m_prototypes.push_back(std::move(p));
     }
+    std::vector<const EmbreePrototype*> prototypes;
+    for (const std::shared_ptr<const Prototype>& p : m_prototypes) {
+        prototypes.push_back(&p->rays());
+        if (p->has_transparency()) m_has_transparency = true;
+    }
+
     for (size_t i = 0; i < m_desc.instances.size(); ++i) {
         const InstanceDesc& inst = m_desc.instances[i];
         const std::string where = "instances/" + std::to_string(i);
@@ -157,8 +100,19 @@ Scene::Scene(SceneDesc desc) : m_desc(std::move(desc)) {
                 if (!std::isfinite(inst.transform[c][r])) throw Error(where, "transform is not finite");
         const glm::mat3 linear(inst.transform);
         if (std::abs(glm::determinant(linear)) < 1e-20f) throw Error(where, "transform is singular");
-        InstanceRecord rec{inst.prototype, inst.transform, glm::inverse(inst.transform),
-                           glm::inverseTranspose(linear), inst.stamp_id, inst.cluster_id};
+        if (!is_finite(inst.tint) || min_component(inst.tint) < 0)
+            throw Error(where, "tint must be finite and >= 0");
+        if (!(inst.opacity >= 0 && inst.opacity <= 1)) throw Error(where, "opacity must be in [0, 1]");
+        if (inst.opacity < 1) m_has_transparency = true;
+        InstanceRecord rec{m_prototypes[size_t(inst.prototype)].get(),
+                           inst.transform,
+                           glm::inverse(inst.transform),
+                           glm::inverseTranspose(linear),
+                           inst.stamp_id,
+                           inst.cluster_id,
+                           inst.brush_id,
+                           inst.tint,
+                           inst.opacity};
         m_instances.push_back(rec);
     }
 
@@ -181,12 +135,22 @@ bool Scene::intersect(const Ray& ray, SurfacePoint& sp) const {
 
 void Scene::fill(const RayHit& hit, const Ray& ray, SurfacePoint& sp) const {
     const InstanceRecord* inst = hit.instance == kNoId ? nullptr : &m_instances[hit.instance];
-    const GeometryRecord& rec = inst ? m_prototypes[size_t(inst->prototype)][hit.geometry] : m_world[hit.geometry];
+    GeometryRecord rec;
+    if (inst) {
+        rec.mesh = inst->prototype->mesh(hit.geometry);
+        rec.spheres = inst->prototype->spheres(hit.geometry);
+        rec.material = inst->prototype->material(hit.geometry);
+    } else {
+        rec = m_world[hit.geometry];
+    }
     sp.t = hit.t;
     sp.p = ray.origin + hit.t * ray.direction;
     sp.material = rec.material;
     sp.stamp_id = inst ? inst->stamp_id : -1;
     sp.cluster_id = inst ? inst->cluster_id : -1;
+    sp.brush_id = inst ? inst->brush_id : -1;
+    sp.tint = inst ? inst->tint : vec3(1.0f);
+    sp.opacity = inst ? inst->opacity : 1.0f;
     sp.light_index = kNoId;
     vec3 ng, ns;
     if (rec.mesh) {
@@ -224,7 +188,7 @@ float Scene::transmittance(const Ray& ray) const {
     for (int crossings = 0; crossings < 64; ++crossings) {
         SurfacePoint sp;
         if (!intersect(r, sp)) return t;
-        const float op = sp.material->opacity(sp.uv);
+        const float op = sp.material->opacity(sp.uv) * sp.opacity;
         if (op >= 1) return 0;
         t *= 1.0f - op;
         if (t <= 0) return 0;

@@ -10,6 +10,7 @@
 #include "render/embree_scene.h"
 #include "render/light.h"
 #include "render/material.h"
+#include "render/prototype.h"
 #include "render/scene_desc.h"
 
 namespace mstamp::render {
@@ -25,6 +26,9 @@ struct SurfacePoint {
     const Material* material = nullptr;
     int stamp_id = -1;
     int cluster_id = -1;
+    int brush_id = -1;
+    vec3 tint{1.0f};     ///< the instance's tint: multiplies the material's base colour
+    float opacity = 1;   ///< the instance's opacity: multiplies the material's
     uint32_t light_index = kNoId;  ///< index in the area lights when this triangle is one
 };
 
@@ -33,7 +37,10 @@ struct SurfacePoint {
 /// and commits the Embree scene. Queries are thread safe.
 class Scene {
 public:
-    explicit Scene(SceneDesc desc);
+    /// `shared` are prototypes built before (kept across frames by a cache): instance
+    /// `prototype` indices run over desc.prototypes first, then `shared`. The scene keeps them
+    /// alive while it lives.
+    explicit Scene(SceneDesc desc, std::vector<std::shared_ptr<const Prototype>> shared = {});
     ~Scene();
 
     const RenderSettings& settings() const { return m_desc.settings; }
@@ -60,23 +67,23 @@ private:
         uint32_t light_offset = kNoId;
     };
     struct InstanceRecord {
-        int prototype;
+        const Prototype* prototype;
         glm::mat4 to_world;
         glm::mat4 to_object;
         glm::mat3 normal_to_world;
-        int stamp_id, cluster_id;
+        int stamp_id, cluster_id, brush_id;
+        vec3 tint;
+        float opacity;
     };
 
-    void validate_mesh(const MeshDesc& m, const std::string& where) const;
-    void validate_spheres(const SphereSetDesc& s, const std::string& where) const;
     void fill(const RayHit& hit, const Ray& ray, SurfacePoint& sp) const;
 
     SceneDesc m_desc;
     TextureCache m_textures;
-    std::vector<std::unique_ptr<Material>> m_materials;
+    std::vector<std::shared_ptr<const Material>> m_materials;
     std::unique_ptr<Camera> m_camera;
     std::vector<GeometryRecord> m_world;
-    std::vector<std::vector<GeometryRecord>> m_prototypes;
+    std::vector<std::shared_ptr<const Prototype>> m_prototypes;
     std::vector<InstanceRecord> m_instances;
     std::unique_ptr<EmbreeScene> m_rays;
     std::unique_ptr<AreaLights> m_area_lights;

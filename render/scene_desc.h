@@ -58,12 +58,17 @@ struct PrototypeDesc {
     std::vector<SphereSetDesc> spheres;
 };
 
-/// One placement of a prototype: object-to-world transform and the ids written to the AOVs.
+/// One placement of a prototype: object-to-world transform, the ids written to the AOVs (and
+/// reachable at a hit), and what the stamp does to its materials: `tint` multiplies the base
+/// colour, `opacity` (in [0, 1]) multiplies the materials' opacity.
 struct InstanceDesc {
     int prototype = 0;
     glm::mat4 transform{1.0f};
     int stamp_id = -1;
     int cluster_id = -1;
+    int brush_id = -1;
+    glm::vec3 tint{1.0f};
+    float opacity = 1;
 };
 
 /// A distant light: `direction` is where its light travels (towards the scene), `irradiance`

@@ -48,6 +48,13 @@ glm::vec4 Texture::lookup(const vec2& uv) const {
     return (1 - ty) * ((1 - tx) * at(x0, y0) + tx * at(x1, y0)) + ty * ((1 - tx) * at(x0, y1) + tx * at(x1, y1));
 }
 
+const Texture* TextureCache::add(const std::string& path, bool is_srgb, std::unique_ptr<Texture> texture) {
+    const std::string key = (is_srgb ? "s:" : "l:") + path;
+    std::unique_ptr<Texture>& slot = m_textures[key];
+    slot = std::move(texture);
+    return slot.get();
+}
+
 const Texture* TextureCache::get(const std::string& path, bool is_srgb, const std::string& where) {
     const std::string key = (is_srgb ? "s:" : "l:") + path;
     auto it = m_textures.find(key);

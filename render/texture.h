@@ -37,6 +37,9 @@ class TextureCache {
 public:
     /// The texture for `path`; `where` locates the reference in error messages.
     const Texture* get(const std::string& path, bool is_srgb, const std::string& where);
+    /// Stores a texture made in memory under `path` (an invented name such as
+    /// "fish.glb#image/0") so that materials naming that path with this colour space use it.
+    const Texture* add(const std::string& path, bool is_srgb, std::unique_ptr<Texture> texture);
 
 private:
     std::unordered_map<std::string, std::unique_ptr<Texture>> m_textures;

@@ -61,6 +61,8 @@ add_executable(render_tests
     render/golden_test.cpp
     render/errors_test.cpp
     render/sampler_test.cpp
+    render/shot_frame_test.cpp
+    render/surfacing_test.cpp
 )
 target_compile_definitions(render_tests PRIVATE MSTAMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(render_tests PRIVATE mstamp_render mstamp_warnings GTest::gtest_main TBB::tbb)

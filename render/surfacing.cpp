@@ -1,0 +1,141 @@
+// Particles → narrow-band level set (ParticlesToLevelSet) → optional Gaussian smoothing →
+// volumeToMesh with adaptivity → triangles with smooth normals.
+#include "render/surfacing.h"
+
+#include <chrono>
+#include <cmath>
+#include <mutex>
+#include <string>
+
+#include <openvdb/openvdb.h>
+#include <openvdb/tools/LevelSetFilter.h>
+#include <openvdb/tools/ParticlesToLevelSet.h>
+#include <openvdb/tools/VolumeToMesh.h>
+
+#include "core/error.h"
+#include "core/mesh_geometry.h"
+
+namespace mstamp::render {
+
+namespace {
+
+// The particle list interface ParticlesToLevelSet reads (positions only: the radius is fixed).
+class ParticleList {
+public:
+    using PosType = openvdb::Vec3R;
+    explicit ParticleList(const std::vector<glm::vec3>& positions) : m_positions(positions) {}
+    size_t size() const { return m_positions.size(); }
+    void getPos(size_t n, openvdb::Vec3R& xyz) const {
+        const glm::vec3& p = m_positions[n];
+        xyz = openvdb::Vec3R(double(p.x), double(p.y), double(p.z));
+    }
+
+private:
+    const std::vector<glm::vec3>& m_positions;
+};
+
+void initialize_openvdb_once() {
+    static std::once_flag once;
+    std::call_once(once, [] { openvdb::initialize(); });
+}
+
+std::string vec_str(const glm::vec3& v) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "(%g, %g, %g)", double(v.x), double(v.y), double(v.z));
+    return buf;
+}
+
+void validate(const std::vector<glm::vec3>& positions, const SurfacingSettings& s, const std::string& where) {
+    const auto positive = [](float x) { return std::isfinite(x) && x > 0; };
+    if (!positive(s.particle_radius))
+        throw Error(where, "particle radius must be finite and > 0, got " + std::to_string(s.particle_radius));
+    if (!positive(s.voxel_size))
+        throw Error(where, "voxel size must be finite and > 0, got " + std::to_string(s.voxel_size));
+    if (s.particle_radius < 1.5f * s.voxel_size)
+        throw Error(where, "particle radius " + std::to_string(s.particle_radius) + " spans under 1.5 voxels of " +
+                               std::to_string(s.voxel_size) + " (use a voxel size of at most radius / 1.5)");
+    if (s.smoothing_iterations < 0 || s.smoothing_iterations > 100)
+        throw Error(where, "smoothing iterations must be in [0, 100], got " + std::to_string(s.smoothing_iterations));
+    if (!(s.adaptivity >= 0 && s.adaptivity <= 1))
+        throw Error(where, "adaptivity must be in [0, 1], got " + std::to_string(s.adaptivity));
+    if (!(s.half_width_voxels >= 2 && s.half_width_voxels <= 64))
+        throw Error(where, "narrow-band half width must be in [2, 64] voxels");
+    // Coordinates beyond about 2^30 voxels overflow OpenVDB's integer coordinates.
+    const float limit = 1e9f * s.voxel_size;
+    for (size_t i = 0; i < positions.size(); ++i) {
+        const glm::vec3& p = positions[i];
+        if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+            throw Error(where, "particle " + std::to_string(i) + " position " + vec_str(p) + " is not finite");
+        if (std::abs(p.x) > limit || std::abs(p.y) > limit || std::abs(p.z) > limit)
+            throw Error(where, "particle " + std::to_string(i) + " position " + vec_str(p) +
+                                   " is too far out for voxels of " + std::to_string(s.voxel_size));
+    }
+}
+
+// Six times the signed volume enclosed by the triangles (positive for outward faces).
+double signed_volume6(const std::vector<glm::vec3>& p, const std::vector<glm::uvec3>& tris) {
+    double v = 0;
+    for (const glm::uvec3& t : tris) {
+        const glm::dvec3 a(p[t.x]), b(p[t.y]), c(p[t.z]);
+        v += glm::dot(a, glm::cross(b, c));
+    }
+    return v;
+}
+
+}  // namespace
+
+MeshDesc surface_particles(const std::vector<glm::vec3>& positions, const SurfacingSettings& settings,
+                           int material, const std::string& where, SurfacingStats* stats) {
+    const auto start = std::chrono::steady_clock::now();
+    validate(positions, settings, where);
+    initialize_openvdb_once();
+    MeshDesc mesh;
+    mesh.name = "surface";
+    mesh.material = material;
+    size_t active = 0;
+    if (!positions.empty()) {
+        openvdb::FloatGrid::Ptr grid =
+            openvdb::createLevelSet<openvdb::FloatGrid>(double(settings.voxel_size), double(settings.half_width_voxels));
+        {
+            openvdb::tools::ParticlesToLevelSet<openvdb::FloatGrid> raster(*grid);
+            raster.setRmin(1.5);
+            raster.rasterizeSpheres(ParticleList(positions), double(settings.particle_radius));
+            raster.finalize(true);
+        }
+        if (settings.smoothing_iterations > 0) {
+            openvdb::tools::LevelSetFilter<openvdb::FloatGrid> filter(*grid);
+            for (int i = 0; i < settings.smoothing_iterations; ++i) filter.gaussian(1);
+        }
+        active = size_t(grid->activeVoxelCount());
+
+        std::vector<openvdb::Vec3s> points;
+        std::vector<openvdb::Vec3I> triangles;
+        std::vector<openvdb::Vec4I> quads;
+        openvdb::tools::volumeToMesh(*grid, points, triangles, quads, 0.0, double(settings.adaptivity));
+        mesh.positions.resize(points.size());
+        for (size_t i = 0; i < points.size(); ++i) mesh.positions[i] = glm::vec3(points[i].x(), points[i].y(), points[i].z());
+        mesh.triangles.reserve(triangles.size() + 2 * quads.size());
+        for (const openvdb::Vec3I& t : triangles) mesh.triangles.emplace_back(t.x(), t.y(), t.z());
+        for (const openvdb::Vec4I& q : quads) {
+            mesh.triangles.emplace_back(q[0], q[1], q[2]);
+            mesh.triangles.emplace_back(q[0], q[2], q[3]);
+        }
+        // volumeToMesh orders the corners one way for every face: make them counter-clockwise
+        // seen from outside (the level set is negative inside, so the enclosed volume is > 0).
+        if (signed_volume6(mesh.positions, mesh.triangles) < 0)
+            for (glm::uvec3& t : mesh.triangles) std::swap(t.y, t.z);
+        mesh.normals = core::vertex_normals(mesh.positions, mesh.triangles);
+        // A vertex only on degenerate faces has no normal; give it any unit one (it is not seen).
+        for (glm::vec3& n : mesh.normals)
+            if (!(glm::dot(n, n) > 0)) n = glm::vec3(0, 1, 0);
+    }
+    if (stats) {
+        stats->particles = positions.size();
+        stats->active_voxels = active;
+        stats->triangles = mesh.triangles.size();
+        stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    }
+    return mesh;
+}
+
+}  // namespace mstamp::render

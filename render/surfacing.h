@@ -1,0 +1,39 @@
+// Fluid surfacing: particles rasterised into a narrow-band level set and meshed (OpenVDB).
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "render/scene_desc.h"
+
+namespace mstamp::render {
+
+/// How particles become a surface. `particle_radius` and `voxel_size` are world units; a
+/// particle must span at least 1.5 voxels (OpenVDB's rasteriser skips smaller spheres).
+struct SurfacingSettings {
+    float particle_radius = 0.05f;
+    float voxel_size = 0.02f;
+    int smoothing_iterations = 0;  ///< Gaussian filter passes over the level set (0: none)
+    float adaptivity = 0.0f;       ///< volumeToMesh adaptivity in [0, 1]: 0 is a uniform mesh
+    float half_width_voxels = 3;   ///< narrow-band half width (>= 2)
+};
+
+/// What a surfacing did.
+struct SurfacingStats {
+    size_t particles = 0;
+    size_t active_voxels = 0;
+    size_t triangles = 0;
+    double seconds = 0;
+};
+
+/// The surface of the union of spheres of `settings.particle_radius` around `positions`, as a
+/// triangle mesh with counter-clockwise outward faces and smooth unit vertex normals, material
+/// `material`. Runs in parallel (TBB). No particles give an empty mesh. Throws mstamp::Error at
+/// `where` for non-finite positions ("particle 12 position (nan, 0, 0) is not finite"), a radius
+/// or voxel size that is not finite and > 0, a radius under 1.5 voxels, or bad settings.
+MeshDesc surface_particles(const std::vector<glm::vec3>& positions, const SurfacingSettings& settings,
+                           int material, const std::string& where, SurfacingStats* stats = nullptr);
+
+}  // namespace mstamp::render

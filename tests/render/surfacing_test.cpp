@@ -1,0 +1,134 @@
+// Fluid surfacing: a dense ball of particles becomes a closed mesh of the expected radius.
+#include <cmath>
+#include <map>
+#include <utility>
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "render/surfacing.h"
+
+namespace mstamp::render {
+namespace {
+
+// Points of a cubic lattice of spacing `h` inside the ball of radius `R` around `c`.
+std::vector<glm::vec3> ball(const glm::vec3& c, float R, float h) {
+    std::vector<glm::vec3> p;
+    const int n = int(std::ceil(R / h));
+    for (int i = -n; i <= n; ++i)
+        for (int j = -n; j <= n; ++j)
+            for (int k = -n; k <= n; ++k) {
+                const glm::vec3 d(float(i) * h, float(j) * h, float(k) * h);
+                if (glm::length(d) <= R) p.push_back(c + d);
+            }
+    return p;
+}
+
+// Every undirected edge is used by exactly two triangles, once in each direction.
+bool is_closed_and_oriented(const MeshDesc& m) {
+    std::map<std::pair<uint32_t, uint32_t>, int> directed;
+    for (const glm::uvec3& t : m.triangles)
+        for (int k = 0; k < 3; ++k) ++directed[{t[k], t[(k + 1) % 3]}];
+    for (const auto& [edge, count] : directed) {
+        if (count != 1) return false;
+        auto back = directed.find({edge.second, edge.first});
+        if (back == directed.end() || back->second != 1) return false;
+    }
+    return true;
+}
+
+struct BallCheck {
+    double mean_distance = 0;
+    size_t outward = 0;
+};
+
+BallCheck check_ball(const MeshDesc& m, const glm::vec3& c) {
+    BallCheck b;
+    for (size_t i = 0; i < m.positions.size(); ++i) {
+        const glm::vec3 d = m.positions[i] - c;
+        b.mean_distance += double(glm::length(d));
+        if (glm::dot(d, m.normals[i]) > 0) ++b.outward;
+    }
+    b.mean_distance /= double(m.positions.size());
+    return b;
+}
+
+TEST(Surfacing, DenseBallBecomesClosedSphereOfExpectedRadius) {
+    const glm::vec3 c(0.3f, -0.2f, 1.0f);
+    const float R = 0.4f, h = 0.025f;
+    SurfacingSettings s;
+    s.particle_radius = 0.05f;
+    s.voxel_size = 0.02f;
+    SurfacingStats stats;
+    const MeshDesc m = surface_particles(ball(c, R, h), s, 3, "ball", &stats);
+    ASSERT_GT(m.triangles.size(), 1000u);
+    EXPECT_EQ(m.material, 3);
+    EXPECT_EQ(stats.triangles, m.triangles.size());
+    EXPECT_GT(stats.active_voxels, 0u);
+    ASSERT_EQ(m.normals.size(), m.positions.size());
+    EXPECT_TRUE(is_closed_and_oriented(m));
+    // The union of the spheres reaches R + particle radius from the centre (the lattice's
+    // outermost points lie within h/2 of the ball's boundary).
+    const BallCheck b = check_ball(m, c);
+    EXPECT_NEAR(b.mean_distance, double(R + s.particle_radius), 2.0 * double(s.voxel_size));
+    EXPECT_EQ(b.outward, m.positions.size());
+    // Counter-clockwise outward faces enclose a positive volume near that of the sphere.
+    double v6 = 0;
+    for (const glm::uvec3& t : m.triangles)
+        v6 += double(glm::dot(m.positions[t.x] - c, glm::cross(m.positions[t.y] - c, m.positions[t.z] - c)));
+    const double r = double(R + s.particle_radius);
+    EXPECT_NEAR(v6 / 6.0, 4.0 / 3.0 * M_PI * r * r * r, 0.1 * 4.0 / 3.0 * M_PI * r * r * r);
+}
+
+TEST(Surfacing, SmoothingAndAdaptivityKeepTheBall) {
+    const glm::vec3 c(0.0f);
+    const std::vector<glm::vec3> p = ball(c, 0.3f, 0.03f);
+    SurfacingSettings s;
+    s.particle_radius = 0.05f;
+    s.voxel_size = 0.02f;
+    const MeshDesc uniform = surface_particles(p, s, 0, "ball");
+    s.smoothing_iterations = 2;
+    s.adaptivity = 0.5f;
+    const MeshDesc smooth = surface_particles(p, s, 0, "ball");
+    EXPECT_LT(smooth.triangles.size(), uniform.triangles.size());  // adaptivity merges flat regions
+    const BallCheck b = check_ball(smooth, c);
+    EXPECT_NEAR(b.mean_distance, 0.35, 2.0 * 0.02);
+    EXPECT_EQ(b.outward, smooth.positions.size());
+}
+
+TEST(Surfacing, NoParticlesGiveAnEmptyMesh) {
+    const MeshDesc m = surface_particles({}, SurfacingSettings{}, 0, "empty");
+    EXPECT_TRUE(m.positions.empty());
+    EXPECT_TRUE(m.triangles.empty());
+}
+
+TEST(Surfacing, BadInputIsAnError) {
+    const std::vector<glm::vec3> ok = {glm::vec3(0.0f)};
+    SurfacingSettings s;
+    auto message = [&](const std::vector<glm::vec3>& p, const SurfacingSettings& settings) -> std::string {
+        try {
+            surface_particles(p, settings, 0, "water.0012.ply");
+        } catch (const Error& e) {
+            return e.what();
+        }
+        return "";
+    };
+    EXPECT_EQ(message({glm::vec3(0.0f), glm::vec3(NAN, 0, 0)}, s),
+              "water.0012.ply: particle 1 position (nan, 0, 0) is not finite");
+    SurfacingSettings r0 = s;
+    r0.particle_radius = 0;
+    EXPECT_NE(message(ok, r0).find("particle radius must be finite and > 0"), std::string::npos);
+    SurfacingSettings v0 = s;
+    v0.voxel_size = -1;
+    EXPECT_NE(message(ok, v0).find("voxel size must be finite and > 0"), std::string::npos);
+    SurfacingSettings coarse = s;
+    coarse.voxel_size = s.particle_radius;
+    EXPECT_NE(message(ok, coarse).find("under 1.5 voxels"), std::string::npos);
+    SurfacingSettings adapt = s;
+    adapt.adaptivity = 2;
+    EXPECT_NE(message(ok, adapt).find("adaptivity"), std::string::npos);
+    EXPECT_NE(message({glm::vec3(1e30f, 0, 0)}, s).find("too far out"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace mstamp::render
