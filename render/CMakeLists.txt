@@ -1,6 +1,7 @@
 # The renderer: Embree scene and shot assembly (prototype cache, brush geometry), fluid surfacing, camera, sampler, materials, lights, integrator, film, image I/O.
 add_library(mstamp_render
     area_light.cpp
+    base_geometry.cpp
     brush_geometry.cpp
     bsdf.cpp
     camera.cpp

@@ -56,6 +56,7 @@ target_link_libraries(gltf_mutate PRIVATE mstamp_core mstamp_warnings)
 
 # Unit and physics tests of the renderer; links mstamp_render alone.
 add_executable(render_tests
+    render/base_geometry_test.cpp
     render/bsdf_test.cpp
     render/furnace_test.cpp
     render/golden_test.cpp
