@@ -14,3 +14,8 @@ target_link_libraries(brush_bench PRIVATE mstamp_stamps mstamp_warnings benchmar
 # Renderer throughput vs Embree alone, and the plane-and-sphere reference scene.
 add_executable(render_bench render_bench.cpp)
 target_link_libraries(render_bench PRIVATE mstamp_render mstamp_warnings benchmark::benchmark TBB::tbb)
+
+# Shot building blocks: fluid surfacing, per-frame assembly of stamps vs the render of the frame.
+add_executable(shot_bench shot_bench.cpp)
+target_compile_definitions(shot_bench PRIVATE MSTAMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(shot_bench PRIVATE mstamp_render mstamp_warnings benchmark::benchmark TBB::tbb)
