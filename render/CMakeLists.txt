@@ -15,6 +15,7 @@ add_library(mstamp_render
     image_io.cpp
     integrator.cpp
     material.cpp
+    motion.cpp
     prototype.cpp
     prototype_cache.cpp
     renderer.cpp

@@ -9,6 +9,7 @@
 
 #include "core/error.h"
 #include "render/embree_device.h"
+#include "render/motion.h"
 
 namespace mstamp::render {
 
@@ -19,6 +20,13 @@ void add_geometries(EmbreeDevice& device, RTCScene scene, const GeometryList& li
         unsigned id = 0;
         for (const MeshDesc* mesh : list.meshes) {
             RTCGeometry g = rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_TRIANGLE);
+            const bool is_moving = !mesh->positions_close.empty();
+            if (is_moving) {
+                rtcSetGeometryTimeStepCount(g, 2);
+                auto* v1 = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 1, RTC_FORMAT_FLOAT3,
+                                                                       3 * sizeof(float), mesh->positions.size()));
+                if (v1) std::memcpy(v1, mesh->positions_close.data(), mesh->positions_close.size() * sizeof(glm::vec3));
+            }
             auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
                                                                   3 * sizeof(float), mesh->positions.size()));
             auto* t = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
@@ -96,7 +104,24 @@ EmbreeScene::EmbreeScene(std::shared_ptr<EmbreeDevice> device, const GeometryLis
         const InstanceDesc& inst = instances[i];
         RTCGeometry g = rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_INSTANCE);
         rtcSetGeometryInstancedScene(g, prototypes[size_t(inst.prototype)]->m_impl->scene);
-        rtcSetGeometryTransform(g, 0, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR, glm::value_ptr(inst.transform));
+        if (inst.has_motion_blur) {
+            // Shutter open and close as quaternion decompositions: Embree slerps the rotation.
+            const std::string where = "instance " + std::to_string(i);
+            const TrsTransform open = decompose_trs(inst.transform, where);
+            const TrsTransform close = same_hemisphere(open, decompose_trs(inst.transform_close, where));
+            rtcSetGeometryTimeStepCount(g, 2);
+            unsigned step = 0;
+            for (const TrsTransform* t : {&open, &close}) {
+                RTCQuaternionDecomposition qd;
+                rtcInitQuaternionDecomposition(&qd);
+                rtcQuaternionDecompositionSetScale(&qd, t->scale.x, t->scale.y, t->scale.z);
+                rtcQuaternionDecompositionSetQuaternion(&qd, t->rotation.w, t->rotation.x, t->rotation.y, t->rotation.z);
+                rtcQuaternionDecompositionSetTranslation(&qd, t->translation.x, t->translation.y, t->translation.z);
+                rtcSetGeometryTransformQuaternion(g, step++, &qd);
+            }
+        } else {
+            rtcSetGeometryTransform(g, 0, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR, glm::value_ptr(inst.transform));
+        }
         rtcCommitGeometry(g);
         rtcAttachGeometryByID(m_impl->top, g, id++);
         rtcReleaseGeometry(g);
@@ -119,7 +144,7 @@ void to_embree(const Ray& r, RTCRay& e) {
     e.dir_z = r.direction.z;
     e.tnear = r.tmin;
     e.tfar = r.tmax;
-    e.time = 0;
+    e.time = r.time;
     e.mask = 0xffffffffu;
     e.id = 0;
     e.flags = 0;
@@ -175,7 +200,7 @@ void EmbreeScene::intersect_packets(const Ray* rays, RayHit* hits, size_t n) con
             p.ray.dir_z[k] = r.direction.z;
             p.ray.tnear[k] = r.tmin;
             p.ray.tfar[k] = r.tmax;
-            p.ray.time[k] = 0;
+            p.ray.time[k] = r.time;
             p.ray.mask[k] = 0xffffffffu;
             p.ray.id[k] = unsigned(k);
             p.ray.flags[k] = 0;

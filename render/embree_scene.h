@@ -16,12 +16,14 @@ class EmbreeDevice;
 
 inline constexpr uint32_t kNoId = 0xffffffffu;
 
-/// A ray segment [tmin, tmax] along a (not necessarily unit) direction.
+/// A ray segment [tmin, tmax] along a (not necessarily unit) direction, at `time` in [0, 1]
+/// between shutter open and close (motion blur).
 struct Ray {
     vec3 origin{0.0f};
     vec3 direction{0.0f, 0.0f, 1.0f};
     float tmin = 0;
     float tmax = std::numeric_limits<float>::infinity();
+    float time = 0;
 };
 
 /// The closest hit: distance, barycentrics (u, v) of vertices 1 and 2, unnormalised geometric

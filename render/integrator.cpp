@@ -10,6 +10,9 @@ constexpr uint32_t kCameraDimensions = 4;
 constexpr uint32_t kDimensionsPerBounce = 8;
 constexpr uint32_t kOpacityDimensionBase = 1u << 20;
 constexpr int kMaxTransparentCrossings = 64;
+// The shutter time of a path (drawn only in scenes with motion blur, so still scenes keep
+// their sample sequences).
+constexpr uint32_t kTimeDimension = 1u << 21;
 
 // Ray origin pushed off the surface on the side of `dir` to avoid self-intersection.
 vec3 offset_origin(const vec3& p, const vec3& ng, const vec3& dir) {
@@ -63,7 +66,12 @@ PathResult trace_path(const Scene& scene, const vec2& raster, Sampler& sampler) 
     // Dimensions 2–3 belong to the lens; a pinhole leaves them unused.
     const vec2 lens = scene.camera().has_lens() ? sampler.get_2d() : vec2(0.5f);
     const CameraRay cam = scene.camera().generate_ray(raster + jitter, lens);
-    Ray ray{cam.origin, cam.direction, 0.0f, std::numeric_limits<float>::infinity()};
+    float time = 0;
+    if (scene.has_motion_blur()) {
+        sampler.set_dimension(kTimeDimension);
+        time = sampler.get_1d();
+    }
+    Ray ray{cam.origin, cam.direction, 0.0f, std::numeric_limits<float>::infinity(), time};
 
     vec3 L(0.0f), beta(1.0f);
     bool specular_bounce = false;
@@ -158,7 +166,7 @@ PathResult trace_path(const Scene& scene, const vec2& raster, Sampler& sampler) 
                     const float tmax = std::isinf(ls.distance) ? ls.distance
                                                                : glm::length(sp.p + ls.wi * ls.distance - origin) * (1.0f - 1e-4f);
                     ++result.rays;
-                    const float tr = scene.transmittance(Ray{origin, ls.wi, 0.0f, tmax});
+                    const float tr = scene.transmittance(Ray{origin, ls.wi, 0.0f, tmax, time});
                     if (tr > 0) {
                         const float w = ls.is_delta ? 1.0f : power_heuristic(ls.pdf, bsdf.pdf(wo_local, wi_local));
                         L += beta * f * ls.radiance * (tr * w / ls.pdf);
@@ -177,7 +185,7 @@ PathResult trace_path(const Scene& scene, const vec2& raster, Sampler& sampler) 
         specular_bounce = bs.is_delta;
         prev_pdf = bs.pdf;
         prev_p = sp.p;
-        ray = Ray{offset_origin(sp.p, ng, wi), wi, 0.0f, std::numeric_limits<float>::infinity()};
+        ray = Ray{offset_origin(sp.p, ng, wi), wi, 0.0f, std::numeric_limits<float>::infinity(), time};
         ++depth;
 
         if (depth >= settings.rr_depth) {

@@ -35,6 +35,13 @@ void validate_mesh(const MeshDesc& m, size_t material_count, const std::string& 
         if (!is_finite(m.positions[i]) || std::abs(max_component(glm::abs(m.positions[i]))) > 1e18f)
             throw Error(where, "vertex " + std::to_string(i) + " position " + vec_str(m.positions[i]) +
                                    " is not finite (Embree would drop its triangles)");
+    if (!m.positions_close.empty() && m.positions_close.size() != n)
+        throw Error(where, std::to_string(m.positions_close.size()) + " shutter-close positions for " +
+                               std::to_string(n) + " vertices");
+    for (size_t i = 0; i < m.positions_close.size(); ++i)
+        if (!is_finite(m.positions_close[i]) || std::abs(max_component(glm::abs(m.positions_close[i]))) > 1e18f)
+            throw Error(where, "vertex " + std::to_string(i) + " shutter-close position " +
+                                   vec_str(m.positions_close[i]) + " is not finite");
     if (!m.normals.empty() && m.normals.size() != n)
         throw Error(where, std::to_string(m.normals.size()) + " normals for " + std::to_string(n) + " vertices");
     if (!m.uvs.empty() && m.uvs.size() != n)
@@ -86,6 +93,8 @@ Prototype::Prototype(PrototypeDesc desc, std::vector<std::shared_ptr<const Mater
         list.spheres.push_back(&s);
         m_bytes += s.centers.size() * (sizeof(glm::vec3) + sizeof(float) + kBvhBytesPerPrimitive);
     }
+    for (const MeshDesc& m : m_desc.meshes)
+        if (!m.positions_close.empty()) m_has_motion_blur = true;
     for (const Material* m : m_geometry_materials)
         if (m->has_transparency()) m_has_transparency = true;
     m_rays = std::make_unique<EmbreePrototype>(shared_embree_device(), list, where);

@@ -46,6 +46,8 @@ public:
     }
     const Material* material(uint32_t geometry) const { return m_geometry_materials[geometry]; }
     bool has_transparency() const { return m_has_transparency; }
+    /// True when a mesh moves over the shutter (has positions_close).
+    bool has_motion_blur() const { return m_has_motion_blur; }
     const EmbreePrototype& rays() const { return *m_rays; }
     /// Bytes held by the geometry arrays plus an estimate of Embree's BVH (what a cache charges).
     size_t memory_bytes() const { return m_bytes; }
@@ -57,6 +59,7 @@ private:
     std::unique_ptr<EmbreePrototype> m_rays;
     size_t m_bytes = 0;
     bool m_has_transparency = false;
+    bool m_has_motion_blur = false;
 };
 
 }  // namespace mstamp::render

@@ -88,7 +88,10 @@ Scene::Scene(SceneDesc desc, std::vector<std::shared_ptr<const Prototype>> share
     for (const std::shared_ptr<const Prototype>& p : m_prototypes) {
         prototypes.push_back(&p->rays());
         if (p->has_transparency()) m_has_transparency = true;
+        if (p->has_motion_blur()) m_has_motion_blur = true;
     }
+    for (const MeshDesc& m : m_desc.meshes)
+        if (!m.positions_close.empty()) m_has_motion_blur = true;
 
     for (size_t i = 0; i < m_desc.instances.size(); ++i) {
         const InstanceDesc& inst = m_desc.instances[i];
@@ -104,6 +107,16 @@ Scene::Scene(SceneDesc desc, std::vector<std::shared_ptr<const Prototype>> share
             throw Error(where, "tint must be finite and >= 0");
         if (!(inst.opacity >= 0 && inst.opacity <= 1)) throw Error(where, "opacity must be in [0, 1]");
         if (inst.opacity < 1) m_has_transparency = true;
+        TrsTransform open, close;
+        if (inst.has_motion_blur) {
+            for (int c = 0; c < 4; ++c)
+                for (int r = 0; r < 4; ++r)
+                    if (!std::isfinite(inst.transform_close[c][r]))
+                        throw Error(where, "shutter-close transform is not finite");
+            open = decompose_trs(inst.transform, where);
+            close = same_hemisphere(open, decompose_trs(inst.transform_close, where + " (shutter close)"));
+            m_has_motion_blur = true;
+        }
         InstanceRecord rec{m_prototypes[size_t(inst.prototype)].get(),
                            inst.transform,
                            glm::inverse(inst.transform),
@@ -112,7 +125,10 @@ Scene::Scene(SceneDesc desc, std::vector<std::shared_ptr<const Prototype>> share
                            inst.cluster_id,
                            inst.brush_id,
                            inst.tint,
-                           inst.opacity};
+                           inst.opacity,
+                           inst.has_motion_blur,
+                           open,
+                           close};
         m_instances.push_back(rec);
     }
 
@@ -164,12 +180,20 @@ void Scene::fill(const RayHit& hit, const Ray& ray, SurfacePoint& sp) const {
         if (rec.light_offset != kNoId) sp.light_index = rec.light_offset + hit.primitive;
     } else {
         const SphereSetDesc& s = *rec.spheres;
-        vec3 p_object = inst ? vec3(inst->to_object * glm::vec4(sp.p, 1.0f)) : sp.p;
+        vec3 p_object = sp.p;
+        if (inst && inst->has_motion_blur)
+            p_object = vec3(glm::inverse(interpolate_trs(inst->open, inst->close, ray.time)) * glm::vec4(sp.p, 1.0f));
+        else if (inst)
+            p_object = vec3(inst->to_object * glm::vec4(sp.p, 1.0f));
         const vec3 d = glm::normalize(p_object - s.centers[hit.primitive]);
         ng = ns = d;
         sp.uv = EnvironmentLight::direction_to_uv(d);
     }
-    if (inst) {
+    if (inst && inst->has_motion_blur) {
+        const glm::mat3 to_world = glm::inverseTranspose(glm::mat3(interpolate_trs(inst->open, inst->close, ray.time)));
+        ng = to_world * ng;
+        ns = to_world * ns;
+    } else if (inst) {
         ng = inst->normal_to_world * ng;
         ns = inst->normal_to_world * ns;
     }

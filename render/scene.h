@@ -10,6 +10,7 @@
 #include "render/embree_scene.h"
 #include "render/light.h"
 #include "render/material.h"
+#include "render/motion.h"
 #include "render/prototype.h"
 #include "render/scene_desc.h"
 
@@ -52,6 +53,8 @@ public:
     /// Fraction of light passing the segment: 0 or 1, or in between through partly opaque surfaces.
     float transmittance(const Ray& ray) const;
     bool has_transparency() const { return m_has_transparency; }
+    /// True when an instance or a mesh moves over the shutter: rays then carry a time.
+    bool has_motion_blur() const { return m_has_motion_blur; }
 
     const AreaLights& area_lights() const { return *m_area_lights; }
     const std::vector<SunLight>& suns() const { return m_suns; }
@@ -74,6 +77,8 @@ private:
         int stamp_id, cluster_id, brush_id;
         vec3 tint;
         float opacity;
+        bool has_motion_blur;
+        TrsTransform open, close;  // when has_motion_blur
     };
 
     void fill(const RayHit& hit, const Ray& ray, SurfacePoint& sp) const;
@@ -91,6 +96,7 @@ private:
     std::unique_ptr<EnvironmentLight> m_environment;
     int m_light_count = 0;
     bool m_has_transparency = false;
+    bool m_has_motion_blur = false;
 };
 
 }  // namespace mstamp::render

@@ -33,10 +33,13 @@ struct MaterialDesc {
     float opacity = 1;                       ///< × base-colour alpha; < 1 is stochastic transparency
 };
 
-/// A triangle mesh. Normals and uvs are optional (empty) or one per vertex.
+/// A triangle mesh. Normals and uvs are optional (empty) or one per vertex. For motion blur,
+/// `positions_close` holds the vertices at shutter close (`positions` at open), one per vertex,
+/// or is empty for a still mesh; shading normals stay those of `positions`.
 struct MeshDesc {
     std::string name;
     std::vector<glm::vec3> positions;
+    std::vector<glm::vec3> positions_close;
     std::vector<glm::vec3> normals;
     std::vector<glm::vec2> uvs;
     std::vector<glm::uvec3> triangles;
@@ -69,6 +72,11 @@ struct InstanceDesc {
     int brush_id = -1;
     glm::vec3 tint{1.0f};
     float opacity = 1;
+    /// Motion blur: `transform` holds at shutter open, `transform_close` at close; between them
+    /// scale and translation move linearly and the rotation along the shortest arc (both must
+    /// be scale-rotate-translate transforms, as stamps are).
+    bool has_motion_blur = false;
+    glm::mat4 transform_close{1.0f};
 };
 
 /// A distant light: `direction` is where its light travels (towards the scene), `irradiance`

@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "core/gltf_pose.h"
 #include "render/brush_geometry.h"
+#include "render/motion.h"
 
 namespace mstamp::render {
 
@@ -103,6 +104,11 @@ std::unique_ptr<Scene> ShotAssembler::assemble(SceneDesc frame, std::span<const 
             if (!std::isfinite(p)) throw Error(at, "a param is not finite");
         if (!is_finite_matrix(s.transform)) throw Error(at, "transform is not finite");
         if (std::abs(glm::determinant(glm::mat3(s.transform))) < 1e-20f) throw Error(at, "transform is singular");
+        if (s.has_motion_blur) {
+            if (!is_finite_matrix(s.transform_close)) throw Error(at, "shutter-close transform is not finite");
+            decompose_trs(s.transform, at);
+            decompose_trs(s.transform_close, at + " (shutter close)");
+        }
         if (!std::isfinite(s.tint.x) || !std::isfinite(s.tint.y) || !std::isfinite(s.tint.z) ||
             std::min(s.tint.x, std::min(s.tint.y, s.tint.z)) < 0)
             throw Error(at, "tint must be finite and >= 0");
@@ -155,6 +161,8 @@ std::unique_ptr<Scene> ShotAssembler::assemble(SceneDesc frame, std::span<const 
         inst.brush_id = s.brush;
         inst.tint = s.tint;
         inst.opacity = s.opacity;
+        inst.has_motion_blur = s.has_motion_blur;
+        inst.transform_close = s.transform_close;
         frame.instances.push_back(inst);
         ++st.stamps;
     }

@@ -24,7 +24,9 @@ struct StampPlacement {
     int clip = -1;                 ///< clip index of the brush, -1 for its rest pose
     double clip_time_seconds = 0;  ///< seconds into the clip (clamped to it)
     std::vector<double> params;    ///< procedural parameters in Brush::params() order (missing: defaults)
-    glm::mat4 transform{1.0f};     ///< brush space → world
+    glm::mat4 transform{1.0f};     ///< brush space → world (at shutter open with motion blur)
+    bool has_motion_blur = false;  ///< when set, `transform_close` holds at shutter close
+    glm::mat4 transform_close{1.0f};
     float opacity = 1;             ///< in [0, 1]; 0 draws nothing
     glm::vec3 tint{1.0f};          ///< multiplies the brush's base colours
     int stamp_id = -1;

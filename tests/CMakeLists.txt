@@ -59,6 +59,7 @@ add_executable(render_tests
     render/base_geometry_test.cpp
     render/bsdf_test.cpp
     render/furnace_test.cpp
+    render/motion_blur_test.cpp
     render/golden_test.cpp
     render/errors_test.cpp
     render/sampler_test.cpp
