@@ -5,7 +5,7 @@
 
 namespace mstamp::render {
 
-Film::Film(int w, int h) : width(w), height(h) {
+Film::Film(int w, int h, bool has_cryptomatte) : width(w), height(h) {
     const size_t n = size_t(w) * size_t(h);
     rgba.assign(4 * n, 0.0f);
     albedo.assign(3 * n, 0.0f);
@@ -13,6 +13,11 @@ Film::Film(int w, int h) : width(w), height(h) {
     depth.assign(n, std::numeric_limits<float>::infinity());
     stamp_id.assign(n, -1.0f);
     cluster_id.assign(n, -1.0f);
+    brush_id.assign(n, -1.0f);
+    if (has_cryptomatte) {
+        stamp_coverage.assign(n * kCryptomatteRanks, IdCoverage{});
+        brush_coverage.assign(n * kCryptomatteRanks, IdCoverage{});
+    }
 }
 
 Image beauty_image(const Film& film) {
@@ -29,7 +34,7 @@ Image film_to_image(const Film& film, const RenderStats& stats, int samples, uin
     image.width = film.width;
     image.height = film.height;
     image.channels = {"R", "G", "B", "A", "albedo.R", "albedo.G", "albedo.B", "N.X", "N.Y", "N.Z",
-                      "Z", "stamp_id", "cluster_id"};
+                      "Z", "stamp_id", "cluster_id", "brush"};
     const size_t n = size_t(film.width) * size_t(film.height);
     image.pixels.resize(n * image.channels.size());
     for (size_t i = 0; i < n; ++i) {
@@ -40,6 +45,7 @@ Image film_to_image(const Film& film, const RenderStats& stats, int samples, uin
         px[10] = film.depth[i];
         px[11] = film.stamp_id[i];
         px[12] = film.cluster_id[i];
+        px[13] = film.brush_id[i];
     }
     char seconds[32];
     std::snprintf(seconds, sizeof seconds, "%.3f", stats.seconds);

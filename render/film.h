@@ -10,6 +10,16 @@
 
 namespace mstamp::render {
 
+/// Ranks of (id, coverage) pairs kept per pixel for Cryptomatte.
+inline constexpr size_t kCryptomatteRanks = 6;
+
+/// One rank of a pixel's Cryptomatte: an id and the fraction of the pixel's samples whose
+/// camera path stopped first on it (id -1: empty rank).
+struct IdCoverage {
+    int id = -1;
+    float coverage = 0;
+};
+
 /// Per-pixel results. Beauty, albedo and N are means over the pixel's samples; Z is the nearest
 /// first-hit view depth (+inf where nothing was hit); stamp_id and cluster_id come from that
 /// nearest hit (-1 for none or base geometry).
@@ -21,8 +31,13 @@ struct Film {
     std::vector<float> depth;    ///< 1 per pixel
     std::vector<float> stamp_id;
     std::vector<float> cluster_id;
+    std::vector<float> brush_id;  ///< brush index of the nearest hit (-1 for none)
+    /// With RenderSettings::cryptomatte: kCryptomatteRanks entries per pixel, by decreasing
+    /// coverage (ties by increasing id), for stamp ids and brush ids; empty otherwise.
+    std::vector<IdCoverage> stamp_coverage;
+    std::vector<IdCoverage> brush_coverage;
 
-    Film(int w, int h);
+    Film(int w, int h, bool has_cryptomatte = false);
     Film() = default;
 };
 
@@ -34,7 +49,7 @@ struct RenderStats {
     double seconds = 0;
 };
 
-/// The film as EXR channels R G B A, albedo.R/G/B, N.X/Y/Z, Z, stamp_id, cluster_id, with
+/// The film as EXR channels R G B A, albedo.R/G/B, N.X/Y/Z, Z, stamp_id, cluster_id, brush, with
 /// metadata (renderer, version, samples, seed, frame, seconds, NaN samples).
 Image film_to_image(const Film& film, const RenderStats& stats, int samples, uint32_t seed, int frame);
 

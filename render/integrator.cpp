@@ -116,6 +116,7 @@ PathResult trace_path(const Scene& scene, const vec2& raster, Sampler& sampler) 
             result.depth = scene.camera().view_depth(sp.p);
             result.stamp_id = sp.stamp_id;
             result.cluster_id = sp.cluster_id;
+            result.brush_id = sp.brush_id;
         }
 
         if (material.is_emissive() && is_front) {

@@ -19,6 +19,7 @@ struct PathResult {
     float depth = 0;          ///< view-axis distance of the first hit
     int stamp_id = -1;
     int cluster_id = -1;
+    int brush_id = -1;
     uint64_t rays = 0;        ///< closest-hit and shadow rays cast
 };
 

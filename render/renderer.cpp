@@ -4,6 +4,7 @@
 #include <xmmintrin.h>
 #include <pmmintrin.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 
@@ -15,6 +16,31 @@
 
 namespace mstamp::render {
 
+namespace {
+
+// Adds one sample to the count of `id` (ids < 0, base geometry and background, are not counted).
+void count_id(std::vector<IdCoverage>& counts, int id) {
+    if (id < 0) return;
+    for (IdCoverage& c : counts)
+        if (c.id == id) {
+            c.coverage += 1;
+            return;
+        }
+    counts.push_back(IdCoverage{id, 1.0f});
+}
+
+// The kCryptomatteRanks largest counts, by decreasing count then increasing id, scaled by
+// `inv` (one over the sample count) into coverage; the rest of `out` is emptied.
+void store_ranks(std::vector<IdCoverage>& counts, float inv, IdCoverage* out) {
+    std::sort(counts.begin(), counts.end(), [](const IdCoverage& a, const IdCoverage& b) {
+        return a.coverage != b.coverage ? a.coverage > b.coverage : a.id < b.id;
+    });
+    for (size_t r = 0; r < kCryptomatteRanks; ++r)
+        out[r] = r < counts.size() ? IdCoverage{counts[r].id, counts[r].coverage * inv} : IdCoverage{};
+}
+
+}  // namespace
+
 Film render(const Scene& scene, RenderStats* stats) {
     Film film(scene.settings().width, scene.settings().height);
     render(scene, film, stats);
@@ -23,8 +49,11 @@ Film render(const Scene& scene, RenderStats* stats) {
 
 void render(const Scene& scene, Film& film, RenderStats* stats) {
     const RenderSettings& s = scene.settings();
-    if (film.width != s.width || film.height != s.height || film.rgba.size() != 4 * size_t(s.width) * size_t(s.height))
-        film = Film(s.width, s.height);
+    const size_t pixel_count = size_t(s.width) * size_t(s.height);
+    if (film.width != s.width || film.height != s.height || film.rgba.size() != 4 * pixel_count ||
+        film.brush_id.size() != pixel_count ||
+        film.stamp_coverage.size() != (s.cryptomatte ? pixel_count * kCryptomatteRanks : 0))
+        film = Film(s.width, s.height, s.cryptomatte);
     const int tiles_x = (s.width + s.tile_size - 1) / s.tile_size;
     const int tiles_y = (s.height + s.tile_size - 1) / s.tile_size;
     const int tile_count = tiles_x * tiles_y;
@@ -38,6 +67,7 @@ void render(const Scene& scene, Film& film, RenderStats* stats) {
         _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
         _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
         Sampler sampler(s.seed);
+        std::vector<IdCoverage> stamp_counts, brush_counts;  // per pixel: id → number of samples
         uint64_t tile_rays = 0, tile_nans = 0;
         for (int tile = range.begin(); tile != range.end(); ++tile) {
             const int x0 = (tile % tiles_x) * s.tile_size, y0 = (tile / tiles_x) * s.tile_size;
@@ -46,7 +76,9 @@ void render(const Scene& scene, Film& film, RenderStats* stats) {
                 for (int x = x0; x < x1; ++x) {
                     vec3 sum(0.0f), albedo(0.0f), normal(0.0f);
                     float alpha = 0, nearest = std::numeric_limits<float>::infinity();
-                    int stamp = -1, cluster = -1;
+                    int stamp = -1, cluster = -1, brush = -1;
+                    stamp_counts.clear();
+                    brush_counts.clear();
                     for (int i = 0; i < s.samples; ++i) {
                         sampler.start(x, y, uint32_t(i));
                         const PathResult r = trace_path(scene, vec2(float(x), float(y)), sampler);
@@ -60,6 +92,11 @@ void render(const Scene& scene, Film& film, RenderStats* stats) {
                             nearest = r.depth;
                             stamp = r.stamp_id;
                             cluster = r.cluster_id;
+                            brush = r.brush_id;
+                        }
+                        if (s.cryptomatte && r.has_hit) {
+                            count_id(stamp_counts, r.stamp_id);
+                            count_id(brush_counts, r.brush_id);
                         }
                     }
                     const float inv = 1.0f / float(s.samples);
@@ -73,6 +110,11 @@ void render(const Scene& scene, Film& film, RenderStats* stats) {
                     film.depth[p] = nearest;
                     film.stamp_id[p] = float(stamp);
                     film.cluster_id[p] = float(cluster);
+                    film.brush_id[p] = float(brush);
+                    if (s.cryptomatte) {
+                        store_ranks(stamp_counts, inv, &film.stamp_coverage[p * kCryptomatteRanks]);
+                        store_ranks(brush_counts, inv, &film.brush_coverage[p * kCryptomatteRanks]);
+                    }
                 }
             if (progress) progress->advance(1);
         }

@@ -113,6 +113,7 @@ struct RenderSettings {
     int tile_size = 16;
     bool show_progress = false; ///< progress bar on stderr when it is a terminal
     int frame = 0;              ///< written to the metadata
+    bool cryptomatte = false;   ///< keep ranked id coverage per pixel (Film::stamp_coverage)
 };
 
 /// A whole scene for one frame.
