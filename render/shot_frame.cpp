@@ -84,13 +84,13 @@ std::unique_ptr<Scene> ShotAssembler::assemble(SceneDesc frame, std::span<const 
         const std::string at = where + ": stamps/" + std::to_string(i) + " (id " + std::to_string(s.stamp_id) + ")";
         if (!(s.opacity >= 0 && s.opacity <= 1))
             throw Error(at, "opacity must be in [0, 1], got " + std::to_string(s.opacity));
+        if (s.brush < 0 || size_t(s.brush) >= m_records.size())
+            throw Error(at, "brush " + std::to_string(s.brush) + " does not exist (" + std::to_string(m_records.size()) +
+                                " brushes)");
         if (s.opacity == 0) {
             ++st.hidden;
             continue;
         }
-        if (s.brush < 0 || size_t(s.brush) >= m_records.size())
-            throw Error(at, "brush " + std::to_string(s.brush) + " does not exist (" + std::to_string(m_records.size()) +
-                                " brushes)");
         const stamps::Brush& brush = *m_records[size_t(s.brush)].brush;
         const int clip_count = int(brush.clips().size());
         if (s.clip < -1 || s.clip >= clip_count)

@@ -51,7 +51,8 @@ struct ShotFrameStats {
 
 /// Turns a frame's stamps into a Scene. Keeps, across frames, the brushes' materials and
 /// textures, the set prototype (built once, instanced with stamp and cluster id -1) and the
-/// prototype cache. Scenes it returns refer to its materials: it must outlive them.
+/// prototype cache. Scenes it returns refer to its materials: it must outlive them. One thread
+/// assembles at a time (assemble() is not thread safe; it builds in parallel inside).
 class ShotAssembler {
 public:
     /// `brushes` (not owned) must outlive the assembler; their materials are mapped once

@@ -209,6 +209,8 @@ TEST(ShotFrame, BadStampsAreErrorsNamingTheStamp) {
     StampPlacement p = card(0, 1, 7, 0);
     p.brush = 5;
     EXPECT_EQ(message(p), "frame 12: stamps/0 (id 7): brush 5 does not exist (1 brushes)");
+    p.opacity = 0;  // a hidden stamp must still name a brush that exists
+    EXPECT_EQ(message(p), "frame 12: stamps/0 (id 7): brush 5 does not exist (1 brushes)");
     p = card(0, 1, 7, 0);
     p.clip = 0;
     EXPECT_NE(message(p).find("clip 0 does not exist in brush card"), std::string::npos);
