@@ -122,6 +122,32 @@ TEST(MotionBlur, RotationIsInterpolatedAlongTheArcKeepingTheScale) {
     EXPECT_THROW(decompose_trs(projective, "projective"), Error);
 }
 
+TEST(MotionBlur, StillQuaternionInstanceMatchesTheMatrixInstance) {
+    // Open == close through Embree's quaternion path must place the stamp exactly where the
+    // plain matrix does (checks the quaternion order and translate · rotate · scale).
+    SquareBrush brush;
+    ShotAssembler shot({&brush}, {}, test::lambert(vec3(0.8f)));
+    StampPlacement p = square(0, 3);
+    p.transform = glm::scale(glm::rotate(glm::translate(glm::mat4(1.0f), {0.6f, -0.3f, 0.2f}), 0.9f,
+                                         glm::normalize(glm::vec3(1, 2, 3))),
+                             glm::vec3(2.5f, 1.2f, 1.0f));
+    SceneDesc desc = frame_desc();
+    desc.settings.samples = 1;
+    const Film matrix = render(*shot.assemble(desc, std::vector{p}, "frame 1"));
+    p.has_motion_blur = true;
+    p.transform_close = p.transform;
+    const Film quaternion = render(*shot.assemble(desc, std::vector{p}, "frame 1"));
+    EXPECT_EQ(matrix.stamp_id, quaternion.stamp_id);
+    int covered = 0;
+    for (size_t i = 0; i < matrix.depth.size(); ++i) {
+        if (std::isinf(matrix.depth[i])) continue;
+        ++covered;
+        EXPECT_NEAR(matrix.depth[i], quaternion.depth[i], 1e-4f);
+        for (int c = 0; c < 3; ++c) EXPECT_NEAR(matrix.normal[3 * i + size_t(c)], quaternion.normal[3 * i + size_t(c)], 1e-4f);
+    }
+    EXPECT_GT(covered, 20);
+}
+
 TEST(MotionBlur, IdenticalForOneAndTwoThreads) {
     SquareBrush brush;
     std::vector<StampPlacement> stamps;
