@@ -10,6 +10,8 @@
 #include "render/embree_scene.h"
 #include "render/light.h"
 #include "render/material.h"
+#include "render/motion.h"
+#include "render/prototype.h"
 #include "render/scene_desc.h"
 
 namespace mstamp::render {
@@ -25,6 +27,9 @@ struct SurfacePoint {
     const Material* material = nullptr;
     int stamp_id = -1;
     int cluster_id = -1;
+    int brush_id = -1;
+    vec3 tint{1.0f};     ///< the instance's tint: multiplies the material's base colour
+    float opacity = 1;   ///< the instance's opacity: multiplies the material's
     uint32_t light_index = kNoId;  ///< index in the area lights when this triangle is one
 };
 
@@ -33,7 +38,10 @@ struct SurfacePoint {
 /// and commits the Embree scene. Queries are thread safe.
 class Scene {
 public:
-    explicit Scene(SceneDesc desc);
+    /// `shared` are prototypes built before (kept across frames by a cache): instance
+    /// `prototype` indices run over desc.prototypes first, then `shared`. The scene keeps them
+    /// alive while it lives.
+    explicit Scene(SceneDesc desc, std::vector<std::shared_ptr<const Prototype>> shared = {});
     ~Scene();
 
     const RenderSettings& settings() const { return m_desc.settings; }
@@ -45,6 +53,8 @@ public:
     /// Fraction of light passing the segment: 0 or 1, or in between through partly opaque surfaces.
     float transmittance(const Ray& ray) const;
     bool has_transparency() const { return m_has_transparency; }
+    /// True when an instance or a mesh moves over the shutter: rays then carry a time.
+    bool has_motion_blur() const { return m_has_motion_blur; }
 
     const AreaLights& area_lights() const { return *m_area_lights; }
     const std::vector<SunLight>& suns() const { return m_suns; }
@@ -60,23 +70,25 @@ private:
         uint32_t light_offset = kNoId;
     };
     struct InstanceRecord {
-        int prototype;
+        const Prototype* prototype;
         glm::mat4 to_world;
         glm::mat4 to_object;
         glm::mat3 normal_to_world;
-        int stamp_id, cluster_id;
+        int stamp_id, cluster_id, brush_id;
+        vec3 tint;
+        float opacity;
+        bool has_motion_blur;
+        TrsTransform open, close;  // when has_motion_blur
     };
 
-    void validate_mesh(const MeshDesc& m, const std::string& where) const;
-    void validate_spheres(const SphereSetDesc& s, const std::string& where) const;
     void fill(const RayHit& hit, const Ray& ray, SurfacePoint& sp) const;
 
     SceneDesc m_desc;
     TextureCache m_textures;
-    std::vector<std::unique_ptr<Material>> m_materials;
+    std::vector<std::shared_ptr<const Material>> m_materials;
     std::unique_ptr<Camera> m_camera;
     std::vector<GeometryRecord> m_world;
-    std::vector<std::vector<GeometryRecord>> m_prototypes;
+    std::vector<std::shared_ptr<const Prototype>> m_prototypes;
     std::vector<InstanceRecord> m_instances;
     std::unique_ptr<EmbreeScene> m_rays;
     std::unique_ptr<AreaLights> m_area_lights;
@@ -84,6 +96,7 @@ private:
     std::unique_ptr<EnvironmentLight> m_environment;
     int m_light_count = 0;
     bool m_has_transparency = false;
+    bool m_has_motion_blur = false;
 };
 
 }  // namespace mstamp::render

@@ -33,10 +33,13 @@ struct MaterialDesc {
     float opacity = 1;                       ///< × base-colour alpha; < 1 is stochastic transparency
 };
 
-/// A triangle mesh. Normals and uvs are optional (empty) or one per vertex.
+/// A triangle mesh. Normals and uvs are optional (empty) or one per vertex. For motion blur,
+/// `positions_close` holds the vertices at shutter close (`positions` at open), one per vertex,
+/// or is empty for a still mesh; shading normals stay those of `positions`.
 struct MeshDesc {
     std::string name;
     std::vector<glm::vec3> positions;
+    std::vector<glm::vec3> positions_close;
     std::vector<glm::vec3> normals;
     std::vector<glm::vec2> uvs;
     std::vector<glm::uvec3> triangles;
@@ -58,12 +61,22 @@ struct PrototypeDesc {
     std::vector<SphereSetDesc> spheres;
 };
 
-/// One placement of a prototype: object-to-world transform and the ids written to the AOVs.
+/// One placement of a prototype: object-to-world transform, the ids written to the AOVs (and
+/// reachable at a hit), and what the stamp does to its materials: `tint` multiplies the base
+/// colour, `opacity` (in [0, 1]) multiplies the materials' opacity.
 struct InstanceDesc {
     int prototype = 0;
     glm::mat4 transform{1.0f};
     int stamp_id = -1;
     int cluster_id = -1;
+    int brush_id = -1;
+    glm::vec3 tint{1.0f};
+    float opacity = 1;
+    /// Motion blur: `transform` holds at shutter open, `transform_close` at close; between them
+    /// scale and translation move linearly and the rotation along the shortest arc (both must
+    /// be scale-rotate-translate transforms, as stamps are).
+    bool has_motion_blur = false;
+    glm::mat4 transform_close{1.0f};
 };
 
 /// A distant light: `direction` is where its light travels (towards the scene), `irradiance`
@@ -100,6 +113,7 @@ struct RenderSettings {
     int tile_size = 16;
     bool show_progress = false; ///< progress bar on stderr when it is a terminal
     int frame = 0;              ///< written to the metadata
+    bool cryptomatte = false;   ///< keep ranked id coverage per pixel (Film::stamp_coverage)
 };
 
 /// A whole scene for one frame.

@@ -85,11 +85,16 @@ target_link_libraries(gltf_mutate PRIVATE mstamp_core mstamp_warnings)
 
 # Unit and physics tests of the renderer; links mstamp_render alone.
 add_executable(render_tests
+    render/base_geometry_test.cpp
     render/bsdf_test.cpp
+    render/cryptomatte_test.cpp
     render/furnace_test.cpp
+    render/motion_blur_test.cpp
     render/golden_test.cpp
     render/errors_test.cpp
     render/sampler_test.cpp
+    render/shot_frame_test.cpp
+    render/surfacing_test.cpp
 )
 target_compile_definitions(render_tests PRIVATE MSTAMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(render_tests PRIVATE mstamp_render mstamp_warnings GTest::gtest_main TBB::tbb)

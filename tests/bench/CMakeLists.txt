@@ -30,3 +30,8 @@ add_executable(sim_bench
 )
 target_compile_definitions(sim_bench PRIVATE MSTAMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(sim_bench PRIVATE mstamp_sim mstamp_warnings benchmark::benchmark)
+
+# Shot building blocks: fluid surfacing, per-frame assembly of stamps vs the render of the frame.
+add_executable(shot_bench shot_bench.cpp)
+target_compile_definitions(shot_bench PRIVATE MSTAMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(shot_bench PRIVATE mstamp_render mstamp_warnings benchmark::benchmark TBB::tbb)
