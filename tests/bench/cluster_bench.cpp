@@ -80,10 +80,12 @@ void run_river(benchmark::State& state, const River& river) {
     core::Frame frame;
     core::FeatureTable features;
     size_t clusters = 0, births = 0, splits = 0, merges = 0, unclustered = 0, alive = 0;
+    uint64_t label_hash = 0;  // FNV-1a of every frame's labels: equal results, equal hash
     double first_frame_seconds = 0.0, total_seconds = 0.0, cpu_seconds = 0.0;
     for (auto _ : state) {
         double seconds = 0.0;
         unclustered = 0;
+        label_hash = 1469598103934665603ull;
         const auto cpu0 = std::clock();
         core::SpaceTimeClustering st(params, fps);
         for (int f = 1; f <= river.frames; ++f) {
@@ -91,7 +93,10 @@ void run_river(benchmark::State& state, const River& river) {
             const auto t0 = std::chrono::steady_clock::now();
             const std::vector<int32_t> labels = st.add_frame(frame, {}, features);
             seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-            for (int32_t l : labels) unclustered += l < 0;
+            for (int32_t l : labels) {
+                unclustered += l < 0;
+                label_hash = (label_hash ^ uint32_t(l)) * 1099511628211ull;
+            }
             if (f == 1) first_frame_seconds = seconds;
         }
         const auto t0 = std::chrono::steady_clock::now();
@@ -121,6 +126,7 @@ void run_river(benchmark::State& state, const River& river) {
     state.counters["first_frame_s"] = first_frame_seconds;
     state.counters["tracking_s"] = total_seconds - first_frame_seconds;
     state.counters["process_cpu_incl_input_s"] = cpu_seconds;
+    state.counters["label_hash_lo32"] = double(label_hash & 0xffffffffu);
     state.counters["peak_rss_MB"] = double(usage.ru_maxrss) / 1024.0;
 }
 
