@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 #include <glm/vec3.hpp>
@@ -165,7 +166,7 @@ std::vector<std::vector<uint32_t>> neighbour_graph(const FineCells& fine, double
     tbb::parallel_for(
         tbb::blocked_range<size_t>(0, cells.keys.size(), 64),
         [&](const tbb::blocked_range<size_t>& r) {
-            std::vector<std::pair<uint32_t, uint32_t>> near, far;
+            std::vector<std::pair<uint32_t, uint32_t>> far;
             auto gather = [&](std::vector<std::pair<uint32_t, uint32_t>>& out,
                               const glm::i64vec3& c, int lo, int hi) {
                 out.clear();
@@ -181,6 +182,21 @@ std::vector<std::vector<uint32_t>> neighbour_graph(const FineCells& fine, double
             float best_d2[kNeighbours];
             uint32_t best_k[kNeighbours];
             int found = 0;
+            // Keeps the kNeighbours smallest (d2, k) candidates, sorted.
+            auto offer = [&](float d2, uint32_t k) {
+                if (found == kNeighbours &&
+                    !(d2 < best_d2[found - 1] || (d2 == best_d2[found - 1] && k < best_k[found - 1])))
+                    return;
+                int at = found < kNeighbours ? found++ : kNeighbours - 1;
+                while (at > 0 &&
+                       (d2 < best_d2[at - 1] || (d2 == best_d2[at - 1] && k < best_k[at - 1]))) {
+                    best_d2[at] = best_d2[at - 1];
+                    best_k[at] = best_k[at - 1];
+                    --at;
+                }
+                best_d2[at] = d2;
+                best_k[at] = k;
+            };
             auto scan = [&](const std::vector<std::pair<uint32_t, uint32_t>>& ranges,
                             uint32_t self) {
                 const glm::vec3 p = sorted[self];
@@ -189,28 +205,112 @@ std::vector<std::vector<uint32_t>> neighbour_graph(const FineCells& fine, double
                         const glm::vec3 d = sorted[k] - p;
                         const float d2 = glm::dot(d, d);
                         if (d2 > reach2 || k == self) continue;
-                        if (found == kNeighbours &&
-                            !(d2 < best_d2[found - 1] ||
-                              (d2 == best_d2[found - 1] && k < best_k[found - 1])))
-                            continue;
-                        int at = found < kNeighbours ? found++ : kNeighbours - 1;
-                        while (at > 0 && (d2 < best_d2[at - 1] ||
-                                          (d2 == best_d2[at - 1] && k < best_k[at - 1]))) {
-                            best_d2[at] = best_d2[at - 1];
-                            best_k[at] = best_k[at - 1];
-                            --at;
-                        }
-                        best_d2[at] = d2;
-                        best_k[at] = k;
+                        offer(d2, k);
                     }
+            };
+            // The near candidates of one cell (the 27 cells around it), gathered once for all
+            // its points as parallel arrays, each neighbour cell padded to whole lanes
+            // (padding lies infinitely far away); the home cell comes first.
+            std::vector<float> cx, cy, cz;
+            std::vector<uint32_t> ck;
+            struct Block {
+                size_t begin, end;
+                int off[3];  // neighbour cell offset from the home cell
+            };
+            std::vector<Block> blocks;
+            bool prune = false;  // cell bounds are exact (no clamped coordinates)
+            glm::dvec3 cell_lo(0.0);
+            auto gather_near = [&](const glm::i64vec3& c) {
+                cx.clear();
+                cy.clear();
+                cz.clear();
+                ck.clear();
+                blocks.clear();
+                const float inf = std::numeric_limits<float>::infinity();
+                auto add = [&](int dx, int dy, int dz) {
+                    const int64_t j = cells.find(cell_key(c.x + dx, c.y + dy, c.z + dz));
+                    if (j < 0) return;
+                    Block b{cx.size(), 0, {dx, dy, dz}};
+                    for (uint32_t k = cells.start[size_t(j)]; k < cells.start[size_t(j) + 1]; ++k) {
+                        cx.push_back(sorted[k].x);
+                        cy.push_back(sorted[k].y);
+                        cz.push_back(sorted[k].z);
+                        ck.push_back(k);
+                    }
+                    while (cx.size() % 4 != 0) {
+                        cx.push_back(inf);
+                        cy.push_back(inf);
+                        cz.push_back(inf);
+                        ck.push_back(UINT32_MAX);
+                    }
+                    b.end = cx.size();
+                    blocks.push_back(b);
+                };
+                add(0, 0, 0);
+                for (int dx = -1; dx <= 1; ++dx)
+                    for (int dy = -1; dy <= 1; ++dy)
+                        for (int dz = -1; dz <= 1; ++dz)
+                            if (dx != 0 || dy != 0 || dz != 0) add(dx, dy, dz);
+                const int64_t limit = kCellBias - 4;
+                prune = std::max({std::abs(c.x), std::abs(c.y), std::abs(c.z)}) < limit;
+                cell_lo = glm::dvec3(c) * fine.h;
+            };
+            typedef float Lanes4f __attribute__((vector_size(16)));
+            typedef int32_t Lanes4i __attribute__((vector_size(16)));
+            // Same arithmetic as scan() (d = q - p, then (dx² + dy²) + dz²), four at a time;
+            // a lane goes to offer() only when it is within the current k-th distance, and a
+            // neighbour cell is skipped when its box lies beyond that distance (with a margin
+            // far above float rounding), so the kept set is the one a full scan keeps.
+            auto scan_near = [&](uint32_t self) {
+                const glm::vec3 p = sorted[self];
+                const Lanes4f px = {p.x, p.x, p.x, p.x}, py = {p.y, p.y, p.y, p.y},
+                              pz = {p.z, p.z, p.z, p.z};
+                double gap2[3][3];  // [axis][offset + 1]: squared distance to that side
+                const double h = fine.h;
+                for (int a = 0; a < 3; ++a) {
+                    const double x = double(p[a]), lo = cell_lo[a], hi = cell_lo[a] + h;
+                    const double slack = 1e-5 * (std::abs(x) + std::abs(lo) + h);
+                    const double below = std::max(0.0, x - lo - slack);
+                    const double above = std::max(0.0, hi - x - slack);
+                    gap2[a][0] = below * below;
+                    gap2[a][1] = 0.0;
+                    gap2[a][2] = above * above;
+                }
+                for (const Block& b : blocks) {
+                    if (prune && found == kNeighbours) {
+                        const double box2 = gap2[0][b.off[0] + 1] + gap2[1][b.off[1] + 1] +
+                                            gap2[2][b.off[2] + 1];
+                        const double t = double(std::min(reach2, best_d2[found - 1]));
+                        if (box2 * (1.0 - 1e-4) > t) continue;
+                    }
+                    for (size_t i = b.begin; i < b.end; i += 4) {
+                        Lanes4f x, y, z;
+                        std::memcpy(&x, cx.data() + i, sizeof x);
+                        std::memcpy(&y, cy.data() + i, sizeof y);
+                        std::memcpy(&z, cz.data() + i, sizeof z);
+                        const Lanes4f dx = x - px, dy = y - py, dz = z - pz;
+                        const Lanes4f d2 = dx * dx + dy * dy + dz * dz;
+                        const float t = found == kNeighbours
+                                            ? std::min(reach2, best_d2[found - 1])
+                                            : reach2;
+                        const Lanes4f thr = {t, t, t, t};
+                        const Lanes4i in = ~(d2 > thr);  // NaN goes on to offer(), as in scan()
+                        if (!(in[0] | in[1] | in[2] | in[3])) continue;
+                        for (int l = 0; l < 4; ++l) {
+                            const uint32_t k = ck[i + size_t(l)];
+                            if (d2[l] > reach2 || k == self || k == UINT32_MAX) continue;
+                            offer(d2[l], k);
+                        }
+                    }
+                }
             };
             for (size_t ci = r.begin(); ci != r.end(); ++ci) {
                 const glm::i64vec3 c = key_coords(cells.keys[ci]);
-                gather(near, c, 0, 1);
+                gather_near(c);
                 bool far_gathered = false;
                 for (uint32_t k = cells.start[ci]; k < cells.start[ci + 1]; ++k) {
                     found = 0;
-                    scan(near, k);
+                    scan_near(k);
                     // A point with almost no close neighbour looks further, up to 2·rmax.
                     if (found < 2 && s > 1) {
                         if (!far_gathered) gather(far, c, 2, s);
