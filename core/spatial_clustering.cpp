@@ -368,6 +368,7 @@ class Agglomeration {
         m_adj.resize(slots);
         m_rejected.resize(slots);
         m_parent.resize(slots);
+        m_mark.assign(slots, UINT32_MAX);
         std::iota(m_parent.begin(), m_parent.end(), 0u);
         for (size_t i = 0; i < m; ++i) {
             m_center[i] = m_points[i];
@@ -543,12 +544,16 @@ class Agglomeration {
         m_heap.remove(a);
         m_heap.remove(b);
         m_active[c] = 1;
+        // The union of both neighbour lists, each neighbour once (stamped with c, which no
+        // other merge uses); its order does not matter: every pick breaks ties by slot.
         std::vector<uint32_t>& adj = m_adj[c];
+        adj.reserve(m_adj[a].size() + m_adj[b].size());
         for (uint32_t s : {a, b})
             for (uint32_t x : m_adj[s])
-                if (m_active[x]) adj.push_back(x);
-        std::sort(adj.begin(), adj.end());
-        adj.erase(std::unique(adj.begin(), adj.end()), adj.end());
+                if (m_active[x] && m_mark[x] != c) {
+                    m_mark[x] = c;
+                    adj.push_back(x);
+                }
         std::vector<uint32_t>().swap(m_adj[a]);
         std::vector<uint32_t>().swap(m_adj[b]);
         std::vector<uint32_t>().swap(m_rejected[a]);
@@ -623,6 +628,7 @@ class Agglomeration {
     std::vector<std::vector<uint32_t>> m_adj;
     std::vector<std::vector<uint32_t>> m_rejected;  // partners this slot was rejected by
     std::vector<uint32_t> m_parent;                 // slot union-find: point -> current slot
+    std::vector<uint32_t> m_mark;                   // per slot: the last merge that listed it
     FineCells m_fine;
     uint32_t m_slots = 0;
     PairHeap m_heap{0};
