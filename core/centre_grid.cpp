@@ -42,29 +42,34 @@ CentreGrid::CentreGrid(const std::vector<glm::dvec3>& centres, double reach) {
     const double padded = reach + 8.0 * 1.2e-7 * magnitude;
     const double reach2 = padded * padded;
     // Visits the cells a centre's ball touches (box test refined by the sphere-box distance).
+    // The per-axis squared gaps are computed once per centre, and summed in the same order
+    // as a per-cell test would, so the cells visited are exactly those of that test.
     auto visit = [&](const glm::dvec3& c, auto&& fn) {
         int64_t b0[3], b1[3];
+        thread_local std::vector<double> gap2[3];
         for (int a = 0; a < 3; ++a) {
             b0[a] = std::clamp<int64_t>(
                 int64_t(std::floor((c[a] - reach - origin[a]) * inv_cell)) - 1, 0, m_dims[a] - 1);
             b1[a] = std::clamp<int64_t>(
                 int64_t(std::floor((c[a] + reach - origin[a]) * inv_cell)) + 1, 0, m_dims[a] - 1);
+            gap2[a].resize(size_t(b1[a] - b0[a] + 1));
+            for (int64_t i = b0[a]; i <= b1[a]; ++i) {
+                const double cmin = origin[a] + double(i) / inv_cell;
+                const double cmax = origin[a] + double(i + 1) / inv_cell;
+                const double d = c[a] < cmin ? cmin - c[a] : c[a] > cmax ? c[a] - cmax : 0.0;
+                gap2[a][size_t(i - b0[a])] = d * d;
+            }
         }
-        for (int64_t z = b0[2]; z <= b1[2]; ++z)
-            for (int64_t y = b0[1]; y <= b1[1]; ++y)
-                for (int64_t x = b0[0]; x <= b1[0]; ++x) {
-                    const int64_t idx[3] = {x, y, z};
-                    double d2 = 0.0;
-                    for (int a = 0; a < 3; ++a) {
-                        const double cmin = origin[a] + double(idx[a]) / inv_cell;
-                        const double cmax = origin[a] + double(idx[a] + 1) / inv_cell;
-                        const double d = c[a] < cmin   ? cmin - c[a]
-                                         : c[a] > cmax ? c[a] - cmax
-                                                       : 0.0;
-                        d2 += d * d;
-                    }
-                    if (d2 <= reach2) fn(size_t((z * m_dims[1] + y) * m_dims[0] + x));
-                }
+        for (int64_t z = b0[2]; z <= b1[2]; ++z) {
+            const double dz2 = gap2[2][size_t(z - b0[2])];
+            for (int64_t y = b0[1]; y <= b1[1]; ++y) {
+                const double dy2 = gap2[1][size_t(y - b0[1])];
+                const size_t row = size_t((z * m_dims[1] + y) * m_dims[0]);
+                for (int64_t x = b0[0]; x <= b1[0]; ++x)
+                    if ((gap2[0][size_t(x - b0[0])] + dy2) + dz2 <= reach2)
+                        fn(row + size_t(x));
+            }
+        }
     };
     for (const glm::dvec3& c : centres)
         visit(c, [&](size_t cell_index) { ++m_start[cell_index + 1]; });
