@@ -11,6 +11,7 @@
 #include <ctime>
 #include <vector>
 
+#include "core/centre_grid.h"
 #include "core/features.h"
 #include "core/frame.h"
 #include "core/spatial_clustering.h"
@@ -166,6 +167,22 @@ void BM_SpatialWaterFishFrame(benchmark::State& state) { spatial_first_frame(sta
 void BM_SpatialButterflyShirtFrame(benchmark::State& state) {
     spatial_first_frame(state, kButterflyShirt);
 }
+
+// One frame's grid of predicted centres at the Butterfly Shirt size (about 1,744 live
+// clusters of radius 0.6 in the 48 x 12 x 1 slab), rebuilt every frame by the tracking.
+void BM_CentreGridButterflyShirt(benchmark::State& state) {
+    const River& river = kButterflyShirt;
+    std::vector<glm::dvec3> centres(1744);
+    for (size_t i = 0; i < centres.size(); ++i)
+        centres[i] = {River::unit(i, 7) * river.length, River::unit(i, 8) * river.width,
+                      River::unit(i, 9) * river.depth};
+    const double reach = river.radius * 1.3;
+    for (auto _ : state) {
+        const core::CentreGrid grid(centres, reach);
+        benchmark::DoNotOptimize(&grid);
+    }
+}
+BENCHMARK(BM_CentreGridButterflyShirt)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK(BM_SpatialWaterFishFrame)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SpatialButterflyShirtFrame)->Unit(benchmark::kMillisecond);
