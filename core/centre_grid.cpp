@@ -66,8 +66,7 @@ CentreGrid::CentreGrid(const std::vector<glm::dvec3>& centres, double reach) {
                 const double dy2 = gap2[1][size_t(y - b0[1])];
                 const size_t row = size_t((z * m_dims[1] + y) * m_dims[0]);
                 for (int64_t x = b0[0]; x <= b1[0]; ++x)
-                    if ((gap2[0][size_t(x - b0[0])] + dy2) + dz2 <= reach2)
-                        fn(row + size_t(x));
+                    if ((gap2[0][size_t(x - b0[0])] + dy2) + dz2 <= reach2) fn(row + size_t(x));
             }
         }
     };

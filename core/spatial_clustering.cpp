@@ -184,8 +184,8 @@ std::vector<std::vector<uint32_t>> neighbour_graph(const FineCells& fine, double
             int found = 0;
             // Keeps the kNeighbours smallest (d2, k) candidates, sorted.
             auto offer = [&](float d2, uint32_t k) {
-                if (found == kNeighbours &&
-                    !(d2 < best_d2[found - 1] || (d2 == best_d2[found - 1] && k < best_k[found - 1])))
+                if (found == kNeighbours && !(d2 < best_d2[found - 1] ||
+                                              (d2 == best_d2[found - 1] && k < best_k[found - 1])))
                     return;
                 int at = found < kNeighbours ? found++ : kNeighbours - 1;
                 while (at > 0 &&
@@ -278,8 +278,8 @@ std::vector<std::vector<uint32_t>> neighbour_graph(const FineCells& fine, double
                 }
                 for (const Block& b : blocks) {
                     if (prune && found == kNeighbours) {
-                        const double box2 = gap2[0][b.off[0] + 1] + gap2[1][b.off[1] + 1] +
-                                            gap2[2][b.off[2] + 1];
+                        const double box2 =
+                            gap2[0][b.off[0] + 1] + gap2[1][b.off[1] + 1] + gap2[2][b.off[2] + 1];
                         const double t = double(std::min(reach2, best_d2[found - 1]));
                         if (box2 * (1.0 - 1e-4) > t) continue;
                     }
@@ -290,9 +290,8 @@ std::vector<std::vector<uint32_t>> neighbour_graph(const FineCells& fine, double
                         std::memcpy(&z, cz.data() + i, sizeof z);
                         const Lanes4f dx = x - px, dy = y - py, dz = z - pz;
                         const Lanes4f d2 = dx * dx + dy * dy + dz * dz;
-                        const float t = found == kNeighbours
-                                            ? std::min(reach2, best_d2[found - 1])
-                                            : reach2;
+                        const float t =
+                            found == kNeighbours ? std::min(reach2, best_d2[found - 1]) : reach2;
                         const Lanes4f thr = {t, t, t, t};
                         const Lanes4i in = ~(d2 > thr);  // NaN goes on to offer(), as in scan()
                         if (!(in[0] | in[1] | in[2] | in[3])) continue;
