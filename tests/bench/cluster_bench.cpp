@@ -11,6 +11,7 @@
 #include <ctime>
 #include <vector>
 
+#include "core/centre_grid.h"
 #include "core/features.h"
 #include "core/frame.h"
 #include "core/spatial_clustering.h"
@@ -80,10 +81,12 @@ void run_river(benchmark::State& state, const River& river) {
     core::Frame frame;
     core::FeatureTable features;
     size_t clusters = 0, births = 0, splits = 0, merges = 0, unclustered = 0, alive = 0;
+    uint64_t label_hash = 0;  // FNV-1a of every frame's labels: equal results, equal hash
     double first_frame_seconds = 0.0, total_seconds = 0.0, cpu_seconds = 0.0;
     for (auto _ : state) {
         double seconds = 0.0;
         unclustered = 0;
+        label_hash = 1469598103934665603ull;
         const auto cpu0 = std::clock();
         core::SpaceTimeClustering st(params, fps);
         for (int f = 1; f <= river.frames; ++f) {
@@ -91,7 +94,10 @@ void run_river(benchmark::State& state, const River& river) {
             const auto t0 = std::chrono::steady_clock::now();
             const std::vector<int32_t> labels = st.add_frame(frame, {}, features);
             seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-            for (int32_t l : labels) unclustered += l < 0;
+            for (int32_t l : labels) {
+                unclustered += l < 0;
+                label_hash = (label_hash ^ uint32_t(l)) * 1099511628211ull;
+            }
             if (f == 1) first_frame_seconds = seconds;
         }
         const auto t0 = std::chrono::steady_clock::now();
@@ -121,6 +127,7 @@ void run_river(benchmark::State& state, const River& river) {
     state.counters["first_frame_s"] = first_frame_seconds;
     state.counters["tracking_s"] = total_seconds - first_frame_seconds;
     state.counters["process_cpu_incl_input_s"] = cpu_seconds;
+    state.counters["label_hash_lo32"] = double(label_hash & 0xffffffffu);
     state.counters["peak_rss_MB"] = double(usage.ru_maxrss) / 1024.0;
 }
 
@@ -160,6 +167,22 @@ void BM_SpatialWaterFishFrame(benchmark::State& state) { spatial_first_frame(sta
 void BM_SpatialButterflyShirtFrame(benchmark::State& state) {
     spatial_first_frame(state, kButterflyShirt);
 }
+
+// One frame's grid of predicted centres at the Butterfly Shirt size (about 1,744 live
+// clusters of radius 0.6 in the 48 x 12 x 1 slab), rebuilt every frame by the tracking.
+void BM_CentreGridButterflyShirt(benchmark::State& state) {
+    const River& river = kButterflyShirt;
+    std::vector<glm::dvec3> centres(1744);
+    for (size_t i = 0; i < centres.size(); ++i)
+        centres[i] = {River::unit(i, 7) * river.length, River::unit(i, 8) * river.width,
+                      River::unit(i, 9) * river.depth};
+    const double reach = river.radius * 1.3;
+    for (auto _ : state) {
+        const core::CentreGrid grid(centres, reach);
+        benchmark::DoNotOptimize(&grid);
+    }
+}
+BENCHMARK(BM_CentreGridButterflyShirt)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK(BM_SpatialWaterFishFrame)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SpatialButterflyShirtFrame)->Unit(benchmark::kMillisecond);
