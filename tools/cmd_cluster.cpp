@@ -12,6 +12,7 @@
 #include "scenes/pipeline.h"
 #include "scenes/scene_desc.h"
 #include "tools/commands.h"
+#include "tools/scene_input.h"
 
 namespace mstamp::tools {
 
@@ -56,6 +57,7 @@ int cluster_scene(Args& args, const std::string& scene_path) {
         const scenes::LayerDesc& layer = scene.layers[i];
         if (only && layer.name != *only) continue;
         found = true;
+        ensure_scene_input(scene, scenes::frame_range(scene, range));
         core::Sequence input = scenes::open_input(scene, scenes::frame_range(scene, range));
         const std::string labels_dir =
             labels ? (scene.layers.size() == 1 ? *labels : *labels + "/" + layer.name) : std::string();

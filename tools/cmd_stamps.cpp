@@ -18,6 +18,7 @@
 #include "stamps/stamp_engine.h"
 #include "stamps/stamps_io.h"
 #include "tools/commands.h"
+#include "tools/scene_input.h"
 
 namespace mstamp::tools {
 
@@ -55,6 +56,7 @@ int stamps_scene(Args& args, const std::string& scene_path) {
             tracks.push_back(core::read_tracks(scenes::layer_tracks_path(*tracks_path, scene, i)));
             continue;
         }
+        ensure_scene_input(scene, scenes::frame_range(scene, range));
         core::Sequence input = scenes::open_input(scene, scenes::frame_range(scene, range));
         tracks.push_back(scenes::cluster_layer(scene.layers[i], input));
     }

@@ -129,5 +129,24 @@ TEST(SceneCli, ShaderParamsReachTheScriptReadOnly) {
         << r.output;
 }
 
+TEST(SceneCli, SimulateBlockRunsOnceIntoTheCache) {
+    test::ScratchDir dir;
+    const std::string src = std::string(MSTAMP_SOURCE_DIR) + "/scenes/";
+    test::write_text(dir / "sim.json", R"({"format": "mstamp.scene/1", "frames": {"start": 1, "end": 6},
+        "input": {"type": "mesh", "simulate": {"kind": "cloth", "config": ")" + src + R"(sims/cloth_wave.json",
+                                               "scale": 0.1, "cache": "cache/wave"}},
+        "layers": [{"name": "b", "cluster": {"radius": 0.3, "tolerance": 0.3, "max_velocity": 3},
+                    "brushes": {"butterfly": {"path": ")" + src + R"(brushes/butterfly.glb"}},
+                    "shader": {"path": ")" + src + R"(shaders/butterfly.lua"}}]})");
+    test::CliResult r = test::mstamp_cli("cluster " + (dir / "sim.json") + " --out " + (dir / "t.json"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("simulated"), std::string::npos) << r.output;
+    EXPECT_TRUE(std::filesystem::exists(dir / "cache/wave/cloth.0006.ply"));
+    EXPECT_GT(core::read_tracks(dir / "t.json").clusters.size(), 0u);
+    r = test::mstamp_cli("stamps " + (dir / "sim.json") + " --out " + (dir / "s.json"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_EQ(r.output.find("simulated"), std::string::npos) << "the cache is reused: " << r.output;
+}
+
 }  // namespace
 }  // namespace mstamp

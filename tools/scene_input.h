@@ -1,0 +1,16 @@
+// Making a scene's input exist: running its `input.simulate` block into the cache when needed.
+#pragma once
+
+#include "scenes/pipeline.h"
+#include "scenes/scene_desc.h"
+
+namespace mstamp::tools {
+
+/// When the scene's input comes from a `simulate` block and a frame of `range` is missing
+/// from its cache folder, runs the shipped simulation (with the block's scale) into the
+/// cache, with a progress bar and a one-line summary on stderr. Does nothing otherwise.
+/// A cache whose frames are all present is reused as it is, even if the config changed
+/// since: delete the folder to simulate again.
+void ensure_scene_input(const scenes::SceneDesc& scene, const scenes::FrameRange& range);
+
+}  // namespace mstamp::tools
