@@ -244,6 +244,30 @@ GltfNode node(const std::string& name, const glm::vec3& translation = glm::vec3(
     return n;
 }
 
+/// Lays out a winged brush: a root node, the body (mesh 0) and two wings (meshes 1 and 2)
+/// placed at their hinges.
+void add_winged_body(GltfAsset& a, const std::string& name, const GltfPrimitive& body,
+                     const GltfPrimitive& left, const GltfPrimitive& right,
+                     const glm::vec3& left_hinge, const glm::vec3& right_hinge) {
+    a.meshes.push_back({"body", {body}, {}, {}});
+    a.meshes.push_back({"wing_left", {left}, {}, {}});
+    a.meshes.push_back({"wing_right", {right}, {}, {}});
+    GltfNode root = node(name);
+    root.children = {1, 2, 3};
+    a.nodes = {root, node("body", {}, 0), node("wing_left", left_hinge, 1),
+               node("wing_right", right_hinge, 2)};
+    a.roots = {0};
+}
+
+/// Wing angle `angle(t)` lifts both tips of add_winged_body's wings: the right wing turns by
+/// +angle about Z, the left by −angle.
+void add_wing_beat(GltfAnimation& anim, const std::vector<float>& times,
+                   const std::function<float(float)>& angle) {
+    const glm::vec3 z(0, 0, 1);
+    add_rotation(anim, 2, times, [&](float t) { return axis_angle(z, -angle(t)); });
+    add_rotation(anim, 3, times, [&](float t) { return axis_angle(z, angle(t)); });
+}
+
 }  // namespace
 
 GltfAsset make_fish() {
@@ -364,21 +388,8 @@ GltfAsset make_butterfly() {
     for (glm::vec3& v : outline) v.x = -v.x;
     GltfPrimitive left = fan(glm::vec3(0.0f), outline, 1.0f);
     right.material = left.material = 0;
-    a.meshes.push_back({"body", {b}, {}, {}});
-    a.meshes.push_back({"wing_left", {left}, {}, {}});
-    a.meshes.push_back({"wing_right", {right}, {}, {}});
-    GltfNode root = node("butterfly");
-    root.children = {1, 2, 3};
-    a.nodes = {root, node("body", {}, 0), node("wing_left", {-0.05f, 0, 0}, 1),
-               node("wing_right", {0.05f, 0, 0}, 2)};
-    a.roots = {0};
-    const glm::vec3 z(0, 0, 1);
-    // Wing angle a lifts both tips: the right wing turns by +a about Z, the left by −a.
-    auto wings = [&](GltfAnimation& anim, const std::vector<float>& times,
-                     const std::function<float(float)>& angle) {
-        add_rotation(anim, 2, times, [&](float t) { return axis_angle(z, -angle(t)); });
-        add_rotation(anim, 3, times, [&](float t) { return axis_angle(z, angle(t)); });
-    };
+    add_winged_body(a, "butterfly", b, left, right, {-0.05f, 0, 0}, {0.05f, 0, 0});
+    const auto wings = add_wing_beat;
     GltfAnimation spawn;
     spawn.name = "spawn";
     wings(spawn, key_times(1.0f, 11), [](float t) { return deg(80.0f - 65.0f * smoothstep(t)); });
@@ -443,20 +454,9 @@ GltfAsset make_bird() {
     };
     GltfPrimitive left = wing(-1.0f), right = wing(1.0f);
     b.material = left.material = right.material = 0;
-    a.meshes.push_back({"body", {b}, {}, {}});
-    a.meshes.push_back({"wing_left", {left}, {}, {}});
-    a.meshes.push_back({"wing_right", {right}, {}, {}});
-    GltfNode root = node("bird");
-    root.children = {1, 2, 3};
-    a.nodes = {root, node("body", {}, 0), node("wing_left", {-0.12f, 0.05f, 0.1f}, 1),
-               node("wing_right", {0.12f, 0.05f, 0.1f}, 2)};
-    a.roots = {0};
+    add_winged_body(a, "bird", b, left, right, {-0.12f, 0.05f, 0.1f}, {0.12f, 0.05f, 0.1f});
+    const auto wings = add_wing_beat;
     const glm::vec3 z(0, 0, 1);
-    auto wings = [&](GltfAnimation& anim, const std::vector<float>& times,
-                     const std::function<float(float)>& angle) {
-        add_rotation(anim, 2, times, [&](float t) { return axis_angle(z, -angle(t)); });
-        add_rotation(anim, 3, times, [&](float t) { return axis_angle(z, angle(t)); });
-    };
     GltfAnimation flap;
     flap.name = "flap";
     wings(flap, key_times(0.5f, 25),
