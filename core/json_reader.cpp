@@ -78,6 +78,8 @@ void JsonNode::error_at(const std::string& key, const std::string& message) cons
     m_doc->add_error(m_doc->file() + ":" + m_pointer + "/" + escape_token(key) + ": " + message);
 }
 
+void JsonNode::record(const std::string& located_message) const { m_doc->add_error(located_message); }
+
 void JsonNode::warning(const std::string& message) const { m_doc->add_warning(where() + ": " + message); }
 
 bool JsonNode::has(const std::string& key) const { return m_value->is_object() && m_value->contains(key); }

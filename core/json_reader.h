@@ -63,6 +63,8 @@ public:
     void error(const std::string& message) const;
     /// Records an error at child `key`.
     void error_at(const std::string& key, const std::string& message) const;
+    /// Records an error whose text already names its place (from another parser).
+    void record(const std::string& located_message) const;
     /// Records a warning at this node.
     void warning(const std::string& message) const;
     /// Reports keys that were never read.

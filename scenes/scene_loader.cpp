@@ -4,6 +4,7 @@
 
 #include "core/error.h"
 #include "core/json_reader.h"
+#include "core/selection.h"
 #include "scenes/scene_desc.h"
 
 namespace mstamp::scenes {
@@ -86,7 +87,7 @@ core::ClusterParams parse_cluster(JsonNode node) {
     return p;
 }
 
-SelectDesc parse_select(JsonNode node, const std::string& dir) {
+SelectDesc parse_select(JsonNode node, const std::string& dir, const std::string& file) {
     SelectDesc s;
     if (node.is_object() && node.has("score")) {
         JsonNode score = *node.get("score");
@@ -98,9 +99,15 @@ SelectDesc parse_select(JsonNode node, const std::string& dir) {
         node.finish();
         return s;
     }
-    // Rules are validated by the selection parser when the layer is built; keep their text.
+    // Check the rule now so its errors are listed with the others; keep its text for the
+    // layer to parse again when it runs (feature names are checked against the input then).
     s.rule_json = node.json().dump();
     s.rule_pointer = node.pointer();
+    try {
+        core::parse_rule_json(s.rule_json, file, s.rule_pointer);
+    } catch (const Error& e) {
+        node.record(e.what());
+    }
     return s;
 }
 
@@ -142,12 +149,12 @@ ShaderDesc parse_shader(JsonNode node, const std::string& dir) {
     return s;
 }
 
-LayerDesc parse_layer(JsonNode node, const std::string& dir) {
+LayerDesc parse_layer(JsonNode node, const std::string& dir, const std::string& file) {
     LayerDesc l;
     l.where = node.where();
     l.name = node.string("name", "");
     if (l.name.empty()) node.error("missing key 'name'");
-    if (auto sel = node.get("select")) l.select = parse_select(*sel, dir);
+    if (auto sel = node.get("select")) l.select = parse_select(*sel, dir, file);
     if (auto cl = node.require("cluster")) l.cluster = parse_cluster(*cl);
     if (auto brushes = node.require("brushes"))
         for (auto& [name, b] : brushes->members()) l.brushes.push_back(parse_brush(name, b, dir));
@@ -176,7 +183,7 @@ SceneDesc load_scene(const std::string& path) {
     if (auto layers = root.require("layers")) {
         std::set<std::string> names;
         for (JsonNode l : layers->elements()) {
-            scene.layers.push_back(parse_layer(l, scene.dir));
+            scene.layers.push_back(parse_layer(l, scene.dir, path));
             if (!names.insert(scene.layers.back().name).second)
                 l.error_at("name", "duplicate layer name '" + scene.layers.back().name + "'");
         }

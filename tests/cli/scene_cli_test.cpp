@@ -63,7 +63,8 @@ TEST(SceneCli, SceneErrorsAreListedWithPointers) {
         "format": "mstamp.scene/1",
         "frames": {"start": 10, "end": 2},
         "input": {"type": "mesh", "path": ")" + demo + R"(wave.####.ply"},
-        "layers": [{"name": "b", "cluster": {"radius": -1, "tolerence": 0.3, "max_velocity": 1},
+        "layers": [{"name": "b", "select": {"feature": "P.y", "gtt": 1},
+                    "cluster": {"radius": -1, "tolerence": 0.3, "max_velocity": 1},
                     "brushes": {"butterfly": {"path": "missing.glb"}},
                     "shader": {"path": ")" + demo + R"(../shaders/butterfly.lua"}}]
     })");
@@ -72,7 +73,8 @@ TEST(SceneCli, SceneErrorsAreListedWithPointers) {
     for (const char* expected : {"bad.json:/frames: frame range is reversed",
                                  "bad.json:/layers/0/cluster/radius: must be > 0, got -1",
                                  "bad.json:/layers/0/cluster/tolerence: unknown key 'tolerence' (did you mean 'tolerance'?)",
-                                 "bad.json:/layers/0/brushes/butterfly/path: no such file"})
+                                 "bad.json:/layers/0/brushes/butterfly/path: no such file",
+                                 "bad.json:/layers/0/select/gtt"})
         EXPECT_NE(r.output.find(expected), std::string::npos) << expected << "\n" << r.output;
     EXPECT_FALSE(std::filesystem::exists(dir / "t.json"));
 }
