@@ -8,6 +8,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/mesh_geometry.h"
 #include "tools/sim/random.h"
 
 namespace mstamp::sim {
@@ -255,16 +256,10 @@ core::Frame ClothSolver::output_frame() const {
     f.positions = m_x;
     f.velocities = m_v;
     f.triangles = m_triangles;
-    f.normals.assign(m_x.size(), glm::vec3(0.0f));
-    for (const glm::uvec3& t : m_triangles) {
-        // The unnormalised cross product weights each face by its area.
-        const glm::vec3 n = glm::cross(m_x[t.y] - m_x[t.x], m_x[t.z] - m_x[t.x]);
-        for (int k = 0; k < 3; ++k) f.normals[t[k]] += n;
-    }
-    for (glm::vec3& n : f.normals) {
-        const float len = glm::length(n);
-        n = len > 0.0f ? n / len : glm::vec3(0, 1, 0);
-    }
+    f.normals = core::vertex_normals(m_x, m_triangles);
+    // A vertex on degenerate faces only gets +Y rather than no normal.
+    for (glm::vec3& n : f.normals)
+        if (n == glm::vec3(0.0f)) n = glm::vec3(0, 1, 0);
     return f;
 }
 
