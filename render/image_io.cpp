@@ -96,6 +96,9 @@ void write_exr(const std::string& path, const Image& image) {
     spec.alpha_channel = image.channel("A");
     spec.z_channel = image.channel("Z");
     spec.attribute("compression", "zip");
+    // OpenImageIO stamps the current time (capDate) unless DateTime is given: an empty one keeps
+    // the file a function of the image alone, so reruns and farm renders are byte-identical.
+    spec.attribute("DateTime", "");
     for (const auto& [key, value] : image.metadata) spec.attribute(key, value);
     write_with_oiio(path, spec, OIIO::TypeDesc::FLOAT, image.pixels.data());
 }

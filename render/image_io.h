@@ -28,7 +28,8 @@ struct Image {
 Image read_image(const std::string& path);
 
 /// Writes an OpenEXR file, ZIP compressed: channels R, G, B, A as half, all others as float,
-/// `image.metadata` as string attributes. Written to a temporary beside `path` and renamed.
+/// `image.metadata` as string attributes. No time stamp (unless the metadata has DateTime): the
+/// same image gives the same bytes. Written to a temporary beside `path` and renamed.
 void write_exr(const std::string& path, const Image& image);
 
 /// Writes an 8-bit sRGB PNG of the R, G, B (and A when present) channels, clamped to [0, 1].

@@ -79,6 +79,13 @@ struct InstanceDesc {
     glm::mat4 transform_close{1.0f};
 };
 
+/// Static geometry of the shot (ground, obstacles) in world space, with its own materials.
+struct SetDesc {
+    std::vector<MaterialDesc> materials;
+    std::vector<MeshDesc> meshes;
+    std::vector<SphereSetDesc> spheres;
+};
+
 /// A distant light: `direction` is where its light travels (towards the scene), `irradiance`
 /// the irradiance (W m⁻²) on a surface facing it; angular diameter 0 is a delta light.
 struct SunDesc {

@@ -33,13 +33,6 @@ struct StampPlacement {
     int cluster_id = -1;
 };
 
-/// Static geometry of the shot (ground, obstacles) in world space, with its own materials.
-struct SetDesc {
-    std::vector<MaterialDesc> materials;
-    std::vector<MeshDesc> meshes;
-    std::vector<SphereSetDesc> spheres;
-};
-
 /// What one frame's assembly did.
 struct ShotFrameStats {
     size_t stamps = 0;  ///< instances placed

@@ -1,8 +1,10 @@
 add_library(mstamp_scenes
     pipeline.cpp
+    render_loader.cpp
     scene_loader.cpp
+    shot.cpp
 )
 target_include_directories(mstamp_scenes PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mstamp_scenes
-    PUBLIC mstamp_stamps mstamp_core
+    PUBLIC mstamp_render mstamp_stamps mstamp_core
     PRIVATE mstamp_warnings)

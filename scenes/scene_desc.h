@@ -9,6 +9,7 @@
 #include <glm/vec3.hpp>
 
 #include "core/tracks.h"
+#include "scenes/render_desc.h"
 #include "stamps/lua_shader.h"
 
 namespace mstamp::scenes {
@@ -79,7 +80,7 @@ struct SceneDesc {
     FramesDesc frames;
     InputDesc input;
     std::vector<LayerDesc> layers;
-    std::string render_json;  ///< the "render" object as JSON text, validated by `mstamp render`
+    std::optional<RenderDesc> render;  ///< the "render" section, when the scene has one
     std::vector<std::string> warnings;
 };
 

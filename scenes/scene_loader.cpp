@@ -5,6 +5,7 @@
 #include "core/error.h"
 #include "core/json_reader.h"
 #include "core/selection.h"
+#include "scenes/render_loader.h"
 #include "scenes/scene_desc.h"
 
 namespace mstamp::scenes {
@@ -188,7 +189,8 @@ SceneDesc load_scene(const std::string& path) {
                 l.error_at("name", "duplicate layer name '" + scene.layers.back().name + "'");
         }
     }
-    if (auto render = root.get("render")) scene.render_json = render->json().dump();
+    if (auto render = root.get("render"))
+        scene.render = parse_render(*render, scene.dir, fs::path(path).stem().string(), scene.input.type);
     root.finish();
     doc.throw_if_errors();
     scene.warnings = doc.warnings();

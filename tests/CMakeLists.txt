@@ -65,6 +65,7 @@ add_executable(cli_tests
     cli/diff_cli_test.cpp
     cli/simulate_test.cpp
     cli/scene_cli_test.cpp
+    cli/render_cli_test.cpp
 )
 target_compile_definitions(cli_tests PRIVATE
     MSTAMP_BINARY="$<TARGET_FILE:mstamp>"

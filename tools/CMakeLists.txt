@@ -9,6 +9,7 @@ add_executable(mstamp
     cmd_info.cpp
     cmd_make_brushes.cpp
     cmd_pose.cpp
+    cmd_render.cpp
     cmd_simulate.cpp
     cmd_stamps.cpp
     scene_input.cpp

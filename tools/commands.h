@@ -26,6 +26,11 @@ extern const char* const kMakeBrushesHelp;
 int run_diff(Args& args);
 extern const char* const kDiffHelp;
 
+int run_render(Args& args);
+extern const char* const kRenderHelp;
+int run_prepare(Args& args);
+extern const char* const kPrepareHelp;
+
 int run_simulate(Args& args);
 int run_stamps(Args& args);
 extern const char* const kStampsHelp;

@@ -129,6 +129,27 @@ TEST(ShotFrame, IdsInTheAovsMatchTheStampsAtTheirPixels) {
     EXPECT_FALSE(std::isinf(at(film.depth, 48, 24, 22)));  // ... but is there
 }
 
+TEST(ShotFrame, IdsStayRightWithBaseGeometryInTheWorld) {
+    // Base geometry lives in the top-level scene beside the instances: a hit on an instance must
+    // still name that instance, not one shifted by the world geometry count.
+    CardBrush brush;
+    ShotAssembler shot({&brush}, {}, white());
+    SceneDesc frame = frame_desc(48, 24, 2);
+    frame.materials = {test::lambert(vec3(0.3f), "base")};
+    frame.meshes = {test::quad_mesh({-3, -0.45f, 3}, {6, 0, 0}, {0, 0, -6}, 0),
+                    test::quad_mesh({-3, -0.5f, 3}, {6, 0, 0}, {0, 0, -6}, 0)};
+    const std::vector<StampPlacement> stamps = {card(-0.7f, 0.5f, 7, 70), card(0.7f, 0.5f, 8, 80)};
+    const Film film = render(*shot.assemble(std::move(frame), stamps, "frame 1"));
+    const float px = 48.0f / (2 * 2.912f);
+    const int left = int(24 - 0.7f * px), right = int(24 + 0.7f * px);
+    EXPECT_EQ(at(film.stamp_id, 48, left, 11), 7.0f);
+    EXPECT_EQ(at(film.cluster_id, 48, left, 11), 70.0f);
+    EXPECT_EQ(at(film.stamp_id, 48, right, 11), 8.0f);
+    EXPECT_EQ(at(film.cluster_id, 48, right, 11), 80.0f);
+    EXPECT_EQ(at(film.stamp_id, 48, 24, 22), -1.0f);  // the base carries no stamp
+    EXPECT_FALSE(std::isinf(at(film.depth, 48, 24, 22)));
+}
+
 TEST(ShotFrame, HiddenStampLeavesNoTrace) {
     CardBrush brush;
     ShotAssembler shot({&brush}, {}, white());

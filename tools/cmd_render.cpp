@@ -1,0 +1,247 @@
+// mstamp render / mstamp prepare: a scene's stamps (clustered and shaded, or read back), then
+// its frames rendered to an EXR sequence.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/progress.h"
+#include "core/tracks_io.h"
+#include "scenes/pipeline.h"
+#include "scenes/scene_desc.h"
+#include "scenes/shot.h"
+#include "stamps/stamps_io.h"
+#include "tools/commands.h"
+#include "tools/scene_input.h"
+
+namespace mstamp::tools {
+
+const char* const kRenderHelp =
+    "usage: mstamp render SCENE [--frames A-B] [--spp N] [--resolution WxH] [--out DIR] [--resume]\n"
+    "                    [--from CACHE | --stamps stamps.json | --tracks tracks.json]\n\n"
+    "Clusters and shades every layer over the scene's whole frame range (so any frame renders\n"
+    "the same alone as in the whole shot), then renders the frames of --frames (default: all)\n"
+    "with the scene's render section, writing one EXR per frame to its output pattern (or into\n"
+    "DIR with --out). Each frame is written to a temporary and renamed: an interrupted run\n"
+    "leaves no partial frame. --resume skips frames whose file is already a complete EXR.\n"
+    "--from CACHE reads what `mstamp prepare` wrote; --stamps reads a stamps file, --tracks the\n"
+    "tracks files of `mstamp cluster` (tracks.LAYER.json for several layers). A summary gives\n"
+    "per-frame assembly, surfacing and render times and how many brush poses were built,\n"
+    "reused and evicted.\n";
+
+const char* const kPrepareHelp =
+    "usage: mstamp prepare SCENE --out CACHE\n\n"
+    "Runs input, selection, clustering and the motion shaders of a scene once and writes into\n"
+    "CACHE what rendering needs: the tracks of every layer, stamps.json, a copy of the scene\n"
+    "and prepared.json (mstamp.prepared/1). `mstamp render SCENE --from CACHE --frames A-B`\n"
+    "then renders any chunk of frames without clustering again (what a farm does).\n";
+
+namespace {
+
+namespace fs = std::filesystem;
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+std::pair<int, int> parse_resolution(Args& args, const std::string& text) {
+    int w = 0, h = 0;
+    char x = 0;
+    char rest = 0;
+    if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 || (x != 'x' && x != 'X') || w < 1 || h < 1)
+        args.fail("--resolution must be WxH with W, H >= 1 (e.g. 640x360), got '" + text + "'");
+    return {w, h};
+}
+
+/// Every layer clustered over the scene's whole range, or read from `tracks_path`.
+std::vector<core::Tracks> layer_tracks(const scenes::SceneDesc& scene, const std::optional<std::string>& tracks_path) {
+    std::vector<core::Tracks> tracks;
+    const scenes::FrameRange all = scenes::frame_range(scene, std::nullopt);
+    for (size_t i = 0; i < scene.layers.size(); ++i) {
+        if (tracks_path) {
+            tracks.push_back(core::read_tracks(scenes::layer_tracks_path(*tracks_path, scene, i)));
+            continue;
+        }
+        ensure_scene_input(scene, all);
+        core::Sequence input = scenes::open_input(scene, all);
+        core::ClusterSummary summary;
+        tracks.push_back(scenes::cluster_layer(scene.layers[i], input, "", &summary));
+        std::fprintf(stderr, "layer %s: %zu clusters over %d frames\n", scene.layers[i].name.c_str(),
+                     tracks.back().clusters.size(), all.second - all.first + 1);
+    }
+    return tracks;
+}
+
+/// The content hash prepared.json records, to notice a scene edited after `prepare`.
+std::string scene_digest(const std::string& text) {
+    // FNV-1a 64: a change detector, not a security measure.
+    uint64_t h = 1469598103934665603ull;
+    for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+    char buf[17];
+    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+    return buf;
+}
+
+const char* const kPreparedFormat = "mstamp.prepared/1";
+
+/// The stamps `mstamp prepare` left in `cache` for `scene`; throws when they belong to
+/// another scene or the scene changed since.
+stamps::StampSet read_prepared(const std::string& cache, const scenes::SceneDesc& scene) {
+    const std::string record_path = (fs::path(cache) / "prepared.json").string();
+    std::error_code ec;
+    if (!fs::exists(record_path, ec))
+        throw Error(cache, "not a prepared cache (no prepared.json; run `mstamp prepare SCENE --out " + cache + "`)");
+    nlohmann::json record;
+    try {
+        record = nlohmann::json::parse(core::read_file(record_path));
+    } catch (const nlohmann::json::exception& e) {
+        throw Error(record_path, std::string("not valid JSON: ") + e.what());
+    }
+    if (!record.is_object() || record.value("format", "") != kPreparedFormat)
+        throw Error(record_path, std::string("format must be \"") + kPreparedFormat + "\"");
+    const std::string digest = scene_digest(core::read_file(scene.path));
+    if (record.value("scene_digest", "") != digest)
+        throw Error(record_path, "was prepared from another version of " + scene.path +
+                                     "; run `mstamp prepare` again");
+    return stamps::read_stamps((fs::path(cache) / record.value("stamps", "stamps.json")).string());
+}
+
+void print_frame_line(const scenes::FrameReport& r, int index, int count) {
+    const size_t poses = r.prototypes.built + r.prototypes.reused;
+    std::fprintf(stderr,
+                 "frame %d (%d/%d): %zu stamps, %zu poses (%zu built, %zu reused, %zu evicted); assembly %.3fs, "
+                 "base %.3fs, render %.2fs -> %s\n",
+                 r.frame, index, count, r.stamps, poses, r.prototypes.built, r.prototypes.reused,
+                 r.prototypes.evicted, r.assembly_seconds, r.surfacing_seconds, r.render_seconds, r.path.c_str());
+}
+
+void print_summary(const std::vector<scenes::FrameReport>& reports, int skipped, double seconds) {
+    double assembly = 0, surfacing = 0, render = 0;
+    size_t built = 0, reused = 0, evicted = 0, stamps = 0;
+    for (const scenes::FrameReport& r : reports) {
+        assembly += r.assembly_seconds;
+        surfacing += r.surfacing_seconds;
+        render += r.render_seconds;
+        built += r.prototypes.built;
+        reused += r.prototypes.reused;
+        evicted += r.prototypes.evicted;
+        stamps += r.stamps;
+    }
+    const double n = reports.empty() ? 1.0 : double(reports.size());
+    std::printf("rendered %zu frame(s), skipped %d complete; %zu stamp instances; poses built %zu, reused %zu "
+                "(%.1f%%), evicted %zu\n",
+                reports.size(), skipped, stamps, built, reused,
+                built + reused ? 100.0 * double(reused) / double(built + reused) : 0.0, evicted);
+    std::printf("per frame: assembly %.3fs, base %.3fs, render %.2fs; total %.1fs\n", assembly / n, surfacing / n,
+                render / n, seconds);
+    if (!reports.empty())
+        std::printf("frames: %s ... %s\n", reports.front().path.c_str(), reports.back().path.c_str());
+}
+
+}  // namespace
+
+int run_render(Args& args) {
+    const std::string scene_path = args.positional(0, "SCENE");
+    const auto range_arg = args.frame_range("frames");
+    scenes::ShotOptions options;
+    if (auto spp = args.get("spp")) {
+        const int n = args.integer("spp", 0);
+        if (n < 1) args.fail("--spp must be >= 1, got " + *spp);
+        options.samples = n;
+    }
+    if (auto res = args.get("resolution")) options.resolution = parse_resolution(args, *res);
+    options.out_dir = args.get("out").value_or("");
+    const bool resume = args.flag("resume");
+    const std::optional<std::string> from = args.get("from");
+    const std::optional<std::string> stamps_path = args.get("stamps");
+    const std::optional<std::string> tracks_path = args.get("tracks");
+    args.finish(1);
+    if (int(from.has_value()) + int(stamps_path.has_value()) + int(tracks_path.has_value()) > 1)
+        args.fail("give at most one of --from, --stamps and --tracks");
+    const auto start = std::chrono::steady_clock::now();
+
+    const scenes::SceneDesc scene = scenes::load_scene(scene_path);
+    for (const std::string& w : scene.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    if (!scene.render) throw Error(scene_path, "the scene has no 'render' section; see scenes/README.md");
+    const scenes::FrameRange range = scenes::frame_range(scene, range_arg);
+    options.show_progress = core::Progress::is_terminal();
+
+    // Which frames need rendering; a complete shot needs no clustering at all.
+    std::vector<int> todo;
+    int skipped = 0;
+    for (int f = range.first; f <= range.second; ++f) {
+        if (resume && scenes::is_complete_frame(scenes::frame_output_path(*scene.render, options.out_dir, f))) {
+            ++skipped;
+            continue;
+        }
+        todo.push_back(f);
+    }
+
+    std::vector<std::unique_ptr<scenes::LayerBrushes>> brushes;
+    for (const scenes::LayerDesc& layer : scene.layers) brushes.push_back(scenes::load_brushes(layer));
+    stamps::StampSet set;
+    if (!todo.empty()) {
+        if (from) set = read_prepared(*from, scene);
+        else if (stamps_path) set = stamps::read_stamps(*stamps_path);
+        else set = scenes::shade_layers(scene, layer_tracks(scene, tracks_path), brushes);
+    }
+
+    std::vector<scenes::FrameReport> reports;
+    if (!todo.empty()) {
+        if (scene.render->base.mode != render::BaseMode::Hidden) ensure_scene_input(scene, range);
+        core::Sequence input = scenes::open_input(scene, range);
+        scenes::ShotRenderer renderer(scene, brushes, set, options);
+        for (size_t i = 0; i < todo.size(); ++i) {
+            reports.push_back(renderer.write_frame(todo[i], input));
+            print_frame_line(reports.back(), int(i) + 1, int(todo.size()));
+        }
+    }
+    print_summary(reports, skipped, seconds_since(start));
+    return 0;
+}
+
+int run_prepare(Args& args) {
+    const std::string scene_path = args.positional(0, "SCENE");
+    const std::string cache = args.require("out");
+    args.finish(1);
+    const auto start = std::chrono::steady_clock::now();
+    const scenes::SceneDesc scene = scenes::load_scene(scene_path);
+    for (const std::string& w : scene.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    const std::string scene_text = core::read_file(scene_path);
+
+    std::vector<std::unique_ptr<scenes::LayerBrushes>> brushes;
+    for (const scenes::LayerDesc& layer : scene.layers) brushes.push_back(scenes::load_brushes(layer));
+    const std::vector<core::Tracks> tracks = layer_tracks(scene, std::nullopt);
+    const stamps::StampSet set = scenes::shade_layers(scene, tracks, brushes);
+
+    // The record goes last: a cache without it is not used.
+    core::make_directories(cache);
+    nlohmann::json record = {{"format", kPreparedFormat},
+                             {"scene", fs::absolute(scene_path).lexically_normal().string()},
+                             {"scene_digest", scene_digest(scene_text)},
+                             {"frames", {scene.frames.start, scene.frames.end}},
+                             {"stamps", "stamps.json"},
+                             {"tracks", nlohmann::json::array()}};
+    const std::string tracks_out = (fs::path(cache) / "tracks.json").string();
+    for (size_t i = 0; i < tracks.size(); ++i) {
+        const std::string path = scenes::layer_tracks_path(tracks_out, scene, i);
+        core::write_tracks(path, tracks[i]);
+        record["tracks"].push_back(fs::path(path).filename().string());
+    }
+    stamps::write_stamps((fs::path(cache) / "stamps.json").string(), set);
+    core::write_file_atomically((fs::path(cache) / "scene.json").string(),
+                                [&](std::ostream& o) { o << scene_text; });
+    core::write_file_atomically((fs::path(cache) / "prepared.json").string(),
+                                [&](std::ostream& o) { o << record.dump(2) << "\n"; });
+    std::printf("%s: %zu stamp instances over %zu frames from %zu layer(s), %.2fs\n", cache.c_str(),
+                set.instance_count(), set.frames.size(), scene.layers.size(), seconds_since(start));
+    return 0;
+}
+
+}  // namespace mstamp::tools
