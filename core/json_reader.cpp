@@ -261,6 +261,25 @@ JsonDocument::JsonDocument(const std::string& text, std::string file) : m_file(s
 
 JsonDocument JsonDocument::from_file(const std::string& path) { return JsonDocument(read_file(path), path); }
 
+void JsonDocument::set(const std::string& pointer, const std::string& value_text, const std::string& where) {
+    nlohmann::json value;
+    try {
+        value = nlohmann::json::parse(value_text);
+    } catch (const nlohmann::json::parse_error&) {
+        value = value_text;  // not JSON: a plain string (`--set /render/output=out/a.####.exr`)
+    }
+    if (pointer.empty() || pointer[0] != '/') throw Error(where, "'" + pointer + "' is not a JSON pointer (/a/b/0)");
+    try {
+        const nlohmann::json::json_pointer p(pointer);
+        if (!p.parent_pointer().empty() && !m_json->contains(p.parent_pointer()))
+            throw Error(where, m_file + " has nothing at " + p.parent_pointer().to_string() + " to set " +
+                                   p.back() + " in");
+        (*m_json)[p] = std::move(value);
+    } catch (const nlohmann::json::exception& e) {
+        throw Error(where, std::string("cannot set ") + pointer + ": " + e.what());
+    }
+}
+
 JsonNode JsonDocument::root() { return JsonNode(this, m_json.get(), ""); }
 
 void JsonDocument::throw_if_errors() const {

@@ -86,6 +86,10 @@ public:
     JsonDocument(const std::string& text, std::string file);
     static JsonDocument from_file(const std::string& path);
 
+    /// Replaces (or adds) the value at JSON pointer `pointer` by `value_text` read as JSON, or
+    /// as a string when it is not JSON; the parent must exist. Errors name `where`.
+    void set(const std::string& pointer, const std::string& value_text, const std::string& where);
+
     JsonNode root();
     const std::string& file() const { return m_file; }
     void add_error(std::string line) { m_errors.push_back(std::move(line)); }

@@ -82,11 +82,14 @@ struct SceneDesc {
     std::vector<LayerDesc> layers;
     std::optional<RenderDesc> render;  ///< the "render" section, when the scene has one
     std::vector<std::string> warnings;
+    std::vector<std::string> overrides;  ///< the `--set` overrides it was loaded with
 };
 
 /// Reads and validates a scene file. Every error found is listed at once, each with the file
 /// and JSON pointer (`scene.json:/layers/0/cluster/radius: must be > 0, got -1`), in one
 /// mstamp::Error; nothing is run.
-SceneDesc load_scene(const std::string& path);
+/// `overrides` ("/render/samples=4", "/input/simulate/scale=0.2") replace values of the file,
+/// JSON pointer = JSON value (or a plain string), before validation.
+SceneDesc load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
 
 }  // namespace mstamp::scenes

@@ -166,11 +166,17 @@ LayerDesc parse_layer(JsonNode node, const std::string& dir, const std::string& 
 
 }  // namespace
 
-SceneDesc load_scene(const std::string& path) {
+SceneDesc load_scene(const std::string& path, const std::vector<std::string>& overrides) {
     core::JsonDocument doc = core::JsonDocument::from_file(path);
+    for (const std::string& o : overrides) {
+        const size_t eq = o.find('=');
+        if (eq == std::string::npos) throw Error("--set " + o, "must be POINTER=VALUE (e.g. /render/samples=4)");
+        doc.set(o.substr(0, eq), o.substr(eq + 1), "--set " + o);
+    }
     JsonNode root = doc.root();
     SceneDesc scene;
     scene.path = path;
+    scene.overrides = overrides;
     scene.dir = fs::absolute(path).parent_path().string();
     if (!root.is_object()) {
         root.error("a scene must be a JSON object");

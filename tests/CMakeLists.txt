@@ -66,6 +66,7 @@ add_executable(cli_tests
     cli/simulate_test.cpp
     cli/scene_cli_test.cpp
     cli/render_cli_test.cpp
+    cli/shot_golden_test.cpp
 )
 target_compile_definitions(cli_tests PRIVATE
     MSTAMP_BINARY="$<TARGET_FILE:mstamp>"

@@ -49,6 +49,14 @@ std::optional<std::string> Args::get(const std::string& name) {
     return value;
 }
 
+std::vector<std::string> Args::all(const std::string& name) {
+    m_used.insert(name);
+    std::vector<std::string> values;
+    for (const auto& [k, v] : m_options)
+        if (k == name) values.push_back(v);
+    return values;
+}
+
 std::string Args::require(const std::string& name) {
     auto v = get(name);
     if (!v) fail("missing --" + name);

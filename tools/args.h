@@ -21,6 +21,8 @@ public:
     const std::string& positional(size_t n, const std::string& what) const;
 
     std::optional<std::string> get(const std::string& name);
+    /// Every value of a repeatable option, in order.
+    std::vector<std::string> all(const std::string& name);
     std::string require(const std::string& name);
     double number(const std::string& name, double fallback);
     std::optional<double> number(const std::string& name);

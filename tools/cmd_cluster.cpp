@@ -17,7 +17,8 @@
 namespace mstamp::tools {
 
 const char* const kClusterHelp =
-    "usage: mstamp cluster SCENE [--frames A-B] [--layer NAME] --out tracks.json [--labels DIR]\n"
+    "usage: mstamp cluster SCENE [--frames A-B] [--layer NAME] [--set POINTER=VALUE]... --out tracks.json\n"
+    "                      [--labels DIR]\n"
     "       mstamp cluster --input PATTERN --radius R --tolerance T --max-velocity V\n"
     "                      [--velocity points|cluster] [--min-points N] [--select RULE]\n"
     "                      [--frames A-B] [--fps F] --out tracks.json [--labels DIR]\n\n"
@@ -49,8 +50,9 @@ int cluster_scene(Args& args, const std::string& scene_path) {
     const std::string out = args.require("out");
     const std::optional<std::string> only = args.get("layer");
     const std::optional<std::string> labels = args.get("labels");
+    const std::vector<std::string> overrides = args.all("set");
     args.finish(1);
-    const scenes::SceneDesc scene = scenes::load_scene(scene_path);
+    const scenes::SceneDesc scene = scenes::load_scene(scene_path, overrides);
     for (const std::string& w : scene.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     bool found = !only;
     for (size_t i = 0; i < scene.layers.size(); ++i) {

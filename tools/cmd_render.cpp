@@ -24,7 +24,7 @@ namespace mstamp::tools {
 
 const char* const kRenderHelp =
     "usage: mstamp render SCENE [--frames A-B] [--spp N] [--resolution WxH] [--out DIR] [--resume]\n"
-    "                    [--from CACHE | --stamps stamps.json | --tracks tracks.json]\n\n"
+    "                    [--from CACHE | --stamps stamps.json | --tracks tracks.json] [--set POINTER=VALUE]...\n\n"
     "Clusters and shades every layer over the scene's whole frame range (so any frame renders\n"
     "the same alone as in the whole shot), then renders the frames of --frames (default: all)\n"
     "with the scene's render section, writing one EXR per frame to its output pattern (or into\n"
@@ -33,14 +33,16 @@ const char* const kRenderHelp =
     "--from CACHE reads what `mstamp prepare` wrote; --stamps reads a stamps file, --tracks the\n"
     "tracks files of `mstamp cluster` (tracks.LAYER.json for several layers). A summary gives\n"
     "per-frame assembly, surfacing and render times and how many brush poses were built,\n"
-    "reused and evicted.\n";
+    "reused and evicted. --set replaces a value of the scene file by JSON pointer before it is\n"
+    "checked (--set /render/samples=4 --set /input/simulate/scale=0.25); it may be repeated.\n";
 
 const char* const kPrepareHelp =
-    "usage: mstamp prepare SCENE --out CACHE\n\n"
+    "usage: mstamp prepare SCENE --out CACHE [--set POINTER=VALUE]...\n\n"
     "Runs input, selection, clustering and the motion shaders of a scene once and writes into\n"
     "CACHE what rendering needs: the tracks of every layer, stamps.json, a copy of the scene\n"
     "and prepared.json (mstamp.prepared/1). `mstamp render SCENE --from CACHE --frames A-B`\n"
-    "then renders any chunk of frames without clustering again (what a farm does).\n";
+    "then renders any chunk of frames without clustering again (what a farm does); give it the\n"
+    "same --set overrides.\n";
 
 namespace {
 
@@ -79,10 +81,12 @@ std::vector<core::Tracks> layer_tracks(const scenes::SceneDesc& scene, const std
 }
 
 /// The content hash prepared.json records, to notice a scene edited after `prepare`.
-std::string scene_digest(const std::string& text) {
-    // FNV-1a 64: a change detector, not a security measure.
+std::string scene_digest(const std::string& text, const std::vector<std::string>& overrides) {
+    // FNV-1a 64 over the file and its overrides: a change detector, not a security measure.
     uint64_t h = 1469598103934665603ull;
     for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+    for (const std::string& o : overrides)
+        for (unsigned char c : "\n" + o) h = (h ^ c) * 1099511628211ull;
     char buf[17];
     std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
     return buf;
@@ -105,7 +109,7 @@ stamps::StampSet read_prepared(const std::string& cache, const scenes::SceneDesc
     }
     if (!record.is_object() || record.value("format", "") != kPreparedFormat)
         throw Error(record_path, std::string("format must be \"") + kPreparedFormat + "\"");
-    const std::string digest = scene_digest(core::read_file(scene.path));
+    const std::string digest = scene_digest(core::read_file(scene.path), scene.overrides);
     if (record.value("scene_digest", "") != digest)
         throw Error(record_path, "was prepared from another version of " + scene.path +
                                      "; run `mstamp prepare` again");
@@ -161,12 +165,13 @@ int run_render(Args& args) {
     const std::optional<std::string> from = args.get("from");
     const std::optional<std::string> stamps_path = args.get("stamps");
     const std::optional<std::string> tracks_path = args.get("tracks");
+    const std::vector<std::string> overrides = args.all("set");
     args.finish(1);
     if (int(from.has_value()) + int(stamps_path.has_value()) + int(tracks_path.has_value()) > 1)
         args.fail("give at most one of --from, --stamps and --tracks");
     const auto start = std::chrono::steady_clock::now();
 
-    const scenes::SceneDesc scene = scenes::load_scene(scene_path);
+    const scenes::SceneDesc scene = scenes::load_scene(scene_path, overrides);
     for (const std::string& w : scene.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     if (!scene.render) throw Error(scene_path, "the scene has no 'render' section; see scenes/README.md");
     const scenes::FrameRange range = scenes::frame_range(scene, range_arg);
@@ -209,9 +214,10 @@ int run_render(Args& args) {
 int run_prepare(Args& args) {
     const std::string scene_path = args.positional(0, "SCENE");
     const std::string cache = args.require("out");
+    const std::vector<std::string> overrides = args.all("set");
     args.finish(1);
     const auto start = std::chrono::steady_clock::now();
-    const scenes::SceneDesc scene = scenes::load_scene(scene_path);
+    const scenes::SceneDesc scene = scenes::load_scene(scene_path, overrides);
     for (const std::string& w : scene.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     const std::string scene_text = core::read_file(scene_path);
 
@@ -224,7 +230,7 @@ int run_prepare(Args& args) {
     core::make_directories(cache);
     nlohmann::json record = {{"format", kPreparedFormat},
                              {"scene", fs::absolute(scene_path).lexically_normal().string()},
-                             {"scene_digest", scene_digest(scene_text)},
+                             {"scene_digest", scene_digest(scene_text, scene.overrides)},
                              {"frames", {scene.frames.start, scene.frames.end}},
                              {"stamps", "stamps.json"},
                              {"tracks", nlohmann::json::array()}};

@@ -23,7 +23,8 @@
 namespace mstamp::tools {
 
 const char* const kStampsHelp =
-    "usage: mstamp stamps SCENE [--tracks tracks.json] [--frames A-B] --out stamps.json\n"
+    "usage: mstamp stamps SCENE [--tracks tracks.json] [--frames A-B] [--set POINTER=VALUE]...\n"
+    "                     --out stamps.json\n"
     "       mstamp stamps --tracks tracks.json --shader S.lua [--brushes DIR] [--layer NAME]\n"
     "                     --out stamps.json\n\n"
     "Runs each layer's motion shader once per cluster per frame and writes the stamps it\n"
@@ -44,9 +45,10 @@ int stamps_scene(Args& args, const std::string& scene_path) {
     const auto range = args.frame_range("frames");
     const std::optional<std::string> tracks_path = args.get("tracks");
     const std::string out = args.require("out");
+    const std::vector<std::string> overrides = args.all("set");
     args.finish(1);
     const auto start = std::chrono::steady_clock::now();
-    const scenes::SceneDesc scene = scenes::load_scene(scene_path);
+    const scenes::SceneDesc scene = scenes::load_scene(scene_path, overrides);
     for (const std::string& w : scene.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     std::vector<std::unique_ptr<scenes::LayerBrushes>> brushes;
     for (const scenes::LayerDesc& layer : scene.layers) brushes.push_back(scenes::load_brushes(layer));

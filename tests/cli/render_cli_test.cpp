@@ -168,6 +168,18 @@ TEST(RenderCli, BadInputStopsBeforeAnyFrame) {
         r = test::mstamp_cli("render " + scene + args);
         EXPECT_EQ(r.code, 2) << args << "\n" << r.output;
     }
+    // --set overrides are checked like the file: a bad pointer or value is an error.
+    r = test::mstamp_cli("render " + scene + " --set /nowhere/x=1");
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("--set /nowhere/x=1: " + scene + " has nothing at /nowhere"), std::string::npos)
+        << r.output;
+    r = test::mstamp_cli("render " + scene + " --set /render/samples");
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("must be POINTER=VALUE"), std::string::npos) << r.output;
+    r = test::mstamp_cli("render " + scene + " --set /render/samples=-3");
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find(scene + ":/render/samples: must be >= 1"), std::string::npos) << r.output;
+
     r = test::mstamp_cli("render " + kSource + "/scenes/demo/butterflies.json");
     EXPECT_EQ(r.code, 2) << r.output;
     EXPECT_NE(r.output.find("no 'render' section"), std::string::npos) << r.output;
