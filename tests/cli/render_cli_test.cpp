@@ -110,6 +110,28 @@ TEST(RenderCli, FramesAreIdenticalForAnyThreadCountAndWhenRenderedAlone) {
     EXPECT_EQ(slurp(dir / "one/shot.0005.exr"), slurp(dir / "alone/shot.0005.exr"));
 }
 
+TEST(RenderCli, MotionBlurKeyReachesTheRendererAndStaysDeterministic) {
+    test::ScratchDir dir;
+    const std::string scene = write_scene(dir, 12, R"( "motion_blur": {"shutter": [-0.5, 0.5]},)");
+    test::CliResult r = test::mstamp_cli("render " + scene + " --frames 8 --out " + (dir / "blur"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    r = test::mstamp_cli("render " + scene + " --frames 8 --threads 1 --out " + (dir / "blur1"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    r = test::mstamp_cli("render " + scene + " --frames 8 --set /render/motion_blur=false --out " + (dir / "sharp"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_EQ(slurp(dir / "blur/shot.0008.exr"), slurp(dir / "blur1/shot.0008.exr"));
+    // The sheet and the butterflies move: blurred beauty differs from the sharp one (the
+    // renderer's tests check that a fast stamp smears and a still one stays sharp).
+    const render::Image blur = render::read_image(dir / "blur/shot.0008.exr");
+    const render::Image sharp = render::read_image(dir / "sharp/shot.0008.exr");
+    double difference = 0;
+    for (int y = 0; y < blur.height; ++y)
+        for (int x = 0; x < blur.width; ++x)
+            for (const char* c : {"R", "G", "B"})
+                difference += std::abs(double(blur.at(x, y, blur.channel(c))) - double(sharp.at(x, y, sharp.channel(c))));
+    EXPECT_GT(difference / (blur.width * blur.height), 1e-3);
+}
+
 TEST(RenderCli, PreparedCacheRendersTheSameFramesAndNoticesAnEditedScene) {
     test::ScratchDir dir;
     const std::string scene = write_scene(dir);
