@@ -84,6 +84,7 @@ EmbreePrototype::~EmbreePrototype() = default;
 struct EmbreeScene::Impl {
     std::shared_ptr<EmbreeDevice> device;
     RTCScene top = nullptr;
+    uint32_t first_instance = 0;  // geometry id of instance 0: world geometries come first
     ~Impl() {
         if (top) rtcReleaseScene(top);
     }
@@ -100,6 +101,7 @@ EmbreeScene::EmbreeScene(std::shared_ptr<EmbreeDevice> device, const GeometryLis
     if (has_instances) rtcSetSceneFlags(m_impl->top, RTC_SCENE_FLAG_DYNAMIC);
     add_geometries(*m_impl->device, m_impl->top, world, "");
     unsigned id = unsigned(world.meshes.size() + world.spheres.size());
+    m_impl->first_instance = id;
     for (size_t i = 0; i < instances.size(); ++i) {
         const InstanceDesc& inst = instances[i];
         RTCGeometry g = rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_INSTANCE);
@@ -150,7 +152,10 @@ void to_embree(const Ray& r, RTCRay& e) {
     e.flags = 0;
 }
 
-uint32_t world_offset_fix(uint32_t inst) { return inst == RTC_INVALID_GEOMETRY_ID ? kNoId : inst; }
+// Embree's instance geometry id → index of the InstanceDesc (ids after the world geometries).
+uint32_t instance_index(uint32_t inst, uint32_t first_instance) {
+    return inst == RTC_INVALID_GEOMETRY_ID ? kNoId : inst - first_instance;
+}
 
 }  // namespace
 
@@ -168,7 +173,7 @@ bool EmbreeScene::intersect(const Ray& ray, RayHit& hit) const {
     hit.ng = vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z);
     hit.geometry = rh.hit.geomID;
     hit.primitive = rh.hit.primID;
-    hit.instance = world_offset_fix(rh.hit.instID[0]);
+    hit.instance = instance_index(rh.hit.instID[0], m_impl->first_instance);
     return true;
 }
 
@@ -215,7 +220,7 @@ void EmbreeScene::intersect_packets(const Ray* rays, RayHit* hits, size_t n) con
             h.uv = vec2(p.hit.u[k], p.hit.v[k]);
             h.ng = vec3(p.hit.Ng_x[k], p.hit.Ng_y[k], p.hit.Ng_z[k]);
             h.primitive = p.hit.primID[k];
-            h.instance = world_offset_fix(p.hit.instID[0][k]);
+            h.instance = instance_index(p.hit.instID[0][k], m_impl->first_instance);
         }
     }
 }
@@ -242,7 +247,7 @@ void EmbreeScene::intersect_stream(const Ray* rays, RayHit* hits, size_t n, bool
             h.uv = vec2(e.hit.u, e.hit.v);
             h.ng = vec3(e.hit.Ng_x, e.hit.Ng_y, e.hit.Ng_z);
             h.primitive = e.hit.primID;
-            h.instance = world_offset_fix(e.hit.instID[0]);
+            h.instance = instance_index(e.hit.instID[0], m_impl->first_instance);
         }
     }
 }

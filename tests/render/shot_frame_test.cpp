@@ -129,6 +129,32 @@ TEST(ShotFrame, IdsInTheAovsMatchTheStampsAtTheirPixels) {
     EXPECT_FALSE(std::isinf(at(film.depth, 48, 24, 22)));  // ... but is there
 }
 
+TEST(ShotFrame, IdsAreRightWhenTheFrameHasBaseGeometryToo) {
+    // Base meshes of the frame come before the instances among Embree's geometry ids; hits on
+    // instances must still find their own stamp.
+    CardBrush brush;
+    SetDesc set;
+    set.materials = {test::lambert(vec3(0.3f), "ground")};
+    set.meshes = {test::quad_mesh({-3, -0.45f, 3}, {6, 0, 0}, {0, 0, -6}, 0)};
+    ShotAssembler shot({&brush}, set, white());
+    SceneDesc desc = frame_desc(48, 24, 2);
+    desc.materials = {test::lambert(vec3(0.5f), "wall")};
+    desc.meshes = {test::quad_mesh({-3, -3, -1}, {6, 0, 0}, {0, 6, 0}, 0),   // behind the cards
+                   test::quad_mesh({-3, -3, -2}, {6, 0, 0}, {0, 6, 0}, 0)};  // hidden behind it
+    const std::vector<StampPlacement> stamps = {card(-0.7f, 0.5f, 7, 70), card(0.7f, 0.5f, 8, 80)};
+    const Film film = render(*shot.assemble(desc, stamps, "frame 1"));
+    const float px = 48.0f / (2 * 2.912f);
+    const int left = int(24 - 0.7f * px), right = int(24 + 0.7f * px);
+    EXPECT_EQ(at(film.stamp_id, 48, left, 11), 7.0f);
+    EXPECT_EQ(at(film.cluster_id, 48, left, 11), 70.0f);
+    EXPECT_EQ(at(film.stamp_id, 48, right, 11), 8.0f);
+    EXPECT_EQ(at(film.cluster_id, 48, right, 11), 80.0f);
+    EXPECT_EQ(at(film.stamp_id, 48, 24, 11), -1.0f);  // the wall between the cards
+    EXPECT_NEAR(at(film.depth, 48, 24, 11), 5.0f, 0.05f);
+    EXPECT_EQ(at(film.stamp_id, 48, 24, 22), -1.0f);  // the set's floor
+    EXPECT_LT(at(film.depth, 48, 24, 22), 5.0f);
+}
+
 TEST(ShotFrame, HiddenStampLeavesNoTrace) {
     CardBrush brush;
     ShotAssembler shot({&brush}, {}, white());
