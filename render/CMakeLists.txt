@@ -26,6 +26,7 @@ add_library(mstamp_render
     sun_light.cpp
     surfacing.cpp
     texture.cpp
+    turntable.cpp
 )
 target_include_directories(mstamp_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mstamp_render

@@ -65,6 +65,7 @@ add_executable(cli_tests
     cli/diff_cli_test.cpp
     cli/simulate_test.cpp
     cli/scene_cli_test.cpp
+    cli/turntable_cli_test.cpp
 )
 target_compile_definitions(cli_tests PRIVATE
     MSTAMP_BINARY="$<TARGET_FILE:mstamp>"
@@ -95,6 +96,7 @@ add_executable(render_tests
     render/sampler_test.cpp
     render/shot_frame_test.cpp
     render/surfacing_test.cpp
+    render/turntable_test.cpp
 )
 target_compile_definitions(render_tests PRIVATE MSTAMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(render_tests PRIVATE mstamp_render mstamp_warnings GTest::gtest_main TBB::tbb)

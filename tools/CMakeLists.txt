@@ -11,6 +11,7 @@ add_executable(mstamp
     cmd_pose.cpp
     cmd_simulate.cpp
     cmd_stamps.cpp
+    cmd_turntable.cpp
     scene_input.cpp
 )
 target_link_libraries(mstamp PRIVATE mstamp_scenes mstamp_render mstamp_stamps mstamp_sim mstamp_core mstamp_warnings TBB::tbb)

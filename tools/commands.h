@@ -30,5 +30,7 @@ int run_simulate(Args& args);
 int run_stamps(Args& args);
 extern const char* const kStampsHelp;
 extern const char* const kSimulateHelp;
+int run_turntable(Args& args);
+extern const char* const kTurntableHelp;
 
 }  // namespace mstamp::tools

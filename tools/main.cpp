@@ -30,6 +30,8 @@ const std::vector<Command>& commands() {
          mstamp::tools::run_make_brushes},
         {"diff", "compare two images (FLIP, RMSE, PSNR); exit 1 over --max", mstamp::tools::kDiffHelp, {},
          mstamp::tools::run_diff},
+        {"turntable", "render a lookdev turntable of a brush (glTF) to an EXR sequence", mstamp::tools::kTurntableHelp, {},
+         mstamp::tools::run_turntable},
     };
     return table;
 }
