@@ -1,10 +1,12 @@
 // Turntables: the asset stands on the ground, stays inside and near the centre of every frame
 // as the camera circles it, the clip loops, and bad options are errors naming the option.
 #include <cmath>
+#include <cstring>
 #include <string>
 
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include "core/error.h"
 #include "render/renderer.h"
@@ -176,6 +178,30 @@ TEST(Turntable, AssetIsACentredBlobThatTurnsAndTheGroundIsBelow) {
         side += masks[1][i];
     }
     EXPECT_GT(side, front);  // a fish is longer than it is wide
+}
+
+TEST(Turntable, FramesAreIdenticalForOneAndTwoThreads) {
+    stamps::GltfBrush brush(kBrushes + "butterfly.glb");
+    TurntableOptions o;
+    o.frames = 8;
+    o.clip = 1;
+    o.width = 24;
+    o.height = 16;
+    o.samples = 2;
+    Film one, two;
+    {
+        tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);
+        Turntable tt(brush, o);
+        one = render(*tt.scene(3));
+    }
+    {
+        tbb::global_control c(tbb::global_control::max_allowed_parallelism, 2);
+        Turntable tt(brush, o);
+        two = render(*tt.scene(3));
+    }
+    ASSERT_EQ(one.rgba.size(), two.rgba.size());
+    EXPECT_EQ(std::memcmp(one.rgba.data(), two.rgba.data(), one.rgba.size() * sizeof(float)), 0);
+    EXPECT_EQ(one.stamp_id, two.stamp_id);
 }
 
 TEST(Turntable, BadOptionsAreErrorsNamingTheOption) {
