@@ -84,7 +84,7 @@ EmbreePrototype::~EmbreePrototype() = default;
 struct EmbreeScene::Impl {
     std::shared_ptr<EmbreeDevice> device;
     RTCScene top = nullptr;
-    uint32_t first_instance = 0;  // geometry id of instance 0 in the top scene
+    uint32_t first_instance = 0;  // geometry id of instance 0: world geometries come first
     ~Impl() {
         if (top) rtcReleaseScene(top);
     }
@@ -152,8 +152,10 @@ void to_embree(const Ray& r, RTCRay& e) {
     e.flags = 0;
 }
 
-/// The instance index of a hit's instance geometry id (instances follow the world geometries).
-uint32_t instance_index(uint32_t inst, uint32_t first) { return inst == RTC_INVALID_GEOMETRY_ID ? kNoId : inst - first; }
+// Embree's instance geometry id → index of the InstanceDesc (ids after the world geometries).
+uint32_t instance_index(uint32_t inst, uint32_t first_instance) {
+    return inst == RTC_INVALID_GEOMETRY_ID ? kNoId : inst - first_instance;
+}
 
 }  // namespace
 
