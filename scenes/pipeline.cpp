@@ -14,6 +14,21 @@ namespace mstamp::scenes {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+/// `key` escaped as one JSON pointer token (RFC 6901).
+std::string pointer_token(const std::string& key) {
+    std::string out;
+    for (char c : key) {
+        if (c == '~') out += "~0";
+        else if (c == '/') out += "~1";
+        else out += c;
+    }
+    return out;
+}
+
+}  // namespace
+
 FrameRange frame_range(const SceneDesc& scene, const std::optional<FrameRange>& override) {
     if (override) return *override;
     return {scene.frames.start, scene.frames.end};
@@ -77,7 +92,8 @@ std::unique_ptr<LayerBrushes> load_brushes(const LayerDesc& layer) {
 }
 
 stamps::StampSet shade_layers(const SceneDesc& scene, const std::vector<core::Tracks>& tracks,
-                              const std::vector<std::unique_ptr<LayerBrushes>>& brushes) {
+                              const std::vector<std::unique_ptr<LayerBrushes>>& brushes,
+                              std::vector<std::string>* warnings) {
     MSTAMP_CHECK(tracks.size() == scene.layers.size() && brushes.size() == scene.layers.size());
     std::vector<stamps::ShaderLayer> layers;
     for (size_t i = 0; i < scene.layers.size(); ++i) {
@@ -90,7 +106,14 @@ stamps::StampSet shade_layers(const SceneDesc& scene, const std::vector<core::Tr
         layer.params = l.shader.params;
         layers.push_back(std::move(layer));
     }
-    return stamps::evaluate_stamps(layers);
+    stamps::StampRunStats stats;
+    stamps::StampSet set = stamps::evaluate_stamps(layers, &stats);
+    if (warnings)
+        for (size_t i = 0; i < scene.layers.size(); ++i)
+            for (const std::string& name : stats.unread_params.at(i))
+                warnings->push_back(scene.layers[i].shader.where + "/params/" + pointer_token(name) +
+                                    ": the shader never reads params." + name);
+    return set;
 }
 
 std::string layer_tracks_path(const std::string& out, const SceneDesc& scene, size_t index) {

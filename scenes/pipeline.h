@@ -43,9 +43,12 @@ std::unique_ptr<LayerBrushes> load_brushes(const LayerDesc& layer);
 
 /// Runs every layer's shader over its tracks (`tracks[i]` belongs to `scene.layers[i]`) and
 /// returns the stamps of every frame. Deterministic for any thread count; any shader error
-/// throws before anything is returned.
+/// throws before anything is returned. `warnings`, when given, receives a line for each
+/// shader parameter a layer's shader never read over all its clusters
+/// ("scene.json:/layers/0/shader/params/speed: the shader never reads params.speed").
 stamps::StampSet shade_layers(const SceneDesc& scene, const std::vector<core::Tracks>& tracks,
-                              const std::vector<std::unique_ptr<LayerBrushes>>& brushes);
+                              const std::vector<std::unique_ptr<LayerBrushes>>& brushes,
+                              std::vector<std::string>* warnings = nullptr);
 
 /// The tracks file of layer `index` for an output named `out`: `out` itself for a one-layer
 /// scene, else `out` with the layer name before the extension (tracks.fish.json).

@@ -4,6 +4,7 @@
 
 #include <sys/mman.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <new>
@@ -28,6 +29,8 @@ struct ShaderRuntime::State {
     int cluster_ref = LUA_NOREF;
     int stamp_ref = LUA_NOREF;
     int shade_line = 0;
+    /// Per scene parameter (ShaderLayer::params order): whether the script has read it.
+    std::vector<bool> params_read;
 };
 
 namespace {
@@ -82,6 +85,72 @@ int l_clip_frames(lua_State* L) {
     return 1;
 }
 
+// The `params` proxy: a userdata whose metamethods read the values (upvalue 2) and mark each
+// name read through its position (upvalue 3), so unread parameters can be reported. Not a
+// table, so that rawset cannot write into it behind __newindex (the proxy lives as long as the
+// Lua state, across clusters: a write would leak into the clusters shaded after it).
+int params_index(lua_State* L) {
+    State* s = state_of(L);
+    lua_settop(L, 2);
+    lua_pushvalue(L, 2);
+    if (lua_rawget(L, lua_upvalueindex(3)) == LUA_TNUMBER) s->params_read[size_t(lua_tointeger(L, -1))] = true;
+    lua_pushvalue(L, 2);
+    lua_rawget(L, lua_upvalueindex(2));
+    return 1;
+}
+
+int params_newindex(lua_State* L) { return raise_script_error(L, "the params library is read-only"); }
+
+// pairs(params) hands every value to the script: all of them count as read.
+int params_pairs(lua_State* L) {
+    State* s = state_of(L);
+    std::fill(s->params_read.begin(), s->params_read.end(), true);
+    lua_pushcfunction(L, [](lua_State* S) -> int {
+        lua_settop(S, 2);
+        return lua_next(S, 1) ? 2 : (lua_pushnil(S), 1);
+    });
+    lua_pushvalue(L, lua_upvalueindex(2));
+    lua_pushnil(L);
+    return 3;
+}
+
+/// Pushes the read-only `params` proxy of `layer`, whose reads are recorded in `s`.
+void push_params(lua_State* L, State& s, const ShaderLayer& layer) {
+    s.params_read.assign(layer.params.size(), false);
+    lua_newuserdatauv(L, 0, 0);  // the proxy the script sees
+    const int proxy = lua_gettop(L);
+    lua_createtable(L, 0, 4);  // its metatable
+    const int meta = lua_gettop(L);
+    lua_createtable(L, 0, int(layer.params.size()));  // name -> value
+    const int values = lua_gettop(L);
+    lua_createtable(L, 0, int(layer.params.size()));  // name -> position in layer.params
+    const int positions = lua_gettop(L);
+    for (size_t i = 0; i < layer.params.size(); ++i) {
+        const ShaderParam& p = layer.params[i];
+        if (const double* d = std::get_if<double>(&p.value)) lua_pushnumber(L, *d);
+        else if (const bool* b = std::get_if<bool>(&p.value)) lua_pushboolean(L, *b);
+        else lua_pushstring(L, std::get<std::string>(p.value).c_str());
+        lua_setfield(L, values, p.name.c_str());
+        lua_pushinteger(L, lua_Integer(i));
+        lua_setfield(L, positions, p.name.c_str());
+    }
+    lua_pushlightuserdata(L, &s);
+    lua_pushvalue(L, values);
+    lua_pushvalue(L, positions);
+    lua_pushcclosure(L, params_index, 3);
+    lua_setfield(L, meta, "__index");
+    lua_pushcfunction(L, params_newindex);
+    lua_setfield(L, meta, "__newindex");
+    lua_pushlightuserdata(L, &s);
+    lua_pushvalue(L, values);
+    lua_pushcclosure(L, params_pairs, 2);
+    lua_setfield(L, meta, "__pairs");
+    lua_pushboolean(L, 0);
+    lua_setfield(L, meta, "__metatable");
+    lua_settop(L, meta);
+    lua_setmetatable(L, proxy);
+}
+
 glm::vec3 to_glm(const lua::Vec3& v) { return {float(v.x), float(v.y), float(v.z)}; }
 
 // Restores the stack to the error handler alone, however shade_cluster leaves.
@@ -113,14 +182,8 @@ ShaderRuntime::ShaderRuntime(const ShaderLayer& layer) : m_layer(layer), m_state
     }
     lua_pushnumber(L, s.fps);  // frames per second of the scene, as a global
     sb.set_library_value("fps");
-    lua_createtable(L, 0, int(layer.params.size()));  // the scene's shader parameters
-    for (const ShaderParam& p : layer.params) {
-        if (const double* d = std::get_if<double>(&p.value)) lua_pushnumber(L, *d);
-        else if (const bool* b = std::get_if<bool>(&p.value)) lua_pushboolean(L, *b);
-        else lua_pushstring(L, std::get<std::string>(p.value).c_str());
-        lua_setfield(L, -2, p.name.c_str());
-    }
-    sb.set_readonly_library_table("params");
+    push_params(L, s, layer);  // the scene's shader parameters, read-only
+    sb.set_library_value("params");
     const std::string context = "layer " + layer.name;
     LuaFailure failure;
     if (!sb.compile(layer.shader.path, layer.shader.text, &failure)) throw to_error(failure, context);
@@ -147,6 +210,8 @@ ShaderRuntime::ShaderRuntime(const ShaderLayer& layer) : m_layer(layer), m_state
 }
 
 ShaderRuntime::~ShaderRuntime() = default;
+
+const std::vector<bool>& ShaderRuntime::params_read() const { return m_state->params_read; }
 
 void ShaderRuntime::shade_cluster(size_t cluster_index, int stamp_id, const LayerNames& names, StampArena* arena,
                                   ClusterStamps* out) {

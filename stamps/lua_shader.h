@@ -102,6 +102,11 @@ public:
     /// Shader calls made so far (one per cluster per evaluated frame).
     size_t call_count() const { return m_calls; }
 
+    /// For each of the layer's params (in ShaderLayer::params order), whether the script has
+    /// read it so far in this runtime: `params.NAME` or `params[NAME]` reads one, `pairs(params)`
+    /// all of them.
+    const std::vector<bool>& params_read() const;
+
     struct State;  ///< the Lua state and its bookkeeping (defined with the Lua code)
 
 private:

@@ -49,11 +49,13 @@ LayerNames layer_names(const ShaderLayer& layer, StampSet* set) {
 }
 
 // Evaluates one layer into per-cluster stamp lists; throws the first cluster's error.
+// `params_read` receives which params the script read over every cluster (and its top level).
 std::vector<ClusterStamps> evaluate_layer(const ShaderLayer& layer, const LayerNames& names, int first_id,
-                                          tbb::enumerable_thread_specific<StampArena>& arenas, size_t* calls) {
+                                          tbb::enumerable_thread_specific<StampArena>& arenas, size_t* calls,
+                                          std::vector<bool>* params_read) {
     // Compile and run the top level once here: syntax errors and a missing shade() are
     // reported before any thread starts.
-    { ShaderRuntime check(layer); }
+    const ShaderRuntime check(layer);
     const size_t n = layer.tracks->clusters.size();
     std::vector<ClusterStamps> results(n);
     std::vector<std::optional<Error>> errors(n);
@@ -78,8 +80,15 @@ std::vector<ClusterStamps> evaluate_layer(const ShaderLayer& layer, const LayerN
         }
     });
     if (first_error.load() != std::numeric_limits<size_t>::max()) throw *errors[first_error.load()];
-    for (const auto& r : runtimes)
-        if (r) *calls += r->call_count();
+    // Every cluster ran, so the union of the runtimes' reads does not depend on which thread
+    // shaded which cluster.
+    *params_read = check.params_read();
+    for (const auto& r : runtimes) {
+        if (!r) continue;
+        *calls += r->call_count();
+        for (size_t p = 0; p < params_read->size(); ++p)
+            if (r->params_read()[p]) (*params_read)[p] = true;
+    }
     return results;
 }
 
@@ -110,13 +119,21 @@ StampSet evaluate_stamps(const std::vector<ShaderLayer>& layers, StampRunStats* 
     size_t calls = 0;
     tbb::enumerable_thread_specific<StampArena> arenas;  // the records, until sorted into frames
     std::vector<ClusterStamps> clusters;                 // every layer's clusters, in layer order
+    std::vector<std::vector<std::string>> unread(layers.size());
     int next_id = 0;
     for (size_t l = 0; l < layers.size(); ++l) {
-        std::vector<ClusterStamps> r = evaluate_layer(layers[l], names[l], next_id, arenas, &calls);
+        std::vector<bool> read;
+        std::vector<ClusterStamps> r = evaluate_layer(layers[l], names[l], next_id, arenas, &calls, &read);
+        if (!r.empty())
+            for (size_t p = 0; p < read.size(); ++p)
+                if (!read[p]) unread[l].push_back(layers[l].params[p].name);
         next_id += int(r.size());
         for (ClusterStamps& c : r) clusters.push_back(std::move(c));
     }
-    if (stats) stats->shader_calls = calls;
+    if (stats) {
+        stats->shader_calls = calls;
+        stats->unread_params = std::move(unread);
+    }
 
     // Head and tail frames of tracks without a frame range may reach outside [lo, hi].
     for (const ClusterStamps& c : clusters)

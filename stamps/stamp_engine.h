@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <string>
 #include <vector>
 
 #include "stamps/lua_shader.h"
@@ -10,9 +11,13 @@
 
 namespace mstamp::stamps {
 
-/// Counters of one engine run.
+/// What one engine run did.
 struct StampRunStats {
     size_t shader_calls = 0;  ///< shade() calls over all layers, clusters and frames
+    /// Per layer (in the order given), the names of its params the shader never read while
+    /// shading all of its clusters, in params order. Empty for a layer without clusters: its
+    /// shade() never ran, so nothing can be said.
+    std::vector<std::vector<std::string>> unread_params;
 };
 
 /// Evaluates every layer's shader over all of its clusters (in parallel across clusters,

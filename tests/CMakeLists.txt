@@ -38,6 +38,7 @@ add_executable(stamps_tests
     stamps/lua_score_test.cpp
     stamps/math_api_test.cpp
     stamps/shader_errors_test.cpp
+    stamps/shader_params_test.cpp
     stamps/shaders_test.cpp
     stamps/stamps_io_test.cpp
 )

@@ -189,7 +189,11 @@ int run_render(Args& args) {
     if (!todo.empty()) {
         if (from) set = read_prepared(*from, scene);
         else if (stamps_path) set = stamps::read_stamps(*stamps_path);
-        else set = scenes::shade_layers(scene, layer_tracks(scene, tracks_path), brushes);
+        else {
+            std::vector<std::string> warnings;
+            set = scenes::shade_layers(scene, layer_tracks(scene, tracks_path), brushes, &warnings);
+            for (const std::string& w : warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+        }
     }
 
     std::vector<scenes::FrameReport> reports;
@@ -218,7 +222,9 @@ int run_prepare(Args& args) {
     std::vector<std::unique_ptr<scenes::LayerBrushes>> brushes;
     for (const scenes::LayerDesc& layer : scene.layers) brushes.push_back(scenes::load_brushes(layer));
     const std::vector<core::Tracks> tracks = layer_tracks(scene, std::nullopt);
-    const stamps::StampSet set = scenes::shade_layers(scene, tracks, brushes);
+    std::vector<std::string> warnings;
+    const stamps::StampSet set = scenes::shade_layers(scene, tracks, brushes, &warnings);
+    for (const std::string& w : warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
 
     // The record goes last: a cache without it is not used.
     core::make_directories(cache);

@@ -60,7 +60,9 @@ int stamps_scene(Args& args, const std::string& scene_path) {
         core::Sequence input = scenes::open_input(scene, scenes::frame_range(scene, range));
         tracks.push_back(scenes::cluster_layer(scene.layers[i], input));
     }
-    const stamps::StampSet set = scenes::shade_layers(scene, tracks, brushes);
+    std::vector<std::string> warnings;
+    const stamps::StampSet set = scenes::shade_layers(scene, tracks, brushes, &warnings);
+    for (const std::string& w : warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     stamps::write_stamps(out, set);
     print_summary(out, set, scene.layers.size(),
                   std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
