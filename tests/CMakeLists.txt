@@ -67,6 +67,8 @@ add_executable(cli_tests
     cli/simulate_test.cpp
     cli/scene_cli_test.cpp
     cli/render_cli_test.cpp
+    cli/scene_doc_test.cpp
+    cli/scene_errors_test.cpp
 )
 target_compile_definitions(cli_tests PRIVATE
     MSTAMP_BINARY="$<TARGET_FILE:mstamp>"

@@ -1,0 +1,136 @@
+// Bad scene files: every error listed at once with file and JSON pointer, exit code 2 and
+// nothing rendered; warnings (unused shader parameter, unused material) leave the exit code 0.
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "tests/cli_util.h"
+#include "tests/test_util.h"
+
+namespace mstamp {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kScenes = std::string(MSTAMP_SOURCE_DIR) + "/scenes/";
+
+size_t count_of(const std::string& text, const std::string& what) {
+    size_t n = 0;
+    for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+    return n;
+}
+
+// A render scene over the demo wave; `layer` and `render` are spliced in as JSON members.
+std::string scene_text(const std::string& frames, const std::string& layer, const std::string& render) {
+    return R"({"format": "mstamp.scene/1", "frames": )" + frames + R"(,
+        "input": {"type": "mesh", "path": ")" + kScenes + R"(demo/wave.####.ply"},
+        "layers": [{"name": "b", "select": {"feature": "P.y", "gt": 0.06},)" + layer + R"(}],
+        "render": {"camera": {"position": [0, 1.6, 3.2], "look_at": [0, 0, 0]},)" + render + "}}";
+}
+
+TEST(SceneErrors, EveryErrorIsListedAtOnceAndNothingIsRendered) {
+    test::ScratchDir dir;
+    test::write_text(dir / "bad.json", scene_text(
+        R"({"start": 10, "end": 2, "fps": "fast"})",
+        R"("cluster": {"radius": -0.2, "tolerence": 0.3, "max_velocity": 3},
+           "brushes": {"butterfly": {"path": "missing.glb"}, "coil": {"procedural": "sprng"}},
+           "shader": {"path": "nowhere.lua"})",
+        R"("resolution": [0, 18],
+           "materials": {"cloth": {"base_color": [0.8, 0.2, 0.2]}},
+           "base": {"material": "clth"},
+           "set": [{"type": "sphere", "radius": -1, "material": "cloth"}],
+           "aovs": ["albdo", "Z"])"));
+    const std::vector<std::string> expected = {
+        "bad.json:/frames/fps: must be a number, got a string",
+        "bad.json:/frames: frame range is reversed: end 2 < start 10",
+        "bad.json:/layers/0/cluster/radius: must be > 0, got -0.2",
+        "bad.json:/layers/0/cluster/tolerence: unknown key 'tolerence' (did you mean 'tolerance'?)",
+        "bad.json:/layers/0/brushes/butterfly/path: no such file: " + (dir / "missing.glb"),
+        "bad.json:/layers/0/brushes/coil/procedural: unknown value 'sprng' (did you mean 'spring'?)",
+        "bad.json:/layers/0/shader/path: no such file: " + (dir / "nowhere.lua"),
+        "bad.json:/render/resolution: must be two whole numbers >= 1",
+        "bad.json:/render/base/material: no material named 'clth' (did you mean 'cloth'?)",
+        "bad.json:/render/set/0/radius: must be > 0, got -1",
+        "bad.json:/render/aovs/0: unknown AOV 'albdo' (did you mean 'albedo'?)",
+    };
+    // Every scene command checks the whole file, render section included, before it runs.
+    for (const std::string& command : {"render " + (dir / "bad.json"),
+                                      "render " + (dir / "bad.json") + " --out " + (dir / "frames"),
+                                      "stamps " + (dir / "bad.json") + " --out " + (dir / "s.json"),
+                                      "cluster " + (dir / "bad.json") + " --out " + (dir / "t.json")}) {
+        const test::CliResult r = test::mstamp_cli(command);
+        EXPECT_EQ(r.code, 2) << command << "\n" << r.output;
+        for (const std::string& e : expected) EXPECT_EQ(count_of(r.output, e), 1u) << e << "\n" << r.output;
+        // One line per error, nothing else: no clustering, shading or rendering started.
+        EXPECT_EQ(count_of(r.output, "\n"), expected.size()) << r.output;
+    }
+    EXPECT_FALSE(fs::exists(dir / "out"));
+    EXPECT_FALSE(fs::exists(dir / "frames"));
+    EXPECT_FALSE(fs::exists(dir / "s.json"));
+    EXPECT_FALSE(fs::exists(dir / "t.json"));
+}
+
+TEST(SceneErrors, AShaderNamingABrushTheLayerLacksStopsBeforeAnyFrame) {
+    test::ScratchDir dir;
+    test::write_text(dir / "moth.lua", "function shade(cluster, stamp)\n  stamp.brush = 'moth'\nend\n");
+    test::write_text(dir / "s.json", scene_text(
+        R"({"start": 1, "end": 12})",
+        R"("cluster": {"radius": 0.2, "tolerance": 0.3, "max_velocity": 3},
+           "brushes": {"butterfly": {"path": ")" + kScenes + R"(brushes/butterfly.glb"}},
+           "shader": {"path": "moth.lua"})",
+        R"("output": "frames/s.####.exr")"));
+    const test::CliResult r = test::mstamp_cli("render " + (dir / "s.json") + " --frames 1 --resolution 32x18 --spp 1");
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("moth.lua:2: unknown brush 'moth' (the layer has: butterfly) (layer b, cluster 0, frame"),
+              std::string::npos)
+        << r.output;
+    EXPECT_FALSE(fs::exists(dir / "frames"));
+}
+
+TEST(SceneErrors, UnreadShaderParamAndUnusedMaterialWarnButSucceed) {
+    test::ScratchDir dir;
+    // Reads params.size (in shade) and params.clip (at the top level), never params.speed.
+    test::write_text(dir / "sized.lua", "local CLIP = params.clip\n"
+                                        "function shade(cluster, stamp)\n  stamp.brush = 'butterfly'\n"
+                                        "  stamp.scale = params.size\n  stamp:play(CLIP, {loop = true})\nend\n");
+    test::write_text(dir / "w.json", scene_text(
+        R"({"start": 1, "end": 12})",
+        R"("cluster": {"radius": 0.2, "tolerance": 0.3, "max_velocity": 3},
+           "brushes": {"butterfly": {"path": ")" + kScenes + R"(brushes/butterfly.glb"}},
+           "shader": {"path": "sized.lua", "params": {"size": 0.5, "speed": 2, "clip": "idle"}})",
+        R"("materials": {"cloth": {"base_color": [0.8, 0.2, 0.2]}, "wood": {"type": "lambert"}},
+           "base": {"material": "cloth"},
+           "output": "frames/w.####.exr")"));
+    const std::string param = "warning: " + (dir / "w.json") +
+                              ":/layers/0/shader/params/speed: the shader never reads params.speed\n";
+    const std::string material =
+        "warning: " + (dir / "w.json") + ":/render: material 'wood' is not used by the base, the set or the stamps\n";
+
+    test::CliResult r = test::mstamp_cli("render " + (dir / "w.json") + " --frames 1 --resolution 32x18 --spp 1");
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_EQ(count_of(r.output, param), 1u) << r.output;
+    EXPECT_EQ(count_of(r.output, material), 1u) << r.output;
+    EXPECT_EQ(count_of(r.output, "warning: "), 2u) << r.output;
+    EXPECT_TRUE(fs::exists(dir / "frames/w.0001.exr"));
+
+    // The same warnings from the other scene commands, whatever the thread count.
+    for (const char* threads : {"1", "2"}) {
+        r = test::mstamp_cli("stamps " + (dir / "w.json") + " --out " + (dir / "s.json") + " --threads " + threads);
+        ASSERT_EQ(r.code, 0) << r.output;
+        EXPECT_EQ(count_of(r.output, param), 1u) << r.output;
+        EXPECT_EQ(count_of(r.output, material), 1u) << r.output;
+        EXPECT_EQ(count_of(r.output, "warning: "), 2u) << r.output;
+    }
+    r = test::mstamp_cli("prepare " + (dir / "w.json") + " --out " + (dir / "cache"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_EQ(count_of(r.output, param), 1u) << r.output;
+    // Clustering runs no shader: only the loader's warning.
+    r = test::mstamp_cli("cluster " + (dir / "w.json") + " --out " + (dir / "t.json"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_EQ(count_of(r.output, "warning: "), 1u) << r.output;
+    EXPECT_EQ(count_of(r.output, material), 1u) << r.output;
+}
+
+}  // namespace
+}  // namespace mstamp
