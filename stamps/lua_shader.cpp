@@ -85,17 +85,27 @@ int l_clip_frames(lua_State* L) {
     return 1;
 }
 
-// The `params` proxy: a userdata whose metamethods read the values (upvalue 2) and mark each
-// name read through its position (upvalue 3), so unread parameters can be reported. Not a
-// table, so that rawset cannot write into it behind __newindex (the proxy lives as long as the
-// Lua state, across clusters: a write would leak into the clusters shaded after it).
-int params_index(lua_State* L) {
+// The `params` proxy: a userdata whose __index is a cache table holding the values read so
+// far; a miss there calls params_first_read, which marks the name read (through its position,
+// upvalue 3), copies the value from the values table (upvalue 2) into the cache and returns
+// it, so later reads of that name take Lua's plain table path. The proxy is a userdata, not a
+// table, so rawset cannot write into it behind __newindex (it lives as long as the Lua state,
+// across clusters: a write would leak into the clusters shaded after it); the cache is never
+// reachable from scripts.
+int params_first_read(lua_State* L) {
     State* s = state_of(L);
-    lua_settop(L, 2);
+    lua_settop(L, 2);  // [1] cache, [2] key
     lua_pushvalue(L, 2);
-    if (lua_rawget(L, lua_upvalueindex(3)) == LUA_TNUMBER) s->params_read[size_t(lua_tointeger(L, -1))] = true;
+    if (lua_rawget(L, lua_upvalueindex(3)) != LUA_TNUMBER) {
+        lua_pushnil(L);  // not a parameter of the scene
+        return 1;
+    }
+    s->params_read[size_t(lua_tointeger(L, -1))] = true;
     lua_pushvalue(L, 2);
     lua_rawget(L, lua_upvalueindex(2));
+    lua_pushvalue(L, 2);
+    lua_pushvalue(L, -2);
+    lua_rawset(L, 1);
     return 1;
 }
 
@@ -134,10 +144,14 @@ void push_params(lua_State* L, State& s, const ShaderLayer& layer) {
         lua_pushinteger(L, lua_Integer(i));
         lua_setfield(L, positions, p.name.c_str());
     }
+    lua_createtable(L, 0, int(layer.params.size()));  // the cache of values read
+    lua_createtable(L, 0, 1);
     lua_pushlightuserdata(L, &s);
     lua_pushvalue(L, values);
     lua_pushvalue(L, positions);
-    lua_pushcclosure(L, params_index, 3);
+    lua_pushcclosure(L, params_first_read, 3);
+    lua_setfield(L, -2, "__index");
+    lua_setmetatable(L, -2);
     lua_setfield(L, meta, "__index");
     lua_pushcfunction(L, params_newindex);
     lua_setfield(L, meta, "__newindex");

@@ -74,6 +74,30 @@ void BM_FishShaderCalls(benchmark::State& state) {
 }
 BENCHMARK(BM_FishShaderCalls)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 
+// Cost of reading scene parameters: ten reads per shade() call through `params` (Arg 0: the
+// proxy that records which names are read) or through a table whose metatable __index is the
+// values table (Arg 1: how `params` was read before), on one thread.
+void BM_ParamReads(benchmark::State& state) {
+    tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+    const core::Tracks tracks = synthetic_tracks();
+    stamps::InMemoryBrushCatalog brushes;
+    brushes.add({"fish", 0.25, {0, 0, 1}, {0, 1, 0}, {{"swim", 1.0}}});
+    const std::string source = std::string(state.range(0) == 0 ? "local P = params\n"
+                                                                : "local P = setmetatable({}, {__index = {size = 0.5}})\n") +
+                               "function shade(cluster, stamp)\n  stamp.brush = 'fish'\n  local s = 0\n"
+                               "  for i = 1, 10 do s = s + P.size end\n  stamp.scale = s\nend\n";
+    const stamps::ShaderLayer layer{"fish", {"reads.lua", source}, &tracks, &brushes, {}, {{"size", 0.5}}};
+    size_t calls = 0;
+    for (auto _ : state) {
+        stamps::StampRunStats stats;
+        stamps::StampSet set = stamps::evaluate_stamps({layer}, &stats);
+        benchmark::DoNotOptimize(set.frames.data());
+        calls += stats.shader_calls;
+    }
+    state.counters["calls_per_s"] = benchmark::Counter(double(calls), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_ParamReads)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 }  // namespace
 
 BENCHMARK_MAIN();
