@@ -38,6 +38,7 @@ add_executable(stamps_tests
     stamps/lua_score_test.cpp
     stamps/math_api_test.cpp
     stamps/shader_errors_test.cpp
+    stamps/shader_params_test.cpp
     stamps/shaders_test.cpp
     stamps/stamps_io_test.cpp
 )
@@ -68,6 +69,8 @@ add_executable(cli_tests
     cli/render_cli_test.cpp
     cli/shot_golden_test.cpp
     cli/turntable_cli_test.cpp
+    cli/scene_doc_test.cpp
+    cli/scene_errors_test.cpp
 )
 target_compile_definitions(cli_tests PRIVATE
     MSTAMP_BINARY="$<TARGET_FILE:mstamp>"
