@@ -5,6 +5,7 @@ add_library(mstamp_render
     brush_geometry.cpp
     bsdf.cpp
     camera.cpp
+    contact_sheet.cpp
     cryptomatte.cpp
     dielectric_bsdf.cpp
     distribution.cpp

@@ -87,6 +87,7 @@ target_link_libraries(gltf_mutate PRIVATE mstamp_core mstamp_warnings)
 add_executable(render_tests
     render/base_geometry_test.cpp
     render/bsdf_test.cpp
+    render/contact_sheet_test.cpp
     render/cryptomatte_test.cpp
     render/furnace_test.cpp
     render/motion_blur_test.cpp
