@@ -9,6 +9,7 @@ packages=(
     nlohmann-json3-dev libopenvdb-dev libboost-iostreams-dev
     libgtest-dev libgmock-dev libbenchmark-dev
     embree-tools  # pathtracer, the reference of tests/bench/render_vs_embree.sh
+    slurm-wlm slurm-client munge  # the private single-node Slurm of tools/slurm_local.sh and the farm test
 )
 
 missing=()
