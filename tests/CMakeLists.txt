@@ -63,6 +63,7 @@ add_executable(cli_tests
     cli/input_cli_test.cpp
     cli/cluster_cli_test.cpp
     cli/diff_cli_test.cpp
+    cli/farm_cli_test.cpp
     cli/simulate_test.cpp
     cli/scene_cli_test.cpp
 )

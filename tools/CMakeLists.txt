@@ -6,11 +6,14 @@ add_executable(mstamp
     cmd_cluster.cpp
     brush_models.cpp
     cmd_diff.cpp
+    cmd_farm.cpp
     cmd_info.cpp
     cmd_make_brushes.cpp
     cmd_pose.cpp
     cmd_simulate.cpp
     cmd_stamps.cpp
+    farm_plan.cpp
     scene_input.cpp
+    slurm.cpp
 )
 target_link_libraries(mstamp PRIVATE mstamp_scenes mstamp_render mstamp_stamps mstamp_sim mstamp_core mstamp_warnings TBB::tbb)

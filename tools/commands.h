@@ -31,4 +31,7 @@ int run_stamps(Args& args);
 extern const char* const kStampsHelp;
 extern const char* const kSimulateHelp;
 
+int run_farm(Args& args);
+extern const char* const kFarmHelp;
+
 }  // namespace mstamp::tools

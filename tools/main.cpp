@@ -30,6 +30,8 @@ const std::vector<Command>& commands() {
          mstamp::tools::run_make_brushes},
         {"diff", "compare two images (FLIP, RMSE, PSNR); exit 1 over --max", mstamp::tools::kDiffHelp, {},
          mstamp::tools::run_diff},
+        {"farm", "render a shot on a Slurm cluster (submit, status)", mstamp::tools::kFarmHelp, {"dry-run"},
+         mstamp::tools::run_farm},
     };
     return table;
 }
