@@ -161,7 +161,7 @@ int farm_submit(Args& args) {
             }
         }
         const std::string prepared = r.cache_dir() + "/prepared.json";
-        reuse_cache = previous.first == r.first && previous.last == r.last && fs::exists(prepared, ec) &&
+        reuse_cache = fs::exists(prepared, ec) &&
                       fs::last_write_time(prepared, ec) >= fs::last_write_time(r.scene, ec);
     }
 

@@ -161,10 +161,9 @@ FarmScripts farm_scripts(const FarmRecord& r, const FarmSubmission& sub, bool pr
     if (prepare) {
         std::ostringstream s;
         s << header(r, "prepare", r.log_dir() + "/prepare-%j.log") << note;
-        s << "# Clustering and motion shaders once for the whole shot; the render tasks read the cache.\n";
+        s << "# Clustering and motion shaders once over the scene's whole range; the render tasks read the cache.\n";
         s << "set -euo pipefail\n";
-        s << "exec " << bin << " prepare " << shell_quote(r.scene) << " --out " << shell_quote(r.cache_dir())
-          << " --frames " << r.first << "-" << r.last << "\n";
+        s << "exec " << bin << " prepare " << shell_quote(r.scene) << " --out " << shell_quote(r.cache_dir()) << "\n";
         scripts.prepare = s.str();
     }
     {
