@@ -76,6 +76,12 @@ add_dependencies(cli_tests mstamp)
 gtest_discover_tests(cli_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60
     ${MSTAMP_TEST_PROPERTIES})
 
+# Farm rendering through a real single-node Slurm (tools/slurm_local.sh, as root): frames match a
+# local render byte for byte, a cancelled task is resubmitted. Skipped (exit 77) without Slurm.
+add_test(NAME slurm_farm
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/farm/slurm_farm_test.sh $<TARGET_FILE:mstamp> ${PROJECT_SOURCE_DIR})
+set_tests_properties(slurm_farm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 RUN_SERIAL TRUE)
+
 if(MSTAMP_BUILD_BENCH)
     add_subdirectory(bench)
 endif()

@@ -10,8 +10,6 @@
 #include <map>
 #include <regex>
 
-#include <nlohmann/json.hpp>
-
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "render/contact_sheet.h"
@@ -62,12 +60,8 @@ std::string self_executable() {
 
 /// The scene's frame output pattern (render.output), absolute.
 std::string scene_output_pattern(const scenes::SceneDesc& scene) {
-    nlohmann::json render;
-    if (!scene.render_json.empty()) render = nlohmann::json::parse(scene.render_json, nullptr, false);
-    if (!render.is_object() || !render.contains("output") || !render["output"].is_string())
-        throw Error(scene.path + ":/render/output", "a farm render needs the scene's frame output pattern");
-    const fs::path pattern(render["output"].get<std::string>());
-    return (pattern.is_absolute() ? pattern : fs::path(scene.dir) / pattern).lexically_normal().string();
+    if (!scene.render) throw Error(scene.path + ":/render", "a farm render needs the scene's render section");
+    return scene.render->output;
 }
 
 /// Last non-empty line of a log (the text after its last carriage return), or "".

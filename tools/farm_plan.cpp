@@ -10,7 +10,7 @@
 #include "core/error.h"
 #include "core/frame_pattern.h"
 #include "render/contact_sheet.h"
-#include "render/image_io.h"
+#include "scenes/shot.h"
 #include "tools/slurm.h"
 
 namespace mstamp::tools {
@@ -122,16 +122,7 @@ void write_farm_record(const FarmRecord& r) {
     core::write_file_atomically(r.record_path(), [&](std::ostream& out) { out << text; });
 }
 
-bool frame_complete(const std::string& path) {
-    std::error_code ec;
-    if (!fs::is_regular_file(path, ec) || fs::file_size(path, ec) == 0) return false;
-    try {
-        const render::Image image = render::read_image(path);
-        return image.width > 0 && image.height > 0;
-    } catch (const Error&) {
-        return false;
-    }
-}
+bool frame_complete(const std::string& path) { return scenes::is_complete_frame(path); }
 
 std::vector<int> missing_frames(const FarmRecord& record) {
     std::vector<int> missing;

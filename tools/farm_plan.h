@@ -64,7 +64,7 @@ FarmRecord read_farm_record(const std::string& path);
 /// Writes the record atomically to its record_path().
 void write_farm_record(const FarmRecord& record);
 
-/// Whether `path` holds a complete image (exists and its pixels read back).
+/// Whether `path` holds a complete frame (the test `mstamp render --resume` applies).
 bool frame_complete(const std::string& path);
 /// Frames of the record's range whose file is absent or incomplete, ascending.
 std::vector<int> missing_frames(const FarmRecord& record);

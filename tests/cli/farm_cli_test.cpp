@@ -35,7 +35,10 @@ std::string write_scene(const test::ScratchDir& dir) {
         "cluster": {"radius": 0.2, "tolerance": 0.3, "max_velocity": 3.0, "velocity": "cluster"},
         "brushes": {"butterfly": {"path": ")" + src + R"(/scenes/brushes/butterfly.glb"}},
         "shader": {"path": ")" + src + R"(/scenes/shaders/butterfly.lua"}}],
-      "render": {"resolution": [64, 36], "samples": 4, "output": "out/wave.####.exr"}})");
+      "render": {"resolution": [64, 36], "samples": 4,
+        "camera": {"position": [0.5, 1.2, 2.2], "look_at": [0.5, 0, 0.5], "fov": 45},
+        "lights": [{"type": "sun", "direction": [-1, -2, -1], "intensity": 3}],
+        "output": "out/wave.####.exr"}})");
     return path;
 }
 
@@ -175,7 +178,7 @@ TEST(FarmCli, BadInputIsExitCodeTwo) {
     EXPECT_EQ(r.code, 2);
     r = test::mstamp_cli("farm submit " + std::string(MSTAMP_SOURCE_DIR) + "/scenes/demo/butterflies.json --chunk 2");
     EXPECT_EQ(r.code, 2);
-    EXPECT_NE(r.output.find("butterflies.json:/render/output"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("butterflies.json:/render: a farm render needs"), std::string::npos) << r.output;
     r = test::mstamp_cli("farm status " + (dir / "nothing"));
     EXPECT_EQ(r.code, 2);
     EXPECT_NE(r.output.find("nothing/farm/submission.json: no farm submission here"), std::string::npos) << r.output;

@@ -1,0 +1,173 @@
+#!/usr/bin/env bash
+# Farm rendering through a real (private, single-node) Slurm:
+#  1. a tiny shot (6 frames at 64×36, 4 spp) submitted in chunks of 2 renders to frames that are
+#     byte-identical to a local `mstamp render` of the same frames, and gets its contact sheet;
+#  2. a second submission with one array task cancelled while it runs leaves no partial frame
+#     under a final name; submitting again renders only the missing frames and completes the shot,
+#     again identical to the local render;
+#  3. a task that fails (a brush file removed after submission) fails its job, and
+#     `mstamp farm status` shows the error line from its log.
+# Exit 77 (a ctest skip, with the reason printed) when Slurm or root is not available.
+#
+# usage: slurm_farm_test.sh MSTAMP_BINARY SOURCE_DIR
+set -euo pipefail
+
+mstamp=$1
+src=$2
+skip() {
+    echo "SKIPPED: $*"
+    exit 77
+}
+fail() {
+    echo "FAILED: $*" >&2
+    exit 1
+}
+
+[ "$(id -u)" -eq 0 ] || skip "the private Slurm of tools/slurm_local.sh needs root"
+for tool in munged slurmctld slurmd sbatch squeue scancel sinfo; do
+    command -v "$tool" >/dev/null || skip "$tool is not installed (tools/setup.sh installs slurm-wlm, slurm-client and munge)"
+done
+
+work=$(mktemp -d /tmp/mstamp_slurm_farm.XXXXXX)
+state=$work/slurm
+cleanup() {
+    "$src/tools/slurm_local.sh" stop "$state" >/dev/null 2>&1 || true
+    rm -rf "$work"
+}
+trap cleanup EXIT
+started=$SECONDS
+
+# A port of our own, so a private cluster of another test or helper on this machine does not answer.
+export SLURM_LOCAL_PORT=$((20000 + (RANDOM % 5000) * 2))
+export SLURM_LOCAL_TIMEOUT=60
+"$src/tools/slurm_local.sh" start "$state" || fail "the private Slurm did not start (logs: $state/log)"
+export SLURM_CONF=$state/slurm.conf
+
+# The tiny shot: the demo wave's first 6 frames with the butterfly layer.
+shot=$work/shot
+mkdir -p "$shot/brushes"
+cp "$src"/scenes/demo/wave.000[1-6].ply "$shot/"
+cp "$src/scenes/brushes/butterfly.glb" "$shot/brushes/"
+cat >"$shot/shot.json" <<EOF
+{
+    "format": "mstamp.scene/1",
+    "frames": {"start": 1, "end": 6, "fps": 24},
+    "input": {"type": "mesh", "path": "wave.####.ply"},
+    "layers": [{
+        "name": "butterflies",
+        "select": {"feature": "P.y", "gt": 0.06},
+        "cluster": {"radius": 0.2, "tolerance": 0.3, "max_velocity": 3.0, "velocity": "cluster"},
+        "brushes": {"butterfly": {"path": "brushes/butterfly.glb"}},
+        "shader": {"path": "$src/scenes/shaders/butterfly.lua"}
+    }],
+    "render": {
+        "resolution": [64, 36], "samples": 4, "seed": 1,
+        "camera": {"position": [0.5, 1.2, 2.2], "look_at": [0.5, 0, 0.5], "fov": 45},
+        "lights": [{"type": "sun", "direction": [-1, -2, -1], "intensity": 3}],
+        "output": "out/wave.####.exr"
+    }
+}
+EOF
+
+# Waits until none of the given jobs is queued or running (bounded), then prints their states.
+wait_jobs() {
+    local deadline=$((SECONDS + $1)) active
+    shift
+    while :; do
+        active=$(for j in "$@"; do squeue -h -r -j "$j" -t PENDING,RUNNING,CONFIGURING,COMPLETING -o %i 2>/dev/null; done)
+        [ -z "$active" ] && return 0
+        [ $SECONDS -lt $deadline ] || fail "jobs still queued after $1 s: $(echo $active)"
+        sleep 0.5
+    done
+}
+job_state() { squeue -h -t all -j "$1" -o %T 2>/dev/null | head -1; }
+ids_from() { sed -n "s/^  $1 *job \([0-9]*\).*/\1/p" "$2"; }
+
+echo "--- local render of frames 1-6"
+"$mstamp" render "$shot/shot.json" --frames 1-6 --out "$work/local" >"$work/local.log" 2>&1 ||
+    fail "local render failed: $(tail -3 "$work/local.log")"
+
+echo "--- farm submission 1"
+"$mstamp" farm submit "$shot/shot.json" --chunk 2 --out "$work/farm1" | tee "$work/submit1.log"
+prepare=$(ids_from prepare "$work/submit1.log")
+array=$(ids_from render "$work/submit1.log")
+finish=$(ids_from finish "$work/submit1.log")
+[ -n "$prepare" ] && [ -n "$array" ] && [ -n "$finish" ] || fail "submit printed no job ids"
+grep -q "(array 1-3)" "$work/submit1.log" || fail "6 frames in chunks of 2 should be 3 array tasks"
+wait_jobs 90 "$prepare" "$array" "$finish"
+"$mstamp" farm status "$work/farm1" | tee "$work/status1.log"
+[ "$(job_state "$finish")" = COMPLETED ] || fail "finish job $finish is $(job_state "$finish"): $(cat "$work"/farm1/farm/logs/*)"
+grep -q "frames: 6 of 6 done" "$work/status1.log" || fail "status does not show 6 frames done"
+for f in 1 2 3 4 5 6; do
+    cmp "$work/local/wave.000$f.exr" "$work/farm1/wave.000$f.exr" || fail "farm frame $f differs from the local render"
+done
+[ -s "$work/farm1/wave.contact.png" ] || fail "the finish job wrote no contact sheet"
+echo "farm frames 1-6 are byte-identical to the local render; contact sheet written"
+
+echo "--- farm submission 2 (frames of about a second), one task cancelled mid-frame"
+heavy=(--resolution 160x90 --spp 128)
+"$mstamp" render "$shot/shot.json" --frames 1-6 --out "$work/local2" "${heavy[@]}" >"$work/local2.log" 2>&1 ||
+    fail "local render failed: $(tail -3 "$work/local2.log")"
+"$mstamp" farm submit "$shot/shot.json" --chunk 2 --out "$work/farm2" "${heavy[@]}" | tee "$work/submit2.log"
+prepare=$(ids_from prepare "$work/submit2.log")
+array=$(ids_from render "$work/submit2.log")
+finish=$(ids_from finish "$work/submit2.log")
+# Task k renders frames 2k-1 and 2k: once its first frame is there, it is rendering the second.
+deadline=$((SECONDS + 60))
+victim=""
+while [ -z "$victim" ]; do
+    for task in $(squeue -h -r -j "$array" -t RUNNING -o %K 2>/dev/null); do
+        if [ -e "$work/farm2/wave.000$((2 * task - 1)).exr" ]; then
+            victim=${array}_$task
+            cut_frame=$((2 * task))
+            break
+        fi
+    done
+    [ $SECONDS -lt $deadline ] || fail "no task of array $array got to its second frame"
+    [ -n "$victim" ] || sleep 0.05
+done
+scancel "$victim"
+echo "cancelled task $victim while it rendered frame $cut_frame"
+wait_jobs 90 "$prepare" "$array" "$finish"
+"$mstamp" farm status "$work/farm2" | tee "$work/status2.log"
+[ "$(job_state "$victim")" = CANCELLED ] || fail "task $victim is $(job_state "$victim"), not CANCELLED"
+[ "$(job_state "$finish")" = CANCELLED ] || fail "finish job $finish should be cancelled (its dependency failed)"
+[ ! -e "$work/farm2/wave.000$cut_frame.exr" ] || fail "frame $cut_frame exists although its task was cancelled mid-frame"
+# Every file under a final frame name is a complete EXR identical to the local one.
+present=0
+for file in "$work"/farm2/wave.*.exr; do
+    [ -e "$file" ] || continue
+    present=$((present + 1))
+    cmp "$file" "$work/local2/$(basename "$file")" || fail "$(basename "$file") is partial or differs after the cancel"
+done
+missing=$((6 - present))
+grep -q "^  render $victim frames .*: CANCELLED" "$work/status2.log" || fail "status does not show task $victim cancelled"
+grep -q "^error: render $victim: .*CANCELLED" "$work/status2.log" || fail "status shows no error line for $victim"
+
+echo "--- resubmission renders the $missing missing frame(s)"
+"$mstamp" farm submit "$shot/shot.json" --chunk 2 --out "$work/farm2" "${heavy[@]}" | tee "$work/submit3.log"
+grep -q "submission 2 of .*: $missing to render" "$work/submit3.log" || fail "the resubmission is not only the $missing missing frames"
+grep -q "reusing the prepared cache" "$work/submit3.log" || fail "the resubmission did not reuse the prepared cache"
+array=$(ids_from render "$work/submit3.log")
+finish=$(ids_from finish "$work/submit3.log")
+wait_jobs 90 "$array" "$finish"
+[ "$(job_state "$finish")" = COMPLETED ] || fail "finish job $finish of the resubmission is $(job_state "$finish")"
+for f in 1 2 3 4 5 6; do
+    cmp "$work/local2/wave.000$f.exr" "$work/farm2/wave.000$f.exr" || fail "frame $f differs after the resubmission"
+done
+echo "resubmission completed the shot; frames identical to the local render"
+
+echo "--- a failing task: the brush file disappears after submission"
+rm -f "$work"/farm1/wave.000[34].exr
+"$mstamp" farm submit "$shot/shot.json" --chunk 2 --out "$work/farm1" | tee "$work/submit4.log"
+mv "$shot/brushes/butterfly.glb" "$shot/brushes/butterfly.moved"
+array=$(ids_from render "$work/submit4.log")
+finish=$(ids_from finish "$work/submit4.log")
+wait_jobs 90 "$array" "$finish"
+"$mstamp" farm status "$work/farm1" | tee "$work/status4.log"
+[ "$(job_state "$array")" = FAILED ] || fail "the render task should have failed, is $(job_state "$array")"
+grep -q "^error: render ${array}_1: .*butterfly.glb" "$work/status4.log" ||
+    fail "status shows no error line naming the missing brush: $(cat "$work"/farm1/farm/logs/render-"$array"_1.log)"
+mv "$shot/brushes/butterfly.moved" "$shot/brushes/butterfly.glb"
+
+echo "slurm farm test passed in $((SECONDS - started)) s"
