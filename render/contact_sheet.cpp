@@ -27,7 +27,8 @@ struct Tap {
 };
 
 /// Area-weighted taps of each of `out` output pixels over `in` source pixels (a box filter:
-/// output pixel i covers source [i·in/out, (i+1)·in/out), each source pixel weighted by its overlap).
+/// output pixel i covers source [i·in/out, (i+1)·in/out), each source pixel weighted by its
+/// overlap).
 std::vector<std::vector<Tap>> box_taps(int in, int out) {
     std::vector<std::vector<Tap>> taps(static_cast<size_t>(out));
     const double scale = double(in) / double(out);
@@ -69,8 +70,9 @@ Thumbnail make_thumbnail(const std::string& path, int thumb_width) {
 
 /// 3×5 glyphs, rows top to bottom, bit 2 the left column: digits 0–9, then '-'.
 constexpr unsigned char kGlyphs[11][5] = {
-    {7, 5, 5, 5, 7}, {2, 6, 2, 2, 7}, {7, 1, 7, 4, 7}, {7, 1, 7, 1, 7}, {5, 5, 7, 1, 1}, {7, 4, 7, 1, 7},
-    {7, 4, 7, 5, 7}, {7, 1, 1, 1, 1}, {7, 5, 7, 5, 7}, {7, 5, 7, 1, 7}, {0, 0, 7, 0, 0},
+    {7, 5, 5, 5, 7}, {2, 6, 2, 2, 7}, {7, 1, 7, 4, 7}, {7, 1, 7, 1, 7},
+    {5, 5, 7, 1, 1}, {7, 4, 7, 1, 7}, {7, 4, 7, 5, 7}, {7, 1, 1, 1, 1},
+    {7, 5, 7, 5, 7}, {7, 5, 7, 1, 7}, {0, 0, 7, 0, 0},
 };
 
 /// Draws `number` at the bottom left of the cell whose thumbnail starts at (x0, y0): a black box
@@ -101,13 +103,16 @@ void draw_label(Image& sheet, int x0, int y0, int thumb_w, int thumb_h, int numb
 
 }  // namespace
 
-void write_contact_sheet(const std::vector<std::string>& exr_paths, const std::vector<int>& frame_numbers,
-                         const std::string& png_path, const ContactSheetOptions& options) {
+void write_contact_sheet(const std::vector<std::string>& exr_paths,
+                         const std::vector<int>& frame_numbers, const std::string& png_path,
+                         const ContactSheetOptions& options) {
     if (exr_paths.empty()) throw Error(png_path, "a contact sheet needs at least one frame");
     if (exr_paths.size() != frame_numbers.size())
-        throw Error(png_path, "contact sheet given " + std::to_string(exr_paths.size()) + " frames but " +
-                                  std::to_string(frame_numbers.size()) + " frame numbers");
-    if (options.thumb_width < 1) throw Error(png_path, "contact sheet thumbnail width must be >= 1");
+        throw Error(png_path, "contact sheet given " + std::to_string(exr_paths.size()) +
+                                  " frames but " + std::to_string(frame_numbers.size()) +
+                                  " frame numbers");
+    if (options.thumb_width < 1)
+        throw Error(png_path, "contact sheet thumbnail width must be >= 1");
     if (options.columns < 0 || options.spacing < 0)
         throw Error(png_path, "contact sheet columns and spacing must be >= 0");
 
@@ -140,7 +145,8 @@ void write_contact_sheet(const std::vector<std::string>& exr_paths, const std::v
         for (int y = 0; y < t.height; ++y)
             std::copy_n(&t.rgb[size_t(y) * size_t(t.width) * 3], size_t(t.width) * 3,
                         &sheet.pixels[(size_t(y0 + y) * size_t(sheet.width) + size_t(x0)) * 3]);
-        if (options.label_frames) draw_label(sheet, x0, y0, t.width, t.height, frame_numbers[size_t(i)], label_scale);
+        if (options.label_frames)
+            draw_label(sheet, x0, y0, t.width, t.height, frame_numbers[size_t(i)], label_scale);
     }
     write_png_srgb(png_path, sheet);
 }

@@ -21,21 +21,29 @@
 namespace mstamp::tools {
 
 const char* const kFarmHelp =
-    "usage: mstamp farm submit SCENE --chunk N [--out DIR] [--frames A-B] [--spp N] [--resolution WxH]\n"
+    "usage: mstamp farm submit SCENE --chunk N [--out DIR] [--frames A-B] [--spp N] [--resolution "
+    "WxH]\n"
     "                          [--partition P] [--cpus N] [--dry-run]\n"
     "       mstamp farm status OUTDIR\n"
     "       mstamp farm finish OUTDIR\n\n"
-    "submit renders a shot on a Slurm cluster: it writes batch scripts into OUTDIR/farm (OUTDIR is\n"
-    "--out, else the folder of the scene's render.output pattern) and submits with sbatch a prepare\n"
-    "job (mstamp prepare: clustering and shaders once, into OUTDIR/farm/cache), an array job whose\n"
+    "submit renders a shot on a Slurm cluster: it writes batch scripts into OUTDIR/farm (OUTDIR "
+    "is\n"
+    "--out, else the folder of the scene's render.output pattern) and submits with sbatch a "
+    "prepare\n"
+    "job (mstamp prepare: clustering and shaders once, into OUTDIR/farm/cache), an array job "
+    "whose\n"
     "task i renders chunk i of N frames from that cache (afterok on prepare), and a finish job\n"
     "(afterok on the array) that checks every frame and writes the contact sheet. It prints the\n"
-    "job ids. Submitting again renders only the frames that are missing (refused while jobs of the\n"
-    "previous submission are queued or running) and reuses the cache when the scene has not changed\n"
+    "job ids. Submitting again renders only the frames that are missing (refused while jobs of "
+    "the\n"
+    "previous submission are queued or running) and reuses the cache when the scene has not "
+    "changed\n"
     "since. --dry-run prints the scripts and submits nothing. --cpus sets --cpus-per-task (and\n"
-    "mstamp's --threads). Logs go to OUTDIR/farm/logs; the record to OUTDIR/farm/submission.json.\n\n"
+    "mstamp's --threads). Logs go to OUTDIR/farm/logs; the record to "
+    "OUTDIR/farm/submission.json.\n\n"
     "status prints the frames done, running, pending and failed (from the frame files, squeue and\n"
-    "sacct) and the error line of each failed job. finish (run by the last job) exits 1 naming the\n"
+    "sacct) and the error line of each failed job. finish (run by the last job) exits 1 naming "
+    "the\n"
     "missing frames, else writes OUTDIR/<name>.contact.png.\n";
 
 namespace {
@@ -60,7 +68,8 @@ std::string self_executable() {
 
 /// The scene's frame output pattern (render.output), absolute.
 std::string scene_output_pattern(const scenes::SceneDesc& scene) {
-    if (!scene.render) throw Error(scene.path + ":/render", "a farm render needs the scene's render section");
+    if (!scene.render)
+        throw Error(scene.path + ":/render", "a farm render needs the scene's render section");
     return scene.render->output;
 }
 
@@ -106,7 +115,8 @@ int farm_submit(Args& args) {
     const bool dry_run = args.flag("dry-run");
     args.finish(2);
     if (chunk < 1) args.fail("--chunk N (frames per array task, >= 1) is required");
-    if (spp && (*spp < 1 || *spp != double(int(*spp)))) args.fail("--spp must be a whole number >= 1");
+    if (spp && (*spp < 1 || *spp != double(int(*spp))))
+        args.fail("--spp must be a whole number >= 1");
     if (!resolution.empty() && !std::regex_match(resolution, std::regex("[1-9][0-9]*x[1-9][0-9]*")))
         args.fail("--resolution expects WxH, got '" + resolution + "'");
     if (cpus < 0) args.fail("--cpus must be >= 1");
@@ -119,16 +129,19 @@ int farm_submit(Args& args) {
     r.scene = fs::weakly_canonical(fs::absolute(scene_arg)).string();
     r.mstamp = self_executable();
     const std::string pattern = scene_output_pattern(scene);
-    r.out_dir = out_arg ? fs::absolute(*out_arg).lexically_normal().string() : fs::path(pattern).parent_path().string();
+    r.out_dir = out_arg ? fs::absolute(*out_arg).lexically_normal().string()
+                        : fs::path(pattern).parent_path().string();
     while (r.out_dir.size() > 1 && r.out_dir.back() == '/') r.out_dir.pop_back();
     if (r.out_dir.find_first_of(" \t\n%") != std::string::npos)
-        args.fail("the output folder '" + r.out_dir + "' holds a space or '%', which #SBATCH lines cannot carry");
+        args.fail("the output folder '" + r.out_dir +
+                  "' holds a space or '%', which #SBATCH lines cannot carry");
     r.output_pattern = (fs::path(r.out_dir) / fs::path(pattern).filename()).string();
     r.first = range ? range->first : scene.frames.start;
     r.last = range ? range->second : scene.frames.end;
     if (r.first < scene.frames.start || r.last > scene.frames.end)
-        args.fail("--frames " + std::to_string(r.first) + "-" + std::to_string(r.last) + " is outside the scene's " +
-                  std::to_string(scene.frames.start) + "-" + std::to_string(scene.frames.end));
+        args.fail("--frames " + std::to_string(r.first) + "-" + std::to_string(r.last) +
+                  " is outside the scene's " + std::to_string(scene.frames.start) + "-" +
+                  std::to_string(scene.frames.end));
     r.chunk = chunk;
     if (spp) r.spp = int(*spp);
     r.resolution = resolution;
@@ -149,21 +162,28 @@ int farm_submit(Args& args) {
             if (!active.empty()) {
                 std::string list;
                 for (const std::string& a : active) list += (list.empty() ? "" : ", ") + a;
-                throw Error(r.record_path(), "submission " + std::to_string(r.submissions.back().number) +
-                                                 " still has jobs queued or running (" + list +
-                                                 "); wait for them or scancel them, then submit again");
+                throw Error(r.record_path(),
+                            "submission " + std::to_string(r.submissions.back().number) +
+                                " still has jobs queued or running (" + list +
+                                "); wait for them or scancel them, then submit again");
             }
         }
         const std::string prepared = r.cache_dir() + "/prepared.json";
-        reuse_cache = fs::exists(prepared, ec) &&
+        const bool prepared_exists = fs::exists(prepared, ec);
+        reuse_cache = prepared_exists &&
                       fs::last_write_time(prepared, ec) >= fs::last_write_time(r.scene, ec);
+        if (prepared_exists && !reuse_cache)
+            std::fprintf(stderr,
+                         "warning: %s changed since it was prepared: preparing again; frames "
+                         "already rendered are kept (delete them to render them again)\n",
+                         r.scene.c_str());
     }
 
     const std::vector<int> missing = missing_frames(r);
     const int total = r.last - r.first + 1;
     if (missing.empty()) {
-        std::printf("%s: all %d frames %d-%d are complete; nothing to submit\n", r.out_dir.c_str(), total, r.first,
-                    r.last);
+        std::printf("%s: all %d frames %d-%d are complete; nothing to submit\n", r.out_dir.c_str(),
+                    total, r.first, r.last);
         return 0;
     }
     FarmSubmission sub;
@@ -171,11 +191,14 @@ int farm_submit(Args& args) {
     sub.submitted_at = utc_now();
     sub.chunks = plan_chunks(missing, chunk);
     const FarmScripts scripts = farm_scripts(r, sub, !reuse_cache);
-    const std::string prepare_path = r.farm_dir() + "/prepare.sh", render_path = r.farm_dir() + "/render.sh",
+    const std::string prepare_path = r.farm_dir() + "/prepare.sh",
+                      render_path = r.farm_dir() + "/render.sh",
                       finish_path = r.farm_dir() + "/finish.sh";
-    std::printf("mstamp farm: submission %d of %s, frames %d-%d: %zu to render (%s) in %zu task(s) of up to %d\n",
-                sub.number, r.scene.c_str(), r.first, r.last, missing.size(), format_frames(missing).c_str(),
-                sub.chunks.size(), chunk);
+    std::printf(
+        "mstamp farm: submission %d of %s, frames %d-%d: %zu to render (%s) in %zu task(s) of up "
+        "to %d\n",
+        sub.number, r.scene.c_str(), r.first, r.last, missing.size(),
+        format_frames(missing).c_str(), sub.chunks.size(), chunk);
     if (reuse_cache) std::printf("  reusing the prepared cache %s\n", r.cache_dir().c_str());
 
     if (dry_run) {
@@ -185,9 +208,11 @@ int farm_submit(Args& args) {
         std::printf("would run:\n");
         if (!scripts.prepare.empty()) std::printf("  sbatch --parsable %s\n", prepare_path.c_str());
         std::printf("  sbatch --parsable --kill-on-invalid-dep=yes%s %s\n",
-                    scripts.prepare.empty() ? "" : " --dependency=afterok:<prepare>", render_path.c_str());
-        std::printf("  sbatch --parsable --kill-on-invalid-dep=yes --dependency=afterok:<render> %s\n",
-                    finish_path.c_str());
+                    scripts.prepare.empty() ? "" : " --dependency=afterok:<prepare>",
+                    render_path.c_str());
+        std::printf(
+            "  sbatch --parsable --kill-on-invalid-dep=yes --dependency=afterok:<render> %s\n",
+            finish_path.c_str());
         std::printf("dry run: nothing written, nothing submitted\n");
         return 0;
     }
@@ -209,10 +234,12 @@ int farm_submit(Args& args) {
             submitted.push_back(sub.prepare_job);
         }
         std::vector<std::string> render_options = {"--kill-on-invalid-dep=yes"};
-        if (!sub.prepare_job.empty()) render_options.push_back("--dependency=afterok:" + sub.prepare_job);
+        if (!sub.prepare_job.empty())
+            render_options.push_back("--dependency=afterok:" + sub.prepare_job);
         sub.render_job = sbatch(render_path, render_options);
         submitted.push_back(sub.render_job);
-        sub.finish_job = sbatch(finish_path, {"--kill-on-invalid-dep=yes", "--dependency=afterok:" + sub.render_job});
+        sub.finish_job = sbatch(
+            finish_path, {"--kill-on-invalid-dep=yes", "--dependency=afterok:" + sub.render_job});
         submitted.push_back(sub.finish_job);
     } catch (const Error&) {
         scancel(submitted);  // no half submission left queued
@@ -228,7 +255,8 @@ int farm_submit(Args& args) {
 }
 
 int farm_status(Args& args) {
-    const std::string out_dir = fs::absolute(args.positional(1, "OUTDIR")).lexically_normal().string();
+    const std::string out_dir =
+        fs::absolute(args.positional(1, "OUTDIR")).lexically_normal().string();
     args.finish(2);
     const FarmRecord r = read_farm_record(farm_record_path(out_dir));
     const int total = r.last - r.first + 1;
@@ -249,16 +277,19 @@ int farm_status(Args& args) {
         if (!js.exit_code.empty() && js.exit_code != "0:0") s += " exit " + js.exit_code;
         return s;
     };
-    std::printf("submission %d of %zu, %s\n", sub.number, r.submissions.size(), sub.submitted_at.c_str());
+    std::printf("submission %d of %zu, %s\n", sub.number, r.submissions.size(),
+                sub.submitted_at.c_str());
 
     std::vector<int> done, running, pending, failed, unscheduled;
     std::vector<std::string> errors;
-    const JobState prepare = sub.prepare_job.empty() ? JobState{"COMPLETED", "", ""} : state_of(sub.prepare_job);
+    const JobState prepare =
+        sub.prepare_job.empty() ? JobState{"COMPLETED", "", ""} : state_of(sub.prepare_job);
     if (!sub.prepare_job.empty()) {
         std::printf("  prepare %s: %s\n", sub.prepare_job.c_str(), describe(prepare).c_str());
         const std::string log = r.job_log("prepare", sub.prepare_job);
         if (is_failed_state(prepare.state))
-            errors.push_back("prepare " + sub.prepare_job + ": " + last_log_line(log) + "  [" + log + "]");
+            errors.push_back("prepare " + sub.prepare_job + ": " + last_log_line(log) + "  [" +
+                             log + "]");
     }
     std::map<int, const FarmChunk*> chunk_of;
     for (const FarmChunk& c : sub.chunks)
@@ -268,17 +299,18 @@ int farm_status(Args& args) {
         const JobState js = state_of(sub.render_job + "_" + std::to_string(c.task));
         task_states[c.task] = js;
         const std::string log = r.task_log(sub.render_job, c.task);
-        std::printf("  render %s_%d frames %d-%d: %s\n", sub.render_job.c_str(), c.task, c.first, c.last,
-                    describe(js).c_str());
+        std::printf("  render %s_%d frames %d-%d: %s\n", sub.render_job.c_str(), c.task, c.first,
+                    c.last, describe(js).c_str());
         const bool log_exists = fs::exists(log);
         if (is_failed_state(js.state) && log_exists)
-            errors.push_back("render " + sub.render_job + "_" + std::to_string(c.task) + ": " + last_log_line(log) +
-                             "  [" + log + "]");
+            errors.push_back("render " + sub.render_job + "_" + std::to_string(c.task) + ": " +
+                             last_log_line(log) + "  [" + log + "]");
     }
     const JobState finish = state_of(sub.finish_job);
     std::printf("  finish %s: %s\n", sub.finish_job.c_str(), describe(finish).c_str());
     if (is_failed_state(finish.state) && fs::exists(r.job_log("finish", sub.finish_job)))
-        errors.push_back("finish " + sub.finish_job + ": " + last_log_line(r.job_log("finish", sub.finish_job)));
+        errors.push_back("finish " + sub.finish_job + ": " +
+                         last_log_line(r.job_log("finish", sub.finish_job)));
 
     for (int f = r.first; f <= r.last; ++f) {
         if (frame_complete(r.frame_path(f))) {
@@ -300,13 +332,15 @@ int farm_status(Args& args) {
         else
             failed.push_back(f);  // ended (or forgotten by the scheduler) without its frame
     }
-    std::printf("frames: %zu of %d done, %zu running, %zu pending, %zu failed", done.size(), total, running.size(),
-                pending.size(), failed.size());
+    std::printf("frames: %zu of %d done, %zu running, %zu pending, %zu failed", done.size(), total,
+                running.size(), pending.size(), failed.size());
     if (!unscheduled.empty()) std::printf(", %zu missing and not submitted", unscheduled.size());
     std::printf("\n");
     if (!running.empty()) std::printf("  running: %s\n", format_frames(running).c_str());
-    if (!failed.empty()) std::printf("  failed: %s (submit again to render them)\n", format_frames(failed).c_str());
-    if (!unscheduled.empty()) std::printf("  not submitted: %s\n", format_frames(unscheduled).c_str());
+    if (!failed.empty())
+        std::printf("  failed: %s (submit again to render them)\n", format_frames(failed).c_str());
+    if (!unscheduled.empty())
+        std::printf("  not submitted: %s\n", format_frames(unscheduled).c_str());
     for (const std::string& e : errors) std::printf("error: %s\n", e.c_str());
     const std::string sheet = render::contact_sheet_path(r.output_pattern);
     if (fs::exists(sheet)) std::printf("contact sheet: %s\n", sheet.c_str());
@@ -314,14 +348,16 @@ int farm_status(Args& args) {
 }
 
 int farm_finish(Args& args) {
-    const std::string out_dir = fs::absolute(args.positional(1, "OUTDIR")).lexically_normal().string();
+    const std::string out_dir =
+        fs::absolute(args.positional(1, "OUTDIR")).lexically_normal().string();
     args.finish(2);
     const FarmRecord r = read_farm_record(farm_record_path(out_dir));
     const std::vector<int> missing = missing_frames(r);
     const int total = r.last - r.first + 1;
     if (!missing.empty()) {
-        std::fprintf(stderr, "mstamp farm finish: error: %zu of %d frames missing or incomplete in %s: %s\n",
-                     missing.size(), total, r.out_dir.c_str(), format_frames(missing).c_str());
+        std::fprintf(
+            stderr, "mstamp farm finish: error: %zu of %d frames missing or incomplete in %s: %s\n",
+            missing.size(), total, r.out_dir.c_str(), format_frames(missing).c_str());
         return 1;
     }
     std::vector<std::string> paths;
@@ -332,8 +368,8 @@ int farm_finish(Args& args) {
     }
     const std::string sheet = render::contact_sheet_path(r.output_pattern);
     render::write_contact_sheet(paths, numbers, sheet);
-    std::printf("%s: all %d frames %d-%d complete; contact sheet %s\n", r.out_dir.c_str(), total, r.first, r.last,
-                sheet.c_str());
+    std::printf("%s: all %d frames %d-%d complete; contact sheet %s\n", r.out_dir.c_str(), total,
+                r.first, r.last, sheet.c_str());
     return 0;
 }
 

@@ -2,9 +2,8 @@
 #include "tools/farm_plan.h"
 
 #include <filesystem>
-#include <sstream>
-
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -25,7 +24,8 @@ std::vector<FarmChunk> plan_chunks(const std::vector<int>& frames, int chunk) {
         FarmChunk c;
         c.task = int(chunks.size()) + 1;
         c.first = c.last = frames[i++];
-        while (i < frames.size() && frames[i] == c.last + 1 && c.last - c.first + 1 < chunk) c.last = frames[i++];
+        while (i < frames.size() && frames[i] == c.last + 1 && c.last - c.first + 1 < chunk)
+            c.last = frames[i++];
         chunks.push_back(c);
     }
     return chunks;
@@ -44,7 +44,9 @@ std::string format_frames(const std::vector<int>& frames) {
     return s;
 }
 
-std::string FarmRecord::frame_path(int frame) const { return core::FramePattern(output_pattern).path(frame); }
+std::string FarmRecord::frame_path(int frame) const {
+    return core::FramePattern(output_pattern).path(frame);
+}
 
 std::string FarmRecord::task_log(const std::string& job, int task) const {
     return log_dir() + "/render-" + job + "_" + std::to_string(task) + ".log";
@@ -54,15 +56,19 @@ std::string FarmRecord::job_log(const std::string& kind, const std::string& job)
     return log_dir() + "/" + kind + "-" + job + ".log";
 }
 
-std::string farm_record_path(const std::string& out_dir) { return out_dir + "/farm/submission.json"; }
+std::string farm_record_path(const std::string& out_dir) {
+    return out_dir + "/farm/submission.json";
+}
 
 FarmRecord read_farm_record(const std::string& path) {
     std::error_code ec;
-    if (!fs::exists(path, ec)) throw Error(path, "no farm submission here (run mstamp farm submit first)");
+    if (!fs::exists(path, ec))
+        throw Error(path, "no farm submission here (run mstamp farm submit first)");
     FarmRecord r;
     try {
         const json j = json::parse(core::read_file(path));
-        if (j.value("format", "") != "mstamp.farm/1") throw Error(path, "not an mstamp.farm/1 record");
+        if (j.value("format", "") != "mstamp.farm/1")
+            throw Error(path, "not an mstamp.farm/1 record");
         r.scene = j.at("scene").get<std::string>();
         r.mstamp = j.at("mstamp").get<std::string>();
         r.out_dir = j.at("out").get<std::string>();
@@ -89,7 +95,8 @@ FarmRecord read_farm_record(const std::string& path) {
     } catch (const json::exception& e) {
         throw Error(path, std::string("malformed farm record: ") + e.what());
     }
-    if (r.first > r.last || r.chunk < 1) throw Error(path, "malformed farm record: bad frames or chunk");
+    if (r.first > r.last || r.chunk < 1)
+        throw Error(path, "malformed farm record: bad frames or chunk");
     return r;
 }
 
@@ -115,7 +122,8 @@ void write_farm_record(const FarmRecord& r) {
         js["render_job"] = s.render_job;
         js["finish_job"] = s.finish_job;
         js["chunks"] = json::array();
-        for (const FarmChunk& c : s.chunks) js["chunks"].push_back({{"task", c.task}, {"frames", {c.first, c.last}}});
+        for (const FarmChunk& c : s.chunks)
+            js["chunks"].push_back({{"task", c.task}, {"frames", {c.first, c.last}}});
         j["submissions"].push_back(js);
     }
     const std::string text = j.dump(2) + "\n";
@@ -134,7 +142,8 @@ std::vector<int> missing_frames(const FarmRecord& record) {
 namespace {
 
 std::string header(const FarmRecord& r, const std::string& kind, const std::string& log) {
-    const std::string stem = fs::path(render::contact_sheet_path(r.output_pattern)).stem().stem().string();
+    const std::string stem =
+        fs::path(render::contact_sheet_path(r.output_pattern)).stem().stem().string();
     std::ostringstream s;
     s << "#!/bin/bash\n";
     s << "#SBATCH --job-name=mstamp-" << kind << "-" << stem << "\n";
@@ -146,15 +155,18 @@ std::string header(const FarmRecord& r, const std::string& kind, const std::stri
 }  // namespace
 
 FarmScripts farm_scripts(const FarmRecord& r, const FarmSubmission& sub, bool prepare) {
-    const std::string note = "# mstamp farm submission " + std::to_string(sub.number) + " of " + r.scene + "\n";
+    const std::string note =
+        "# mstamp farm submission " + std::to_string(sub.number) + " of " + r.scene + "\n";
     const std::string bin = shell_quote(r.mstamp);
     FarmScripts scripts;
     if (prepare) {
         std::ostringstream s;
         s << header(r, "prepare", r.log_dir() + "/prepare-%j.log") << note;
-        s << "# Clustering and motion shaders once over the scene's whole range; the render tasks read the cache.\n";
+        s << "# Clustering and motion shaders once over the scene's whole range; the render tasks "
+             "read the cache.\n";
         s << "set -euo pipefail\n";
-        s << "exec " << bin << " prepare " << shell_quote(r.scene) << " --out " << shell_quote(r.cache_dir()) << "\n";
+        s << "exec " << bin << " prepare " << shell_quote(r.scene) << " --out "
+          << shell_quote(r.cache_dir()) << "\n";
         scripts.prepare = s.str();
     }
     {
@@ -167,13 +179,17 @@ FarmScripts farm_scripts(const FarmRecord& r, const FarmSubmission& sub, bool pr
         s << "case \"${SLURM_ARRAY_TASK_ID:?this script runs as a Slurm array task}\" in\n";
         for (const FarmChunk& c : sub.chunks)
             s << "    " << c.task << ") frames=" << c.first << "-" << c.last << " ;;\n";
-        s << "    *) echo \"mstamp farm: error: no chunk for array task $SLURM_ARRAY_TASK_ID\" >&2; exit 2 ;;\n";
+        s << "    *) echo \"mstamp farm: error: no chunk for array task $SLURM_ARRAY_TASK_ID\" "
+             ">&2; exit 2 ;;\n";
         s << "esac\n";
         s << "threads=()\n";
-        s << "if [ -n \"${SLURM_CPUS_PER_TASK:-}\" ]; then threads=(--threads \"$SLURM_CPUS_PER_TASK\"); fi\n";
-        s << "echo \"mstamp farm: task $SLURM_ARRAY_TASK_ID renders frames $frames on $(hostname)\"\n";
-        s << "exec " << bin << " render " << shell_quote(r.scene) << " --from " << shell_quote(r.cache_dir())
-          << " --frames \"$frames\" --out " << shell_quote(r.out_dir) << " --resume";
+        s << "if [ -n \"${SLURM_CPUS_PER_TASK:-}\" ]; then threads=(--threads "
+             "\"$SLURM_CPUS_PER_TASK\"); fi\n";
+        s << "echo \"mstamp farm: task $SLURM_ARRAY_TASK_ID renders frames $frames on "
+             "$(hostname)\"\n";
+        s << "exec " << bin << " render " << shell_quote(r.scene) << " --from "
+          << shell_quote(r.cache_dir()) << " --frames \"$frames\" --out " << shell_quote(r.out_dir)
+          << " --resume";
         if (r.spp) s << " --spp " << *r.spp;
         if (!r.resolution.empty()) s << " --resolution " << r.resolution;
         s << " \"${threads[@]}\"\n";

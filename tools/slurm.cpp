@@ -87,7 +87,8 @@ std::optional<std::string> find_on_path(const std::string& program) {
         if (dir.empty()) dir = ".";
         const std::string candidate = dir + "/" + program;
         std::error_code ec;
-        if (::access(candidate.c_str(), X_OK) == 0 && std::filesystem::is_regular_file(candidate, ec))
+        if (::access(candidate.c_str(), X_OK) == 0 &&
+            std::filesystem::is_regular_file(candidate, ec))
             return candidate;
     }
     return std::nullopt;
@@ -101,8 +102,10 @@ std::string shell_quote(const std::string& s) {
 
 void require_slurm_client(const std::string& program) {
     if (!find_on_path(program))
-        throw Error("mstamp farm", program + " not found on PATH: run this on a Slurm submit host (Debian: "
-                                             "apt-get install slurm-client), or use --dry-run to see the scripts");
+        throw Error("mstamp farm",
+                    program +
+                        " not found on PATH: run this on a Slurm submit host (Debian: "
+                        "apt-get install slurm-client), or use --dry-run to see the scripts");
 }
 
 namespace {
@@ -133,13 +136,15 @@ std::vector<std::string> expand_job_id(const std::string& id) {
         const size_t dash = part.find('-');
         const int a = std::atoi(part.c_str());
         const int b = dash == std::string::npos ? a : std::atoi(part.c_str() + dash + 1);
-        for (int t = a; t <= b && t - a < 100000; ++t) keys.push_back(base + "_" + std::to_string(t));
+        for (int t = a; t <= b && t - a < 100000; ++t)
+            keys.push_back(base + "_" + std::to_string(t));
     }
     return keys;
 }
 
 /// Parses "ID|STATE|REASON-or-EXITCODE" lines into `states`.
-void parse_listing(const std::string& text, bool third_is_exit, std::map<std::string, JobState>& states) {
+void parse_listing(const std::string& text, bool third_is_exit,
+                   std::map<std::string, JobState>& states) {
     std::stringstream lines(text);
     std::string line;
     while (std::getline(lines, line)) {
@@ -187,21 +192,24 @@ std::map<std::string, JobState> query_jobs(const std::vector<std::string>& job_i
     for (const std::string& id : job_ids) {
         if (id.empty()) continue;
         // One id per call: squeue fails the whole call when one id is no longer known.
-        const ProcessResult q = run_process({"squeue", "-h", "-r", "-t", "all", "-j", id, "-o", "%i|%T|%r"});
+        const ProcessResult q =
+            run_process({"squeue", "-h", "-r", "-t", "all", "-j", id, "-o", "%i|%T|%r"});
         if (q.code == 0 && !trim(q.out).empty()) {
             parse_listing(q.out, false, states);
             continue;
         }
-        const ProcessResult a = run_process({"sacct", "-n", "-P", "-X", "-j", id, "-o", "JobID,State,ExitCode"});
+        const ProcessResult a =
+            run_process({"sacct", "-n", "-P", "-X", "-j", id, "-o", "JobID,State,ExitCode"});
         if (a.code == 0) parse_listing(a.out, true, states);
     }
     return states;
 }
 
 bool is_active_state(const std::string& state) {
-    static const char* const active[] = {"PENDING",   "RUNNING",   "CONFIGURING", "COMPLETING", "SUSPENDED",
-                                         "REQUEUED",  "RESIZING",  "SIGNALING",   "STAGE_OUT",  "REQUEUE_HOLD",
-                                         "REQUEUE_FED", "RESV_DEL_HOLD", "STOPPED"};
+    static const char* const active[] = {
+        "PENDING",     "RUNNING",       "CONFIGURING", "COMPLETING", "SUSPENDED",
+        "REQUEUED",    "RESIZING",      "SIGNALING",   "STAGE_OUT",  "REQUEUE_HOLD",
+        "REQUEUE_FED", "RESV_DEL_HOLD", "STOPPED"};
     for (const char* a : active)
         if (state == a) return true;
     return false;

@@ -1,10 +1,11 @@
 // Contact sheets: thumbnails are box-filtered linear RGB encoded as sRGB, tiled in order, labelled.
-#include <cmath>
-#include <filesystem>
+#include "render/contact_sheet.h"
 
 #include <gtest/gtest.h>
 
-#include "render/contact_sheet.h"
+#include <cmath>
+#include <filesystem>
+
 #include "render/image_io.h"
 #include "tests/test_util.h"
 
@@ -31,12 +32,15 @@ std::string write_frame(const test::ScratchDir& dir, const std::string& name, in
 /// The 8-bit sRGB code of a linear value, from the sRGB definition (IEC 61966-2-1).
 int srgb8(double linear) {
     linear = std::clamp(linear, 0.0, 1.0);
-    const double e = linear <= 0.0031308 ? 12.92 * linear : 1.055 * std::pow(linear, 1 / 2.4) - 0.055;
+    const double e =
+        linear <= 0.0031308 ? 12.92 * linear : 1.055 * std::pow(linear, 1 / 2.4) - 0.055;
     return int(std::lround(e * 255));
 }
 
 /// The 8-bit code of channel c of sheet pixel (x, y).
-int code(const Image& sheet, int x, int y, int c) { return int(std::lround(sheet.at(x, y, c) * 255)); }
+int code(const Image& sheet, int x, int y, int c) {
+    return int(std::lround(sheet.at(x, y, c) * 255));
+}
 
 struct Rgb {
     float r, g, b;
@@ -44,7 +48,8 @@ struct Rgb {
 
 TEST(ContactSheet, ThumbnailIsTheBoxFilteredFrameInSrgb) {
     test::ScratchDir dir;
-    // 8×4 gradient: R = x/8, G = y/4, B = 0.5. Halved to 4×2, each output pixel averages a 2×2 block.
+    // 8×4 gradient: R = x/8, G = y/4, B = 0.5. Halved to 4×2, each output pixel averages a 2×2
+    // block.
     const std::string f = write_frame(dir, "a.0001.exr", 8, 4, [](int x, int y) {
         return Rgb{float(x) / 8, float(y) / 4, 0.5f};
     });
@@ -96,8 +101,10 @@ TEST(ContactSheet, FramesTileInOrderAndAreLabelled) {
     const float level[3] = {0.25f, 0.5f, 0.75f};
     std::vector<std::string> paths;
     for (int i = 0; i < 3; ++i)
-        paths.push_back(write_frame(dir, "shot." + std::to_string(7 + i) + ".exr", 192, 96,
-                                    [&](int, int) { return Rgb{level[i], level[i], level[i]}; }));
+        paths.push_back(
+            write_frame(dir, "shot." + std::to_string(7 + i) + ".exr", 192, 96, [&](int, int) {
+                return Rgb{level[i], level[i], level[i]};
+            }));
     ContactSheetOptions options;
     options.thumb_width = 96;
     options.columns = 2;
@@ -115,13 +122,15 @@ TEST(ContactSheet, FramesTileInOrderAndAreLabelled) {
     // the glyph "7" = rows 111,001,001,001,001 starting one pixel in.
     const int bx = cell_x[0], by = cell_y[0] + 48 - 7;
     for (int x = 0; x < 5; ++x) EXPECT_EQ(code(sheet, bx + x, by, 0), 0) << "box top row " << x;
-    for (int x = 1; x <= 3; ++x) EXPECT_EQ(code(sheet, bx + x, by + 1, 0), 255) << "glyph top row " << x;
+    for (int x = 1; x <= 3; ++x)
+        EXPECT_EQ(code(sheet, bx + x, by + 1, 0), 255) << "glyph top row " << x;
     for (int row = 2; row <= 5; ++row) {
         EXPECT_EQ(code(sheet, bx + 1, by + row, 0), 0) << "row " << row;
         EXPECT_EQ(code(sheet, bx + 3, by + row, 0), 255) << "row " << row;
     }
     EXPECT_EQ(code(sheet, bx + 5, by + 1, 0), srgb8(level[0]));  // right of the box: the image
-    // Frame 10 has two glyphs: "1" = 010,110,010,010,111 then "0" = 111,101,101,101,111, 4 px apart.
+    // Frame 10 has two glyphs: "1" = 010,110,010,010,111 then "0" = 111,101,101,101,111, 4 px
+    // apart.
     const int cx = cell_x[2], cy = cell_y[2] + 48 - 7;
     EXPECT_EQ(code(sheet, cx + 2, cy + 1, 0), 255);  // "1" top middle
     EXPECT_EQ(code(sheet, cx + 1, cy + 1, 0), 0);
@@ -137,8 +146,9 @@ TEST(ContactSheet, DefaultColumnsMakeAnAboutSquareSheet) {
     std::vector<std::string> paths;
     std::vector<int> numbers;
     for (int i = 0; i < 6; ++i) {
-        paths.push_back(write_frame(dir, "f" + std::to_string(i) + ".exr", 64, 36,
-                                    [](int, int) { return Rgb{0.5f, 0.5f, 0.5f}; }));
+        paths.push_back(write_frame(dir, "f" + std::to_string(i) + ".exr", 64, 36, [](int, int) {
+            return Rgb{0.5f, 0.5f, 0.5f};
+        }));
         numbers.push_back(i + 1);
     }
     ContactSheetOptions options;
@@ -154,10 +164,16 @@ TEST(ContactSheet, ErrorsNameTheFile) {
     test::expect_error([&] { write_contact_sheet({dir / "missing.0001.exr"}, {1}, dir / "s.png"); },
                        {"missing.0001.exr", "no such file"});
     test::write_text(dir / "broken.exr", "not an image");
-    test::expect_error([&] { write_contact_sheet({dir / "broken.exr"}, {1}, dir / "s.png"); }, {"broken.exr"});
+    test::expect_error([&] { write_contact_sheet({dir / "broken.exr"}, {1}, dir / "s.png"); },
+                       {"broken.exr"});
     const std::string f = write_frame(dir, "ok.exr", 4, 4, [](int, int) { return Rgb{0, 0, 0}; });
-    test::expect_error([&] { write_contact_sheet({f}, {1, 2}, dir / "s.png"); }, {"s.png", "1 frames but 2"});
-    test::expect_error([&] { write_contact_sheet({}, {}, dir / "s.png"); }, {"s.png", "at least one frame"});
+    test::expect_error(
+        [&] {
+            write_contact_sheet({f}, {1, 2}, dir / "s.png");
+        },
+        {"s.png", "1 frames but 2"});
+    test::expect_error([&] { write_contact_sheet({}, {}, dir / "s.png"); },
+                       {"s.png", "at least one frame"});
     EXPECT_FALSE(std::filesystem::exists(dir / "s.png"));
 }
 
