@@ -20,31 +20,26 @@
 
 namespace mstamp::tools {
 
+// clang-format off
 const char* const kFarmHelp =
-    "usage: mstamp farm submit SCENE --chunk N [--out DIR] [--frames A-B] [--spp N] [--resolution "
-    "WxH]\n"
-    "                          [--partition P] [--cpus N] [--dry-run]\n"
+    "usage: mstamp farm submit SCENE --chunk N [--out DIR] [--frames A-B] [--spp N]\n"
+    "                          [--resolution WxH] [--partition P] [--cpus N] [--dry-run]\n"
     "       mstamp farm status OUTDIR\n"
     "       mstamp farm finish OUTDIR\n\n"
-    "submit renders a shot on a Slurm cluster: it writes batch scripts into OUTDIR/farm (OUTDIR "
-    "is\n"
-    "--out, else the folder of the scene's render.output pattern) and submits with sbatch a "
-    "prepare\n"
-    "job (mstamp prepare: clustering and shaders once, into OUTDIR/farm/cache), an array job "
-    "whose\n"
-    "task i renders chunk i of N frames from that cache (afterok on prepare), and a finish job\n"
-    "(afterok on the array) that checks every frame and writes the contact sheet. It prints the\n"
-    "job ids. Submitting again renders only the frames that are missing (refused while jobs of "
-    "the\n"
-    "previous submission are queued or running) and reuses the cache when the scene has not "
-    "changed\n"
-    "since. --dry-run prints the scripts and submits nothing. --cpus sets --cpus-per-task (and\n"
-    "mstamp's --threads). Logs go to OUTDIR/farm/logs; the record to "
-    "OUTDIR/farm/submission.json.\n\n"
-    "status prints the frames done, running, pending and failed (from the frame files, squeue and\n"
-    "sacct) and the error line of each failed job. finish (run by the last job) exits 1 naming "
-    "the\n"
-    "missing frames, else writes OUTDIR/<name>.contact.png.\n";
+    "submit renders a shot on a Slurm cluster. OUTDIR is --out, else the folder of the scene's\n"
+    "render.output pattern. It writes batch scripts into OUTDIR/farm/scripts/N (submission N)\n"
+    "and submits with sbatch a prepare job (mstamp prepare: clustering and shaders once, into\n"
+    "OUTDIR/farm/cache), an array job whose task i renders chunk i of N frames from that cache\n"
+    "(afterok on prepare), and a finish job (afterok on the array) that checks every frame and\n"
+    "writes the contact sheet. It prints the job ids. Submitting again renders only the frames\n"
+    "that are missing (refused while jobs of the previous submission are queued or running) and\n"
+    "reuses the cache when the scene has not changed since. --dry-run prints the scripts and\n"
+    "submits nothing. --cpus sets --cpus-per-task (and mstamp's --threads). Logs go to\n"
+    "OUTDIR/farm/logs; the record of the submissions to OUTDIR/farm/submission.json.\n\n"
+    "status prints the frames done, running, pending and failed (from the frame files, squeue\n"
+    "and sacct) and the error line of each failed job. finish (run by the last job) exits 1\n"
+    "naming the missing frames, else writes OUTDIR/<name>.contact.png.\n";
+// clang-format on
 
 namespace {
 
@@ -191,9 +186,11 @@ int farm_submit(Args& args) {
     sub.submitted_at = utc_now();
     sub.chunks = plan_chunks(missing, chunk);
     const FarmScripts scripts = farm_scripts(r, sub, !reuse_cache);
-    const std::string prepare_path = r.farm_dir() + "/prepare.sh",
-                      render_path = r.farm_dir() + "/render.sh",
-                      finish_path = r.farm_dir() + "/finish.sh";
+    // Each submission keeps its own scripts: farm/scripts/N/{prepare,render,finish}.sh.
+    const std::string script_dir = r.farm_dir() + "/scripts/" + std::to_string(sub.number);
+    const std::string prepare_path = script_dir + "/prepare.sh",
+                      render_path = script_dir + "/render.sh",
+                      finish_path = script_dir + "/finish.sh";
     std::printf(
         "mstamp farm: submission %d of %s, frames %d-%d: %zu to render (%s) in %zu task(s) of up "
         "to %d\n",

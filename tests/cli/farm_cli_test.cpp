@@ -119,12 +119,14 @@ TEST(FarmCli, SubmitRecordsJobsAndResubmitsOnlyMissingFrames) {
     EXPECT_NE(r.output.find("render  job 102 (array 1-3)"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("finish  job 103"), std::string::npos) << r.output;
     const std::string farm = out + "/farm";
-    EXPECT_EQ(slurm.log(),
-              "--parsable " + farm +
-                  "/prepare.sh\n--parsable --kill-on-invalid-dep=yes --dependency=afterok:101 " +
-                  farm +
-                  "/render.sh\n--parsable --kill-on-invalid-dep=yes --dependency=afterok:102 " +
-                  farm + "/finish.sh\n");
+    EXPECT_EQ(
+        slurm.log(),
+        "--parsable " + farm +
+            "/scripts/1/prepare.sh\n--parsable --kill-on-invalid-dep=yes "
+            "--dependency=afterok:101 " +
+            farm +
+            "/scripts/1/render.sh\n--parsable --kill-on-invalid-dep=yes --dependency=afterok:102 " +
+            farm + "/scripts/1/finish.sh\n");
     const std::string record = slurp(farm + "/submission.json");
     EXPECT_NE(record.find("\"mstamp\": \"" + std::string(MSTAMP_BINARY)), std::string::npos)
         << record;
@@ -165,7 +167,7 @@ TEST(FarmCli, SubmitRecordsJobsAndResubmitsOnlyMissingFrames) {
     ASSERT_EQ(r.code, 0) << r.output;
     EXPECT_NE(r.output.find("submission 2 of"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("4 to render (2-4, 6) in 3 task(s)"), std::string::npos) << r.output;
-    const std::string script = slurp(farm + "/render.sh");
+    const std::string script = slurp(farm + "/scripts/2/render.sh");
     EXPECT_NE(script.find("1) frames=2-3 ;;\n    2) frames=4-4 ;;\n    3) frames=6-6 ;;"),
               std::string::npos)
         << script;
