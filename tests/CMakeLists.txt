@@ -80,7 +80,7 @@ gtest_discover_tests(cli_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DIS
 # local render byte for byte, a cancelled task is resubmitted. Skipped (exit 77) without Slurm.
 add_test(NAME slurm_farm
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/farm/slurm_farm_test.sh $<TARGET_FILE:mstamp> ${PROJECT_SOURCE_DIR})
-set_tests_properties(slurm_farm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 RUN_SERIAL TRUE)
+set_tests_properties(slurm_farm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 420 RUN_SERIAL TRUE)
 
 if(MSTAMP_BUILD_BENCH)
     add_subdirectory(bench)

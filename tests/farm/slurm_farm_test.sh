@@ -7,7 +7,8 @@
 #     again identical to the local render;
 #  3. a task that fails (a brush file removed after submission) fails its job, and
 #     `mstamp farm status` shows the error line from its log.
-# Exit 77 (a ctest skip, with the reason printed) when Slurm or root is not available.
+# Exit 77 (a ctest skip, with the reason printed) when Slurm or root is not available. Every wait
+# is bounded (60 s each, about 6 minutes in the worst case; about 45 s when all goes well).
 #
 # usage: slurm_farm_test.sh MSTAMP_BINARY SOURCE_DIR
 set -euo pipefail
@@ -35,6 +36,7 @@ cleanup() {
     rm -rf "$work"
 }
 trap cleanup EXIT
+trap "exit 1" INT TERM HUP  # so a ctest timeout still stops the daemons
 started=$SECONDS
 
 # A port of our own, so a private cluster of another test or helper on this machine does not answer.
@@ -94,7 +96,7 @@ array=$(ids_from render "$work/submit1.log")
 finish=$(ids_from finish "$work/submit1.log")
 [ -n "$prepare" ] && [ -n "$array" ] && [ -n "$finish" ] || fail "submit printed no job ids"
 grep -q "(array 1-3)" "$work/submit1.log" || fail "6 frames in chunks of 2 should be 3 array tasks"
-wait_jobs 90 "$prepare" "$array" "$finish"
+wait_jobs 60 "$prepare" "$array" "$finish"
 "$mstamp" farm status "$work/farm1" | tee "$work/status1.log"
 [ "$(job_state "$finish")" = COMPLETED ] || fail "finish job $finish is $(job_state "$finish"): $(cat "$work"/farm1/farm/logs/*)"
 grep -q "frames: 6 of 6 done" "$work/status1.log" || fail "status does not show 6 frames done"
@@ -128,7 +130,7 @@ while [ -z "$victim" ]; do
 done
 scancel "$victim"
 echo "cancelled task $victim while it rendered frame $cut_frame"
-wait_jobs 90 "$prepare" "$array" "$finish"
+wait_jobs 60 "$prepare" "$array" "$finish"
 "$mstamp" farm status "$work/farm2" | tee "$work/status2.log"
 [ "$(job_state "$victim")" = CANCELLED ] || fail "task $victim is $(job_state "$victim"), not CANCELLED"
 [ "$(job_state "$finish")" = CANCELLED ] || fail "finish job $finish should be cancelled (its dependency failed)"
@@ -150,7 +152,7 @@ grep -q "submission 2 of .*: $missing to render" "$work/submit3.log" || fail "th
 grep -q "reusing the prepared cache" "$work/submit3.log" || fail "the resubmission did not reuse the prepared cache"
 array=$(ids_from render "$work/submit3.log")
 finish=$(ids_from finish "$work/submit3.log")
-wait_jobs 90 "$array" "$finish"
+wait_jobs 60 "$array" "$finish"
 [ "$(job_state "$finish")" = COMPLETED ] || fail "finish job $finish of the resubmission is $(job_state "$finish")"
 for f in 1 2 3 4 5 6; do
     cmp "$work/local2/wave.000$f.exr" "$work/farm2/wave.000$f.exr" || fail "frame $f differs after the resubmission"
@@ -163,7 +165,7 @@ rm -f "$work"/farm1/wave.000[34].exr
 mv "$shot/brushes/butterfly.glb" "$shot/brushes/butterfly.moved"
 array=$(ids_from render "$work/submit4.log")
 finish=$(ids_from finish "$work/submit4.log")
-wait_jobs 90 "$array" "$finish"
+wait_jobs 60 "$array" "$finish"
 "$mstamp" farm status "$work/farm1" | tee "$work/status4.log"
 [ "$(job_state "$array")" = FAILED ] || fail "the render task should have failed, is $(job_state "$array")"
 grep -q "^error: render ${array}_1: .*butterfly.glb" "$work/status4.log" ||
