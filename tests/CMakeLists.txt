@@ -64,6 +64,7 @@ add_executable(cli_tests
     cli/input_cli_test.cpp
     cli/cluster_cli_test.cpp
     cli/diff_cli_test.cpp
+    cli/farm_cli_test.cpp
     cli/simulate_test.cpp
     cli/scene_cli_test.cpp
     cli/render_cli_test.cpp
@@ -80,6 +81,12 @@ add_dependencies(cli_tests mstamp)
 gtest_discover_tests(cli_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60
     ${MSTAMP_TEST_PROPERTIES})
 
+# Farm rendering through a real single-node Slurm (tools/slurm_local.sh, as root): frames match a
+# local render byte for byte, a cancelled task is resubmitted. Skipped (exit 77) without Slurm.
+add_test(NAME slurm_farm
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/farm/slurm_farm_test.sh $<TARGET_FILE:mstamp> ${PROJECT_SOURCE_DIR})
+set_tests_properties(slurm_farm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 420 RUN_SERIAL TRUE)
+
 if(MSTAMP_BUILD_BENCH)
     add_subdirectory(bench)
 endif()
@@ -93,6 +100,7 @@ target_link_libraries(gltf_mutate PRIVATE mstamp_core mstamp_warnings)
 add_executable(render_tests
     render/base_geometry_test.cpp
     render/bsdf_test.cpp
+    render/contact_sheet_test.cpp
     render/cryptomatte_test.cpp
     render/furnace_test.cpp
     render/motion_blur_test.cpp

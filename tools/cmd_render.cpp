@@ -13,6 +13,7 @@
 #include "core/error.h"
 #include "core/progress.h"
 #include "core/tracks_io.h"
+#include "render/contact_sheet.h"
 #include "scenes/pipeline.h"
 #include "scenes/scene_desc.h"
 #include "scenes/shot.h"
@@ -148,6 +149,28 @@ void print_summary(const std::vector<scenes::FrameReport>& reports, int skipped,
         std::printf("frames: %s ... %s\n", reports.front().path.c_str(), reports.back().path.c_str());
 }
 
+/// Once every frame of the scene's range is on disk, a contact sheet of them beside the
+/// frames (`shot.contact.png`). A sheet that cannot be made is a warning: the frames are fine.
+void write_sheet_when_complete(const scenes::SceneDesc& scene, const std::string& out_dir) {
+    std::vector<std::string> paths;
+    std::vector<int> frames;
+    for (int f = scene.frames.start; f <= scene.frames.end; ++f) {
+        paths.push_back(scenes::frame_output_path(*scene.render, out_dir, f));
+        frames.push_back(f);
+        std::error_code ec;
+        if (!fs::is_regular_file(paths.back(), ec)) return;
+    }
+    const std::string& pattern = scene.render->output;
+    const std::string sheet = render::contact_sheet_path(
+        out_dir.empty() ? pattern : (fs::path(out_dir) / fs::path(pattern).filename()).string());
+    try {
+        render::write_contact_sheet(paths, frames, sheet);
+        std::printf("contact sheet: %s\n", sheet.c_str());
+    } catch (const Error& e) {
+        std::fprintf(stderr, "warning: no contact sheet: %s\n", e.what());
+    }
+}
+
 }  // namespace
 
 int run_render(Args& args) {
@@ -212,6 +235,7 @@ int run_render(Args& args) {
         }
     }
     print_summary(reports, skipped, seconds_since(start));
+    write_sheet_when_complete(scene, options.out_dir);
     return 0;
 }
 

@@ -38,4 +38,7 @@ extern const char* const kSimulateHelp;
 int run_turntable(Args& args);
 extern const char* const kTurntableHelp;
 
+int run_farm(Args& args);
+extern const char* const kFarmHelp;
+
 }  // namespace mstamp::tools

@@ -36,6 +36,8 @@ const std::vector<Command>& commands() {
          mstamp::tools::run_diff},
         {"turntable", "render a lookdev turntable of a brush (glTF) to an EXR sequence", mstamp::tools::kTurntableHelp, {},
          mstamp::tools::run_turntable},
+        {"farm", "render a shot on a Slurm cluster (submit, status)", mstamp::tools::kFarmHelp, {"dry-run"},
+         mstamp::tools::run_farm},
     };
     return table;
 }

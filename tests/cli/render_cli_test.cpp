@@ -54,7 +54,7 @@ std::string write_scene(const test::ScratchDir& dir, int end = 12, const std::st
 
 TEST(RenderCli, WritesFramesWithTheirAovsAndResumeRendersOnlyMissingFrames) {
     test::ScratchDir dir;
-    const std::string scene = write_scene(dir);
+    const std::string scene = write_scene(dir, 4);
     test::CliResult r = test::mstamp_cli("render " + scene + " --frames 1-3");
     ASSERT_EQ(r.code, 0) << r.output;
     EXPECT_NE(r.output.find("rendered 3 frame(s), skipped 0"), std::string::npos) << r.output;
@@ -91,6 +91,15 @@ TEST(RenderCli, WritesFramesWithTheirAovsAndResumeRendersOnlyMissingFrames) {
     ASSERT_EQ(r.code, 0) << r.output;
     EXPECT_NE(r.output.find("rendered 1 frame(s), skipped 2"), std::string::npos) << r.output;
     EXPECT_NO_THROW(render::read_image(dir / "frames/shot.0003.exr"));
+    EXPECT_FALSE(fs::exists(dir / "frames/shot.contact.png"));  // frame 4 is missing
+
+    // The last frame completes the shot: a contact sheet of all four appears beside them.
+    r = test::mstamp_cli("render " + scene + " --resume");
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("rendered 1 frame(s), skipped 3"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("contact sheet: " + (dir / "frames/shot.contact.png")), std::string::npos) << r.output;
+    const render::Image sheet = render::read_image(dir / "frames/shot.contact.png");
+    EXPECT_GT(sheet.width, 2 * 40);  // four thumbnails of the 40-pixel frames (upscaled)
 }
 
 TEST(RenderCli, FramesAreIdenticalForAnyThreadCountAndWhenRenderedAlone) {
