@@ -2,6 +2,7 @@
 #include "core/json_reader.h"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <sstream>
 
@@ -167,6 +168,12 @@ int JsonNode::integer(const std::string& key, int fallback) {
     const nlohmann::json& j = node->json();
     if (!j.is_number() || std::floor(j.get<double>()) != j.get<double>()) {
         node->error("must be an integer, got " + (j.is_number() ? format_number(j.get<double>()) : type_name(j)));
+        return fallback;
+    }
+    const double v = j.get<double>();
+    if (v < double(std::numeric_limits<int>::min()) || v > double(std::numeric_limits<int>::max())) {
+        node->error("must be an integer between " + std::to_string(std::numeric_limits<int>::min()) + " and " +
+                    std::to_string(std::numeric_limits<int>::max()) + ", got " + format_number(v));
         return fallback;
     }
     return j.get<int>();

@@ -39,7 +39,7 @@ public:
     std::optional<JsonNode> require(const std::string& key);
     /// Array elements (an error is recorded when this is not an array).
     std::vector<JsonNode> elements();
-    /// Object members in document order (marks them all used).
+    /// Object members in key order (sorted by name, as nlohmann::json keeps them; marks them all used).
     std::vector<std::pair<std::string, JsonNode>> members();
 
     double number(const std::string& key, double fallback);

@@ -261,14 +261,14 @@ MeshDesc bump_mesh(JsonNode& node) {
 
 MeshDesc file_mesh(JsonNode& node, const std::string& dir) {
     MeshDesc m;
+    const glm::vec3 translate = node.vec3("translate", glm::vec3(0.0f));
+    const float scale = float(positive(node, "scale", 1.0));
     auto path = node.string("path");
     if (!path) {
         node.error("missing key 'path'");
         return m;
     }
     const std::string full = resolve(dir, *path);
-    const glm::vec3 translate = node.vec3("translate", glm::vec3(0.0f));
-    const float scale = float(positive(node, "scale", 1.0));
     std::error_code ec;
     if (!fs::exists(full, ec)) {
         node.error_at("path", "no such file: " + full);
@@ -458,10 +458,13 @@ RenderDesc parse_render(JsonNode node, const std::string& dir, const std::string
     if (!expect_object(node)) return r;
 
     const auto resolution = node.numbers("resolution", 2, {double(r.width), double(r.height)});
-    r.width = int(resolution[0]);
-    r.height = int(resolution[1]);
-    if (!(resolution[0] >= 1 && resolution[1] >= 1 && resolution[0] == r.width && resolution[1] == r.height))
-        node.error_at("resolution", "must be two whole numbers >= 1");
+    const auto whole = [](double v) { return v >= 1 && v <= 65536 && std::floor(v) == v; };
+    if (whole(resolution[0]) && whole(resolution[1])) {
+        r.width = int(resolution[0]);
+        r.height = int(resolution[1]);
+    } else {
+        node.error_at("resolution", "must be two whole numbers in [1, 65536]");
+    }
     r.samples = node.integer("samples", r.samples);
     if (r.samples < 1) node.error_at("samples", "must be >= 1");
     const int seed = node.integer("seed", int(r.seed));
@@ -475,11 +478,13 @@ RenderDesc parse_render(JsonNode node, const std::string& dir, const std::string
 
     // Materials first: everything else refers to them by name.
     MaterialTable materials;
+    std::vector<JsonNode> material_nodes;
     if (auto mats = node.get("materials")) {
         if (expect_object(*mats))
             for (auto& [name, m] : mats->members()) {
                 materials.by_name[name] = parse_material(name, m, dir);
                 materials.order.push_back(name);
+                material_nodes.push_back(m);
             }
     }
     r.base_material.name = "base";
@@ -519,9 +524,9 @@ RenderDesc parse_render(JsonNode node, const std::string& dir, const std::string
             node.error_at("output", e.message());
         }
     }
-    for (const std::string& name : materials.order)
-        if (!materials.used.count(name))
-            node.warning("material '" + name + "' is not used by the base, the set or the stamps");
+    for (size_t i = 0; i < materials.order.size(); ++i)
+        if (!materials.used.count(materials.order[i]))
+            material_nodes[i].warning("material '" + materials.order[i] + "' is not used by the base, the set or the stamps");
     node.finish();
     return r;
 }

@@ -28,8 +28,16 @@ void check_exists(JsonNode& node, const std::string& key, const std::string& pat
     if (!fs::exists(path, ec)) node.error_at(key, "no such file: " + path);
 }
 
+/// Records "must be an object" at `node` unless it is one.
+bool expect_object(JsonNode& node) {
+    if (node.is_object()) return true;
+    node.error("must be an object, got " + std::string(node.json().type_name()));
+    return false;
+}
+
 FramesDesc parse_frames(JsonNode node) {
     FramesDesc f;
+    if (!expect_object(node)) return f;
     f.start = node.integer("start", 1);
     f.end = node.integer("end", f.start);
     f.fps = node.number("fps", 24.0);
@@ -43,6 +51,7 @@ FramesDesc parse_frames(JsonNode node) {
 InputDesc parse_input(JsonNode node, const std::string& dir) {
     InputDesc in;
     in.where = node.where();
+    if (!expect_object(node)) return in;
     in.type = node.choice("type", {"mesh", "particles"}, "particles");
     if (!node.has("type")) node.error("missing key 'type' (mesh or particles)");
     if (auto sim = node.get("simulate")) {
@@ -71,6 +80,7 @@ InputDesc parse_input(JsonNode node, const std::string& dir) {
 
 core::ClusterParams parse_cluster(JsonNode node) {
     core::ClusterParams p;
+    if (!expect_object(node)) return p;
     p.radius = node.number("radius", p.radius);
     if (!node.has("radius")) node.error("missing key 'radius'");
     else if (p.radius <= 0) node.error_at("radius", "must be > 0, got " + node.json()["radius"].dump());
@@ -116,7 +126,10 @@ BrushDesc parse_brush(const std::string& name, JsonNode node, const std::string&
     BrushDesc b;
     b.name = name;
     b.where = node.where();
+    if (!expect_object(node)) return b;
+    if (node.has("procedural") && node.has("path")) node.error("give either 'path' or 'procedural', not both");
     if (node.has("procedural")) {
+        node.get("path");
         b.procedural = node.choice("procedural", {"spring", "petal", "leaf"}, "spring");
     } else {
         b.path = resolve(dir, node.string("path", ""));
@@ -134,6 +147,7 @@ BrushDesc parse_brush(const std::string& name, JsonNode node, const std::string&
 ShaderDesc parse_shader(JsonNode node, const std::string& dir) {
     ShaderDesc s;
     s.where = node.where();
+    if (!expect_object(node)) return s;
     s.path = resolve(dir, node.string("path", ""));
     if (s.path.empty()) node.error("missing key 'path'");
     else check_exists(node, "path", s.path);
@@ -153,6 +167,7 @@ ShaderDesc parse_shader(JsonNode node, const std::string& dir) {
 LayerDesc parse_layer(JsonNode node, const std::string& dir, const std::string& file) {
     LayerDesc l;
     l.where = node.where();
+    if (!expect_object(node)) return l;
     l.name = node.string("name", "");
     if (l.name.empty()) node.error("missing key 'name'");
     if (auto sel = node.get("select")) l.select = parse_select(*sel, dir, file);

@@ -119,19 +119,26 @@ int readonly_newindex(lua_State* L) {
 }
 
 int proxy_pairs(lua_State* L) {
-    lua_pushcfunction(L, [](lua_State* S) -> int {
-        lua_settop(S, 2);
-        return lua_next(S, 1) ? 2 : (lua_pushnil(S), 1);
-    });
+    // The iterator keeps the real table as its upvalue: pairs() hands the script the proxy as
+    // its state, never the real table (which rawset could write into).
     lua_pushvalue(L, lua_upvalueindex(1));
+    lua_pushcclosure(L, [](lua_State* S) -> int {
+        lua_settop(S, 2);
+        lua_pushvalue(S, lua_upvalueindex(1));
+        lua_pushvalue(S, 2);
+        return lua_next(S, 3) ? 2 : (lua_pushnil(S), 1);
+    }, 1);
+    lua_pushvalue(L, 1);
     lua_pushnil(L);
     return 3;
 }
 
-// Replaces the table on top of the stack with a read-only proxy of it named `name`.
+// Replaces the table on top of the stack with a read-only proxy of it named `name`. The proxy
+// is a userdata, not a table: `rawset` cannot write into it, so no script can leave a value in
+// a library that later clusters (run in the same Lua state) would see.
 void make_readonly_proxy(lua_State* L, const char* name) {
     const int real = lua_gettop(L);
-    lua_newtable(L);                 // proxy
+    lua_newuserdatauv(L, 0, 0);      // proxy
     lua_createtable(L, 0, 4);        // its metatable
     lua_pushvalue(L, real);
     lua_setfield(L, -2, "__index");

@@ -29,12 +29,32 @@ std::string scene_text(const std::string& frames, const std::string& layer, cons
         "render": {"camera": {"position": [0, 1.6, 3.2], "look_at": [0, 0, 0]},)" + render + "}}";
 }
 
+TEST(SceneErrors, WrongShapesAndHugeNumbersAreErrorsNotSurprises) {
+    test::ScratchDir dir;
+    test::write_text(dir / "shapes.json", R"({"format": "mstamp.scene/1", "frames": 5,
+        "input": {"type": "mesh", "path": ")" + kScenes + R"(demo/wave.####.ply"},
+        "layers": [{"name": "b", "cluster": 3, "brushes": {}, "shader": "x.lua"}],
+        "render": {"camera": {"position": [0, 1, 3]}, "samples": 1e12, "resolution": [1e12, 18],
+                   "set": [{"type": "file", "scale": 2}]}})");
+    const test::CliResult r = test::mstamp_cli("render " + (dir / "shapes.json"));
+    EXPECT_EQ(r.code, 2) << r.output;
+    for (const std::string& e : {std::string("shapes.json:/frames: must be an object, got number"),
+                                 std::string("shapes.json:/layers/0/cluster: must be an object, got number"),
+                                 std::string("shapes.json:/layers/0/shader: must be an object, got string"),
+                                 std::string("shapes.json:/render/samples: must be an integer between"),
+                                 std::string("shapes.json:/render/resolution: must be two whole numbers"),
+                                 std::string("shapes.json:/render/set/0: missing key 'path'")})
+        EXPECT_EQ(count_of(r.output, e), 1u) << e << "\n" << r.output;
+    EXPECT_EQ(r.output.find("unknown key 'scale'"), std::string::npos) << r.output;
+}
+
 TEST(SceneErrors, EveryErrorIsListedAtOnceAndNothingIsRendered) {
     test::ScratchDir dir;
     test::write_text(dir / "bad.json", scene_text(
         R"({"start": 10, "end": 2, "fps": "fast"})",
         R"("cluster": {"radius": -0.2, "tolerence": 0.3, "max_velocity": 3},
-           "brushes": {"butterfly": {"path": "missing.glb"}, "coil": {"procedural": "sprng"}},
+           "brushes": {"butterfly": {"path": "missing.glb"}, "coil": {"procedural": "sprng"},
+                       "both": {"path": "x.glb", "procedural": "spring"}},
            "shader": {"path": "nowhere.lua"})",
         R"("resolution": [0, 18],
            "materials": {"cloth": {"base_color": [0.8, 0.2, 0.2]}},
@@ -48,8 +68,9 @@ TEST(SceneErrors, EveryErrorIsListedAtOnceAndNothingIsRendered) {
         "bad.json:/layers/0/cluster/tolerence: unknown key 'tolerence' (did you mean 'tolerance'?)",
         "bad.json:/layers/0/brushes/butterfly/path: no such file: " + (dir / "missing.glb"),
         "bad.json:/layers/0/brushes/coil/procedural: unknown value 'sprng' (did you mean 'spring'?)",
+        "bad.json:/layers/0/brushes/both: give either 'path' or 'procedural', not both",
         "bad.json:/layers/0/shader/path: no such file: " + (dir / "nowhere.lua"),
-        "bad.json:/render/resolution: must be two whole numbers >= 1",
+        "bad.json:/render/resolution: must be two whole numbers in [1, 65536]",
         "bad.json:/render/base/material: no material named 'clth' (did you mean 'cloth'?)",
         "bad.json:/render/set/0/radius: must be > 0, got -1",
         "bad.json:/render/aovs/0: unknown AOV 'albdo' (did you mean 'albedo'?)",
@@ -105,7 +126,7 @@ TEST(SceneErrors, UnreadShaderParamAndUnusedMaterialWarnButSucceed) {
     const std::string param = "warning: " + (dir / "w.json") +
                               ":/layers/0/shader/params/speed: the shader never reads params.speed\n";
     const std::string material =
-        "warning: " + (dir / "w.json") + ":/render: material 'wood' is not used by the base, the set or the stamps\n";
+        "warning: " + (dir / "w.json") + ":/render/materials/wood: material 'wood' is not used by the base, the set or the stamps\n";
 
     test::CliResult r = test::mstamp_cli("render " + (dir / "w.json") + " --frames 1 --resolution 32x18 --spp 1");
     ASSERT_EQ(r.code, 0) << r.output;

@@ -119,6 +119,29 @@ TEST(ShaderErrors, NoWayOut) {
             {"shaders/bad.lua:4: setmetatable: __gc is not allowed in scripts"});
     run_bad(kHead + "  setmetatable({}, {__mode = 'k'})\nend\n", {"shaders/bad.lua:4: setmetatable: __mode is not allowed"});
     run_bad(kHead + "  getmetatable('').__index.upper = nil\nend\n", {"shaders/bad.lua:4: attempt to index a boolean value"});
+    // rawset cannot write into a library, not even through the state pairs() returns.
+    for (const char* lib : {"math", "string", "table", "utf8"})
+        run_bad(kHead + "  rawset(" + lib + ", 'n', 1)\nend\n", {"shaders/bad.lua:4: bad argument #1 to 'rawset'"});
+    run_bad(kHead + "  local _, t = pairs(math)\n  rawset(t, 'n', 1)\nend\n",
+            {"shaders/bad.lua:5: bad argument #1 to 'rawset'"});
+}
+
+TEST(ShaderRuntime, LibrariesStayTheSameForEveryCluster) {
+    // Reading the libraries still works (fields and pairs), and nothing one cluster does to them
+    // is seen by the next: every stamp sees the same count of math functions.
+    const stamps::InMemoryBrushCatalog brushes = test::test_brushes();
+    const core::Tracks tracks = five_clusters();
+    const std::string text =
+        "function shade(cluster, stamp)\n  stamp.brush = 'fish'\n"
+        "  pcall(rawset, math, 'extra' .. cluster.id, 1)\n"
+        "  local n = 0\n  for k, v in pairs(math) do n = n + 1 end\n"
+        "  stamp.opacity = n / 100 + math.floor(0.5)\nend\n";
+    const stamps::StampSet set =
+        stamps::evaluate_stamps({stamps::ShaderLayer{"fish", {"lib.lua", text}, &tracks, &brushes, {}}});
+    ASSERT_FALSE(set.stamps.empty());
+    const float first = set.stamps.front().opacity;
+    EXPECT_GT(first, 0.2f);  // math has more than 20 fields
+    for (const stamps::StampInstance& s : set.stamps) EXPECT_EQ(s.opacity, first) << s.cluster;
 }
 
 TEST(ShaderErrors, MissingShadeAndBadTail) {
