@@ -141,6 +141,23 @@ TEST(RenderCli, MotionBlurKeyReachesTheRendererAndStaysDeterministic) {
     EXPECT_GT(difference / (blur.width * blur.height), 1e-3);
 }
 
+TEST(RenderCli, AnimatedCameraInterpolatesItsKeysByFrame) {
+    test::ScratchDir dir;
+    const std::string scene = write_scene(dir);
+    // Keys at frames 1 and 3 either side of the still camera: frame 2 is exactly half way.
+    const std::string keys =
+        R"('/render/camera={"keys": [{"frame": 1, "position": [-1, 1.2, 2.5], "look_at": [-1, 0, 0], "fov": 40},)"
+        R"( {"frame": 3, "position": [1, 1.2, 2.5], "look_at": [1, 0, 0], "fov": 40}]}')";
+    test::CliResult r = test::mstamp_cli("render " + scene + " --frames 1-3 --set " + keys + " --out " + (dir / "moving"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    const std::string still =
+        R"('/render/camera={"position": [0, 1.2, 2.5], "look_at": [0, 0, 0], "fov": 40}')";
+    r = test::mstamp_cli("render " + scene + " --frames 2 --set " + still + " --out " + (dir / "still"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_EQ(slurp(dir / "moving/shot.0002.exr"), slurp(dir / "still/shot.0002.exr"));
+    EXPECT_NE(slurp(dir / "moving/shot.0001.exr"), slurp(dir / "moving/shot.0003.exr"));
+}
+
 TEST(RenderCli, PreparedCacheRendersTheSameFramesAndNoticesAnEditedScene) {
     test::ScratchDir dir;
     const std::string scene = write_scene(dir);
