@@ -22,7 +22,7 @@ target_link_libraries(shader_bench PRIVATE mstamp_stamps mstamp_warnings TBB::tb
 
 # Space-time clustering at the paper's Table 1 sizes (input generation not timed).
 add_executable(cluster_bench cluster_bench.cpp)
-target_link_libraries(cluster_bench PRIVATE mstamp_core mstamp_warnings benchmark::benchmark)
+target_link_libraries(cluster_bench PRIVATE mstamp_core mstamp_warnings TBB::tbb benchmark::benchmark)
 
 # Demo simulations at their shipped size (issue 4: each under 2 minutes on 2 cores).
 add_executable(sim_bench

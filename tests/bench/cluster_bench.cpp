@@ -3,12 +3,22 @@
 // A river slab flows along x with a travelling wobble in y and z; points leaving the far end
 // vanish and as many appear at the near end, so clusters are born and die all along. Only
 // SpaceTimeClustering::add_frame and finish are timed: generating each frame is not.
+//
+// To check that a faster version gives the same result, set MSTAMP_BENCH_DUMP=PREFIX: each
+// whole-run benchmark writes its tracks to PREFIX.NAME.json and the FNV-1a hash of every
+// frame's labels to PREFIX.NAME.labels (compare two builds with cmp). MSTAMP_BENCH_THREADS=N
+// caps the worker threads (the result must not depend on it).
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
+#include <tbb/global_control.h>
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <ctime>
+#include <memory>
+#include <string>
 #include <vector>
 
 #include "core/centre_grid.h"
@@ -16,6 +26,7 @@
 #include "core/frame.h"
 #include "core/spatial_clustering.h"
 #include "core/tracking.h"
+#include "core/tracks_io.h"
 
 namespace {
 
@@ -71,7 +82,19 @@ const River kWaterFish{134651, 127, 24.0, 6.0, 1.5, 1.0, 0.06};
 // Table 1 "Butterfly Shirt": 457,748 points x 215 frames, 2,578 clusters, 38 s in the paper.
 const River kButterflyShirt{457748, 215, 48.0, 12.0, 1.0, 0.6, 0.06};
 
-void run_river(benchmark::State& state, const River& river) {
+/// Writes a run's tracks and label hash when MSTAMP_BENCH_DUMP is set.
+void dump_result(const char* name, const core::Tracks& tracks, uint64_t label_hash) {
+    const char* prefix = std::getenv("MSTAMP_BENCH_DUMP");
+    if (!prefix || !*prefix) return;
+    const std::string base = std::string(prefix) + "." + name;
+    core::write_tracks(base + ".json", tracks);
+    if (FILE* f = std::fopen((base + ".labels").c_str(), "w")) {
+        std::fprintf(f, "%016llx\n", static_cast<unsigned long long>(label_hash));
+        std::fclose(f);
+    }
+}
+
+void run_river(benchmark::State& state, const River& river, const char* name) {
     const double fps = 24;
     core::ClusterParams params;
     params.radius = river.radius;
@@ -114,6 +137,7 @@ void run_river(benchmark::State& state, const River& river) {
             splits += t.split_from.has_value();
             merges += t.merge_into.has_value();
         }
+        dump_result(name, tracks, label_hash);
     }
     rusage usage{};
     getrusage(RUSAGE_SELF, &usage);
@@ -131,8 +155,10 @@ void run_river(benchmark::State& state, const River& river) {
     state.counters["peak_rss_MB"] = double(usage.ru_maxrss) / 1024.0;
 }
 
-void BM_ClusterWaterFish(benchmark::State& state) { run_river(state, kWaterFish); }
-void BM_ClusterButterflyShirt(benchmark::State& state) { run_river(state, kButterflyShirt); }
+void BM_ClusterWaterFish(benchmark::State& state) { run_river(state, kWaterFish, "water_fish"); }
+void BM_ClusterButterflyShirt(benchmark::State& state) {
+    run_river(state, kButterflyShirt, "butterfly_shirt");
+}
 
 // The first frame alone: spatial clustering of every point.
 void spatial_first_frame(benchmark::State& state, const River& river) {
@@ -191,4 +217,14 @@ BENCHMARK(BM_ClusterButterflyShirt)->UseManualTime()->Unit(benchmark::kSecond)->
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+    std::unique_ptr<tbb::global_control> threads;
+    if (const char* n = std::getenv("MSTAMP_BENCH_THREADS"); n && std::atoi(n) > 0)
+        threads = std::make_unique<tbb::global_control>(
+            tbb::global_control::max_allowed_parallelism, size_t(std::atoi(n)));
+    benchmark::Initialize(&argc, argv);
+    if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    return 0;
+}
