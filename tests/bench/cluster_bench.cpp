@@ -82,6 +82,12 @@ const River kWaterFish{134651, 127, 24.0, 6.0, 1.5, 1.0, 0.06};
 // Table 1 "Butterfly Shirt": 457,748 points x 215 frames, 2,578 clusters, 38 s in the paper.
 const River kButterflyShirt{457748, 215, 48.0, 12.0, 1.0, 0.6, 0.06};
 
+double process_cpu_seconds() {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
 /// Writes a run's tracks and label hash when MSTAMP_BENCH_DUMP is set.
 void dump_result(const char* name, const core::Tracks& tracks, uint64_t label_hash) {
     const char* prefix = std::getenv("MSTAMP_BENCH_DUMP");
@@ -106,26 +112,33 @@ void run_river(benchmark::State& state, const River& river, const char* name) {
     size_t clusters = 0, births = 0, splits = 0, merges = 0, unclustered = 0, alive = 0;
     uint64_t label_hash = 0;  // FNV-1a of every frame's labels: equal results, equal hash
     double first_frame_seconds = 0.0, total_seconds = 0.0, cpu_seconds = 0.0;
+    double cluster_cpu_seconds = 0.0;
     for (auto _ : state) {
         double seconds = 0.0;
         unclustered = 0;
         label_hash = 1469598103934665603ull;
         const auto cpu0 = std::clock();
+        double cluster_cpu = 0.0;  // process CPU (all threads) of the timed calls alone
         core::SpaceTimeClustering st(params, fps);
         for (int f = 1; f <= river.frames; ++f) {
             river.frame(f, fps, frame, features);
+            const double c0 = process_cpu_seconds();
             const auto t0 = std::chrono::steady_clock::now();
             const std::vector<int32_t> labels = st.add_frame(frame, {}, features);
             seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            cluster_cpu += process_cpu_seconds() - c0;
             for (int32_t l : labels) {
                 unclustered += l < 0;
                 label_hash = (label_hash ^ uint32_t(l)) * 1099511628211ull;
             }
             if (f == 1) first_frame_seconds = seconds;
         }
+        const double c0 = process_cpu_seconds();
         const auto t0 = std::chrono::steady_clock::now();
         const core::Tracks tracks = st.finish();
         seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        cluster_cpu += process_cpu_seconds() - c0;
+        cluster_cpu_seconds = cluster_cpu;
         state.SetIterationTime(seconds);
         total_seconds = seconds;
         cpu_seconds = double(std::clock() - cpu0) / CLOCKS_PER_SEC;
@@ -151,6 +164,7 @@ void run_river(benchmark::State& state, const River& river, const char* name) {
     state.counters["first_frame_s"] = first_frame_seconds;
     state.counters["tracking_s"] = total_seconds - first_frame_seconds;
     state.counters["process_cpu_incl_input_s"] = cpu_seconds;
+    state.counters["cluster_cpu_s"] = cluster_cpu_seconds;
     state.counters["label_hash_lo32"] = double(label_hash & 0xffffffffu);
     state.counters["peak_rss_MB"] = double(usage.ru_maxrss) / 1024.0;
 }

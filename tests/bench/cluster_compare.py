@@ -1,0 +1,82 @@
+#!/usr/bin/env python3
+"""Times two cluster_bench builds against each other and checks they give the same bytes.
+
+    tests/bench/cluster_compare.py OLD_BENCH NEW_BENCH [--rounds 3] [--filter REGEX]
+
+Runs the whole-run benchmarks of both binaries interleaved (old, new, then new, old, ...) so
+that a noisy machine slows both alike, and prints per benchmark the median wall time of the
+clustering, its process CPU time (all threads) and the new/old ratios. Every run dumps its
+tracks JSON and label hash (MSTAMP_BENCH_DUMP); each must equal the old binary's first run,
+and a last run of the new binary with MSTAMP_BENCH_THREADS=1 must equal it too. Exits 1 on
+any difference.
+"""
+import argparse
+import filecmp
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+
+
+def run(bench, filt, dump, threads=None):
+    env = dict(os.environ, MSTAMP_BENCH_DUMP=dump)
+    if threads:
+        env["MSTAMP_BENCH_THREADS"] = str(threads)
+    out = subprocess.run([bench, "--benchmark_filter=" + filt, "--benchmark_format=json"],
+                         env=env, check=True, capture_output=True, text=True).stdout
+    return {b["run_name"].split("/")[0]: b for b in json.loads(out)["benchmarks"]}
+
+
+def same(a, b, names):
+    return all(filecmp.cmp(f"{a}.{n}.{ext}", f"{b}.{n}.{ext}", shallow=False)
+               for n in names for ext in ("json", "labels"))
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("old")
+    p.add_argument("new")
+    p.add_argument("--rounds", type=int, default=3)
+    p.add_argument("--filter", default="BM_Cluster(WaterFish|ButterflyShirt)")
+    args = p.parse_args()
+    names = {"BM_ClusterWaterFish": "water_fish", "BM_ClusterButterflyShirt": "butterfly_shirt"}
+    work = tempfile.mkdtemp(prefix="cluster_compare.")
+    ref = os.path.join(work, "ref")
+    times = {"old": {}, "new": {}}
+    ok = True
+    for r in range(args.rounds):
+        for tag in (("old", "new") if r % 2 == 0 else ("new", "old")):
+            dump = ref if (tag == "old" and r == 0) else os.path.join(work, tag)
+            results = run(getattr(args, tag), args.filter, dump)
+            for name, b in results.items():
+                times[tag].setdefault(name, []).append(
+                    (b["real_time"], b["cluster_cpu_s"], b["first_frame_s"], b["tracking_s"]))
+            if dump != ref:
+                ran = [names[n] for n in results]
+                if not same(ref, dump, ran):
+                    print(f"round {r}: {tag} differs from the old binary's output")
+                    ok = False
+            print(f"round {r} {tag}: " + ", ".join(
+                f"{n} {b['real_time']:.3f} s" for n, b in results.items()), flush=True)
+    results = run(args.new, args.filter, os.path.join(work, "new1"), threads=1)
+    if not same(ref, os.path.join(work, "new1"), [names[n] for n in results]):
+        print("new binary with 1 thread differs from the old binary's output")
+        ok = False
+    for name in times["old"]:
+        o = [statistics.median(x) for x in zip(*times["old"][name])]
+        n = [statistics.median(x) for x in zip(*times["new"][name])]
+        print(f"{name}: wall {o[0]:.3f} -> {n[0]:.3f} s ({n[0] / o[0]:.2f}x), "
+              f"cpu {o[1]:.3f} -> {n[1]:.3f} s ({n[1] / o[1]:.2f}x), "
+              f"first frame {o[2]:.3f} -> {n[2]:.3f} s, tracking {o[3]:.3f} -> {n[3]:.3f} s "
+              f"(medians of {args.rounds})")
+    print("outputs identical (2 threads, and new with 1 thread)" if ok else "OUTPUTS DIFFER")
+    for f in os.listdir(work):
+        os.remove(os.path.join(work, f))
+    os.rmdir(work)
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
