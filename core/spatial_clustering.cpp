@@ -340,6 +340,11 @@ std::vector<std::vector<uint32_t>> neighbour_graph(const FineCells& fine, double
 }
 
 /// The agglomeration of one region; appends the emitted clusters (as input indices).
+///
+/// Slots 0..m-1 are the region's points as clusters of one; each merge makes a new slot.
+/// What a merge or a partner search reads of a slot sits in one cache line (`Slot`), and a
+/// merged cluster keeps its members' positions in one contiguous list, so that its exact
+/// radius is a linear scan rather than a walk through the whole region.
 class Agglomeration {
   public:
     Agglomeration(const std::vector<glm::vec3>& positions, const std::vector<uint32_t>& region,
@@ -349,31 +354,22 @@ class Agglomeration {
           m_rmax(params.max_radius()),
           m_min_points(uint32_t(std::max(1, params.min_points))) {
         const size_t m = region.size();
-        m_points.resize(m);
-        for (size_t i = 0; i < m; ++i) m_points[i] = dvec3(positions[region[i]]);
+        m_point_count = uint32_t(m);
         const size_t slots = 2 * m;
-        m_center.resize(slots);
-        m_count.assign(slots, 0);
-        m_radius.assign(slots, 0.0);
-        m_head.assign(slots, -1);
-        m_tail.assign(slots, -1);
-        m_next.assign(m, -1);
-        m_active.assign(slots, 0);
+        m_slot.resize(slots);
+        m_members.resize(m);
         m_heap = PairHeap(slots);
-        m_best.assign(slots, -1);
-        m_best_key.assign(slots, 0.0);
         m_fine = build_fine_cells(positions, region, m_rmax, coarse_cells);
         m_adj = neighbour_graph(m_fine, m_rmax);
         m_adj.resize(slots);
         m_rejected.resize(slots);
         m_parent.resize(slots);
-        m_mark.assign(slots, UINT32_MAX);
         std::iota(m_parent.begin(), m_parent.end(), 0u);
         for (size_t i = 0; i < m; ++i) {
-            m_center[i] = m_points[i];
-            m_count[i] = 1;
-            m_head[i] = m_tail[i] = int32_t(i);
-            m_active[i] = 1;
+            Slot& s = m_slot[i];
+            s.center = dvec3(m_fine.pts[i]);
+            s.count = 1;
+            s.active = 1;
         }
         m_slots = uint32_t(m);
     }
@@ -382,64 +378,104 @@ class Agglomeration {
         for (uint32_t i = 0; i < m_slots; ++i) find_best(i);
         while (!m_heap.empty()) {
             const PairHeap::Node e = m_heap.top();
-            if (!m_active[e.b]) {
+            if (!m_slot[e.b].active) {
                 find_best(e.a);
                 continue;
             }
             // The key bounds the merged radius from above: at most rmax means the merge is
             // allowed without looking at the members.
             double merged_radius = -1.0;
-            const double key = merged_key(e.a, e.b);
+            const double key = merged_key(m_slot[e.a], m_slot[e.b]);
             if (key <= m_rmax || exact_merged_radius(e.a, e.b, &merged_radius))
                 merge(e.a, e.b, key <= m_rmax ? -1.0 : merged_radius);
             else
                 reject(e.a, e.b);
         }
         for (uint32_t i = 0; i < m_slots; ++i)
-            if (m_active[i]) finalize(i);
+            if (m_slot[i].active) finalize(i);
         for (auto& c : m_emitted) out.push_back(std::move(c));
     }
 
   private:
+    /// What partner searches and merges read of a cluster slot, in one cache line.
+    struct alignas(64) Slot {
+        dvec3 center{0.0};
+        double radius = 0.0;  // exact
+        double best_key = 0.0;
+        uint32_t count = 0;
+        int32_t best = -1;
+        uint32_t mark = UINT32_MAX;  // the last merge that listed this slot
+        uint8_t active = 0;
+    };
+    /// A member of a merged cluster: its position (as in the input) and local point index.
+    struct Member {
+        glm::vec3 position;
+        uint32_t point;
+    };
+
     /// Bounding-sphere radius of the union of two clusters around their joint mean.
-    double merged_key(uint32_t a, uint32_t b) const {
-        const double na = m_count[a], nb = m_count[b];
-        const dvec3 d = m_center[b] - m_center[a];
+    static double merged_key(const Slot& a, const Slot& b) {
+        const double na = a.count, nb = b.count;
+        const dvec3 d = b.center - a.center;
         const double len = glm::length(d);
-        return std::max(len * nb / (na + nb) + m_radius[a], len * na / (na + nb) + m_radius[b]);
+        return std::max(len * nb / (na + nb) + a.radius, len * na / (na + nb) + b.radius);
     }
 
-    dvec3 merged_center(uint32_t a, uint32_t b) const {
-        const double na = m_count[a], nb = m_count[b];
-        return (m_center[a] * na + m_center[b] * nb) / (na + nb);
+    static dvec3 merged_center(const Slot& a, const Slot& b) {
+        const double na = a.count, nb = b.count;
+        return (a.center * na + b.center * nb) / (na + nb);
     }
 
-    /// Exact radius of the union; false (and stops early) when it exceeds rmax.
-    bool exact_merged_radius(uint32_t a, uint32_t b, double* radius) const {
-        const dvec3 c = merged_center(a, b);
-        const double limit2 = m_rmax * m_rmax;
+    /// Calls fn(member) for every member of slot s (a slot below m_point_count is one point).
+    template <class Fn>
+    void for_each_member(uint32_t s, Fn&& fn) const {
+        if (s < m_point_count) {
+            fn(Member{m_fine.pts[s], s});
+            return;
+        }
+        for (const Member& p : m_members[s - m_point_count]) fn(p);
+    }
+
+    /// Largest squared distance from `c` to a member of s, stopping early above `limit2`.
+    double max_distance2(uint32_t s, const dvec3& c, double limit2) const {
         double r2 = 0.0;
-        for (uint32_t s : {a, b})
-            for (int32_t p = m_head[s]; p >= 0; p = m_next[size_t(p)]) {
-                const dvec3 d = m_points[size_t(p)] - c;
-                r2 = std::max(r2, glm::dot(d, d));
-                if (r2 > limit2) return false;
-            }
+        if (s < m_point_count) {
+            const dvec3 d = dvec3(m_fine.pts[s]) - c;
+            return glm::dot(d, d);
+        }
+        for (const Member& p : m_members[s - m_point_count]) {
+            const dvec3 d = dvec3(p.position) - c;
+            r2 = std::max(r2, glm::dot(d, d));
+            if (r2 > limit2) break;
+        }
+        return r2;
+    }
+
+    /// Exact radius of the union; false when it exceeds rmax.
+    bool exact_merged_radius(uint32_t a, uint32_t b, double* radius) const {
+        const dvec3 c = merged_center(m_slot[a], m_slot[b]);
+        const double limit2 = m_rmax * m_rmax;
+        double r2 = max_distance2(a, c, limit2);
+        if (r2 > limit2) return false;
+        r2 = std::max(r2, max_distance2(b, c, limit2));
+        if (r2 > limit2) return false;
         *radius = std::sqrt(r2);
         return true;
     }
 
     void find_best(uint32_t a) {
         std::vector<uint32_t>& adj = m_adj[a];
+        const Slot& sa = m_slot[a];
         size_t kept = 0;
         uint32_t pick = UINT32_MAX;
         double pick_key = std::numeric_limits<double>::infinity();
         // Branch-free: compacts out inactive neighbours and keeps the (key, id) minimum.
         for (uint32_t b : adj) {
-            const bool active = m_active[b] != 0;
+            const Slot& sb = m_slot[b];
+            const bool active = sb.active != 0;
             adj[kept] = b;
             kept += active;
-            const double k = merged_key(a, b);
+            const double k = merged_key(sa, sb);
             const bool take = active & ((k < pick_key) | ((k == pick_key) & (b < pick)));
             pick_key = take ? k : pick_key;
             pick = take ? b : pick;
@@ -449,15 +485,15 @@ class Agglomeration {
         double best_key = best < 0 ? 0.0 : pick_key;
         if (best < 0 && rescue(a)) {
             for (uint32_t b : adj) {
-                const double k = merged_key(a, b);
+                const double k = merged_key(m_slot[a], m_slot[b]);
                 if (best < 0 || k < best_key || (k == best_key && b < uint32_t(best))) {
                     best = int32_t(b);
                     best_key = k;
                 }
             }
         }
-        m_best[a] = best;
-        m_best_key[a] = best_key;
+        m_slot[a].best = best;
+        m_slot[a].best_key = best_key;
         if (best >= 0) {
             m_heap.set(a, best_key, uint32_t(best));
         } else {
@@ -479,7 +515,7 @@ class Agglomeration {
     bool rescue(uint32_t a) {
         const CellIndex& cells = m_fine.cells;
         const double reach = 2.0 * m_rmax;
-        const dvec3 c = m_center[a];
+        const dvec3 c = m_slot[a].center;
         const double inv_h = 1.0 / m_fine.h;
         const glm::i64vec3 lo(glm::floor((c - dvec3(reach)) * inv_h)),
             hi(glm::floor((c + dvec3(reach)) * inv_h));
@@ -492,9 +528,9 @@ class Agglomeration {
                     for (uint32_t k = cells.start[size_t(ci)]; k < cells.start[size_t(ci) + 1];
                          ++k) {
                         const uint32_t p = cells.order[k];
-                        if (glm::length(m_points[p] - c) > reach) continue;
+                        if (glm::length(dvec3(m_fine.pts[p]) - c) > reach) continue;
                         const uint32_t o = owner(p);
-                        if (o == a || !m_active[o]) continue;
+                        if (o == a || !m_slot[o].active) continue;
                         adj.push_back(o);
                     }
                 }
@@ -508,10 +544,11 @@ class Agglomeration {
                   adj.end());
         for (uint32_t b : adj) {
             m_adj[b].push_back(a);
-            const double k = merged_key(b, a);
-            if (m_best[b] < 0 || k < m_best_key[b]) {
-                m_best[b] = int32_t(a);
-                m_best_key[b] = k;
+            Slot& sb = m_slot[b];
+            const double k = merged_key(sb, m_slot[a]);
+            if (sb.best < 0 || k < sb.best_key) {
+                sb.best = int32_t(a);
+                sb.best_key = k;
                 m_heap.set(b, k, a);
             }
         }
@@ -521,53 +558,69 @@ class Agglomeration {
     /// Merges a and b into a new slot; `exact_radius` < 0 when it is still to be computed.
     void merge(uint32_t a, uint32_t b, double exact_radius) {
         const uint32_t c = m_slots++;
-        const double bound = merged_key(a, b);
+        Slot& sa = m_slot[a];
+        Slot& sb = m_slot[b];
+        Slot& sc = m_slot[c];
         m_parent[a] = m_parent[b] = c;
-        m_center[c] = merged_center(a, b);
-        m_count[c] = m_count[a] + m_count[b];
-        m_head[c] = m_head[a];
-        m_next[size_t(m_tail[a])] = m_head[b];
-        m_tail[c] = m_tail[b];
-        (void)bound;
+        sc.center = merged_center(sa, sb);
+        sc.count = sa.count + sb.count;
+        // The larger list is taken over and the smaller appended (member order does not
+        // matter: radii are maxima and emitted lists are sorted).
+        std::vector<Member>& members = m_members[c - m_point_count];
+        const uint32_t big = sa.count >= sb.count ? a : b, small = big == a ? b : a;
+        if (big >= m_point_count)
+            members.swap(m_members[big - m_point_count]);
+        else
+            members.push_back({m_fine.pts[big], big});  // two single points
+        for_each_member(small, [&](const Member& p) { members.push_back(p); });
+        if (small >= m_point_count) std::vector<Member>().swap(m_members[small - m_point_count]);
         if (exact_radius < 0.0) {
             // Exact radii keep later keys tight (a bound would compound merge after merge).
-            double r2 = 0.0;
-            for (int32_t p = m_head[c]; p >= 0; p = m_next[size_t(p)]) {
-                const dvec3 d = m_points[size_t(p)] - m_center[c];
-                r2 = std::max(r2, glm::dot(d, d));
-            }
-            exact_radius = std::sqrt(r2);
+            exact_radius =
+                std::sqrt(max_distance2(c, sc.center, std::numeric_limits<double>::infinity()));
         }
-        m_radius[c] = exact_radius;
-        m_active[a] = m_active[b] = 0;
+        sc.radius = exact_radius;
+        sa.active = sb.active = 0;
         m_heap.remove(a);
         m_heap.remove(b);
-        m_active[c] = 1;
+        sc.active = 1;
         // The union of both neighbour lists, each neighbour once (stamped with c, which no
-        // other merge uses); its order does not matter: every pick breaks ties by slot.
+        // other merge uses); its order does not matter: every pick breaks ties by slot. The
+        // merged key is symmetric, so one pass both offers c to each neighbour (it may be a
+        // better partner than the one the neighbour remembers) and finds c's own best partner.
         std::vector<uint32_t>& adj = m_adj[c];
         adj.reserve(m_adj[a].size() + m_adj[b].size());
+        uint32_t pick = UINT32_MAX;
+        double pick_key = std::numeric_limits<double>::infinity();
         for (uint32_t s : {a, b})
-            for (uint32_t x : m_adj[s])
-                if (m_active[x] && m_mark[x] != c) {
-                    m_mark[x] = c;
-                    adj.push_back(x);
+            for (uint32_t x : m_adj[s]) {
+                Slot& sx = m_slot[x];
+                if (!sx.active || sx.mark == c) continue;
+                sx.mark = c;
+                adj.push_back(x);
+                m_adj[x].push_back(c);
+                const double k = merged_key(sx, sc);
+                if (sx.best < 0 || k < sx.best_key) {
+                    sx.best = int32_t(c);
+                    sx.best_key = k;
+                    m_heap.set(x, k, c);
                 }
+                if (k < pick_key || (k == pick_key && x < pick)) {
+                    pick = x;
+                    pick_key = k;
+                }
+            }
         std::vector<uint32_t>().swap(m_adj[a]);
         std::vector<uint32_t>().swap(m_adj[b]);
         std::vector<uint32_t>().swap(m_rejected[a]);
         std::vector<uint32_t>().swap(m_rejected[b]);
-        for (uint32_t x : adj) {
-            m_adj[x].push_back(c);
-            // The new cluster may be a better partner for x than the one x remembers.
-            const double k = merged_key(x, c);
-            if (m_best[x] < 0 || k < m_best_key[x]) {
-                m_best[x] = int32_t(c);
-                m_best_key[x] = k;
-                m_heap.set(x, k, c);
-            }
+        if (pick == UINT32_MAX) {
+            find_best(c);  // no neighbour: look further or finalize
+            return;
         }
-        find_best(c);
+        sc.best = int32_t(pick);
+        sc.best_key = pick_key;
+        m_heap.set(c, pick_key, pick);
     }
 
     /// The closest pair cannot merge: emit those big enough, let small ones look elsewhere.
@@ -581,7 +634,7 @@ class Agglomeration {
         m_rejected[a].push_back(b);
         m_rejected[b].push_back(a);
         for (uint32_t s : {a, b}) {
-            if (!m_active[s]) continue;
+            if (!m_slot[s].active) continue;
             if (is_valid(s))
                 emit(s);
             else
@@ -589,26 +642,27 @@ class Agglomeration {
         }
     }
 
-    bool is_valid(uint32_t s) const { return m_radius[s] >= m_rmin && m_count[s] >= m_min_points; }
+    bool is_valid(uint32_t s) const {
+        return m_slot[s].radius >= m_rmin && m_slot[s].count >= m_min_points;
+    }
 
     /// No partner is left: emit the cluster when it is valid, otherwise leave its points out.
     void finalize(uint32_t s) {
-        if (!m_active[s]) return;
+        if (!m_slot[s].active) return;
         if (is_valid(s)) {
             emit(s);
         } else {
-            m_active[s] = 0;
+            m_slot[s].active = 0;
             m_heap.remove(s);
         }
     }
 
     void emit(uint32_t s) {
-        m_active[s] = 0;
+        m_slot[s].active = 0;
         m_heap.remove(s);
         std::vector<uint32_t> members;
-        members.reserve(m_count[s]);
-        for (int32_t p = m_head[s]; p >= 0; p = m_next[size_t(p)])
-            members.push_back(m_region[size_t(p)]);
+        members.reserve(m_slot[s].count);
+        for_each_member(s, [&](const Member& p) { members.push_back(m_region[p.point]); });
         std::sort(members.begin(), members.end());
         m_emitted.push_back(std::move(members));
     }
@@ -616,18 +670,12 @@ class Agglomeration {
     const std::vector<uint32_t>& m_region;
     double m_rmin, m_rmax;
     uint32_t m_min_points;
-    std::vector<dvec3> m_points;
-    std::vector<dvec3> m_center;
-    std::vector<uint32_t> m_count;
-    std::vector<double> m_radius;  // exact
-    std::vector<int32_t> m_head, m_tail, m_next;
-    std::vector<uint8_t> m_active;
-    std::vector<int32_t> m_best;
-    std::vector<double> m_best_key;
+    uint32_t m_point_count = 0;
+    std::vector<Slot> m_slot;
+    std::vector<std::vector<Member>> m_members;     // per merged slot (slot - m_point_count)
     std::vector<std::vector<uint32_t>> m_adj;
     std::vector<std::vector<uint32_t>> m_rejected;  // partners this slot was rejected by
     std::vector<uint32_t> m_parent;                 // slot union-find: point -> current slot
-    std::vector<uint32_t> m_mark;                   // per slot: the last merge that listed it
     FineCells m_fine;
     uint32_t m_slots = 0;
     PairHeap m_heap{0};
