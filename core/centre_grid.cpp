@@ -12,8 +12,9 @@ namespace {
 constexpr double kMaxCells = 4.0e6;
 }
 
-CentreGrid::CentreGrid(const std::vector<glm::dvec3>& centres, double reach) {
-    if (centres.empty()) return;
+void CentreGrid::rebuild(const std::vector<glm::dvec3>& centres, double reach) {
+    m_empty = centres.empty();
+    if (m_empty) return;
     glm::dvec3 lo = centres[0], hi = centres[0];
     for (const glm::dvec3& c : centres) {
         lo = glm::min(lo, c);
@@ -72,27 +73,34 @@ CentreGrid::CentreGrid(const std::vector<glm::dvec3>& centres, double reach) {
     };
     for (const glm::dvec3& c : centres)
         visit(c, [&](size_t cell_index) { ++m_start[cell_index + 1]; });
-    // Round each list up to whole SIMD lanes.
+    // Round each list up to whole blocks; the last block of a list starts as padding.
+    m_fill.resize(cells);
+    for (size_t i = 0; i < cells; ++i) {
+        m_fill[i] = m_start[i] * uint32_t(kLanes);
+        m_start[i + 1] = m_start[i] + uint32_t((m_start[i + 1] + kLanes - 1) / kLanes);
+    }
+    if (m_blocks.size() < m_start[cells]) m_blocks.resize(m_start[cells]);
+    Block padding;
+    std::fill(std::begin(padding.x), std::end(padding.x), std::numeric_limits<float>::infinity());
+    std::fill(std::begin(padding.y), std::end(padding.y), std::numeric_limits<float>::infinity());
+    std::fill(std::begin(padding.z), std::end(padding.z), std::numeric_limits<float>::infinity());
+    std::fill(std::begin(padding.index), std::end(padding.index), UINT32_MAX);
     for (size_t i = 0; i < cells; ++i)
-        m_start[i + 1] = m_start[i] + uint32_t((m_start[i + 1] + kLanes - 1) / kLanes * kLanes);
-    const size_t total = m_start[cells];
-    m_x.assign(total, std::numeric_limits<float>::infinity());
-    m_y.assign(total, std::numeric_limits<float>::infinity());
-    m_z.assign(total, std::numeric_limits<float>::infinity());
-    m_index.assign(total, UINT32_MAX);
-    std::vector<uint32_t> fill(m_start.begin(), m_start.end() - 1);
+        if (m_start[i + 1] > m_start[i]) m_blocks[m_start[i + 1] - 1] = padding;
     for (size_t i = 0; i < centres.size(); ++i)
         visit(centres[i], [&](size_t cell_index) {
-            const uint32_t at = fill[cell_index]++;
-            m_x[at] = float(centres[i].x);
-            m_y[at] = float(centres[i].y);
-            m_z[at] = float(centres[i].z);
-            m_index[at] = uint32_t(i);
+            const uint32_t at = m_fill[cell_index]++;
+            Block& b = m_blocks[at / kLanes];
+            const size_t lane = at % kLanes;
+            b.x[lane] = float(centres[i].x);
+            b.y[lane] = float(centres[i].y);
+            b.z[lane] = float(centres[i].z);
+            b.index[lane] = uint32_t(i);
         });
 }
 
 CentreGrid::Cell CentreGrid::near(const glm::vec3& x) const {
-    if (m_index.empty()) return {};
+    if (m_empty) return {};
     int64_t idx[3];
     for (int a = 0; a < 3; ++a) {
         // Truncation is floor here: negative values are rejected first.
@@ -102,8 +110,7 @@ CentreGrid::Cell CentreGrid::near(const glm::vec3& x) const {
     }
     const size_t cell = size_t((idx[2] * m_dims[1] + idx[1]) * m_dims[0] + idx[0]);
     const size_t b = m_start[cell];
-    return {m_x.data() + b, m_y.data() + b, m_z.data() + b, m_index.data() + b,
-            m_start[cell + 1] - b};
+    return {m_blocks.data() + b, m_start[cell + 1] - b};
 }
 
 }  // namespace mstamp::core

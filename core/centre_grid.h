@@ -11,22 +11,28 @@ namespace mstamp::core {
 /// A dense uniform grid over a set of centres where each cell lists every centre whose ball
 /// of radius `reach` touches the cell, in increasing centre index. `near(x)` therefore holds
 /// every centre within `reach` of x (and a few more). The cell size adapts so that the grid
-/// never exceeds a few million cells, however far apart the centres are.
+/// never exceeds a few million cells, however far apart the centres are. A grid can be
+/// rebuilt for new centres, reusing its buffers (the tracking rebuilds it every frame).
 class CentreGrid {
   public:
-    CentreGrid(const std::vector<glm::dvec3>& centres, double reach);
+    CentreGrid() = default;
+    CentreGrid(const std::vector<glm::dvec3>& centres, double reach) { rebuild(centres, reach); }
 
-    /// The centres listed by one cell, in increasing index, as parallel arrays (single
-    /// precision) padded to a multiple of kLanes entries; padding has index UINT32_MAX and
-    /// lies infinitely far away.
+    /// Replaces the centres; the result is the grid the constructor would build.
+    void rebuild(const std::vector<glm::dvec3>& centres, double reach);
+
+    static constexpr size_t kLanes = 4;
+    /// kLanes consecutive centres of one cell's list (single precision), in one cache line;
+    /// padding lanes have index UINT32_MAX and lie infinitely far away.
+    struct alignas(64) Block {
+        float x[kLanes], y[kLanes], z[kLanes];
+        uint32_t index[kLanes];
+    };
+    /// The centres listed by one cell, in increasing index, as `count` blocks.
     struct Cell {
-        const float* x = nullptr;
-        const float* y = nullptr;
-        const float* z = nullptr;
-        const uint32_t* index = nullptr;
+        const Block* blocks = nullptr;
         size_t count = 0;
     };
-    static constexpr size_t kLanes = 4;
 
     /// Candidate centres for a point: a superset of those within `reach`.
     Cell near(const glm::vec3& x) const;
@@ -35,9 +41,10 @@ class CentreGrid {
     glm::vec3 m_origin{0.0f};
     float m_inv_cell = 1.0f;
     int64_t m_dims[3] = {0, 0, 0};
-    std::vector<uint32_t> m_start;  // per cell, into the arrays below; one more than the cells
-    std::vector<float> m_x, m_y, m_z;
-    std::vector<uint32_t> m_index;
+    bool m_empty = true;
+    std::vector<uint32_t> m_start;  // per cell, into m_blocks; one more than the cells
+    std::vector<Block> m_blocks;    // only grows: the first m_start.back() are in use
+    std::vector<uint32_t> m_fill;   // per cell, the next free entry while building
 };
 
 }  // namespace mstamp::core

@@ -36,8 +36,6 @@ struct Choice {
     }
 };
 
-/// The nearest predicted centre within `rmax2` that comes after `after` in (distance, index)
-/// order: each point tries its clusters nearest first, one at a time.
 typedef float Lanes4f __attribute__((vector_size(16)));
 typedef int32_t Lanes4i __attribute__((vector_size(16)));
 
@@ -52,25 +50,34 @@ Choice first_choice(const CentreGrid& grid, const glm::vec3& x, float rmax2) {
     Lanes4i best = {-1, -1, -1, -1};
     const Lanes4f px = {x.x, x.x, x.x, x.x}, py = {x.y, x.y, x.y, x.y}, pz = {x.z, x.z, x.z, x.z};
     const Lanes4f limit = {rmax2, rmax2, rmax2, rmax2};
-    for (size_t i = 0; i < cell.count; i += 4) {
+    for (size_t i = 0; i < cell.count; ++i) {
+        const CentreGrid::Block& b = cell.blocks[i];
         Lanes4f cx, cy, cz;
         Lanes4i ci;
-        std::memcpy(&cx, cell.x + i, sizeof cx);
-        std::memcpy(&cy, cell.y + i, sizeof cy);
-        std::memcpy(&cz, cell.z + i, sizeof cz);
-        std::memcpy(&ci, cell.index + i, sizeof ci);
+        std::memcpy(&cx, b.x, sizeof cx);
+        std::memcpy(&cy, b.y, sizeof cy);
+        std::memcpy(&cz, b.z, sizeof cz);
+        std::memcpy(&ci, b.index, sizeof ci);
         const Lanes4f dx = px - cx, dy = py - cy, dz = pz - cz;
         const Lanes4f d2 = dx * dx + dy * dy + dz * dz;
         const Lanes4i take = (d2 <= limit) & (d2 < best_d2);
         best_d2 = take ? d2 : best_d2;
         best = take ? ci : best;
     }
+    // Across lanes in registers: the smallest distance, then the lowest index holding it
+    // (lanes without a centre hold an infinite distance and index -1, mapped above all).
+    const Lanes4i swap_pairs = {1, 0, 3, 2}, swap_halves = {2, 3, 0, 1};
+    Lanes4f m = best_d2 < __builtin_shuffle(best_d2, swap_pairs)
+                    ? best_d2
+                    : __builtin_shuffle(best_d2, swap_pairs);
+    m = m < __builtin_shuffle(m, swap_halves) ? m : __builtin_shuffle(m, swap_halves);
+    const Lanes4i none = {INT32_MAX, INT32_MAX, INT32_MAX, INT32_MAX};
+    Lanes4i id = (best_d2 == m) & (best >= 0) ? best : none;
+    id = id < __builtin_shuffle(id, swap_pairs) ? id : __builtin_shuffle(id, swap_pairs);
+    id = id < __builtin_shuffle(id, swap_halves) ? id : __builtin_shuffle(id, swap_halves);
     Choice result;
     result.d2 = inf;
-    for (int l = 0; l < 4; ++l) {
-        const Choice lane{best_d2[l], uint32_t(best[l])};
-        if (lane.cluster != UINT32_MAX && lane < result) result = lane;
-    }
+    if (id[0] != INT32_MAX) result = {m[0], uint32_t(id[0])};
     return result;
 }
 
@@ -81,11 +88,14 @@ Choice next_choice(const CentreGrid& grid, const glm::vec3& x, float rmax2, cons
     best.d2 = std::numeric_limits<float>::infinity();
     const CentreGrid::Cell cell = grid.near(x);
     for (size_t i = 0; i < cell.count; ++i) {
-        if (cell.index[i] == UINT32_MAX) continue;
-        const float dx = x.x - cell.x[i], dy = x.y - cell.y[i], dz = x.z - cell.z[i];
-        const Choice here{dx * dx + dy * dy + dz * dz, cell.index[i]};
-        if (here.d2 > rmax2 || !(after < here)) continue;
-        if (here < best) best = here;
+        const CentreGrid::Block& b = cell.blocks[i];
+        for (size_t l = 0; l < CentreGrid::kLanes; ++l) {
+            if (b.index[l] == UINT32_MAX) continue;
+            const float dx = x.x - b.x[l], dy = x.y - b.y[l], dz = x.z - b.z[l];
+            const Choice here{dx * dx + dy * dy + dz * dz, b.index[l]};
+            if (here.d2 > rmax2 || !(after < here)) continue;
+            if (here < best) best = here;
+        }
     }
     return best;
 }
@@ -227,7 +237,8 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame,
 
     // 2. Deferred acceptance: points propose nearest first; each cluster keeps its nearest
     //    proposers while radius and displacement stay within bounds.
-    const CentreGrid grid(predicted, rmax);
+    m_grid.rebuild(predicted, rmax);
+    const CentreGrid& grid = m_grid;
     const float rmax2 = float(rmax * rmax);
     std::vector<Choice> tried(sel.size());  // the cluster each point proposed to last
     tbb::parallel_for(tbb::blocked_range<size_t>(0, sel.size(), 2048),

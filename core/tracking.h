@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "core/centre_grid.h"
 #include "core/features.h"
 #include "core/frame.h"
 #include "core/tracks.h"
@@ -69,6 +70,7 @@ class SpaceTimeClustering {
     std::vector<std::string> m_feature_names;
     std::vector<ClusterTrack> m_tracks;
     std::vector<Live> m_live;
+    CentreGrid m_grid;  // the predicted centres, rebuilt each frame in the same buffers
 };
 
 /// Fills every sample's trajectory_curvature: the curvature (1/units) of the circle through
