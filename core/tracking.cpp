@@ -10,6 +10,7 @@
 #include <cstring>
 #include <glm/geometric.hpp>
 #include <limits>
+#include <span>
 
 #include "core/centre_grid.h"
 #include "core/error.h"
@@ -157,19 +158,23 @@ std::vector<const float*> SpaceTimeClustering::feature_columns(const FeatureTabl
 
 ClusterSample SpaceTimeClustering::make_sample(const Frame& frame,
                                                const std::vector<uint32_t>& members,
-                                               const std::vector<const float*>& columns) const {
+                                               const std::vector<const float*>& columns,
+                                               const glm::vec3* positions) const {
     ClusterSample s;
     s.frame = frame.frame;
     s.count = int(members.size());
     const double inv_n = 1.0 / double(members.size());
     dvec3 center(0.0), velocity(0.0), normal(0.0);
-    thread_local std::vector<glm::vec3> gathered;
-    gathered.resize(members.size());
+    thread_local std::vector<glm::vec3> own;
+    if (!positions) {
+        own.resize(members.size());
+        for (size_t i = 0; i < members.size(); ++i) own[i] = frame.positions[members[i]];
+        positions = own.data();
+    }
+    const std::span<const glm::vec3> gathered(positions, members.size());
     for (size_t i = 0; i < members.size(); ++i) {
-        const uint32_t p = members[i];
-        gathered[i] = frame.positions[p];
         center += dvec3(gathered[i]);
-        velocity += dvec3(frame.velocities[p]);
+        velocity += dvec3(frame.velocities[members[i]]);
     }
     center *= inv_n;
     double r2 = 0.0;
@@ -279,6 +284,9 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame,
     for (size_t c = 0; c < n_live; ++c)
         if (!holdings[c].empty()) dirty.push_back(uint32_t(c));
     std::vector<std::vector<uint32_t>> rejected(n_live);
+    std::vector<ClusterSample> samples(n_live);
+    std::vector<std::vector<uint32_t>> members(n_live);
+    std::vector<uint8_t> sampled(n_live, 0);  // samples[c] holds c's final members
     auto dist2 = [&](uint32_t c, uint32_t j) {
         const dvec3 d = dvec3(frame.positions[sel[j]]) - predicted[c];
         return glm::dot(d, d);
@@ -300,7 +308,17 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame,
                 const dvec3 d = dvec3(x) - center;
                 r2 = std::max(r2, glm::dot(d, d));
             }
-            if (r2 <= rmax * rmax) return;
+            if (r2 <= rmax * rmax) {
+                // Kept as first proposed (the usual case): sample it while the positions
+                // are at hand. A cluster that takes rejected points later is sampled again.
+                if (!reordered[c] && h.size() >= min_points) {
+                    members[c].resize(h.size());
+                    for (size_t i = 0; i < h.size(); ++i) members[c][i] = sel[h[i]];
+                    samples[c] = make_sample(frame, members[c], columns, gathered.data());
+                    sampled[c] = 1;
+                }
+                return;
+            }
         }
         // Reject the farthest proposers until both bounds hold.
         std::vector<std::pair<double, uint32_t>> order(h.size());
@@ -352,15 +370,15 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame,
     // 3. Survivors record a sample; clusters left too small end.
     std::vector<int32_t> labels(frame.size(), -1);
     std::vector<uint8_t> survives(n_live, 0);
-    std::vector<ClusterSample> samples(n_live);
-    std::vector<std::vector<uint32_t>> members(n_live);
     tbb::parallel_for(size_t(0), n_live, [&](size_t c) {
         std::vector<uint32_t>& h = holdings[c];
         if (reordered[c]) std::sort(h.begin(), h.end());
         if (h.size() < min_points) return;
-        members[c].resize(h.size());
-        for (size_t i = 0; i < h.size(); ++i) members[c][i] = sel[h[i]];
-        samples[c] = make_sample(frame, members[c], columns);
+        if (!sampled[c] || reordered[c]) {
+            members[c].resize(h.size());
+            for (size_t i = 0; i < h.size(); ++i) members[c][i] = sel[h[i]];
+            samples[c] = make_sample(frame, members[c], columns);
+        }
         if (double(samples[c].radius) >= rmin) survives[c] = 1;
     });
     std::vector<Live> live;

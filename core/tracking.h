@@ -57,8 +57,11 @@ class SpaceTimeClustering {
     };
 
     std::vector<const float*> feature_columns(const FeatureTable& features, const Frame& frame);
+    /// The sample of a cluster with these members (in increasing point order); `positions`
+    /// may hold their positions already gathered, in the same order.
     ClusterSample make_sample(const Frame& frame, const std::vector<uint32_t>& members,
-                              const std::vector<const float*>& columns) const;
+                              const std::vector<const float*>& columns,
+                              const glm::vec3* positions = nullptr) const;
     void detect_splits(const std::vector<int>& born, int frame);
     void detect_merges(const std::vector<int>& ended, int frame);
 
