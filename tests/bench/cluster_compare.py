@@ -1,14 +1,15 @@
 #!/usr/bin/env python3
 """Times two cluster_bench builds against each other and checks they give the same bytes.
 
-    tests/bench/cluster_compare.py OLD_BENCH NEW_BENCH [--rounds 3] [--filter REGEX]
+    tests/bench/cluster_compare.py OLD_BENCH NEW_BENCH [--rounds 3] [--filter REGEX] [--threads N]
 
 Runs the whole-run benchmarks of both binaries interleaved (old, new, then new, old, ...) so
 that a noisy machine slows both alike, and prints per benchmark the median wall time of the
 clustering, its process CPU time (all threads) and the new/old ratios. Every run dumps its
 tracks JSON and label hash (MSTAMP_BENCH_DUMP); each must equal the old binary's first run,
-and a last run of the new binary with MSTAMP_BENCH_THREADS=1 must equal it too. Exits 1 on
-any difference.
+and a last run of the new binary with another thread count (1, or 2 when timing on 1) must
+equal it too. Exits 1 on any difference. `--threads N` caps the threads of the timed runs
+(MSTAMP_BENCH_THREADS): on a loaded machine one thread gives the steadiest CPU times.
 """
 import argparse
 import filecmp
@@ -40,6 +41,7 @@ def main():
     p.add_argument("new")
     p.add_argument("--rounds", type=int, default=3)
     p.add_argument("--filter", default="BM_Cluster(WaterFish|ButterflyShirt)")
+    p.add_argument("--threads", type=int, default=0)
     args = p.parse_args()
     names = {"BM_ClusterWaterFish": "water_fish", "BM_ClusterButterflyShirt": "butterfly_shirt"}
     work = tempfile.mkdtemp(prefix="cluster_compare.")
@@ -49,7 +51,7 @@ def main():
     for r in range(args.rounds):
         for tag in (("old", "new") if r % 2 == 0 else ("new", "old")):
             dump = ref if (tag == "old" and r == 0) else os.path.join(work, tag)
-            results = run(getattr(args, tag), args.filter, dump)
+            results = run(getattr(args, tag), args.filter, dump, args.threads)
             for name, b in results.items():
                 times[tag].setdefault(name, []).append(
                     (b["real_time"], b["cluster_cpu_s"], b["first_frame_s"], b["tracking_s"]))
@@ -60,9 +62,10 @@ def main():
                     ok = False
             print(f"round {r} {tag}: " + ", ".join(
                 f"{n} {b['real_time']:.3f} s" for n, b in results.items()), flush=True)
-    results = run(args.new, args.filter, os.path.join(work, "new1"), threads=1)
-    if not same(ref, os.path.join(work, "new1"), [names[n] for n in results]):
-        print("new binary with 1 thread differs from the old binary's output")
+    other = 2 if args.threads == 1 else 1
+    results = run(args.new, args.filter, os.path.join(work, "other"), other)
+    if not same(ref, os.path.join(work, "other"), [names[n] for n in results]):
+        print(f"new binary with {other} thread(s) differs from the old binary's output")
         ok = False
     for name in times["old"]:
         o = [statistics.median(x) for x in zip(*times["old"][name])]
@@ -71,7 +74,8 @@ def main():
               f"cpu {o[1]:.3f} -> {n[1]:.3f} s ({n[1] / o[1]:.2f}x), "
               f"first frame {o[2]:.3f} -> {n[2]:.3f} s, tracking {o[3]:.3f} -> {n[3]:.3f} s "
               f"(medians of {args.rounds})")
-    print("outputs identical (2 threads, and new with 1 thread)" if ok else "OUTPUTS DIFFER")
+    print(f"outputs identical (threads {args.threads or 'all'}, and new with {other})"
+          if ok else "OUTPUTS DIFFER")
     for f in os.listdir(work):
         os.remove(os.path.join(work, f))
     os.rmdir(work)
