@@ -321,7 +321,18 @@ std::vector<std::vector<uint32_t>> neighbour_graph(const FineCells& fine, double
                 }
             }
         });
+    // Each list allocated once at its final size (growing ~1e5 small lists one push at a
+    // time was a large share of the first frame's allocator work).
+    std::vector<uint32_t> degree(m, 0);
+    for (size_t a = 0; a < m; ++a)
+        for (int i = 0; i < kNeighbours; ++i) {
+            const uint32_t b = knn[a * kNeighbours + size_t(i)];
+            if (b == UINT32_MAX) break;
+            ++degree[a];
+            ++degree[b];
+        }
     std::vector<std::vector<uint32_t>> adj(m);
+    for (size_t a = 0; a < m; ++a) adj[a].reserve(degree[a]);
     for (size_t a = 0; a < m; ++a)
         for (int i = 0; i < kNeighbours; ++i) {
             const uint32_t b = knn[a * kNeighbours + size_t(i)];
@@ -568,10 +579,12 @@ class Agglomeration {
         // matter: radii are maxima and emitted lists are sorted).
         std::vector<Member>& members = m_members[c - m_point_count];
         const uint32_t big = sa.count >= sb.count ? a : b, small = big == a ? b : a;
-        if (big >= m_point_count)
+        if (big >= m_point_count) {
             members.swap(m_members[big - m_point_count]);
-        else
-            members.push_back({m_fine.pts[big], big});  // two single points
+        } else {
+            members.reserve(2);  // two single points
+            members.push_back({m_fine.pts[big], big});
+        }
         for_each_member(small, [&](const Member& p) { members.push_back(p); });
         if (small >= m_point_count) std::vector<Member>().swap(m_members[small - m_point_count]);
         if (exact_radius < 0.0) {
