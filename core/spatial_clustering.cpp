@@ -353,8 +353,9 @@ std::vector<std::vector<uint32_t>> neighbour_graph(const FineCells& fine, double
 /// The agglomeration of one region; appends the emitted clusters (as input indices).
 ///
 /// Slots 0..m-1 are the region's points as clusters of one; each merge makes a new slot.
-/// What a merge or a partner search reads of a slot sits in one cache line (`Slot`), and a
-/// merged cluster keeps its members' positions in one contiguous list, so that its exact
+/// What a merge or a partner search reads of a slot sits in one cache line (`Slot`), with
+/// the active flags apart in a dense array (neighbour lists hold many inactive entries), and
+/// a merged cluster keeps its members' positions in one contiguous list, so that its exact
 /// radius is a linear scan rather than a walk through the whole region.
 class Agglomeration {
   public:
@@ -368,6 +369,7 @@ class Agglomeration {
         m_point_count = uint32_t(m);
         const size_t slots = 2 * m;
         m_slot.resize(slots);
+        m_active.assign(slots, 0);
         m_members.resize(m);
         m_heap = PairHeap(slots);
         m_fine = build_fine_cells(positions, region, m_rmax, coarse_cells);
@@ -380,7 +382,7 @@ class Agglomeration {
             Slot& s = m_slot[i];
             s.center = dvec3(m_fine.pts[i]);
             s.count = 1;
-            s.active = 1;
+            m_active[i] = 1;
         }
         m_slots = uint32_t(m);
     }
@@ -389,7 +391,7 @@ class Agglomeration {
         for (uint32_t i = 0; i < m_slots; ++i) find_best(i);
         while (!m_heap.empty()) {
             const PairHeap::Node e = m_heap.top();
-            if (!m_slot[e.b].active) {
+            if (!m_active[e.b]) {
                 find_best(e.a);
                 continue;
             }
@@ -403,7 +405,7 @@ class Agglomeration {
                 reject(e.a, e.b);
         }
         for (uint32_t i = 0; i < m_slots; ++i)
-            if (m_slot[i].active) finalize(i);
+            if (m_active[i]) finalize(i);
         for (auto& c : m_emitted) out.push_back(std::move(c));
     }
 
@@ -416,7 +418,6 @@ class Agglomeration {
         uint32_t count = 0;
         int32_t best = -1;
         uint32_t mark = UINT32_MAX;  // the last merge that listed this slot
-        uint8_t active = 0;
     };
     /// A member of a merged cluster: its position (as in the input) and local point index.
     struct Member {
@@ -480,18 +481,19 @@ class Agglomeration {
         size_t kept = 0;
         uint32_t pick = UINT32_MAX;
         double pick_key = std::numeric_limits<double>::infinity();
-        // Branch-free: compacts out inactive neighbours and keeps the (key, id) minimum.
+        // Compacts out inactive neighbours first (their flags are dense, their slots are not
+        // worth a cache miss), then keeps the (key, id) minimum without branches.
         for (uint32_t b : adj) {
-            const Slot& sb = m_slot[b];
-            const bool active = sb.active != 0;
             adj[kept] = b;
-            kept += active;
-            const double k = merged_key(sa, sb);
-            const bool take = active & ((k < pick_key) | ((k == pick_key) & (b < pick)));
+            kept += m_active[b];
+        }
+        adj.resize(kept);
+        for (uint32_t b : adj) {
+            const double k = merged_key(sa, m_slot[b]);
+            const bool take = (k < pick_key) | ((k == pick_key) & (b < pick));
             pick_key = take ? k : pick_key;
             pick = take ? b : pick;
         }
-        adj.resize(kept);
         int32_t best = pick == UINT32_MAX ? -1 : int32_t(pick);
         double best_key = best < 0 ? 0.0 : pick_key;
         if (best < 0 && rescue(a)) {
@@ -541,7 +543,7 @@ class Agglomeration {
                         const uint32_t p = cells.order[k];
                         if (glm::length(dvec3(m_fine.pts[p]) - c) > reach) continue;
                         const uint32_t o = owner(p);
-                        if (o == a || !m_slot[o].active) continue;
+                        if (o == a || !m_active[o]) continue;
                         adj.push_back(o);
                     }
                 }
@@ -593,10 +595,10 @@ class Agglomeration {
                 std::sqrt(max_distance2(c, sc.center, std::numeric_limits<double>::infinity()));
         }
         sc.radius = exact_radius;
-        sa.active = sb.active = 0;
+        m_active[a] = m_active[b] = 0;
         m_heap.remove(a);
         m_heap.remove(b);
-        sc.active = 1;
+        m_active[c] = 1;
         // The union of both neighbour lists, each neighbour once (stamped with c, which no
         // other merge uses); its order does not matter: every pick breaks ties by slot. The
         // merged key is symmetric, so one pass both offers c to each neighbour (it may be a
@@ -607,8 +609,9 @@ class Agglomeration {
         double pick_key = std::numeric_limits<double>::infinity();
         for (uint32_t s : {a, b})
             for (uint32_t x : m_adj[s]) {
+                if (!m_active[x]) continue;
                 Slot& sx = m_slot[x];
-                if (!sx.active || sx.mark == c) continue;
+                if (sx.mark == c) continue;
                 sx.mark = c;
                 adj.push_back(x);
                 m_adj[x].push_back(c);
@@ -647,7 +650,7 @@ class Agglomeration {
         m_rejected[a].push_back(b);
         m_rejected[b].push_back(a);
         for (uint32_t s : {a, b}) {
-            if (!m_slot[s].active) continue;
+            if (!m_active[s]) continue;
             if (is_valid(s))
                 emit(s);
             else
@@ -661,17 +664,17 @@ class Agglomeration {
 
     /// No partner is left: emit the cluster when it is valid, otherwise leave its points out.
     void finalize(uint32_t s) {
-        if (!m_slot[s].active) return;
+        if (!m_active[s]) return;
         if (is_valid(s)) {
             emit(s);
         } else {
-            m_slot[s].active = 0;
+            m_active[s] = 0;
             m_heap.remove(s);
         }
     }
 
     void emit(uint32_t s) {
-        m_slot[s].active = 0;
+        m_active[s] = 0;
         m_heap.remove(s);
         std::vector<uint32_t> members;
         members.reserve(m_slot[s].count);
@@ -685,6 +688,7 @@ class Agglomeration {
     uint32_t m_min_points;
     uint32_t m_point_count = 0;
     std::vector<Slot> m_slot;
+    std::vector<uint8_t> m_active;  // per slot, apart from Slot: scans test it for every entry
     std::vector<std::vector<Member>> m_members;     // per merged slot (slot - m_point_count)
     std::vector<std::vector<uint32_t>> m_adj;
     std::vector<std::vector<uint32_t>> m_rejected;  // partners this slot was rejected by
