@@ -41,6 +41,21 @@ class PairHeap {
             sift_down(i);
     }
 
+    /// Hands the entry of slot `from` (which must hold one) to slot `to` (which must not),
+    /// with a new key and partner: a merge replaces the top by the merged cluster in one sift.
+    void replace(uint32_t from, uint32_t to, double key, uint32_t b) {
+        const size_t i = size_t(m_pos[from]);
+        m_pos[from] = -1;
+        const Node n{key, to, b};
+        const bool up = n < m_heap[i];
+        m_heap[i] = n;
+        m_pos[to] = int32_t(i);
+        if (up)
+            sift_up(i);
+        else
+            sift_down(i);
+    }
+
     void remove(uint32_t a) {
         if (m_pos[a] < 0) return;
         const size_t i = size_t(m_pos[a]);

@@ -568,7 +568,8 @@ class Agglomeration {
         return !adj.empty();
     }
 
-    /// Merges a and b into a new slot; `exact_radius` < 0 when it is still to be computed.
+    /// Merges the heap's top pair (a, b) into a new slot; `exact_radius` < 0 when it is still
+    /// to be computed.
     void merge(uint32_t a, uint32_t b, double exact_radius) {
         const uint32_t c = m_slots++;
         Slot& sa = m_slot[a];
@@ -596,8 +597,7 @@ class Agglomeration {
         }
         sc.radius = exact_radius;
         m_active[a] = m_active[b] = 0;
-        m_heap.remove(a);
-        m_heap.remove(b);
+        m_heap.remove(b);  // a's entry (the top) is handed to c at the end
         m_active[c] = 1;
         // The union of both neighbour lists, each neighbour once (stamped with c, which no
         // other merge uses); its order does not matter: every pick breaks ties by slot. The
@@ -631,12 +631,13 @@ class Agglomeration {
         std::vector<uint32_t>().swap(m_rejected[a]);
         std::vector<uint32_t>().swap(m_rejected[b]);
         if (pick == UINT32_MAX) {
+            m_heap.remove(a);
             find_best(c);  // no neighbour: look further or finalize
             return;
         }
         sc.best = int32_t(pick);
         sc.best_key = pick_key;
-        m_heap.set(c, pick_key, pick);
+        m_heap.replace(a, c, pick_key, pick);
     }
 
     /// The closest pair cannot merge: emit those big enough, let small ones look elsewhere.
