@@ -44,7 +44,10 @@ void CentreGrid::rebuild(const std::vector<glm::dvec3>& centres, double reach) {
     const double reach2 = padded * padded;
     // Visits the cells a centre's ball touches (box test refined by the sphere-box distance).
     // The per-axis squared gaps are computed once per centre, and summed in the same order
-    // as a per-cell test would, so the cells visited are exactly those of that test.
+    // as a per-cell test would, so the cells visited are exactly those of that test. Along a
+    // row the gap falls to zero and rises again and the sum grows with it, so the cells that
+    // pass are one run: the row is scanned to the end of that run, and skipped when even a
+    // zero gap fails.
     auto visit = [&](const glm::dvec3& c, auto&& fn) {
         int64_t b0[3], b1[3];
         thread_local std::vector<double> gap2[3];
@@ -65,14 +68,27 @@ void CentreGrid::rebuild(const std::vector<glm::dvec3>& centres, double reach) {
             const double dz2 = gap2[2][size_t(z - b0[2])];
             for (int64_t y = b0[1]; y <= b1[1]; ++y) {
                 const double dy2 = gap2[1][size_t(y - b0[1])];
+                if ((0.0 + dy2) + dz2 > reach2) continue;
                 const size_t row = size_t((z * m_dims[1] + y) * m_dims[0]);
-                for (int64_t x = b0[0]; x <= b1[0]; ++x)
-                    if ((gap2[0][size_t(x - b0[0])] + dy2) + dz2 <= reach2) fn(row + size_t(x));
+                auto inside = [&](int64_t x) {
+                    return (gap2[0][size_t(x - b0[0])] + dy2) + dz2 <= reach2;
+                };
+                int64_t x = b0[0];
+                while (x <= b1[0] && !inside(x)) ++x;
+                for (; x <= b1[0] && inside(x); ++x) fn(row + size_t(x));
             }
         }
     };
-    for (const glm::dvec3& c : centres)
-        visit(c, [&](size_t cell_index) { ++m_start[cell_index + 1]; });
+    // The cells of every centre are found once, counted, and replayed for the fill.
+    m_visits.clear();
+    m_visit_end.resize(centres.size());
+    for (size_t i = 0; i < centres.size(); ++i) {
+        visit(centres[i], [&](size_t cell_index) {
+            m_visits.push_back(uint32_t(cell_index));
+            ++m_start[cell_index + 1];
+        });
+        m_visit_end[i] = uint32_t(m_visits.size());
+    }
     // Round each list up to whole blocks; the last block of a list starts as padding.
     m_fill.resize(cells);
     for (size_t i = 0; i < cells; ++i) {
@@ -87,16 +103,18 @@ void CentreGrid::rebuild(const std::vector<glm::dvec3>& centres, double reach) {
     std::fill(std::begin(padding.index), std::end(padding.index), UINT32_MAX);
     for (size_t i = 0; i < cells; ++i)
         if (m_start[i + 1] > m_start[i]) m_blocks[m_start[i + 1] - 1] = padding;
-    for (size_t i = 0; i < centres.size(); ++i)
-        visit(centres[i], [&](size_t cell_index) {
-            const uint32_t at = m_fill[cell_index]++;
+    for (size_t i = 0, k = 0; i < centres.size(); ++i) {
+        const float x = float(centres[i].x), y = float(centres[i].y), z = float(centres[i].z);
+        for (; k < m_visit_end[i]; ++k) {
+            const uint32_t at = m_fill[m_visits[k]]++;
             Block& b = m_blocks[at / kLanes];
             const size_t lane = at % kLanes;
-            b.x[lane] = float(centres[i].x);
-            b.y[lane] = float(centres[i].y);
-            b.z[lane] = float(centres[i].z);
+            b.x[lane] = x;
+            b.y[lane] = y;
+            b.z[lane] = z;
             b.index[lane] = uint32_t(i);
-        });
+        }
+    }
 }
 
 CentreGrid::Cell CentreGrid::near(const glm::vec3& x) const {

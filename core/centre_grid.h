@@ -45,6 +45,8 @@ class CentreGrid {
     std::vector<uint32_t> m_start;  // per cell, into m_blocks; one more than the cells
     std::vector<Block> m_blocks;    // only grows: the first m_start.back() are in use
     std::vector<uint32_t> m_fill;   // per cell, the next free entry while building
+    std::vector<uint32_t> m_visits;     // while building: the cells of each centre in turn
+    std::vector<uint32_t> m_visit_end;  // per centre, the end of its cells in m_visits
 };
 
 }  // namespace mstamp::core
