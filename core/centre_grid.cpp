@@ -23,8 +23,10 @@ void CentreGrid::rebuild(const std::vector<glm::dvec3>& centres, double reach) {
     lo -= glm::dvec3(reach);
     hi += glm::dvec3(reach);
     const glm::dvec3 extent = hi - lo;
-    // Cells of reach/3 keep each list short; coarser when the centres spread far.
-    double cell = reach / 3.0;
+    // Cells of 2/3 reach: finer cells give shorter lists but a grid that outgrows the caches
+    // and costs more to rebuild every frame (reach/3 measured 10-20% slower at the Butterfly
+    // Shirt size). Coarser when the centres spread far.
+    double cell = reach * (2.0 / 3.0);
     const double volume_cells =
         (extent.x / cell + 1) * (extent.y / cell + 1) * (extent.z / cell + 1);
     if (volume_cells > kMaxCells) cell *= std::cbrt(volume_cells / kMaxCells) * 1.01;
