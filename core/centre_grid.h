@@ -42,9 +42,9 @@ class CentreGrid {
     float m_inv_cell = 1.0f;
     int64_t m_dims[3] = {0, 0, 0};
     bool m_empty = true;
-    std::vector<uint32_t> m_start;  // per cell, into m_blocks; one more than the cells
-    std::vector<Block> m_blocks;    // only grows: the first m_start.back() are in use
-    std::vector<uint32_t> m_fill;   // per cell, the next free entry while building
+    std::vector<uint32_t> m_start;      // per cell, into m_blocks; one more than the cells
+    std::vector<Block> m_blocks;        // only grows: the first m_start.back() are in use
+    std::vector<uint32_t> m_fill;       // per cell, the next free entry while building
     std::vector<uint32_t> m_visits;     // while building: the cells of each centre in turn
     std::vector<uint32_t> m_visit_end;  // per centre, the end of its cells in m_visits
 };

@@ -690,7 +690,7 @@ class Agglomeration {
     uint32_t m_point_count = 0;
     std::vector<Slot> m_slot;
     std::vector<uint8_t> m_active;  // per slot, apart from Slot: scans test it for every entry
-    std::vector<std::vector<Member>> m_members;     // per merged slot (slot - m_point_count)
+    std::vector<std::vector<Member>> m_members;  // per merged slot (slot - m_point_count)
     std::vector<std::vector<uint32_t>> m_adj;
     std::vector<std::vector<uint32_t>> m_rejected;  // partners this slot was rejected by
     std::vector<uint32_t> m_parent;                 // slot union-find: point -> current slot
