@@ -3,6 +3,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
 
 #include <algorithm>
 #include <cmath>
@@ -60,7 +61,8 @@ CellIndex build_cells(const std::vector<glm::vec3>& positions, const std::vector
         const glm::i64vec3 c = cell_of(positions[indices[i]], inv_h);
         keyed[i] = {cell_key(c.x, c.y, c.z), uint32_t(i)};
     }
-    std::sort(keyed.begin(), keyed.end());
+    // (key, position) pairs are unique: the parallel sort gives the one sorted order.
+    tbb::parallel_sort(keyed.begin(), keyed.end());
     CellIndex cells;
     cells.order.resize(keyed.size());
     for (size_t i = 0; i < keyed.size(); ++i) {
@@ -117,7 +119,7 @@ std::vector<std::vector<uint32_t>> split_regions(const std::vector<glm::vec3>& p
     for (size_t i = 0; i < n_cells; ++i)
         for (uint32_t k = cells.start[i]; k < cells.start[i + 1]; ++k)
             labelled[k] = {smallest[root(uint32_t(i))], indices[cells.order[k]]};
-    std::sort(labelled.begin(), labelled.end());
+    tbb::parallel_sort(labelled.begin(), labelled.end());  // unique pairs
     std::vector<std::vector<uint32_t>> regions;
     for (size_t k = 0; k < labelled.size(); ++k) {
         if (k == 0 || labelled[k].first != labelled[k - 1].first) regions.emplace_back();
@@ -708,7 +710,7 @@ size_t count_coarse_cells(const std::vector<glm::vec3>& positions,
         const glm::i64vec3 c = cell_of(positions[region[i]], inv_h);
         keys[i] = cell_key(c.x, c.y, c.z);
     }
-    std::sort(keys.begin(), keys.end());
+    tbb::parallel_sort(keys.begin(), keys.end());
     return size_t(std::unique(keys.begin(), keys.end()) - keys.begin());
 }
 
