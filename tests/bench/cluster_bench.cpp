@@ -209,7 +209,8 @@ void BM_SpatialButterflyShirtFrame(benchmark::State& state) {
 }
 
 // One frame's grid of predicted centres at the Butterfly Shirt size (about 1,744 live
-// clusters of radius 0.6 in the 48 x 12 x 1 slab), rebuilt every frame by the tracking.
+// clusters of radius 0.6 in the 48 x 12 x 1 slab), rebuilt every frame by the tracking in
+// the same buffers (as here: the first iteration allocates them).
 void BM_CentreGridButterflyShirt(benchmark::State& state) {
     const River& river = kButterflyShirt;
     std::vector<glm::dvec3> centres(1744);
@@ -217,8 +218,9 @@ void BM_CentreGridButterflyShirt(benchmark::State& state) {
         centres[i] = {River::unit(i, 7) * river.length, River::unit(i, 8) * river.width,
                       River::unit(i, 9) * river.depth};
     const double reach = river.radius * 1.3;
+    core::CentreGrid grid;
     for (auto _ : state) {
-        const core::CentreGrid grid(centres, reach);
+        grid.rebuild(centres, reach);
         benchmark::DoNotOptimize(&grid);
     }
 }
