@@ -384,12 +384,17 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame,
     std::vector<Live> live;
     std::vector<int> ended;
     std::vector<uint8_t> taken(sel.size(), 0);
-    // Survivors own disjoint points: their labels are written in parallel.
-    tbb::parallel_for(size_t(0), n_live, [&](size_t c) {
-        if (!survives[c]) return;
-        for (uint32_t j : holdings[c]) taken[j] = 1;
-        for (uint32_t p : members[c]) labels[p] = m_live[c].id;
-    });
+    // A point is held by the cluster it proposed to last (a rejection moves it on), so the
+    // labels are written in one pass in point order rather than scattered cluster by cluster.
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, sel.size(), 4096),
+                      [&](const tbb::blocked_range<size_t>& r) {
+                          for (size_t j = r.begin(); j != r.end(); ++j) {
+                              const uint32_t c = tried[j].cluster;
+                              if (c == UINT32_MAX || !survives[c]) continue;
+                              taken[j] = 1;
+                              labels[sel[j]] = m_live[c].id;
+                          }
+                      });
     for (size_t c = 0; c < n_live; ++c) {
         const Live& old = m_live[c];
         if (!survives[c]) {
