@@ -4,8 +4,12 @@
 #include <gtest/gtest.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
+#include <glm/geometric.hpp>
 #include <map>
+#include <tuple>
 
+#include "core/centre_grid.h"
 #include "core/tracks_io.h"
 #include "tests/core/cluster_scenes.h"
 #include "tests/test_util.h"
@@ -467,4 +471,48 @@ TEST(Tracking, RejectsBadParametersAndInconsistentFrames) {
 }
 
 }  // namespace
+/// The (index, x, y, z) entries a cell lists, padding left out.
+std::vector<std::tuple<uint32_t, float, float, float>> listed(const core::CentreGrid::Cell& cell) {
+    std::vector<std::tuple<uint32_t, float, float, float>> out;
+    for (size_t b = 0; b < cell.count; ++b)
+        for (size_t l = 0; l < core::CentreGrid::kLanes; ++l)
+            if (cell.blocks[b].index[l] != UINT32_MAX)
+                out.emplace_back(cell.blocks[b].index[l], cell.blocks[b].x[l], cell.blocks[b].y[l],
+                                 cell.blocks[b].z[l]);
+    return out;
+}
+
+TEST(CentreGrid, RebuiltInPlaceListsEveryCentreWithinReachInIndexOrderAsAFreshGrid) {
+    auto random_centres = [](size_t n, double extent, uint64_t seed) {
+        std::vector<glm::dvec3> c(n);
+        for (size_t i = 0; i < n; ++i)
+            c[i] = glm::dvec3(test::hash01(seed, 3 * i), test::hash01(seed, 3 * i + 1),
+                              test::hash01(seed, 3 * i + 2)) *
+                   extent;
+        return c;
+    };
+    const double reach = 0.8;
+    // A first, larger and wider set leaves its buffers behind for the second.
+    core::CentreGrid reused(random_centres(900, 20.0, 1), reach);
+    const std::vector<glm::dvec3> centres = random_centres(60, 6.0, 2);
+    reused.rebuild(centres, reach);
+    const core::CentreGrid fresh(centres, reach);
+    for (size_t q = 0; q < 3000; ++q) {
+        const glm::vec3 x(glm::dvec3(test::hash01(3, 3 * q), test::hash01(3, 3 * q + 1),
+                                     test::hash01(3, 3 * q + 2)) *
+                              7.0 -
+                          glm::dvec3(0.5));
+        const auto got = listed(reused.near(x));
+        ASSERT_EQ(got, listed(fresh.near(x)));
+        for (size_t i = 1; i < got.size(); ++i)
+            ASSERT_LT(std::get<0>(got[i - 1]), std::get<0>(got[i]));
+        for (size_t c = 0; c < centres.size(); ++c) {
+            if (glm::length(glm::dvec3(x) - centres[c]) > reach) continue;
+            const bool found = std::any_of(got.begin(), got.end(),
+                                           [&](const auto& e) { return std::get<0>(e) == c; });
+            ASSERT_TRUE(found) << "centre " << c << " within reach of query " << q;
+        }
+    }
+}
+
 }  // namespace mstamp
