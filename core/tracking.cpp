@@ -10,6 +10,7 @@
 #include <cstring>
 #include <glm/geometric.hpp>
 #include <limits>
+#include <span>
 
 #include "core/centre_grid.h"
 #include "core/error.h"
@@ -36,8 +37,6 @@ struct Choice {
     }
 };
 
-/// The nearest predicted centre within `rmax2` that comes after `after` in (distance, index)
-/// order: each point tries its clusters nearest first, one at a time.
 typedef float Lanes4f __attribute__((vector_size(16)));
 typedef int32_t Lanes4i __attribute__((vector_size(16)));
 
@@ -52,25 +51,34 @@ Choice first_choice(const CentreGrid& grid, const glm::vec3& x, float rmax2) {
     Lanes4i best = {-1, -1, -1, -1};
     const Lanes4f px = {x.x, x.x, x.x, x.x}, py = {x.y, x.y, x.y, x.y}, pz = {x.z, x.z, x.z, x.z};
     const Lanes4f limit = {rmax2, rmax2, rmax2, rmax2};
-    for (size_t i = 0; i < cell.count; i += 4) {
+    for (size_t i = 0; i < cell.count; ++i) {
+        const CentreGrid::Block& b = cell.blocks[i];
         Lanes4f cx, cy, cz;
         Lanes4i ci;
-        std::memcpy(&cx, cell.x + i, sizeof cx);
-        std::memcpy(&cy, cell.y + i, sizeof cy);
-        std::memcpy(&cz, cell.z + i, sizeof cz);
-        std::memcpy(&ci, cell.index + i, sizeof ci);
+        std::memcpy(&cx, b.x, sizeof cx);
+        std::memcpy(&cy, b.y, sizeof cy);
+        std::memcpy(&cz, b.z, sizeof cz);
+        std::memcpy(&ci, b.index, sizeof ci);
         const Lanes4f dx = px - cx, dy = py - cy, dz = pz - cz;
         const Lanes4f d2 = dx * dx + dy * dy + dz * dz;
         const Lanes4i take = (d2 <= limit) & (d2 < best_d2);
         best_d2 = take ? d2 : best_d2;
         best = take ? ci : best;
     }
+    // Across lanes in registers: the smallest distance, then the lowest index holding it
+    // (lanes without a centre hold an infinite distance and index -1, mapped above all).
+    const Lanes4i swap_pairs = {1, 0, 3, 2}, swap_halves = {2, 3, 0, 1};
+    Lanes4f m = best_d2 < __builtin_shuffle(best_d2, swap_pairs)
+                    ? best_d2
+                    : __builtin_shuffle(best_d2, swap_pairs);
+    m = m < __builtin_shuffle(m, swap_halves) ? m : __builtin_shuffle(m, swap_halves);
+    const Lanes4i none = {INT32_MAX, INT32_MAX, INT32_MAX, INT32_MAX};
+    Lanes4i id = (best_d2 == m) & (best >= 0) ? best : none;
+    id = id < __builtin_shuffle(id, swap_pairs) ? id : __builtin_shuffle(id, swap_pairs);
+    id = id < __builtin_shuffle(id, swap_halves) ? id : __builtin_shuffle(id, swap_halves);
     Choice result;
     result.d2 = inf;
-    for (int l = 0; l < 4; ++l) {
-        const Choice lane{best_d2[l], uint32_t(best[l])};
-        if (lane.cluster != UINT32_MAX && lane < result) result = lane;
-    }
+    if (id[0] != INT32_MAX) result = {m[0], uint32_t(id[0])};
     return result;
 }
 
@@ -81,11 +89,14 @@ Choice next_choice(const CentreGrid& grid, const glm::vec3& x, float rmax2, cons
     best.d2 = std::numeric_limits<float>::infinity();
     const CentreGrid::Cell cell = grid.near(x);
     for (size_t i = 0; i < cell.count; ++i) {
-        if (cell.index[i] == UINT32_MAX) continue;
-        const float dx = x.x - cell.x[i], dy = x.y - cell.y[i], dz = x.z - cell.z[i];
-        const Choice here{dx * dx + dy * dy + dz * dz, cell.index[i]};
-        if (here.d2 > rmax2 || !(after < here)) continue;
-        if (here < best) best = here;
+        const CentreGrid::Block& b = cell.blocks[i];
+        for (size_t l = 0; l < CentreGrid::kLanes; ++l) {
+            if (b.index[l] == UINT32_MAX) continue;
+            const float dx = x.x - b.x[l], dy = x.y - b.y[l], dz = x.z - b.z[l];
+            const Choice here{dx * dx + dy * dy + dz * dz, b.index[l]};
+            if (here.d2 > rmax2 || !(after < here)) continue;
+            if (here < best) best = here;
+        }
     }
     return best;
 }
@@ -147,19 +158,23 @@ std::vector<const float*> SpaceTimeClustering::feature_columns(const FeatureTabl
 
 ClusterSample SpaceTimeClustering::make_sample(const Frame& frame,
                                                const std::vector<uint32_t>& members,
-                                               const std::vector<const float*>& columns) const {
+                                               const std::vector<const float*>& columns,
+                                               const glm::vec3* positions) const {
     ClusterSample s;
     s.frame = frame.frame;
     s.count = int(members.size());
     const double inv_n = 1.0 / double(members.size());
     dvec3 center(0.0), velocity(0.0), normal(0.0);
-    thread_local std::vector<glm::vec3> gathered;
-    gathered.resize(members.size());
+    thread_local std::vector<glm::vec3> own;
+    if (!positions) {
+        own.resize(members.size());
+        for (size_t i = 0; i < members.size(); ++i) own[i] = frame.positions[members[i]];
+        positions = own.data();
+    }
+    const std::span<const glm::vec3> gathered(positions, members.size());
     for (size_t i = 0; i < members.size(); ++i) {
-        const uint32_t p = members[i];
-        gathered[i] = frame.positions[p];
         center += dvec3(gathered[i]);
-        velocity += dvec3(frame.velocities[p]);
+        velocity += dvec3(frame.velocities[members[i]]);
     }
     center *= inv_n;
     double r2 = 0.0;
@@ -227,7 +242,8 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame,
 
     // 2. Deferred acceptance: points propose nearest first; each cluster keeps its nearest
     //    proposers while radius and displacement stay within bounds.
-    const CentreGrid grid(predicted, rmax);
+    m_grid.rebuild(predicted, rmax);
+    const CentreGrid& grid = m_grid;
     const float rmax2 = float(rmax * rmax);
     std::vector<Choice> tried(sel.size());  // the cluster each point proposed to last
     tbb::parallel_for(tbb::blocked_range<size_t>(0, sel.size(), 2048),
@@ -268,6 +284,9 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame,
     for (size_t c = 0; c < n_live; ++c)
         if (!holdings[c].empty()) dirty.push_back(uint32_t(c));
     std::vector<std::vector<uint32_t>> rejected(n_live);
+    std::vector<ClusterSample> samples(n_live);
+    std::vector<std::vector<uint32_t>> members(n_live);
+    std::vector<uint8_t> sampled(n_live, 0);  // samples[c] holds c's final members
     auto dist2 = [&](uint32_t c, uint32_t j) {
         const dvec3 d = dvec3(frame.positions[sel[j]]) - predicted[c];
         return glm::dot(d, d);
@@ -289,7 +308,17 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame,
                 const dvec3 d = dvec3(x) - center;
                 r2 = std::max(r2, glm::dot(d, d));
             }
-            if (r2 <= rmax * rmax) return;
+            if (r2 <= rmax * rmax) {
+                // Kept as first proposed (the usual case): sample it while the positions
+                // are at hand. A cluster that takes rejected points later is sampled again.
+                if (!reordered[c] && h.size() >= min_points) {
+                    members[c].resize(h.size());
+                    for (size_t i = 0; i < h.size(); ++i) members[c][i] = sel[h[i]];
+                    samples[c] = make_sample(frame, members[c], columns, gathered.data());
+                    sampled[c] = 1;
+                }
+                return;
+            }
         }
         // Reject the farthest proposers until both bounds hold.
         std::vector<std::pair<double, uint32_t>> order(h.size());
@@ -341,26 +370,31 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame,
     // 3. Survivors record a sample; clusters left too small end.
     std::vector<int32_t> labels(frame.size(), -1);
     std::vector<uint8_t> survives(n_live, 0);
-    std::vector<ClusterSample> samples(n_live);
-    std::vector<std::vector<uint32_t>> members(n_live);
     tbb::parallel_for(size_t(0), n_live, [&](size_t c) {
         std::vector<uint32_t>& h = holdings[c];
         if (reordered[c]) std::sort(h.begin(), h.end());
         if (h.size() < min_points) return;
-        members[c].resize(h.size());
-        for (size_t i = 0; i < h.size(); ++i) members[c][i] = sel[h[i]];
-        samples[c] = make_sample(frame, members[c], columns);
+        if (!sampled[c] || reordered[c]) {
+            members[c].resize(h.size());
+            for (size_t i = 0; i < h.size(); ++i) members[c][i] = sel[h[i]];
+            samples[c] = make_sample(frame, members[c], columns);
+        }
         if (double(samples[c].radius) >= rmin) survives[c] = 1;
     });
     std::vector<Live> live;
     std::vector<int> ended;
     std::vector<uint8_t> taken(sel.size(), 0);
-    // Survivors own disjoint points: their labels are written in parallel.
-    tbb::parallel_for(size_t(0), n_live, [&](size_t c) {
-        if (!survives[c]) return;
-        for (uint32_t j : holdings[c]) taken[j] = 1;
-        for (uint32_t p : members[c]) labels[p] = m_live[c].id;
-    });
+    // A point is held by the cluster it proposed to last (a rejection moves it on), so the
+    // labels are written in one pass in point order rather than scattered cluster by cluster.
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, sel.size(), 4096),
+                      [&](const tbb::blocked_range<size_t>& r) {
+                          for (size_t j = r.begin(); j != r.end(); ++j) {
+                              const uint32_t c = tried[j].cluster;
+                              if (c == UINT32_MAX || !survives[c]) continue;
+                              taken[j] = 1;
+                              labels[sel[j]] = m_live[c].id;
+                          }
+                      });
     for (size_t c = 0; c < n_live; ++c) {
         const Live& old = m_live[c];
         if (!survives[c]) {

@@ -3,12 +3,22 @@
 // A river slab flows along x with a travelling wobble in y and z; points leaving the far end
 // vanish and as many appear at the near end, so clusters are born and die all along. Only
 // SpaceTimeClustering::add_frame and finish are timed: generating each frame is not.
+//
+// To check that a faster version gives the same result, set MSTAMP_BENCH_DUMP=PREFIX: each
+// whole-run benchmark writes its tracks to PREFIX.NAME.json and the FNV-1a hash of every
+// frame's labels to PREFIX.NAME.labels (compare two builds with cmp). MSTAMP_BENCH_THREADS=N
+// caps the worker threads (the result must not depend on it).
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
+#include <tbb/global_control.h>
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <ctime>
+#include <memory>
+#include <string>
 #include <vector>
 
 #include "core/centre_grid.h"
@@ -16,6 +26,7 @@
 #include "core/frame.h"
 #include "core/spatial_clustering.h"
 #include "core/tracking.h"
+#include "core/tracks_io.h"
 
 namespace {
 
@@ -71,7 +82,25 @@ const River kWaterFish{134651, 127, 24.0, 6.0, 1.5, 1.0, 0.06};
 // Table 1 "Butterfly Shirt": 457,748 points x 215 frames, 2,578 clusters, 38 s in the paper.
 const River kButterflyShirt{457748, 215, 48.0, 12.0, 1.0, 0.6, 0.06};
 
-void run_river(benchmark::State& state, const River& river) {
+double process_cpu_seconds() {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
+/// Writes a run's tracks and label hash when MSTAMP_BENCH_DUMP is set.
+void dump_result(const char* name, const core::Tracks& tracks, uint64_t label_hash) {
+    const char* prefix = std::getenv("MSTAMP_BENCH_DUMP");
+    if (!prefix || !*prefix) return;
+    const std::string base = std::string(prefix) + "." + name;
+    core::write_tracks(base + ".json", tracks);
+    if (FILE* f = std::fopen((base + ".labels").c_str(), "w")) {
+        std::fprintf(f, "%016llx\n", static_cast<unsigned long long>(label_hash));
+        std::fclose(f);
+    }
+}
+
+void run_river(benchmark::State& state, const River& river, const char* name) {
     const double fps = 24;
     core::ClusterParams params;
     params.radius = river.radius;
@@ -83,26 +112,33 @@ void run_river(benchmark::State& state, const River& river) {
     size_t clusters = 0, births = 0, splits = 0, merges = 0, unclustered = 0, alive = 0;
     uint64_t label_hash = 0;  // FNV-1a of every frame's labels: equal results, equal hash
     double first_frame_seconds = 0.0, total_seconds = 0.0, cpu_seconds = 0.0;
+    double cluster_cpu_seconds = 0.0;
     for (auto _ : state) {
         double seconds = 0.0;
         unclustered = 0;
         label_hash = 1469598103934665603ull;
         const auto cpu0 = std::clock();
+        double cluster_cpu = 0.0;  // process CPU (all threads) of the timed calls alone
         core::SpaceTimeClustering st(params, fps);
         for (int f = 1; f <= river.frames; ++f) {
             river.frame(f, fps, frame, features);
+            const double c0 = process_cpu_seconds();
             const auto t0 = std::chrono::steady_clock::now();
             const std::vector<int32_t> labels = st.add_frame(frame, {}, features);
             seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            cluster_cpu += process_cpu_seconds() - c0;
             for (int32_t l : labels) {
                 unclustered += l < 0;
                 label_hash = (label_hash ^ uint32_t(l)) * 1099511628211ull;
             }
             if (f == 1) first_frame_seconds = seconds;
         }
+        const double c0 = process_cpu_seconds();
         const auto t0 = std::chrono::steady_clock::now();
         const core::Tracks tracks = st.finish();
         seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        cluster_cpu += process_cpu_seconds() - c0;
+        cluster_cpu_seconds = cluster_cpu;
         state.SetIterationTime(seconds);
         total_seconds = seconds;
         cpu_seconds = double(std::clock() - cpu0) / CLOCKS_PER_SEC;
@@ -114,6 +150,7 @@ void run_river(benchmark::State& state, const River& river) {
             splits += t.split_from.has_value();
             merges += t.merge_into.has_value();
         }
+        dump_result(name, tracks, label_hash);
     }
     rusage usage{};
     getrusage(RUSAGE_SELF, &usage);
@@ -127,12 +164,15 @@ void run_river(benchmark::State& state, const River& river) {
     state.counters["first_frame_s"] = first_frame_seconds;
     state.counters["tracking_s"] = total_seconds - first_frame_seconds;
     state.counters["process_cpu_incl_input_s"] = cpu_seconds;
+    state.counters["cluster_cpu_s"] = cluster_cpu_seconds;
     state.counters["label_hash_lo32"] = double(label_hash & 0xffffffffu);
     state.counters["peak_rss_MB"] = double(usage.ru_maxrss) / 1024.0;
 }
 
-void BM_ClusterWaterFish(benchmark::State& state) { run_river(state, kWaterFish); }
-void BM_ClusterButterflyShirt(benchmark::State& state) { run_river(state, kButterflyShirt); }
+void BM_ClusterWaterFish(benchmark::State& state) { run_river(state, kWaterFish, "water_fish"); }
+void BM_ClusterButterflyShirt(benchmark::State& state) {
+    run_river(state, kButterflyShirt, "butterfly_shirt");
+}
 
 // The first frame alone: spatial clustering of every point.
 void spatial_first_frame(benchmark::State& state, const River& river) {
@@ -169,7 +209,8 @@ void BM_SpatialButterflyShirtFrame(benchmark::State& state) {
 }
 
 // One frame's grid of predicted centres at the Butterfly Shirt size (about 1,744 live
-// clusters of radius 0.6 in the 48 x 12 x 1 slab), rebuilt every frame by the tracking.
+// clusters of radius 0.6 in the 48 x 12 x 1 slab), rebuilt every frame by the tracking in
+// the same buffers (as here: the first iteration allocates them).
 void BM_CentreGridButterflyShirt(benchmark::State& state) {
     const River& river = kButterflyShirt;
     std::vector<glm::dvec3> centres(1744);
@@ -177,8 +218,9 @@ void BM_CentreGridButterflyShirt(benchmark::State& state) {
         centres[i] = {River::unit(i, 7) * river.length, River::unit(i, 8) * river.width,
                       River::unit(i, 9) * river.depth};
     const double reach = river.radius * 1.3;
+    core::CentreGrid grid;
     for (auto _ : state) {
-        const core::CentreGrid grid(centres, reach);
+        grid.rebuild(centres, reach);
         benchmark::DoNotOptimize(&grid);
     }
 }
@@ -191,4 +233,14 @@ BENCHMARK(BM_ClusterButterflyShirt)->UseManualTime()->Unit(benchmark::kSecond)->
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+    std::unique_ptr<tbb::global_control> threads;
+    if (const char* n = std::getenv("MSTAMP_BENCH_THREADS"); n && std::atoi(n) > 0)
+        threads = std::make_unique<tbb::global_control>(
+            tbb::global_control::max_allowed_parallelism, size_t(std::atoi(n)));
+    benchmark::Initialize(&argc, argv);
+    if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    return 0;
+}
