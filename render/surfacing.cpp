@@ -8,7 +8,7 @@
 #include <string>
 
 #include <openvdb/openvdb.h>
-#include <openvdb/tools/LevelSetFilter.h>
+#include <openvdb/tools/Filter.h>
 #include <openvdb/tools/ParticlesToLevelSet.h>
 #include <openvdb/tools/VolumeToMesh.h>
 
@@ -103,8 +103,11 @@ MeshDesc surface_particles(const std::vector<glm::vec3>& positions, const Surfac
             raster.finalize(true);
         }
         if (settings.smoothing_iterations > 0) {
-            openvdb::tools::LevelSetFilter<openvdb::FloatGrid> filter(*grid);
-            for (int i = 0; i < settings.smoothing_iterations; ++i) filter.gaussian(1);
+            // A plain Gaussian over the narrow band, without LevelSetFilter's re-normalisation
+            // after every pass (which costs seconds per frame): near the zero crossing the
+            // filtered field is still close to a distance, which is all meshing needs.
+            openvdb::tools::Filter<openvdb::FloatGrid> filter(*grid);
+            filter.gaussian(1, settings.smoothing_iterations);
         }
         active = size_t(grid->activeVoxelCount());
 
