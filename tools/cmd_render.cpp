@@ -201,20 +201,20 @@ int run_render(Args& args) {
     options.show_progress = core::Progress::is_terminal();
 
     // Which frames need rendering; a complete shot needs no clustering at all.
-    std::vector<int> todo;
+    std::vector<int> pending;
     int skipped = 0;
     for (int f = range.first; f <= range.second; ++f) {
         if (resume && scenes::is_complete_frame(scenes::frame_output_path(*scene.render, options.out_dir, f))) {
             ++skipped;
             continue;
         }
-        todo.push_back(f);
+        pending.push_back(f);
     }
 
     std::vector<std::unique_ptr<scenes::LayerBrushes>> brushes;
     for (const scenes::LayerDesc& layer : scene.layers) brushes.push_back(scenes::load_brushes(layer));
     stamps::StampSet set;
-    if (!todo.empty()) {
+    if (!pending.empty()) {
         if (from) set = read_prepared(*from, scene);
         else if (stamps_path) set = stamps::read_stamps(*stamps_path);
         else {
@@ -225,13 +225,13 @@ int run_render(Args& args) {
     }
 
     std::vector<scenes::FrameReport> reports;
-    if (!todo.empty()) {
+    if (!pending.empty()) {
         if (scene.render->base.mode != render::BaseMode::Hidden) ensure_scene_input(scene, range);
         core::Sequence input = scenes::open_input(scene, range);
         scenes::ShotRenderer renderer(scene, brushes, set, options);
-        for (size_t i = 0; i < todo.size(); ++i) {
-            reports.push_back(renderer.write_frame(todo[i], input));
-            print_frame_line(reports.back(), int(i) + 1, int(todo.size()));
+        for (size_t i = 0; i < pending.size(); ++i) {
+            reports.push_back(renderer.write_frame(pending[i], input));
+            print_frame_line(reports.back(), int(i) + 1, int(pending.size()));
         }
     }
     print_summary(reports, skipped, seconds_since(start));
