@@ -8,20 +8,11 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/json_pointer.h"
 
 namespace mstamp::core {
 
 namespace {
-
-std::string escape_token(const std::string& key) {
-    std::string out;
-    for (char c : key) {
-        if (c == '~') out += "~0";
-        else if (c == '/') out += "~1";
-        else out += c;
-    }
-    return out;
-}
 
 std::string type_name(const nlohmann::json& j) {
     if (j.is_null()) return "null";
@@ -76,7 +67,7 @@ std::string JsonNode::where() const { return m_doc->file() + ":" + (m_pointer.em
 void JsonNode::error(const std::string& message) const { m_doc->add_error(where() + ": " + message); }
 
 void JsonNode::error_at(const std::string& key, const std::string& message) const {
-    m_doc->add_error(m_doc->file() + ":" + m_pointer + "/" + escape_token(key) + ": " + message);
+    m_doc->add_error(m_doc->file() + ":" + m_pointer + "/" + json_pointer_token(key) + ": " + message);
 }
 
 void JsonNode::record(const std::string& located_message) const { m_doc->add_error(located_message); }
@@ -86,7 +77,7 @@ void JsonNode::warning(const std::string& message) const { m_doc->add_warning(wh
 bool JsonNode::has(const std::string& key) const { return m_value->is_object() && m_value->contains(key); }
 
 JsonNode JsonNode::child(const std::string& key) const {
-    return JsonNode(m_doc, &(*m_value)[key], m_pointer + "/" + escape_token(key));
+    return JsonNode(m_doc, &(*m_value)[key], m_pointer + "/" + json_pointer_token(key));
 }
 
 std::optional<JsonNode> JsonNode::get(const std::string& key) {
@@ -233,6 +224,12 @@ std::vector<double> JsonNode::numbers(const std::string& key, size_t count, cons
     std::vector<double> out;
     for (const nlohmann::json& e : j) out.push_back(e.get<double>());
     return out;
+}
+
+bool JsonNode::expect_object() const {
+    if (is_object()) return true;
+    error("must be an object, got " + std::string(m_value->type_name()));
+    return false;
 }
 
 void JsonNode::finish() {

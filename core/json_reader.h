@@ -67,6 +67,8 @@ public:
     void record(const std::string& located_message) const;
     /// Records a warning at this node.
     void warning(const std::string& message) const;
+    /// Whether this is an object; records "must be an object, got TYPE" when it is not.
+    bool expect_object() const;
     /// Reports keys that were never read.
     void finish();
 

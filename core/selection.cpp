@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "core/json_pointer.h"
 
 namespace mstamp::core {
 
@@ -22,20 +23,6 @@ constexpr OpName kOps[] = {{"lt", CompareOp::Lt}, {"le", CompareOp::Le}, {"gt", 
                            {"ge", CompareOp::Ge}, {"eq", CompareOp::Eq}, {"ne", CompareOp::Ne},
                            {"in", CompareOp::In}};
 
-/// Escapes a key for a JSON pointer (RFC 6901).
-std::string pointer_token(const std::string& key) {
-    std::string out;
-    for (char c : key) {
-        if (c == '~')
-            out += "~0";
-        else if (c == '/')
-            out += "~1";
-        else
-            out += c;
-    }
-    return out;
-}
-
 std::string type_name(const json& j) { return j.type_name(); }
 
 class JsonRuleParser {
@@ -48,7 +35,7 @@ class JsonRuleParser {
             if (!j.contains(combinator)) continue;
             for (const auto& [key, value] : j.items())
                 if (key != combinator)
-                    fail(pointer + "/" + pointer_token(key),
+                    fail(pointer + "/" + json_pointer_token(key),
                          "unexpected key '" + key + "' beside '" + combinator + "'");
             return parse_combination(combinator, j.at(combinator), pointer + "/" + combinator);
         }
@@ -100,7 +87,7 @@ class JsonRuleParser {
         std::vector<Rule> leaves;
         for (const auto& [key, value] : j.items()) {
             if (key == "feature") continue;
-            const std::string p = pointer + "/" + pointer_token(key);
+            const std::string p = pointer + "/" + json_pointer_token(key);
             const auto op = std::find_if(std::begin(kOps), std::end(kOps),
                                          [&](const OpName& o) { return key == o.key; });
             if (op == std::end(kOps))

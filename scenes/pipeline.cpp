@@ -5,6 +5,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/json_pointer.h"
 #include "core/selection.h"
 #include "stamps/lua_score.h"
 #include "stamps/lua_shader.h"
@@ -13,21 +14,6 @@
 namespace mstamp::scenes {
 
 namespace fs = std::filesystem;
-
-namespace {
-
-/// `key` escaped as one JSON pointer token (RFC 6901).
-std::string pointer_token(const std::string& key) {
-    std::string out;
-    for (char c : key) {
-        if (c == '~') out += "~0";
-        else if (c == '/') out += "~1";
-        else out += c;
-    }
-    return out;
-}
-
-}  // namespace
 
 FrameRange frame_range(const SceneDesc& scene, const std::optional<FrameRange>& override) {
     if (override) return *override;
@@ -111,7 +97,7 @@ stamps::StampSet shade_layers(const SceneDesc& scene, const std::vector<core::Tr
     if (warnings)
         for (size_t i = 0; i < scene.layers.size(); ++i)
             for (const std::string& name : stats.unread_params.at(i))
-                warnings->push_back(scene.layers[i].shader.where + "/params/" + pointer_token(name) +
+                warnings->push_back(scene.layers[i].shader.where + "/params/" + core::json_pointer_token(name) +
                                     ": the shader never reads params." + name);
     return set;
 }

@@ -15,6 +15,7 @@
 #include "core/frame_pattern.h"
 #include "core/frame_reader.h"
 #include "core/mesh_geometry.h"
+#include "scenes/loader_util.h"
 
 namespace mstamp::scenes {
 
@@ -27,12 +28,6 @@ using render::MeshDesc;
 
 const std::vector<std::string> kAovNames = {"albedo", "N", "Z", "stamp_id", "cluster_id", "brush",
                                             "crypto_stamp", "crypto_brush"};
-
-std::string resolve(const std::string& dir, const std::string& path) {
-    fs::path p(path);
-    if (p.is_absolute()) return p.lexically_normal().string();
-    return (fs::path(dir) / p).lexically_normal().string();
-}
 
 bool is_finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
@@ -62,12 +57,6 @@ glm::vec3 direction(JsonNode& node, const std::string& key, const glm::vec3& fal
     return glm::normalize(d);
 }
 
-bool expect_object(JsonNode& node) {
-    if (node.is_object()) return true;
-    node.error("must be an object");
-    return false;
-}
-
 // --- camera -------------------------------------------------------------------------------
 
 render::CameraDesc parse_camera_fields(JsonNode& node) {
@@ -86,11 +75,11 @@ render::CameraDesc parse_camera_fields(JsonNode& node) {
 }
 
 std::vector<render::CameraKey> parse_camera(JsonNode node) {
-    if (!expect_object(node)) return {};
+    if (!node.expect_object()) return {};
     std::vector<render::CameraKey> keys;
     if (auto k = node.get("keys")) {
         for (JsonNode key : k->elements()) {
-            if (!expect_object(key)) continue;
+            if (!key.expect_object()) continue;
             render::CameraKey ck;
             auto frame = key.number("frame");
             if (!frame) key.error("missing key 'frame'");
@@ -116,7 +105,7 @@ std::vector<render::CameraKey> parse_camera(JsonNode node) {
 MaterialDesc parse_material(const std::string& name, JsonNode node, const std::string& dir) {
     MaterialDesc m;
     m.name = name;
-    if (!expect_object(node)) return m;
+    if (!node.expect_object()) return m;
     const std::string type =
         node.choice("type", {"lambert", "principled", "metallic_roughness", "dielectric"}, "principled");
     m.type = type == "lambert"      ? MaterialDesc::Type::Lambert
@@ -137,9 +126,8 @@ MaterialDesc parse_material(const std::string& name, JsonNode node, const std::s
                               std::pair{"metallic_roughness_texture", &m.metallic_roughness_texture},
                               std::pair{"emission_texture", &m.emission_texture}}) {
         if (auto path = node.string(key)) {
-            *field = resolve(dir, *path);
-            std::error_code ec;
-            if (!fs::exists(*field, ec)) node.error_at(key, "no such file: " + *field);
+            *field = resolve_path(dir, *path);
+            check_exists(node, key, *field);
         }
     }
     node.finish();
@@ -268,7 +256,7 @@ MeshDesc file_mesh(JsonNode& node, const std::string& dir) {
         node.error("missing key 'path'");
         return m;
     }
-    const std::string full = resolve(dir, *path);
+    const std::string full = resolve_path(dir, *path);
     std::error_code ec;
     if (!fs::exists(full, ec)) {
         node.error_at("path", "no such file: " + full);
@@ -293,7 +281,7 @@ MeshDesc file_mesh(JsonNode& node, const std::string& dir) {
 
 void parse_set_item(JsonNode node, const std::string& dir, MaterialTable& materials, render::SetDesc& set,
                     const MaterialDesc& fallback) {
-    if (!expect_object(node)) return;
+    if (!node.expect_object()) return;
     const std::string type = node.choice("type", {"plane", "box", "sphere", "bump", "file"}, "plane");
     if (!node.has("type")) node.error("missing key 'type' (plane, box, sphere, bump or file)");
     std::optional<MaterialDesc> material = materials.lookup(node, "material", fallback);
@@ -321,7 +309,7 @@ void parse_set_item(JsonNode node, const std::string& dir, MaterialTable& materi
 // --- lights -------------------------------------------------------------------------------
 
 void parse_light(JsonNode node, RenderDesc& r) {
-    if (!expect_object(node)) return;
+    if (!node.expect_object()) return;
     const std::string type = node.choice("type", {"sun", "area"}, "sun");
     if (!node.has("type")) node.error("missing key 'type' (sun or area)");
     const glm::vec3 c = color(node, "color", glm::vec3(1.0f));
@@ -362,7 +350,7 @@ void parse_light(JsonNode node, RenderDesc& r) {
 
 render::EnvironmentDesc parse_environment(JsonNode node, const std::string& dir) {
     render::EnvironmentDesc e;
-    if (!expect_object(node)) return e;
+    if (!node.expect_object()) return e;
     const std::string type = node.choice("type", {"none", "constant", "sky", "map"}, "sky");
     e.type = type == "none"       ? render::EnvironmentDesc::Type::None
              : type == "constant" ? render::EnvironmentDesc::Type::Constant
@@ -375,9 +363,8 @@ render::EnvironmentDesc parse_environment(JsonNode node, const std::string& dir)
     e.intensity = float(positive(node, "intensity", e.intensity, true));
     e.rotation_degrees = float(node.number("rotation", 0.0));
     if (auto path = node.string("path")) {
-        e.path = resolve(dir, *path);
-        std::error_code ec;
-        if (!fs::exists(e.path, ec)) node.error_at("path", "no such file: " + e.path);
+        e.path = resolve_path(dir, *path);
+        check_exists(node, "path", e.path);
     } else if (e.type == render::EnvironmentDesc::Type::Map) {
         node.error("missing key 'path' (type map)");
     }
@@ -386,7 +373,7 @@ render::EnvironmentDesc parse_environment(JsonNode node, const std::string& dir)
 }
 
 void parse_base(JsonNode node, MaterialTable& materials, RenderDesc& r) {
-    if (!expect_object(node)) return;
+    if (!node.expect_object()) return;
     const std::string mode = node.choice("mode", {"mesh", "surface", "spheres", "hidden"},
                                          r.base.mode == render::BaseMode::Mesh ? "mesh" : "surface");
     r.base.mode = mode == "mesh"      ? render::BaseMode::Mesh
@@ -434,7 +421,7 @@ MotionBlurDesc parse_motion_blur(JsonNode node) {
         m.enabled = node.json().get<bool>();
         return m;
     }
-    if (!expect_object(node)) return m;
+    if (!node.expect_object()) return m;
     m.enabled = node.boolean("enabled", true);
     const auto shutter = node.numbers("shutter", 2, {m.open, m.close});
     m.open = shutter[0];
@@ -454,8 +441,8 @@ RenderDesc parse_render(JsonNode node, const std::string& dir, const std::string
     RenderDesc r;
     r.where = node.where();
     r.base.mode = input_type == "mesh" ? render::BaseMode::Mesh : render::BaseMode::Surface;
-    r.output = resolve(dir, "out/" + scene_stem + ".####.exr");
-    if (!expect_object(node)) return r;
+    r.output = resolve_path(dir, "out/" + scene_stem + ".####.exr");
+    if (!node.expect_object()) return r;
 
     const auto resolution = node.numbers("resolution", 2, {double(r.width), double(r.height)});
     const auto whole = [](double v) { return v >= 1 && v <= 65536 && std::floor(v) == v; };
@@ -480,7 +467,7 @@ RenderDesc parse_render(JsonNode node, const std::string& dir, const std::string
     MaterialTable materials;
     std::vector<JsonNode> material_nodes;
     if (auto mats = node.get("materials")) {
-        if (expect_object(*mats))
+        if (mats->expect_object())
             for (auto& [name, m] : mats->members()) {
                 materials.by_name[name] = parse_material(name, m, dir);
                 materials.order.push_back(name);
@@ -507,7 +494,7 @@ RenderDesc parse_render(JsonNode node, const std::string& dir, const std::string
     if (auto set = node.get("set"))
         for (JsonNode item : set->elements()) parse_set_item(item, dir, materials, r.set, ground);
     if (auto stamps = node.get("stamps")) {
-        if (expect_object(*stamps)) {
+        if (stamps->expect_object()) {
             if (auto m = materials.lookup(*stamps, "material", r.stamp_material)) r.stamp_material = *m;
             stamps->finish();
         }
@@ -515,7 +502,7 @@ RenderDesc parse_render(JsonNode node, const std::string& dir, const std::string
     if (auto aovs = node.get("aovs")) r.aovs = parse_aovs(*aovs);
     if (auto mb = node.get("motion_blur")) r.motion_blur = parse_motion_blur(*mb);
     if (auto out = node.string("output")) {
-        r.output = resolve(dir, *out);
+        r.output = resolve_path(dir, *out);
         if (fs::path(r.output).extension() != ".exr") node.error_at("output", "must name .exr files, got " + *out);
         try {
             if (!core::FramePattern(r.output).is_sequence())

@@ -5,6 +5,7 @@
 #include "core/error.h"
 #include "core/json_reader.h"
 #include "core/selection.h"
+#include "scenes/loader_util.h"
 #include "scenes/render_loader.h"
 #include "scenes/scene_desc.h"
 
@@ -15,29 +16,9 @@ namespace {
 namespace fs = std::filesystem;
 using core::JsonNode;
 
-std::string resolve(const std::string& dir, const std::string& path) {
-    if (path.empty()) return path;
-    fs::path p(path);
-    if (p.is_absolute()) return p.lexically_normal().string();
-    return (fs::path(dir) / p).lexically_normal().string();
-}
-
-/// Records a "no such file" error at `node` when `path` does not exist.
-void check_exists(JsonNode& node, const std::string& key, const std::string& path) {
-    std::error_code ec;
-    if (!fs::exists(path, ec)) node.error_at(key, "no such file: " + path);
-}
-
-/// Records "must be an object" at `node` unless it is one.
-bool expect_object(JsonNode& node) {
-    if (node.is_object()) return true;
-    node.error("must be an object, got " + std::string(node.json().type_name()));
-    return false;
-}
-
 FramesDesc parse_frames(JsonNode node) {
     FramesDesc f;
-    if (!expect_object(node)) return f;
+    if (!node.expect_object()) return f;
     f.start = node.integer("start", 1);
     f.end = node.integer("end", f.start);
     f.fps = node.number("fps", 24.0);
@@ -51,19 +32,19 @@ FramesDesc parse_frames(JsonNode node) {
 InputDesc parse_input(JsonNode node, const std::string& dir) {
     InputDesc in;
     in.where = node.where();
-    if (!expect_object(node)) return in;
+    if (!node.expect_object()) return in;
     in.type = node.choice("type", {"mesh", "particles"}, "particles");
     if (!node.has("type")) node.error("missing key 'type' (mesh or particles)");
     if (auto sim = node.get("simulate")) {
         SimulateDesc s;
         s.kind = sim->choice("kind", {"cloth", "fluid"}, "cloth");
         if (!sim->has("kind")) sim->error("missing key 'kind' (cloth or fluid)");
-        s.config = resolve(dir, sim->string("config", ""));
+        s.config = resolve_path(dir, sim->string("config", ""));
         if (s.config.empty()) sim->error("missing key 'config'");
         else check_exists(*sim, "config", s.config);
         s.scale = sim->number("scale", 1.0);
         if (s.scale <= 0) sim->error_at("scale", "must be > 0");
-        s.cache = resolve(dir, sim->string("cache", "cache/" + fs::path(s.config).stem().string()));
+        s.cache = resolve_path(dir, sim->string("cache", "cache/" + fs::path(s.config).stem().string()));
         sim->finish();
         in.path = (fs::path(s.cache) / (s.kind == "cloth" ? "cloth.####.ply" : "water.####.ply")).string();
         in.simulate = s;
@@ -72,7 +53,7 @@ InputDesc parse_input(JsonNode node, const std::string& dir) {
     } else {
         auto path = node.string("path");
         if (!path) node.error("missing key 'path' (or 'simulate')");
-        else in.path = resolve(dir, *path);
+        else in.path = resolve_path(dir, *path);
     }
     node.finish();
     return in;
@@ -80,7 +61,7 @@ InputDesc parse_input(JsonNode node, const std::string& dir) {
 
 core::ClusterParams parse_cluster(JsonNode node) {
     core::ClusterParams p;
-    if (!expect_object(node)) return p;
+    if (!node.expect_object()) return p;
     p.radius = node.number("radius", p.radius);
     if (!node.has("radius")) node.error("missing key 'radius'");
     else if (p.radius <= 0) node.error_at("radius", "must be > 0, got " + node.json()["radius"].dump());
@@ -102,7 +83,7 @@ SelectDesc parse_select(JsonNode node, const std::string& dir, const std::string
     SelectDesc s;
     if (node.is_object() && node.has("score")) {
         JsonNode score = *node.get("score");
-        s.score_path = resolve(dir, score.string("path", ""));
+        s.score_path = resolve_path(dir, score.string("path", ""));
         if (s.score_path.empty()) score.error("missing key 'path'");
         else check_exists(score, "path", s.score_path);
         s.score_threshold = score.number("threshold", 0.5);
@@ -126,13 +107,13 @@ BrushDesc parse_brush(const std::string& name, JsonNode node, const std::string&
     BrushDesc b;
     b.name = name;
     b.where = node.where();
-    if (!expect_object(node)) return b;
+    if (!node.expect_object()) return b;
     if (node.has("procedural") && node.has("path")) node.error("give either 'path' or 'procedural', not both");
     if (node.has("procedural")) {
         node.get("path");
         b.procedural = node.choice("procedural", {"spring", "petal", "leaf"}, "spring");
     } else {
-        b.path = resolve(dir, node.string("path", ""));
+        b.path = resolve_path(dir, node.string("path", ""));
         if (b.path.empty()) node.error("missing key 'path' (or 'procedural')");
         else check_exists(node, "path", b.path);
     }
@@ -147,8 +128,8 @@ BrushDesc parse_brush(const std::string& name, JsonNode node, const std::string&
 ShaderDesc parse_shader(JsonNode node, const std::string& dir) {
     ShaderDesc s;
     s.where = node.where();
-    if (!expect_object(node)) return s;
-    s.path = resolve(dir, node.string("path", ""));
+    if (!node.expect_object()) return s;
+    s.path = resolve_path(dir, node.string("path", ""));
     if (s.path.empty()) node.error("missing key 'path'");
     else check_exists(node, "path", s.path);
     if (auto params = node.get("params")) {
@@ -167,7 +148,7 @@ ShaderDesc parse_shader(JsonNode node, const std::string& dir) {
 LayerDesc parse_layer(JsonNode node, const std::string& dir, const std::string& file) {
     LayerDesc l;
     l.where = node.where();
-    if (!expect_object(node)) return l;
+    if (!node.expect_object()) return l;
     l.name = node.string("name", "");
     if (l.name.empty()) node.error("missing key 'name'");
     if (auto sel = node.get("select")) l.select = parse_select(*sel, dir, file);
