@@ -1,6 +1,7 @@
 add_library(mstamp_core
     atomic_file.cpp
     centre_grid.cpp
+    cluster_sums.cpp
     cluster_sequence.cpp
     error.cpp
     features.cpp

@@ -119,18 +119,4 @@ void CentreGrid::rebuild(const std::vector<glm::dvec3>& centres, double reach) {
     }
 }
 
-CentreGrid::Cell CentreGrid::near(const glm::vec3& x) const {
-    if (m_empty) return {};
-    int64_t idx[3];
-    for (int a = 0; a < 3; ++a) {
-        // Truncation is floor here: negative values are rejected first.
-        const float f = (x[a] - m_origin[a]) * m_inv_cell;
-        if (!(f >= 0.0f && f < float(m_dims[a]))) return {};
-        idx[a] = int64_t(f);
-    }
-    const size_t cell = size_t((idx[2] * m_dims[1] + idx[1]) * m_dims[0] + idx[0]);
-    const size_t b = m_start[cell];
-    return {m_blocks.data() + b, m_start[cell + 1] - b};
-}
-
 }  // namespace mstamp::core

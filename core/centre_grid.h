@@ -34,10 +34,29 @@ class CentreGrid {
         size_t count = 0;
     };
 
-    /// Candidate centres for a point: a superset of those within `reach`.
-    Cell near(const glm::vec3& x) const;
+    /// Candidate centres for a point: a superset of those within `reach`. Inline: the
+    /// tracking asks it for every point of every frame.
+    Cell near(const glm::vec3& x) const {
+        const size_t cell = cell_of(x);
+        if (cell == SIZE_MAX) return {};
+        const size_t b = m_start[cell];
+        return {m_blocks.data() + b, m_start[cell + 1] - b};
+    }
 
   private:
+    /// The cell holding x, or SIZE_MAX outside the grid (or for an empty grid).
+    size_t cell_of(const glm::vec3& x) const {
+        if (m_empty) return SIZE_MAX;
+        int64_t idx[3];
+        for (int a = 0; a < 3; ++a) {
+            // Truncation is floor here: negative values are rejected first.
+            const float f = (x[a] - m_origin[a]) * m_inv_cell;
+            if (!(f >= 0.0f && f < float(m_dims[a]))) return SIZE_MAX;
+            idx[a] = int64_t(f);
+        }
+        return size_t((idx[2] * m_dims[1] + idx[1]) * m_dims[0] + idx[0]);
+    }
+
     glm::vec3 m_origin{0.0f};
     float m_inv_cell = 1.0f;
     int64_t m_dims[3] = {0, 0, 0};

@@ -10,9 +10,11 @@
 #include <cstring>
 #include <glm/geometric.hpp>
 #include <limits>
+#include <numeric>
 #include <span>
 
 #include "core/centre_grid.h"
+#include "core/cluster_sums.h"
 #include "core/error.h"
 #include "core/spatial_clustering.h"
 
@@ -226,9 +228,14 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame,
     const double step = m_params.max_velocity / m_fps;  // largest centre displacement per frame
     const size_t min_points = size_t(std::max(1, m_params.min_points));
     std::vector<uint32_t> sel;
-    sel.reserve(frame.size());
-    for (size_t i = 0; i < frame.size(); ++i)
-        if (selected.empty() || selected[i]) sel.push_back(uint32_t(i));
+    if (selected.empty()) {
+        sel.resize(frame.size());
+        std::iota(sel.begin(), sel.end(), 0u);
+    } else {
+        sel.reserve(frame.size());
+        for (size_t i = 0; i < frame.size(); ++i)
+            if (selected[i]) sel.push_back(uint32_t(i));
+    }
 
     // 1. Predict every live centre by its velocity, never farther than max_velocity allows.
     const size_t n_live = m_live.size();
@@ -245,17 +252,29 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame,
     m_grid.rebuild(predicted, rmax);
     const CentreGrid& grid = m_grid;
     const float rmax2 = float(rmax * rmax);
-    std::vector<Choice> tried(sel.size());  // the cluster each point proposed to last
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, sel.size(), 2048),
-                      [&](const tbb::blocked_range<size_t>& r) {
-                          for (size_t j = r.begin(); j != r.end(); ++j)
-                              tried[j] = first_choice(grid, frame.positions[sel[j]], rmax2);
-                      });
-
+    std::vector<Choice> tried(sel.size());    // the cluster each point proposed to last
+    std::vector<uint32_t> first(sel.size());  // the cluster each point proposed to first
+    // Most clusters keep every first proposer: their sums, taken in point order while the
+    // proposals are made, settle them without gathering their members. Only the others go
+    // through deferred acceptance.
+    m_sums.begin(frame, sel, n_live, columns);
+    tbb::parallel_for(size_t(0), m_sums.blocks(), [&](size_t b) {
+        m_sums.clear_block(b);
+        for (size_t j = m_sums.block_begin(b); j != m_sums.block_end(b); ++j) {
+            tried[j] = first_choice(grid, frame.positions[sel[j]], rmax2);
+            first[j] = tried[j].cluster;
+            if (first[j] != UINT32_MAX) m_sums.add(b, j, first[j]);
+        }
+    });
+    m_sums.finish(first);
     std::vector<std::vector<uint32_t>> holdings(n_live);
     std::vector<uint8_t> reordered(n_live, 0);
     std::vector<uint32_t> dirty;
-    {
+    for (size_t c = 0; c < n_live; ++c)
+        if (m_sums.count(c) > 0 && (glm::length(m_sums.center(c) - m_live[c].center) > step ||
+                                    m_sums.radius2(c) > rmax * rmax))
+            dirty.push_back(uint32_t(c));
+    if (!dirty.empty()) {
         // Counting sort of the points by first choice, in fixed blocks: every list comes out
         // in increasing point order whatever the thread count.
         constexpr size_t kBlock = 16384;
@@ -263,7 +282,7 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame,
         std::vector<uint32_t> counts(blocks * n_live, 0);
         tbb::parallel_for(size_t(0), blocks, [&](size_t b) {
             for (size_t j = b * kBlock; j < std::min(sel.size(), (b + 1) * kBlock); ++j)
-                if (tried[j].cluster != UINT32_MAX) ++counts[b * n_live + tried[j].cluster];
+                if (first[j] != UINT32_MAX) ++counts[b * n_live + first[j]];
         });
         tbb::parallel_for(size_t(0), n_live, [&](size_t c) {
             uint32_t total = 0;
@@ -276,17 +295,16 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame,
         });
         tbb::parallel_for(size_t(0), blocks, [&](size_t b) {
             for (size_t j = b * kBlock; j < std::min(sel.size(), (b + 1) * kBlock); ++j) {
-                const uint32_t c = tried[j].cluster;
+                const uint32_t c = first[j];
                 if (c != UINT32_MAX) holdings[c][counts[b * n_live + c]++] = uint32_t(j);
             }
         });
     }
-    for (size_t c = 0; c < n_live; ++c)
-        if (!holdings[c].empty()) dirty.push_back(uint32_t(c));
     std::vector<std::vector<uint32_t>> rejected(n_live);
     std::vector<ClusterSample> samples(n_live);
     std::vector<std::vector<uint32_t>> members(n_live);
     std::vector<uint8_t> sampled(n_live, 0);  // samples[c] holds c's final members
+    std::vector<uint8_t> settled(n_live, 0);  // holdings[c], not m_sums, decides c
     auto dist2 = [&](uint32_t c, uint32_t j) {
         const dvec3 d = dvec3(frame.positions[sel[j]]) - predicted[c];
         return glm::dot(d, d);
@@ -294,6 +312,7 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame,
     auto settle = [&](uint32_t c) {
         std::vector<uint32_t>& h = holdings[c];
         rejected[c].clear();
+        settled[c] = 1;
         const dvec3 prev = m_live[c].center;
         // Members are scattered through the frame: gather their positions once.
         thread_local std::vector<glm::vec3> gathered;
@@ -371,6 +390,12 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame,
     std::vector<int32_t> labels(frame.size(), -1);
     std::vector<uint8_t> survives(n_live, 0);
     tbb::parallel_for(size_t(0), n_live, [&](size_t c) {
+        if (!settled[c]) {
+            if (m_sums.count(c) < min_points) return;
+            samples[c] = m_sums.sample(c, frame.frame);
+            if (double(samples[c].radius) >= rmin) survives[c] = 1;
+            return;
+        }
         std::vector<uint32_t>& h = holdings[c];
         if (reordered[c]) std::sort(h.begin(), h.end());
         if (h.size() < min_points) return;

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/centre_grid.h"
+#include "core/cluster_sums.h"
 #include "core/features.h"
 #include "core/frame.h"
 #include "core/tracks.h"
@@ -73,7 +74,8 @@ class SpaceTimeClustering {
     std::vector<std::string> m_feature_names;
     std::vector<ClusterTrack> m_tracks;
     std::vector<Live> m_live;
-    CentreGrid m_grid;  // the predicted centres, rebuilt each frame in the same buffers
+    CentreGrid m_grid;   // the predicted centres, rebuilt each frame in the same buffers
+    ClusterSums m_sums;  // the first proposers' sums, recomputed each frame in the same buffers
 };
 
 /// Fills every sample's trajectory_curvature: the curvature (1/units) of the circle through

@@ -21,6 +21,7 @@ add_executable(core_tests
     core/selection_test.cpp
     core/sequence_test.cpp
     core/vdb_points_test.cpp
+    core/cluster_sums_test.cpp
     core/spatial_clustering_test.cpp
     core/tracking_test.cpp
     core/tracks_io_test.cpp
