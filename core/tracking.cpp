@@ -274,31 +274,28 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame,
         if (m_sums.count(c) > 0 && (glm::length(m_sums.center(c) - m_live[c].center) > step ||
                                     m_sums.radius2(c) > rmax * rmax))
             dirty.push_back(uint32_t(c));
+    // The member lists of the clusters deferred acceptance looks at, in increasing point
+    // order: built on demand, each from one pass over the first proposals (a cluster that
+    // was never settled still holds exactly its first proposers).
+    std::vector<uint8_t> built(n_live, 0);
+    auto build = [&](const std::vector<uint32_t>& wanted) {
+        std::vector<uint8_t> now(n_live, 0);
+        for (uint32_t c : wanted)
+            if (!built[c]) now[c] = built[c] = 1;
+        for (size_t j = 0; j < sel.size(); ++j)
+            if (first[j] != UINT32_MAX && now[first[j]]) holdings[first[j]].push_back(uint32_t(j));
+    };
     if (!dirty.empty()) {
-        // Counting sort of the points by first choice, in fixed blocks: every list comes out
-        // in increasing point order whatever the thread count.
-        constexpr size_t kBlock = 16384;
-        const size_t blocks = (sel.size() + kBlock - 1) / kBlock;
-        std::vector<uint32_t> counts(blocks * n_live, 0);
-        tbb::parallel_for(size_t(0), blocks, [&](size_t b) {
-            for (size_t j = b * kBlock; j < std::min(sel.size(), (b + 1) * kBlock); ++j)
-                if (first[j] != UINT32_MAX) ++counts[b * n_live + first[j]];
-        });
-        tbb::parallel_for(size_t(0), n_live, [&](size_t c) {
-            uint32_t total = 0;
-            for (size_t b = 0; b < blocks; ++b) {
-                const uint32_t n = counts[b * n_live + c];
-                counts[b * n_live + c] = total;
-                total += n;
+        // A point a dirty cluster rejects lies within rmax of its prediction and proposes
+        // next to a cluster within rmax of the point: those clusters are built at once.
+        std::vector<uint32_t> wanted = dirty;
+        const double reach2 = 4.0 * rmax * rmax * 1.0001;
+        for (uint32_t c : dirty)
+            for (size_t o = 0; o < n_live; ++o) {
+                const dvec3 d = predicted[o] - predicted[c];
+                if (o != c && glm::dot(d, d) <= reach2) wanted.push_back(uint32_t(o));
             }
-            holdings[c].resize(total);
-        });
-        tbb::parallel_for(size_t(0), blocks, [&](size_t b) {
-            for (size_t j = b * kBlock; j < std::min(sel.size(), (b + 1) * kBlock); ++j) {
-                const uint32_t c = first[j];
-                if (c != UINT32_MAX) holdings[c][counts[b * n_live + c]++] = uint32_t(j);
-            }
-        });
+        build(wanted);
     }
     std::vector<std::vector<uint32_t>> rejected(n_live);
     std::vector<ClusterSample> samples(n_live);
@@ -371,16 +368,22 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame,
     };
     while (!dirty.empty()) {
         tbb::parallel_for(size_t(0), dirty.size(), [&](size_t i) { settle(dirty[i]); });
-        std::vector<uint32_t> touched;
+        std::vector<uint32_t> touched, moved, unbuilt;
         for (uint32_t c : dirty)
             for (uint32_t j : rejected[c]) {
                 tried[j] = next_choice(grid, frame.positions[sel[j]], rmax2, tried[j]);
                 const uint32_t to = tried[j].cluster;
                 if (to == UINT32_MAX) continue;
-                holdings[to].push_back(j);
-                reordered[to] = 1;
-                touched.push_back(to);
+                moved.push_back(j);
+                if (!built[to]) unbuilt.push_back(to);
             }
+        if (!unbuilt.empty()) build(unbuilt);
+        for (uint32_t j : moved) {
+            const uint32_t to = tried[j].cluster;
+            holdings[to].push_back(j);
+            reordered[to] = 1;
+            touched.push_back(to);
+        }
         std::sort(touched.begin(), touched.end());
         touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
         dirty.swap(touched);
