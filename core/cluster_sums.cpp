@@ -4,6 +4,7 @@
 #include <tbb/parallel_for.h>
 
 #include <cmath>
+#include <cstdint>
 #include <glm/geometric.hpp>
 
 #include "core/error.h"
@@ -23,10 +24,13 @@ void ClusterSums::begin(const Frame& frame, std::span<const uint32_t> points, si
     m_frame = &frame;
     m_points = points;
     m_columns = &columns;
+    m_column_count = columns.size();
     m_clusters = cluster_count;
     m_has_normals = frame.has_normals();
     m_feature_at = m_has_normals ? kNormalAt + 3 : kNormalAt;
-    m_stride = m_feature_at + columns.size();
+    // Each accumulator fills whole cache lines, so that an addition touches one or two.
+    constexpr size_t kLine = 64 / sizeof(double);
+    m_stride = (m_feature_at + columns.size() + kLine - 1) / kLine * kLine;
     const size_t n = points.size();
     // Blocks depend on the sizes alone (never on the threads); they grow until the
     // accumulators hold at most about four doubles per point (or a small floor).
@@ -36,11 +40,13 @@ void ClusterSums::begin(const Frame& frame, std::span<const uint32_t> points, si
     while (blocks_of(m_block) > 1 && blocks_of(m_block) * cluster_count * m_stride > budget)
         m_block *= 2;
     m_blocks = blocks_of(m_block);
-    m_partial.resize(m_blocks * cluster_count * m_stride);
+    m_partial.resize(m_blocks * cluster_count * m_stride + kLine);
+    m_acc = m_partial.data();
+    while (reinterpret_cast<uintptr_t>(m_acc) % 64 != 0) ++m_acc;
 }
 
 void ClusterSums::clear_block(size_t b) {
-    double* acc = m_partial.data() + b * m_clusters * m_stride;
+    double* acc = m_acc + b * m_clusters * m_stride;
     std::fill(acc, acc + m_clusters * m_stride, 0.0);
 }
 
@@ -53,7 +59,7 @@ void ClusterSums::finish(std::span<const uint32_t> labels) {
     tbb::parallel_for(size_t(0), clusters, [&](size_t c) {
         double* t = m_total.data() + c * stride;
         for (size_t b = 0; b < m_blocks; ++b) {
-            const double* a = m_partial.data() + (b * clusters + c) * stride;
+            const double* a = m_acc + (b * clusters + c) * stride;
             for (size_t k = 0; k < stride; ++k) t[k] += a[k];
         }
         m_count[c] = uint32_t(t[0]);
@@ -106,7 +112,7 @@ ClusterSample ClusterSums::sample(size_t c, int frame_number) const {
         const double len = glm::length(normal);
         s.normal = glm::vec3(len > 0.0 ? normal / len : dvec3(0.0));
     }
-    const size_t columns = m_stride - m_feature_at;
+    const size_t columns = m_column_count;
     s.features.resize(columns);
     for (size_t f = 0; f < columns; ++f) s.features[f] = float(t[m_feature_at + f] * inv_n);
     return s;

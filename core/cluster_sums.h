@@ -36,9 +36,9 @@ class ClusterSums {
     /// Clears block b's accumulators: the first call of the block, before its add() calls.
     void clear_block(size_t b);
     /// Adds point `points[j]` of block b to cluster c.
-    void add(size_t b, size_t j, uint32_t c) {
+    [[gnu::always_inline]] void add(size_t b, size_t j, uint32_t c) {
         const uint32_t p = m_points[j];
-        double* a = m_partial.data() + (b * m_clusters + c) * m_stride;
+        double* a = m_acc + (b * m_clusters + c) * m_stride;
         const glm::vec3& x = m_frame->positions[p];
         const glm::vec3& v = m_frame->velocities[p];
         a[0] += 1.0;
@@ -54,7 +54,7 @@ class ClusterSums {
             a[kNormalAt + 1] += double(nm.y);
             a[kNormalAt + 2] += double(nm.z);
         }
-        for (size_t f = 0; f < m_columns->size(); ++f)
+        for (size_t f = 0; f < m_column_count; ++f)
             a[m_feature_at + f] += double((*m_columns)[f][p]);
     }
     /// Adds the blocks up in block order and finds the radii; `labels[j]` is the cluster
@@ -86,14 +86,16 @@ class ClusterSums {
     size_t m_clusters = 0;
     size_t m_block = 1;
     size_t m_blocks = 0;
-    size_t m_stride = 0;
+    size_t m_stride = 0;  // doubles per accumulator: whole cache lines
     size_t m_feature_at = 0;
+    size_t m_column_count = 0;
     bool m_has_normals = false;
     std::vector<uint32_t> m_count;
     std::vector<glm::dvec3> m_center;
     std::vector<double> m_radius2;
     std::vector<double> m_total;    // per cluster: the sums over every block
     std::vector<double> m_partial;  // per block and cluster: count, P, V, (N), features
+    double* m_acc = nullptr;        // m_partial's first cache-line boundary
     std::vector<double> m_block_r2;
 };
 
