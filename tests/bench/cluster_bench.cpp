@@ -12,6 +12,7 @@
 #include <sys/resource.h>
 #include <tbb/global_control.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -19,6 +20,7 @@
 #include <ctime>
 #include <memory>
 #include <string>
+#include <glm/geometric.hpp>
 #include <vector>
 
 #include "core/centre_grid.h"
@@ -183,9 +185,28 @@ void spatial_first_frame(benchmark::State& state, const River& river) {
     params.radius = river.radius;
     std::vector<uint32_t> all(frame.size());
     for (size_t i = 0; i < all.size(); ++i) all[i] = uint32_t(i);
-    size_t clusters = 0;
-    for (auto _ : state) clusters = core::cluster_spatially(frame.positions, all, params).size();
-    state.counters["clusters"] = double(clusters);
+    core::PointClusters result;
+    const double c0 = process_cpu_seconds();
+    for (auto _ : state) result = core::cluster_spatially(frame.positions, all, params);
+    state.counters["cpu_per_iter_s"] =
+        (process_cpu_seconds() - c0) / double(std::max<int64_t>(1, state.iterations()));
+    // Quality: clusters, points left out, mean radius recomputed from the members.
+    double radius_sum = 0.0;
+    size_t clustered = 0;
+    for (size_t c = 0; c < result.size(); ++c) {
+        glm::dvec3 centre(0.0);
+        for (const uint32_t* p = result.begin(c); p != result.end(c); ++p)
+            centre += glm::dvec3(frame.positions[*p]);
+        centre /= double(result.count(c));
+        double r = 0.0;
+        for (const uint32_t* p = result.begin(c); p != result.end(c); ++p)
+            r = std::max(r, glm::length(glm::dvec3(frame.positions[*p]) - centre));
+        radius_sum += r;
+        clustered += result.count(c);
+    }
+    state.counters["clusters"] = double(result.size());
+    state.counters["unclustered_pct"] = 100.0 * double(all.size() - clustered) / double(all.size());
+    state.counters["mean_radius"] = result.size() ? radius_sum / double(result.size()) : 0.0;
 }
 
 // Generating the input alone (subtract from a run's process CPU to get clustering CPU).
