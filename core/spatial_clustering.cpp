@@ -3,6 +3,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 #include <tbb/parallel_sort.h>
 
 #include <algorithm>
@@ -11,6 +12,7 @@
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 #include <glm/vec3.hpp>
+#include <iterator>
 #include <limits>
 #include <numeric>
 
@@ -107,23 +109,35 @@ std::vector<std::vector<uint32_t>> split_regions(const std::vector<glm::vec3>& p
                     if (a != b) parent[std::max(a, b)] = std::min(a, b);
                 }
     }
-    // Label each component by the smallest point index it holds.
-    std::vector<uint32_t> smallest(n_cells, UINT32_MAX);
-    for (size_t i = 0; i < n_cells; ++i)
-        for (uint32_t k = cells.start[i]; k < cells.start[i + 1]; ++k) {
-            uint32_t& s = smallest[root(uint32_t(i))];
-            s = std::min(s, indices[cells.order[k]]);
-        }
-    std::vector<std::pair<uint32_t, uint32_t>> labelled(
-        indices.size());  // (region smallest, index)
-    for (size_t i = 0; i < n_cells; ++i)
+    // Each point's component, then the points in increasing index order dealt to their
+    // components: regions come out ordered by their smallest index, each in increasing order.
+    std::vector<uint32_t> component(indices.size());  // by position in `indices`
+    std::vector<uint32_t> sizes(n_cells, 0);
+    for (size_t i = 0; i < n_cells; ++i) {
+        const uint32_t r = root(uint32_t(i));
+        sizes[r] += cells.start[i + 1] - cells.start[i];
         for (uint32_t k = cells.start[i]; k < cells.start[i + 1]; ++k)
-            labelled[k] = {smallest[root(uint32_t(i))], indices[cells.order[k]]};
-    tbb::parallel_sort(labelled.begin(), labelled.end());  // unique pairs
+            component[cells.order[k]] = r;
+    }
+    std::vector<uint32_t> by_index;  // positions into `indices`, by increasing index
+    const bool sorted = std::is_sorted(indices.begin(), indices.end());
+    if (!sorted) {
+        by_index.resize(indices.size());
+        std::iota(by_index.begin(), by_index.end(), 0u);
+        tbb::parallel_sort(by_index.begin(), by_index.end(), [&](uint32_t a, uint32_t b) {
+            return indices[a] < indices[b] || (indices[a] == indices[b] && a < b);
+        });
+    }
     std::vector<std::vector<uint32_t>> regions;
-    for (size_t k = 0; k < labelled.size(); ++k) {
-        if (k == 0 || labelled[k].first != labelled[k - 1].first) regions.emplace_back();
-        regions.back().push_back(labelled[k].second);
+    std::vector<int32_t> region_of(n_cells, -1);  // by component root
+    for (size_t k = 0; k < indices.size(); ++k) {
+        const uint32_t p = sorted ? uint32_t(k) : by_index[k];
+        const uint32_t r = component[p];
+        if (region_of[r] < 0) {
+            region_of[r] = int32_t(regions.size());
+            regions.emplace_back().reserve(sizes[r]);
+        }
+        regions[size_t(region_of[r])].push_back(indices[p]);
     }
     return regions;
 }
@@ -714,30 +728,117 @@ size_t count_coarse_cells(const std::vector<glm::vec3>& positions,
     return size_t(std::unique(keys.begin(), keys.end()) - keys.begin());
 }
 
+/// Cuts `points` (input indices) by recursive bisection until every piece holds at most
+/// `limit` points: the cut is at the median of the longest bounding-box axis (the lower
+/// axis on ties), by the order (coordinate, index), so it depends only on the data. Returns
+/// the pieces lower half first, each in increasing index order.
+std::vector<std::vector<uint32_t>> bisect(const std::vector<glm::vec3>& positions,
+                                          std::vector<uint32_t> points, size_t limit) {
+    std::vector<std::vector<uint32_t>> tiles;
+    if (points.size() <= limit) {
+        std::sort(points.begin(), points.end());
+        tiles.push_back(std::move(points));
+        return tiles;
+    }
+    glm::vec3 lo(std::numeric_limits<float>::infinity()), hi(-lo);
+    for (uint32_t i : points) {
+        lo = glm::min(lo, positions[i]);
+        hi = glm::max(hi, positions[i]);
+    }
+    const glm::vec3 extent = hi - lo;
+    const int axis = extent.x >= extent.y && extent.x >= extent.z ? 0
+                     : extent.y >= extent.z                       ? 1
+                                                                  : 2;
+    const size_t mid = points.size() / 2;
+    std::nth_element(points.begin(), points.begin() + std::ptrdiff_t(mid), points.end(),
+                     [&](uint32_t a, uint32_t b) {
+                         const float pa = positions[a][axis], pb = positions[b][axis];
+                         return pa < pb || (pa == pb && a < b);
+                     });
+    std::vector<uint32_t> upper(points.begin() + std::ptrdiff_t(mid), points.end());
+    points.resize(mid);
+    std::vector<std::vector<uint32_t>> upper_tiles;
+    tbb::parallel_invoke([&] { tiles = bisect(positions, std::move(points), limit); },
+                         [&] { upper_tiles = bisect(positions, std::move(upper), limit); });
+    for (std::vector<uint32_t>& t : upper_tiles) tiles.push_back(std::move(t));
+    return tiles;
+}
+
+using ClusterLists = std::vector<std::vector<uint32_t>>;
+
+/// One pass: regions in parallel, those above `tile_points` cut into tiles clustered in
+/// parallel too. Appends the clusters to `out` in region order (a tiled region's tiles in
+/// bisection order) and the points tiles left unclustered to `leftovers`.
+void cluster_pass(const std::vector<glm::vec3>& positions, const std::vector<uint32_t>& indices,
+                  const ClusterParams& params, size_t tile_points, ClusterLists& out,
+                  std::vector<uint32_t>& leftovers) {
+    const double rmax = params.max_radius();
+    std::vector<std::vector<uint32_t>> parts = split_regions(positions, indices, rmax);
+    std::vector<uint8_t> is_tile(parts.size(), 0);
+    if (std::any_of(parts.begin(), parts.end(),
+                    [&](const std::vector<uint32_t>& r) { return r.size() > tile_points; })) {
+        std::vector<std::vector<uint32_t>> cut;
+        std::vector<uint8_t> cut_is_tile;
+        for (std::vector<uint32_t>& region : parts) {
+            if (region.size() <= tile_points) {
+                cut.push_back(std::move(region));
+                cut_is_tile.push_back(0);
+                continue;
+            }
+            for (std::vector<uint32_t>& tile : bisect(positions, std::move(region), tile_points))
+                cut.push_back(std::move(tile));
+            cut_is_tile.resize(cut.size(), 1);
+        }
+        parts = std::move(cut);
+        is_tile = std::move(cut_is_tile);
+    }
+    std::vector<ClusterLists> per_part(parts.size());
+    std::vector<std::vector<uint32_t>> left_per_part(parts.size());
+    tbb::parallel_for(size_t(0), parts.size(), [&](size_t r) {
+        const std::vector<uint32_t>& part = parts[r];
+        // A lone point has radius 0 < rmin: it is never a cluster.
+        if (part.size() >= 2) {
+            Agglomeration agg(positions, part, params, count_coarse_cells(positions, part, rmax));
+            agg.run(per_part[r]);
+        }
+        if (!is_tile[r]) return;
+        std::vector<uint32_t> taken;
+        for (const std::vector<uint32_t>& c : per_part[r])
+            taken.insert(taken.end(), c.begin(), c.end());
+        std::sort(taken.begin(), taken.end());
+        std::set_difference(part.begin(), part.end(), taken.begin(), taken.end(),
+                            std::back_inserter(left_per_part[r]));
+    });
+    for (ClusterLists& clusters : per_part)
+        for (std::vector<uint32_t>& c : clusters) out.push_back(std::move(c));
+    for (const std::vector<uint32_t>& l : left_per_part)
+        leftovers.insert(leftovers.end(), l.begin(), l.end());
+}
+
 }  // namespace
 
 PointClusters cluster_spatially(const std::vector<glm::vec3>& positions,
-                                const std::vector<uint32_t>& indices, const ClusterParams& params) {
+                                const std::vector<uint32_t>& indices, const ClusterParams& params,
+                                size_t tile_points) {
     MSTAMP_CHECK(params.radius > 0.0 && params.tolerance >= 0.0 && params.tolerance < 1.0);
+    MSTAMP_CHECK(tile_points >= 1);
     PointClusters result;
     if (indices.empty()) return result;
-    const double rmax = params.max_radius();
-    const std::vector<std::vector<uint32_t>> regions = split_regions(positions, indices, rmax);
-    std::vector<std::vector<std::vector<uint32_t>>> per_region(regions.size());
-    tbb::parallel_for(size_t(0), regions.size(), [&](size_t r) {
-        const std::vector<uint32_t>& region = regions[r];
-        if (region.size() < 2) {
-            // A lone point has radius 0 < rmin: it is never a cluster.
-            return;
-        }
-        Agglomeration agg(positions, region, params, count_coarse_cells(positions, region, rmax));
-        agg.run(per_region[r]);
-    });
-    for (const auto& clusters : per_region)
-        for (const auto& c : clusters) {
-            result.members.insert(result.members.end(), c.begin(), c.end());
-            result.offsets.push_back(uint32_t(result.members.size()));
-        }
+    ClusterLists clusters;
+    std::vector<uint32_t> leftovers;
+    cluster_pass(positions, indices, params, tile_points, clusters, leftovers);
+    if (!leftovers.empty()) {
+        // The points tiles left out, clustered once more untiled: clusters may straddle
+        // tile borders here.
+        std::sort(leftovers.begin(), leftovers.end());
+        std::vector<uint32_t> none;
+        cluster_pass(positions, leftovers, params, std::numeric_limits<size_t>::max(), clusters,
+                     none);
+    }
+    for (const std::vector<uint32_t>& c : clusters) {
+        result.members.insert(result.members.end(), c.begin(), c.end());
+        result.offsets.push_back(uint32_t(result.members.size()));
+    }
     return result;
 }
 

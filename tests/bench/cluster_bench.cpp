@@ -15,12 +15,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
+#include <glm/geometric.hpp>
 #include <memory>
 #include <string>
-#include <glm/geometric.hpp>
 #include <vector>
 
 #include "core/centre_grid.h"
@@ -177,7 +178,9 @@ void BM_ClusterButterflyShirt(benchmark::State& state) {
 }
 
 // The first frame alone: spatial clustering of every point.
-void spatial_first_frame(benchmark::State& state, const River& river) {
+// `tile_points` as in cluster_spatially (SIZE_MAX: one greedy order over the whole region).
+void spatial_first_frame(benchmark::State& state, const River& river,
+                         size_t tile_points = core::kSpatialTilePoints) {
     core::Frame frame;
     core::FeatureTable features;
     river.frame(1, 24, frame, features);
@@ -187,7 +190,8 @@ void spatial_first_frame(benchmark::State& state, const River& river) {
     for (size_t i = 0; i < all.size(); ++i) all[i] = uint32_t(i);
     core::PointClusters result;
     const double c0 = process_cpu_seconds();
-    for (auto _ : state) result = core::cluster_spatially(frame.positions, all, params);
+    for (auto _ : state)
+        result = core::cluster_spatially(frame.positions, all, params, tile_points);
     state.counters["cpu_per_iter_s"] =
         (process_cpu_seconds() - c0) / double(std::max<int64_t>(1, state.iterations()));
     // Quality: clusters, points left out, mean radius recomputed from the members.
@@ -247,8 +251,17 @@ void BM_CentreGridButterflyShirt(benchmark::State& state) {
 }
 BENCHMARK(BM_CentreGridButterflyShirt)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+void BM_SpatialWaterFishFrameUntiled(benchmark::State& state) {
+    spatial_first_frame(state, kWaterFish, SIZE_MAX);
+}
+void BM_SpatialButterflyShirtFrameUntiled(benchmark::State& state) {
+    spatial_first_frame(state, kButterflyShirt, SIZE_MAX);
+}
+
 BENCHMARK(BM_SpatialWaterFishFrame)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SpatialButterflyShirtFrame)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SpatialWaterFishFrameUntiled)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SpatialButterflyShirtFrameUntiled)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ClusterWaterFish)->UseManualTime()->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK(BM_ClusterButterflyShirt)->UseManualTime()->Unit(benchmark::kSecond)->Iterations(1);
 
