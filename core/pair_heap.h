@@ -1,6 +1,8 @@
 // An addressable min-heap of cluster pairs, one entry per cluster (agglomeration's queue).
 #pragma once
 
+#include <algorithm>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -8,6 +10,9 @@ namespace mstamp::core {
 
 /// A min-heap of cluster pairs holding at most one entry per slot (its best partner),
 /// addressable by slot so that an entry is replaced in place instead of piling up stale ones.
+/// Four children per node: half the levels of a binary heap, and a node's children share a
+/// cache line, so that the frequent sift-downs (a partner's key only grows) touch less memory.
+/// Entries are totally ordered by (key, a, b), so the top does not depend on the layout.
 class PairHeap {
   public:
     struct Node {
@@ -65,17 +70,19 @@ class PairHeap {
         if (i == m_heap.size()) return;
         m_heap[i] = last;
         m_pos[last.a] = int32_t(i);
-        if (i > 0 && last < m_heap[(i - 1) / 2])
+        if (i > 0 && last < m_heap[(i - 1) / kArity])
             sift_up(i);
         else
             sift_down(i);
     }
 
   private:
+    static constexpr size_t kArity = 4;
+
     void sift_up(size_t i) {
         const Node n = m_heap[i];
         while (i > 0) {
-            const size_t parent = (i - 1) / 2;
+            const size_t parent = (i - 1) / kArity;
             if (!(n < m_heap[parent])) break;
             m_heap[i] = m_heap[parent];
             m_pos[m_heap[i].a] = int32_t(i);
@@ -88,9 +95,12 @@ class PairHeap {
         const Node n = m_heap[i];
         const size_t size = m_heap.size();
         for (;;) {
-            size_t child = 2 * i + 1;
-            if (child >= size) break;
-            if (child + 1 < size && m_heap[child + 1] < m_heap[child]) ++child;
+            const size_t first = kArity * i + 1;
+            if (first >= size) break;
+            const size_t last = std::min(first + kArity, size);
+            size_t child = first;
+            for (size_t c = first + 1; c < last; ++c)
+                if (m_heap[c] < m_heap[child]) child = c;
             if (!(m_heap[child] < n)) break;
             m_heap[i] = m_heap[child];
             m_pos[m_heap[i].a] = int32_t(i);

@@ -337,32 +337,40 @@ std::vector<std::vector<uint32_t>> neighbour_graph(const FineCells& fine, double
                 }
             }
         });
-    // Each list allocated once at its final size (growing ~1e5 small lists one push at a
-    // time was a large share of the first frame's allocator work).
+    // adj[a] = knn[a] plus every b with a in knn[b] that is not in knn[a] already: each
+    // neighbour once, without sorting (the agglomeration never depends on a list's order:
+    // every pick takes the (key, slot) minimum). Each list is allocated once at its final
+    // size (growing ~1e5 small lists one push at a time was a large share of the first
+    // frame's allocator work).
+    auto listed = [&](size_t a, uint32_t b) {
+        const uint32_t* l = &knn[a * kNeighbours];
+        for (int i = 0; i < kNeighbours && l[i] != UINT32_MAX; ++i)
+            if (l[i] == b) return true;
+        return false;
+    };
     std::vector<uint32_t> degree(m, 0);
     for (size_t a = 0; a < m; ++a)
         for (int i = 0; i < kNeighbours; ++i) {
             const uint32_t b = knn[a * kNeighbours + size_t(i)];
             if (b == UINT32_MAX) break;
             ++degree[a];
-            ++degree[b];
+            if (!listed(b, uint32_t(a))) ++degree[b];
         }
     std::vector<std::vector<uint32_t>> adj(m);
-    for (size_t a = 0; a < m; ++a) adj[a].reserve(degree[a]);
-    for (size_t a = 0; a < m; ++a)
+    for (size_t a = 0; a < m; ++a) {
+        adj[a].reserve(degree[a]);
         for (int i = 0; i < kNeighbours; ++i) {
             const uint32_t b = knn[a * kNeighbours + size_t(i)];
             if (b == UINT32_MAX) break;
             adj[a].push_back(b);
-            adj[b].push_back(uint32_t(a));
         }
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, m, 1024),
-                      [&](const tbb::blocked_range<size_t>& r) {
-                          for (size_t a = r.begin(); a != r.end(); ++a) {
-                              std::sort(adj[a].begin(), adj[a].end());
-                              adj[a].erase(std::unique(adj[a].begin(), adj[a].end()), adj[a].end());
-                          }
-                      });
+    }
+    for (size_t a = 0; a < m; ++a)
+        for (int i = 0; i < kNeighbours; ++i) {
+            const uint32_t b = knn[a * kNeighbours + size_t(i)];
+            if (b == UINT32_MAX) break;
+            if (!listed(b, uint32_t(a))) adj[b].push_back(uint32_t(a));
+        }
     return adj;
 }
 
@@ -728,16 +736,50 @@ size_t count_coarse_cells(const std::vector<glm::vec3>& positions,
     return size_t(std::unique(keys.begin(), keys.end()) - keys.begin());
 }
 
+/// Spreads the low 10 bits of v to every third bit.
+uint32_t spread_bits(uint32_t v) {
+    v &= 0x3ffu;
+    v = (v | (v << 16)) & 0x030000ffu;
+    v = (v | (v << 8)) & 0x0300f00fu;
+    v = (v | (v << 4)) & 0x030c30c3u;
+    v = (v | (v << 2)) & 0x09249249u;
+    return v;
+}
+
+/// `points` in Morton order of their positions (1024 steps along the bounding box's longest
+/// side), then by index: the order a tile numbers its points in, so that neighbours lie
+/// close in memory (input order can be spatially random). It decides nothing but ties
+/// between equal merge keys.
+std::vector<uint32_t> spatial_order(const std::vector<glm::vec3>& positions,
+                                    std::vector<uint32_t> points) {
+    glm::vec3 lo(std::numeric_limits<float>::infinity()), hi(-lo);
+    for (uint32_t i : points) {
+        lo = glm::min(lo, positions[i]);
+        hi = glm::max(hi, positions[i]);
+    }
+    const float side = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
+    const float scale = side > 0.0f ? 1023.0f / side : 0.0f;
+    std::vector<std::pair<uint32_t, uint32_t>> keyed(points.size());
+    for (size_t k = 0; k < points.size(); ++k) {
+        const glm::vec3 q = (positions[points[k]] - lo) * scale;
+        keyed[k] = {spread_bits(uint32_t(q.x)) | (spread_bits(uint32_t(q.y)) << 1) |
+                        (spread_bits(uint32_t(q.z)) << 2),
+                    points[k]};
+    }
+    std::sort(keyed.begin(), keyed.end());
+    for (size_t k = 0; k < points.size(); ++k) points[k] = keyed[k].second;
+    return points;
+}
+
 /// Cuts `points` (input indices) by recursive bisection until every piece holds at most
 /// `limit` points: the cut is at the median of the longest bounding-box axis (the lower
 /// axis on ties), by the order (coordinate, index), so it depends only on the data. Returns
-/// the pieces lower half first, each in increasing index order.
+/// the pieces lower half first, each in spatial_order.
 std::vector<std::vector<uint32_t>> bisect(const std::vector<glm::vec3>& positions,
                                           std::vector<uint32_t> points, size_t limit) {
     std::vector<std::vector<uint32_t>> tiles;
     if (points.size() <= limit) {
-        std::sort(points.begin(), points.end());
-        tiles.push_back(std::move(points));
+        tiles.push_back(spatial_order(positions, std::move(points)));
         return tiles;
     }
     glm::vec3 lo(std::numeric_limits<float>::infinity()), hi(-lo);
@@ -802,11 +844,13 @@ void cluster_pass(const std::vector<glm::vec3>& positions, const std::vector<uin
             agg.run(per_part[r]);
         }
         if (!is_tile[r]) return;
+        std::vector<uint32_t> sorted_part(part);
+        std::sort(sorted_part.begin(), sorted_part.end());
         std::vector<uint32_t> taken;
         for (const std::vector<uint32_t>& c : per_part[r])
             taken.insert(taken.end(), c.begin(), c.end());
         std::sort(taken.begin(), taken.end());
-        std::set_difference(part.begin(), part.end(), taken.begin(), taken.end(),
+        std::set_difference(sorted_part.begin(), sorted_part.end(), taken.begin(), taken.end(),
                             std::back_inserter(left_per_part[r]));
     });
     for (ClusterLists& clusters : per_part)
