@@ -762,9 +762,10 @@ std::vector<uint32_t> spatial_order(const std::vector<glm::vec3>& positions,
     std::vector<std::pair<uint32_t, uint32_t>> keyed(points.size());
     for (size_t k = 0; k < points.size(); ++k) {
         const glm::vec3 q = (positions[points[k]] - lo) * scale;
-        keyed[k] = {spread_bits(uint32_t(q.x)) | (spread_bits(uint32_t(q.y)) << 1) |
-                        (spread_bits(uint32_t(q.z)) << 2),
-                    points[k]};
+        auto step = [](float v) { return v > 0.0f ? uint32_t(std::min(v, 1023.0f)) : 0u; };
+        keyed[k] = {
+            spread_bits(step(q.x)) | (spread_bits(step(q.y)) << 1) | (spread_bits(step(q.z)) << 2),
+            points[k]};
     }
     std::sort(keyed.begin(), keyed.end());
     for (size_t k = 0; k < points.size(); ++k) points[k] = keyed[k].second;
