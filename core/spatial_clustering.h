@@ -23,8 +23,9 @@ struct PointClusters {
 };
 
 /// Regions holding more points than this are clustered as tiles (see cluster_spatially).
-/// Measured on the Table 1 benchmarks: smaller tiles cost less CPU (8,192: 0.85×, 65,536:
-/// 1.1× the CPU of 32,768) but shift the result further from the untiled greedy order.
+/// Measured on the Butterfly Shirt first frame: 8,192 costs 0.93× the CPU of 32,768 and
+/// 65,536 1.1×, but smaller tiles shift the result further from the untiled greedy order
+/// (Water Fish: 143 clusters at 8,192, 171 at 32,768, 172 untiled).
 inline constexpr size_t kSpatialTilePoints = 32768;
 
 /// Agglomerative clustering of `positions[indices]`: every point starts as a cluster of
@@ -44,7 +45,11 @@ inline constexpr size_t kSpatialTilePoints = 32768;
 /// `tile_points` points follows the greedy order above exactly. A larger one is cut by
 /// recursive bisection at the median (by coordinate, then index) of its longest bounding-box
 /// axis into tiles of at most `tile_points` points, each clustered greedily on its own points
-/// alone (in parallel; every cluster a tile emits is final); the points all tiles leave
+/// alone (in parallel; every cluster a tile emits is final; a tile numbers its points in
+/// Morton order for memory locality, which decides only ties between equal merge keys). This
+/// is a variant of the greedy order, not the same result: on the Table 1 benchmarks it gives
+/// within 1% as many clusters of a mean radius within 0.5% (cluster_bench
+/// BM_Spatial*FrameUntiled is the plain order for comparison). The points all tiles leave
 /// unclustered are then clustered once more, untiled (regions again, greedy order), so that
 /// clusters can straddle tile borders there. The result does not depend on the thread count:
 /// clusters are ordered by region (regions by their smallest index), a tiled region's by tile
