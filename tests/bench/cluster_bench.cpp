@@ -12,11 +12,14 @@
 #include <sys/resource.h>
 #include <tbb/global_control.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
+#include <glm/geometric.hpp>
 #include <memory>
 #include <string>
 #include <vector>
@@ -175,7 +178,9 @@ void BM_ClusterButterflyShirt(benchmark::State& state) {
 }
 
 // The first frame alone: spatial clustering of every point.
-void spatial_first_frame(benchmark::State& state, const River& river) {
+// `tile_points` as in cluster_spatially (SIZE_MAX: one greedy order over the whole region).
+void spatial_first_frame(benchmark::State& state, const River& river,
+                         size_t tile_points = core::kSpatialTilePoints) {
     core::Frame frame;
     core::FeatureTable features;
     river.frame(1, 24, frame, features);
@@ -183,9 +188,29 @@ void spatial_first_frame(benchmark::State& state, const River& river) {
     params.radius = river.radius;
     std::vector<uint32_t> all(frame.size());
     for (size_t i = 0; i < all.size(); ++i) all[i] = uint32_t(i);
-    size_t clusters = 0;
-    for (auto _ : state) clusters = core::cluster_spatially(frame.positions, all, params).size();
-    state.counters["clusters"] = double(clusters);
+    core::PointClusters result;
+    const double c0 = process_cpu_seconds();
+    for (auto _ : state)
+        result = core::cluster_spatially(frame.positions, all, params, tile_points);
+    state.counters["cpu_per_iter_s"] =
+        (process_cpu_seconds() - c0) / double(std::max<int64_t>(1, state.iterations()));
+    // Quality: clusters, points left out, mean radius recomputed from the members.
+    double radius_sum = 0.0;
+    size_t clustered = 0;
+    for (size_t c = 0; c < result.size(); ++c) {
+        glm::dvec3 centre(0.0);
+        for (const uint32_t* p = result.begin(c); p != result.end(c); ++p)
+            centre += glm::dvec3(frame.positions[*p]);
+        centre /= double(result.count(c));
+        double r = 0.0;
+        for (const uint32_t* p = result.begin(c); p != result.end(c); ++p)
+            r = std::max(r, glm::length(glm::dvec3(frame.positions[*p]) - centre));
+        radius_sum += r;
+        clustered += result.count(c);
+    }
+    state.counters["clusters"] = double(result.size());
+    state.counters["unclustered_pct"] = 100.0 * double(all.size() - clustered) / double(all.size());
+    state.counters["mean_radius"] = result.size() ? radius_sum / double(result.size()) : 0.0;
 }
 
 // Generating the input alone (subtract from a run's process CPU to get clustering CPU).
@@ -226,8 +251,17 @@ void BM_CentreGridButterflyShirt(benchmark::State& state) {
 }
 BENCHMARK(BM_CentreGridButterflyShirt)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+void BM_SpatialWaterFishFrameUntiled(benchmark::State& state) {
+    spatial_first_frame(state, kWaterFish, SIZE_MAX);
+}
+void BM_SpatialButterflyShirtFrameUntiled(benchmark::State& state) {
+    spatial_first_frame(state, kButterflyShirt, SIZE_MAX);
+}
+
 BENCHMARK(BM_SpatialWaterFishFrame)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SpatialButterflyShirtFrame)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SpatialWaterFishFrameUntiled)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SpatialButterflyShirtFrameUntiled)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ClusterWaterFish)->UseManualTime()->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK(BM_ClusterButterflyShirt)->UseManualTime()->Unit(benchmark::kSecond)->Iterations(1);
 
