@@ -49,10 +49,12 @@ Choice first_choice(const CentreGrid& grid, const glm::vec3& x, float rmax2) {
     static_assert(CentreGrid::kLanes == 4);
     const CentreGrid::Cell cell = grid.near(x);
     const float inf = std::numeric_limits<float>::infinity();
-    Lanes4f best_d2 = {inf, inf, inf, inf};
+    // Each lane starts at the smallest float above rmax2, so "closer than the lane's best"
+    // alone also means "within rmax2"; a lane that never takes keeps index -1.
+    const float above = std::nextafter(rmax2, inf);
+    Lanes4f best_d2 = {above, above, above, above};
     Lanes4i best = {-1, -1, -1, -1};
     const Lanes4f px = {x.x, x.x, x.x, x.x}, py = {x.y, x.y, x.y, x.y}, pz = {x.z, x.z, x.z, x.z};
-    const Lanes4f limit = {rmax2, rmax2, rmax2, rmax2};
     for (size_t i = 0; i < cell.count; ++i) {
         const CentreGrid::Block& b = cell.blocks[i];
         Lanes4f cx, cy, cz;
@@ -63,12 +65,12 @@ Choice first_choice(const CentreGrid& grid, const glm::vec3& x, float rmax2) {
         std::memcpy(&ci, b.index, sizeof ci);
         const Lanes4f dx = px - cx, dy = py - cy, dz = pz - cz;
         const Lanes4f d2 = dx * dx + dy * dy + dz * dz;
-        const Lanes4i take = (d2 <= limit) & (d2 < best_d2);
+        const Lanes4i take = d2 < best_d2;
         best_d2 = take ? d2 : best_d2;
         best = take ? ci : best;
     }
     // Across lanes in registers: the smallest distance, then the lowest index holding it
-    // (lanes without a centre hold an infinite distance and index -1, mapped above all).
+    // (lanes that took no centre hold their start value and index -1, mapped above all).
     const Lanes4i swap_pairs = {1, 0, 3, 2}, swap_halves = {2, 3, 0, 1};
     Lanes4f m = best_d2 < __builtin_shuffle(best_d2, swap_pairs)
                     ? best_d2
