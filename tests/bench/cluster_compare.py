@@ -14,7 +14,10 @@ equal it too. Exits 1 on any difference. `--threads N` caps the threads of the t
 `--changed` is for a change meant to alter the result (a different summation order, say):
 the new binary's runs must then agree with each other at both thread counts instead, and
 the differences from the old binary's tracks are summarised (clusters, samples, events, the
-largest centre and radius change over the samples both have).
+largest centre and radius change over the samples both have, matched by cluster id and frame:
+meaningful only while the ids still line up, i.e. when the first frame's clusters did not
+change). OLD and NEW must be two build trees: each binary loads its own tree's
+libmstamp_core.so, so a copied binary runs the library of the tree it was copied from.
 """
 import argparse
 import filecmp
