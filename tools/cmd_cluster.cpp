@@ -52,8 +52,7 @@ int cluster_scene(Args& args, const std::string& scene_path) {
     const std::optional<std::string> labels = args.get("labels");
     const std::vector<std::string> overrides = args.all("set");
     args.finish(1);
-    const scenes::SceneDesc scene = scenes::load_scene(scene_path, overrides);
-    for (const std::string& w : scene.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    const scenes::SceneDesc scene = load_scene_with_warnings(scene_path, overrides);
     bool found = !only;
     for (size_t i = 0; i < scene.layers.size(); ++i) {
         const scenes::LayerDesc& layer = scene.layers[i];

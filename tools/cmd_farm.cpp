@@ -16,6 +16,7 @@
 #include "scenes/scene_desc.h"
 #include "tools/commands.h"
 #include "tools/farm_plan.h"
+#include "tools/scene_input.h"
 #include "tools/slurm.h"
 
 namespace mstamp::tools {
@@ -118,8 +119,7 @@ int farm_submit(Args& args) {
     if (!partition.empty() && partition.find_first_of(" \t\n'\"") != std::string::npos)
         args.fail("--partition '" + partition + "' is not a partition name");
 
-    const scenes::SceneDesc scene = scenes::load_scene(scene_arg);
-    for (const std::string& w : scene.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    const scenes::SceneDesc scene = load_scene_with_warnings(scene_arg);
     FarmRecord r;
     r.scene = fs::weakly_canonical(fs::absolute(scene_arg)).string();
     r.mstamp = self_executable();

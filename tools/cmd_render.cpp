@@ -194,8 +194,7 @@ int run_render(Args& args) {
         args.fail("give at most one of --from, --stamps and --tracks");
     const auto start = std::chrono::steady_clock::now();
 
-    const scenes::SceneDesc scene = scenes::load_scene(scene_path, overrides);
-    for (const std::string& w : scene.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    const scenes::SceneDesc scene = load_scene_with_warnings(scene_path, overrides);
     if (!scene.render) throw Error(scene_path, "the scene has no 'render' section; see scenes/README.md");
     const scenes::FrameRange range = scenes::frame_range(scene, range_arg);
     options.show_progress = core::Progress::is_terminal();
@@ -245,8 +244,7 @@ int run_prepare(Args& args) {
     const std::vector<std::string> overrides = args.all("set");
     args.finish(1);
     const auto start = std::chrono::steady_clock::now();
-    const scenes::SceneDesc scene = scenes::load_scene(scene_path, overrides);
-    for (const std::string& w : scene.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    const scenes::SceneDesc scene = load_scene_with_warnings(scene_path, overrides);
     const std::string scene_text = core::read_file(scene_path);
 
     std::vector<std::unique_ptr<scenes::LayerBrushes>> brushes;

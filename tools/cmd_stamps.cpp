@@ -48,8 +48,7 @@ int stamps_scene(Args& args, const std::string& scene_path) {
     const std::vector<std::string> overrides = args.all("set");
     args.finish(1);
     const auto start = std::chrono::steady_clock::now();
-    const scenes::SceneDesc scene = scenes::load_scene(scene_path, overrides);
-    for (const std::string& w : scene.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    const scenes::SceneDesc scene = load_scene_with_warnings(scene_path, overrides);
     std::vector<std::unique_ptr<scenes::LayerBrushes>> brushes;
     for (const scenes::LayerDesc& layer : scene.layers) brushes.push_back(scenes::load_brushes(layer));
     std::vector<core::Tracks> tracks;

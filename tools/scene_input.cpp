@@ -1,4 +1,4 @@
-// Simulate-on-demand for scene inputs.
+// Loading a command's scene; simulate-on-demand for scene inputs.
 #include "tools/scene_input.h"
 
 #include <cstdio>
@@ -11,6 +11,13 @@
 #include "tools/sim/simulation.h"
 
 namespace mstamp::tools {
+
+scenes::SceneDesc load_scene_with_warnings(const std::string& path,
+                                           const std::vector<std::string>& overrides) {
+    scenes::SceneDesc scene = scenes::load_scene(path, overrides);
+    for (const std::string& w : scene.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    return scene;
+}
 
 void ensure_scene_input(const scenes::SceneDesc& scene, const scenes::FrameRange& range) {
     if (!scene.input.simulate) return;

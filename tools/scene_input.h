@@ -1,10 +1,19 @@
-// Making a scene's input exist: running its `input.simulate` block into the cache when needed.
+// A scene for a command: loading it with its warnings shown, and making its input exist
+// (running its `input.simulate` block into the cache when needed).
 #pragma once
+
+#include <string>
+#include <vector>
 
 #include "scenes/pipeline.h"
 #include "scenes/scene_desc.h"
 
 namespace mstamp::tools {
+
+/// Loads and validates the scene with its `--set` overrides (scenes::load_scene) and prints
+/// each of its warnings on stderr as one "warning: ..." line.
+scenes::SceneDesc load_scene_with_warnings(const std::string& path,
+                                           const std::vector<std::string>& overrides = {});
 
 /// When the scene's input comes from a `simulate` block and a frame of `range` is missing
 /// from its cache folder, runs the shipped simulation (with the block's scale) into the
