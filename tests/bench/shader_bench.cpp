@@ -51,6 +51,18 @@ core::Tracks synthetic_tracks() {
     return tracks;
 }
 
+/// Evaluates the layer's stamps once per iteration; returns the shader calls made in all.
+size_t run_layer(benchmark::State& state, const stamps::ShaderLayer& layer) {
+    size_t calls = 0;
+    for (auto _ : state) {
+        stamps::StampRunStats stats;
+        stamps::StampSet set = stamps::evaluate_stamps({layer}, &stats);
+        benchmark::DoNotOptimize(set.frames.data());
+        calls += stats.shader_calls;
+    }
+    return calls;
+}
+
 // Argument: worker threads (0: all cores).
 void BM_FishShaderCalls(benchmark::State& state) {
     std::unique_ptr<tbb::global_control> threads;
@@ -62,13 +74,7 @@ void BM_FishShaderCalls(benchmark::State& state) {
     brushes.add({"fish", 0.25, {0, 0, 1}, {0, 1, 0}, {{"swim", 1.0}}});
     const std::string path = std::string(MSTAMP_SOURCE_DIR) + "/scenes/shaders/fish.lua";
     const stamps::ShaderLayer layer{"fish", {path, core::read_file(path)}, &tracks, &brushes, {}};
-    size_t calls = 0;
-    for (auto _ : state) {
-        stamps::StampRunStats stats;
-        stamps::StampSet set = stamps::evaluate_stamps({layer}, &stats);
-        benchmark::DoNotOptimize(set.frames.data());
-        calls += stats.shader_calls;
-    }
+    const size_t calls = run_layer(state, layer);
     state.counters["calls_per_s"] = benchmark::Counter(double(calls), benchmark::Counter::kIsRate);
     state.counters["calls_per_run"] = double(calls) / double(state.iterations());
 }
@@ -87,13 +93,7 @@ void BM_ParamReads(benchmark::State& state) {
                                "function shade(cluster, stamp)\n  stamp.brush = 'fish'\n  local s = 0\n"
                                "  for i = 1, 10 do s = s + P.size end\n  stamp.scale = s\nend\n";
     const stamps::ShaderLayer layer{"fish", {"reads.lua", source}, &tracks, &brushes, {}, {{"size", 0.5}}};
-    size_t calls = 0;
-    for (auto _ : state) {
-        stamps::StampRunStats stats;
-        stamps::StampSet set = stamps::evaluate_stamps({layer}, &stats);
-        benchmark::DoNotOptimize(set.frames.data());
-        calls += stats.shader_calls;
-    }
+    const size_t calls = run_layer(state, layer);
     state.counters["calls_per_s"] = benchmark::Counter(double(calls), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_ParamReads)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -109,6 +109,18 @@ TEST(ShotFrame, UnusedPrototypesAreEvictedUnderTheBudget) {
     EXPECT_EQ(st.prototypes.evicted, 1u);
 }
 
+/// The stamp and cluster ids of the two cards card(-0.7, 0.5, 7, 70) and card(0.7, 0.5, 8, 80)
+/// at their centres in a 48 x 24 frame_desc() film.
+void expect_two_cards(const Film& film) {
+    // 40° vertical field at distance 4: ±1.456 units over 24 rows, ±2.91 over 48 columns.
+    const float px = 48.0f / (2 * 2.912f);
+    const int left = int(24 - 0.7f * px), right = int(24 + 0.7f * px);
+    EXPECT_EQ(at(film.stamp_id, 48, left, 11), 7.0f);
+    EXPECT_EQ(at(film.cluster_id, 48, left, 11), 70.0f);
+    EXPECT_EQ(at(film.stamp_id, 48, right, 11), 8.0f);
+    EXPECT_EQ(at(film.cluster_id, 48, right, 11), 80.0f);
+}
+
 TEST(ShotFrame, IdsInTheAovsMatchTheStampsAtTheirPixels) {
     CardBrush brush;
     SetDesc set;
@@ -117,13 +129,7 @@ TEST(ShotFrame, IdsInTheAovsMatchTheStampsAtTheirPixels) {
     ShotAssembler shot({&brush}, set, white());
     const std::vector<StampPlacement> stamps = {card(-0.7f, 0.5f, 7, 70), card(0.7f, 0.5f, 8, 80)};
     const Film film = render(*shot.assemble(frame_desc(48, 24, 2), stamps, "frame 1"));
-    // 40° vertical field at distance 4: ±1.456 units over 24 rows, ±2.91 over 48 columns.
-    const float px = 48.0f / (2 * 2.912f);
-    const int left = int(24 - 0.7f * px), right = int(24 + 0.7f * px);
-    EXPECT_EQ(at(film.stamp_id, 48, left, 11), 7.0f);
-    EXPECT_EQ(at(film.cluster_id, 48, left, 11), 70.0f);
-    EXPECT_EQ(at(film.stamp_id, 48, right, 11), 8.0f);
-    EXPECT_EQ(at(film.cluster_id, 48, right, 11), 80.0f);
+    expect_two_cards(film);
     EXPECT_EQ(at(film.stamp_id, 48, 24, 11), -1.0f);    // between the cards: background
     EXPECT_EQ(at(film.stamp_id, 48, 24, 22), -1.0f);    // the set (floor) carries no stamp
     EXPECT_FALSE(std::isinf(at(film.depth, 48, 24, 22)));  // ... but is there
@@ -143,12 +149,7 @@ TEST(ShotFrame, IdsAreRightWhenTheFrameHasBaseGeometryToo) {
                    test::quad_mesh({-3, -3, -2}, {6, 0, 0}, {0, 6, 0}, 0)};  // hidden behind it
     const std::vector<StampPlacement> stamps = {card(-0.7f, 0.5f, 7, 70), card(0.7f, 0.5f, 8, 80)};
     const Film film = render(*shot.assemble(desc, stamps, "frame 1"));
-    const float px = 48.0f / (2 * 2.912f);
-    const int left = int(24 - 0.7f * px), right = int(24 + 0.7f * px);
-    EXPECT_EQ(at(film.stamp_id, 48, left, 11), 7.0f);
-    EXPECT_EQ(at(film.cluster_id, 48, left, 11), 70.0f);
-    EXPECT_EQ(at(film.stamp_id, 48, right, 11), 8.0f);
-    EXPECT_EQ(at(film.cluster_id, 48, right, 11), 80.0f);
+    expect_two_cards(film);
     EXPECT_EQ(at(film.stamp_id, 48, 24, 11), -1.0f);  // the wall between the cards
     EXPECT_NEAR(at(film.depth, 48, 24, 11), 5.0f, 0.05f);
     EXPECT_EQ(at(film.stamp_id, 48, 24, 22), -1.0f);  // the set's floor
