@@ -21,9 +21,11 @@ add_library(mstamp_core
     progress.cpp
     selection.cpp
     sequence.cpp
+    temporal_selection.cpp
     vdb_points.cpp
     spatial_clustering.cpp
     tracking.cpp
+    track_stats.cpp
     tracks_io.cpp
 )
 target_include_directories(mstamp_core PUBLIC ${PROJECT_SOURCE_DIR})

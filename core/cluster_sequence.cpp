@@ -8,6 +8,8 @@
 #include "core/error.h"
 #include "core/ply_io.h"
 #include "core/progress.h"
+#include "core/temporal_selection.h"
+#include "core/track_stats.h"
 #include "core/tracking.h"
 
 namespace mstamp::core {
@@ -34,19 +36,14 @@ std::string labels_path(const std::string& dir, int frame) {
 }
 
 ClusterSummary summarize(const Tracks& tracks) {
+    const TrackFigures f = track_figures(tracks);
     ClusterSummary s;
-    size_t samples = 0;
-    double radius_sum = 0.0;
-    s.clusters = tracks.clusters.size();
-    for (const ClusterTrack& t : tracks.clusters) {
-        s.births += t.birth > tracks.first_frame;
-        s.deaths += t.death < tracks.last_frame;
-        s.splits += t.split_from.has_value();
-        s.merges += t.merge_into.has_value();
-        for (const ClusterSample& c : t.samples) radius_sum += double(c.radius);
-        samples += t.samples.size();
-    }
-    s.mean_radius = samples ? radius_sum / double(samples) : 0.0;
+    s.clusters = f.clusters;
+    s.births = f.births;
+    s.deaths = f.deaths;
+    s.splits = f.splits;
+    s.merges = f.merges;
+    s.mean_radius = f.mean_radius;
     return s;
 }
 
@@ -57,6 +54,15 @@ Tracks cluster_sequence(Sequence& seq, const ClusterJob& job, ClusterSummary* su
                                                     " frame(s) missing from the sequence, first " +
                                                     std::to_string(missing.front()));
     if (!job.labels_dir.empty()) make_directories(job.labels_dir);
+    const bool selects = job.rule || job.scorer;
+    if (!selects && (job.exit_rule || job.score_exit_threshold || job.hold != 0))
+        throw Error("selection", "an exit rule or hold needs an enter rule or score to hold");
+    if (job.exit_rule && job.score_exit_threshold)
+        throw Error("selection", "give an exit rule or an exit score threshold, not both");
+    HoldParams hold_params;
+    hold_params.has_exit = job.exit_rule.has_value() || job.score_exit_threshold.has_value();
+    hold_params.hold = job.hold;
+    TemporalSelection temporal(hold_params);
 
     SpaceTimeClustering clustering(job.params, seq.fps());
     Progress progress(job.progress_label, seq.frame_count());
@@ -70,11 +76,12 @@ Tracks cluster_sequence(Sequence& seq, const ClusterJob& job, ClusterSummary* su
             // The first frame fixes the columns: averaged features plus what selection reads.
             averaged = averaged_features(frame);
             std::vector<std::string> names = averaged;
-            if (job.rule) {
-                std::vector<std::string> available = standard_feature_names();
-                for (const Attribute& a : frame.attributes) available.push_back(a.name);
-                check_rule_features(*job.rule, available);
-                for (const std::string& n : rule_features(*job.rule)) add_unique(names, n);
+            std::vector<std::string> available = standard_feature_names();
+            for (const Attribute& a : frame.attributes) available.push_back(a.name);
+            for (const std::optional<Rule>* r : {&job.rule, &job.exit_rule}) {
+                if (!*r) continue;
+                check_rule_features(**r, available);
+                for (const std::string& n : rule_features(**r)) add_unique(names, n);
             }
             for (const std::string& n : job.selector_features) add_unique(names, n);
             extractor.emplace(seq.fps(), names);
@@ -84,8 +91,17 @@ Tracks cluster_sequence(Sequence& seq, const ClusterJob& job, ClusterSummary* su
         std::vector<int32_t> labels;
         try {
             table = extractor->extract(frame, where);
-            if (job.rule) mask = evaluate_rule(*job.rule, table);
-            else if (job.selector) mask = job.selector(table, frame);
+            std::vector<uint8_t> exit;
+            if (job.rule) {
+                mask = evaluate_rule(*job.rule, table);
+                if (job.exit_rule) exit = evaluate_rule(*job.exit_rule, table);
+            } else if (job.scorer) {
+                const std::vector<float> scores = job.scorer(table, frame);
+                mask = select_by_score(scores, job.score_threshold);
+                if (job.score_exit_threshold)
+                    exit = select_by_score(scores, *job.score_exit_threshold);
+            }
+            if (!hold_params.is_plain()) mask = temporal.apply(frame, mask, exit);
             selected_total += mask.empty() ? frame.size() : selected_count(mask);
             FeatureTable averaged_table;
             averaged_table.frame = table.frame;

@@ -14,16 +14,23 @@
 
 namespace mstamp::core {
 
-/// Turns one frame's features into a selection mask (one entry per point); used for score
+/// Scores every point of one frame from its features (one value per point); used for score
 /// scripts, which live above core.
-using PointSelector = std::function<std::vector<uint8_t>(const FeatureTable& features, const Frame& frame)>;
+using PointScorer =
+    std::function<std::vector<float>(const FeatureTable& features, const Frame& frame)>;
 
 /// What to cluster and how.
 struct ClusterJob {
     ClusterParams params;
-    std::optional<Rule> rule;     ///< select by rule; neither rule nor selector: every point
-    PointSelector selector;       ///< select by a function (a score script)
-    std::vector<std::string> selector_features;  ///< features the selector reads
+    std::optional<Rule> rule;  ///< select by rule; neither rule nor scorer: every point
+    PointScorer scorer;        ///< select by score >= score_threshold (a score script)
+    double score_threshold = 0.5;
+    std::vector<std::string> selector_features;  ///< features the scorer reads
+    /// Hysteresis (TemporalSelection): the rule or score above decides when a point enters;
+    /// it stays while `exit_rule` (or score >= score_exit_threshold) holds, or for `hold` frames.
+    std::optional<Rule> exit_rule;
+    std::optional<double> score_exit_threshold;
+    int hold = 0;
     std::string labels_dir;       ///< when set, one labels PLY per frame is written there
     std::string progress_label = "cluster";
 };
@@ -42,8 +49,9 @@ struct ClusterSummary {
 std::vector<std::string> averaged_features(const Frame& frame);
 
 /// Clusters every frame of `seq` in order. Every frame must be present. Throws mstamp::Error
-/// naming the frame's file on bad data, a rule naming an unknown feature, or when no point
-/// is selected in any frame. Deterministic for any thread count.
+/// naming the frame's file on bad data, a rule naming an unknown feature, an exit rule or hold
+/// without an enter rule or score, or when no point is selected in any frame. Deterministic for
+/// any thread count.
 Tracks cluster_sequence(Sequence& seq, const ClusterJob& job, ClusterSummary* summary = nullptr);
 
 /// The labels file of `frame` in `dir`: dir/labels.NNNN.ply.

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <glm/common.hpp>
 #include <glm/geometric.hpp>
 #include <limits>
 #include <numeric>
@@ -116,6 +117,8 @@ void validate_cluster_params(const ClusterParams& params, const std::string& whe
         throw Error(where, "max velocity must be > 0, got " + number(params.max_velocity));
     if (params.min_points < 1)
         throw Error(where, "min points must be >= 1, got " + std::to_string(params.min_points));
+    if (params.grace < 0)
+        throw Error(where, "grace must be >= 0 frames, got " + std::to_string(params.grace));
 }
 
 SpaceTimeClustering::SpaceTimeClustering(const ClusterParams& params, double fps)
@@ -391,26 +394,36 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame,
         dirty.swap(touched);
     }
 
-    // 3. Survivors record a sample; clusters left too small end.
+    // 3. Survivors record a sample. A cluster left below rmin or min_points ends, or, with a
+    //    grace period, keeps its id and whatever points it holds (or none) in a grace sample.
+    const bool with_grace = m_params.grace > 0;
+    const size_t sample_points = with_grace ? 1 : min_points;  // fewest members worth a sample
     std::vector<int32_t> labels(frame.size(), -1);
-    std::vector<uint8_t> survives(n_live, 0);
+    std::vector<uint8_t> survives(n_live, 0);  // a full sample: within [rmin, rmax], min_points
+    std::vector<uint8_t> has_sample(n_live, 0);
     tbb::parallel_for(size_t(0), n_live, [&](size_t c) {
         if (!settled[c]) {
-            if (m_sums.count(c) < min_points) return;
+            if (m_sums.count(c) < sample_points) return;
             samples[c] = m_sums.sample(c, frame.frame);
-            if (double(samples[c].radius) >= rmin) survives[c] = 1;
+            has_sample[c] = 1;
+            if (m_sums.count(c) >= min_points && double(samples[c].radius) >= rmin) survives[c] = 1;
             return;
         }
         std::vector<uint32_t>& h = holdings[c];
         if (reordered[c]) std::sort(h.begin(), h.end());
-        if (h.size() < min_points) return;
+        if (h.size() < sample_points) return;
         if (!sampled[c] || reordered[c]) {
             members[c].resize(h.size());
             for (size_t i = 0; i < h.size(); ++i) members[c][i] = sel[h[i]];
             samples[c] = make_sample(frame, members[c], columns);
         }
-        if (double(samples[c].radius) >= rmin) survives[c] = 1;
+        has_sample[c] = 1;
+        if (h.size() >= min_points && double(samples[c].radius) >= rmin) survives[c] = 1;
     });
+    // Kept: surviving, or in grace (then its held points stay its members).
+    std::vector<uint8_t> kept(n_live, 0);
+    for (size_t c = 0; c < n_live; ++c)
+        kept[c] = survives[c] || (with_grace && m_live[c].grace_run < m_params.grace);
     std::vector<Live> live;
     std::vector<int> ended;
     std::vector<uint8_t> taken(sel.size(), 0);
@@ -420,24 +433,37 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame,
                       [&](const tbb::blocked_range<size_t>& r) {
                           for (size_t j = r.begin(); j != r.end(); ++j) {
                               const uint32_t c = tried[j].cluster;
-                              if (c == UINT32_MAX || !survives[c]) continue;
+                              if (c == UINT32_MAX || !kept[c]) continue;
                               taken[j] = 1;
                               labels[sel[j]] = m_live[c].id;
                           }
                       });
     for (size_t c = 0; c < n_live; ++c) {
         const Live& old = m_live[c];
-        if (!survives[c]) {
+        ClusterTrack& track = m_tracks[size_t(old.id)];
+        if (!kept[c]) {
             ended.push_back(old.id);
+            if (with_grace)
+                m_ended.push_back(
+                    {old.id, track.death, old.center, dvec3(track.samples.back().velocity)});
             continue;
         }
         ClusterSample& s = samples[c];
+        if (!has_sample[c]) {
+            // In grace without points: advected by its velocity, the rest carried over.
+            s = track.samples.back();
+            s.frame = frame.frame;
+            s.center = glm::vec3(predicted[c]);
+            s.count = 0;
+        }
+        s.grace = !survives[c];
         s.cluster_velocity = glm::vec3((dvec3(s.center) - old.center) * m_fps);
         s.velocity =
             m_params.velocity == VelocityMode::Points ? s.point_velocity : s.cluster_velocity;
-        m_tracks[size_t(old.id)].samples.push_back(s);
-        m_tracks[size_t(old.id)].death = frame.frame;
-        live.push_back({old.id, dvec3(s.center), dvec3(s.velocity)});
+        track.samples.push_back(s);
+        track.death = frame.frame;
+        live.push_back(
+            {old.id, dvec3(s.center), dvec3(s.velocity), s.grace ? old.grace_run + 1 : 0});
     }
 
     // 4. Leftover points are clustered spatially and born.
@@ -454,17 +480,28 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame,
         s.velocity =
             m_params.velocity == VelocityMode::Points ? s.point_velocity : s.cluster_velocity;
     });
+    // A cluster born where one ended within the grace window takes that one's id back.
+    const std::vector<int> revives = with_grace ? match_revivals(born_samples, frame.frame)
+                                                : std::vector<int>(born_samples.size(), -1);
     std::vector<int> born;
     for (size_t b = 0; b < born_clusters.size(); ++b) {
-        ClusterTrack t;
-        t.id = int(m_tracks.size());
-        t.birth = t.death = frame.frame;
-        t.samples.push_back(born_samples[b]);
+        int id = revives[b];
+        if (id >= 0) {
+            revive(m_tracks[size_t(id)], born_samples[b]);
+            ended.erase(std::remove(ended.begin(), ended.end(), id), ended.end());
+        } else {
+            ClusterTrack t;
+            t.id = int(m_tracks.size());
+            t.birth = t.death = frame.frame;
+            t.samples.push_back(born_samples[b]);
+            id = t.id;
+            born.push_back(t.id);
+            m_tracks.push_back(std::move(t));
+        }
         for (const uint32_t* p = born_clusters.begin(b); p != born_clusters.end(b); ++p)
-            labels[*p] = t.id;
-        live.push_back({t.id, dvec3(born_samples[b].center), dvec3(born_samples[b].velocity)});
-        born.push_back(t.id);
-        m_tracks.push_back(std::move(t));
+            labels[*p] = id;
+        const ClusterSample& s = m_tracks[size_t(id)].samples.back();
+        live.push_back({id, dvec3(s.center), dvec3(s.velocity), 0});
     }
 
     // 5. Events against the previous and the current frame.
@@ -472,6 +509,82 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame,
     m_live.swap(live);
     detect_merges(ended, frame.frame);
     return labels;
+}
+
+std::vector<int> SpaceTimeClustering::match_revivals(const std::vector<ClusterSample>& newborns,
+                                                     int frame) {
+    std::vector<int> revives(newborns.size(), -1);
+    // The window: an ended cluster leaves `grace` gap frames at most to fill.
+    std::erase_if(m_ended, [&](const Ended& e) { return frame - e.death - 1 > m_params.grace; });
+    if (m_ended.empty() || newborns.empty()) return revives;
+    const double step = m_params.max_velocity / m_fps, rmax = m_params.max_radius();
+    struct Pair {
+        double d2;
+        int id;
+        size_t born;
+        bool operator<(const Pair& o) const {
+            return d2 < o.d2 || (d2 == o.d2 && (id < o.id || (id == o.id && born < o.born)));
+        }
+    };
+    std::vector<Pair> pairs;
+    for (const Ended& e : m_ended) {
+        const int gap = frame - e.death;
+        dvec3 d = e.velocity / m_fps;
+        const double len = glm::length(d);
+        if (len > step) d *= step / len;
+        const dvec3 advected = e.center + d * double(gap);
+        for (size_t b = 0; b < newborns.size(); ++b) {
+            const dvec3 c(newborns[b].center);
+            if (glm::length(c - e.center) > step * double(gap)) continue;  // vmax binds every step
+            const double d2 = glm::dot(c - advected, c - advected);
+            if (d2 <= rmax * rmax) pairs.push_back({d2, e.id, b});
+        }
+    }
+    std::sort(pairs.begin(), pairs.end());
+    std::vector<int> used_ids;
+    for (const Pair& p : pairs) {
+        if (revives[p.born] >= 0 ||
+            std::find(used_ids.begin(), used_ids.end(), p.id) != used_ids.end())
+            continue;
+        revives[p.born] = p.id;
+        used_ids.push_back(p.id);
+    }
+    std::erase_if(m_ended, [&](const Ended& e) {
+        return std::find(used_ids.begin(), used_ids.end(), e.id) != used_ids.end();
+    });
+    return revives;
+}
+
+void SpaceTimeClustering::revive(ClusterTrack& track, ClusterSample newborn) {
+    const ClusterSample last = track.samples.back();
+    const int gap = newborn.frame - last.frame;
+    MSTAMP_CHECK(gap >= 1);
+    const glm::vec3 velocity = (newborn.center - last.center) * float(m_fps / double(gap));
+    for (int j = 1; j < gap; ++j) {
+        const float t = float(j) / float(gap);
+        ClusterSample s = last;
+        s.frame = last.frame + j;
+        s.center = glm::mix(last.center, newborn.center, t);
+        s.radius = glm::mix(last.radius, newborn.radius, t);
+        s.point_velocity = glm::mix(last.point_velocity, newborn.point_velocity, t);
+        const glm::vec3 n = glm::mix(last.normal, newborn.normal, t);
+        const float len = glm::length(n);
+        s.normal = len > 0.0f ? n / len : glm::vec3(0.0f);
+        for (size_t f = 0; f < s.features.size() && f < newborn.features.size(); ++f)
+            s.features[f] = glm::mix(last.features[f], newborn.features[f], t);
+        s.count = 0;
+        s.grace = true;
+        s.cluster_velocity = velocity;
+        s.velocity =
+            m_params.velocity == VelocityMode::Points ? s.point_velocity : s.cluster_velocity;
+        track.samples.push_back(std::move(s));
+    }
+    newborn.cluster_velocity = velocity;
+    newborn.velocity = m_params.velocity == VelocityMode::Points ? newborn.point_velocity
+                                                                 : newborn.cluster_velocity;
+    track.samples.push_back(std::move(newborn));
+    track.death = track.samples.back().frame;
+    track.merge_into.reset();
 }
 
 void SpaceTimeClustering::detect_splits(const std::vector<int>& born, int frame) {
@@ -525,6 +638,7 @@ Tracks SpaceTimeClustering::finish() {
     tracks.clusters = std::move(m_tracks);
     m_tracks.clear();
     m_live.clear();
+    m_ended.clear();
     return tracks;
 }
 

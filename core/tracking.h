@@ -28,6 +28,16 @@ void validate_cluster_params(const ClusterParams& params, const std::string& whe
 /// within max_velocity/fps of a cluster of the previous frame; an ended cluster whose advected
 /// centre lies within max_velocity/fps of a cluster of the next frame is marked `merge_into`.
 ///
+/// With `grace` N > 0 (DESIGN "Coherence over time"): a cluster that would end keeps its id for
+/// up to N consecutive frames instead, in grace samples (marked `grace`) that hold whatever
+/// points it kept (every one within rmax of its centre, the centre within max_velocity/fps of
+/// the last) or none (centre advected by its velocity, radius, normal and features carried);
+/// it returns to full samples as soon as it holds min_points within [rmin, rmax] again. After
+/// its end, for N more frames, a cluster born within rmax of its advected centre and within
+/// max_velocity reach of its last centre takes its id back, the frames between filled with
+/// interpolated grace samples without points. Samples that are not grace keep every guarantee
+/// above; ids are never given to another cluster. N = 0 is the plain algorithm, byte for byte.
+///
 /// Memory holds the tracks and one frame's working set. Results (tracks and labels) are
 /// identical for any thread count.
 class SpaceTimeClustering {
@@ -55,6 +65,15 @@ class SpaceTimeClustering {
         int id;
         glm::dvec3 center;
         glm::dvec3 velocity;  // of the chosen mode, units/s
+        int grace_run;        // consecutive grace samples up to now
+    };
+    /// A cluster that ended within the grace window: a cluster born where it would be takes
+    /// its id back.
+    struct Ended {
+        int id;
+        int death;
+        glm::dvec3 center;    // at death
+        glm::dvec3 velocity;  // at death, of the chosen mode
     };
 
     std::vector<const float*> feature_columns(const FeatureTable& features, const Frame& frame);
@@ -63,6 +82,14 @@ class SpaceTimeClustering {
     ClusterSample make_sample(const Frame& frame, const std::vector<uint32_t>& members,
                               const std::vector<const float*>& columns,
                               const glm::vec3* positions = nullptr) const;
+    /// For each newborn (in order), the id of the recently ended cluster it revives, or -1:
+    /// pairs within reach are matched nearest first (distance to the ended cluster's advected
+    /// centre, then id, then newborn order), each cluster and newborn at most once.
+    std::vector<int> match_revivals(const std::vector<ClusterSample>& newborns, int frame);
+    /// Continues `track` with `newborn`: grace samples without points fill the frames between
+    /// its death and the newborn's frame (centre, radius, velocity, normal and features
+    /// interpolated), its merge is forgotten.
+    void revive(ClusterTrack& track, ClusterSample newborn);
     void detect_splits(const std::vector<int>& born, int frame);
     void detect_merges(const std::vector<int>& ended, int frame);
 
@@ -74,6 +101,7 @@ class SpaceTimeClustering {
     std::vector<std::string> m_feature_names;
     std::vector<ClusterTrack> m_tracks;
     std::vector<Live> m_live;
+    std::vector<Ended> m_ended;  // with grace: clusters ended within the last `grace` frames
     CentreGrid m_grid;   // the predicted centres, rebuilt each frame in the same buffers
     ClusterSums m_sums;  // the first proposers' sums, recomputed each frame in the same buffers
 };

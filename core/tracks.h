@@ -20,6 +20,10 @@ struct ClusterParams {
     double max_velocity = 1.0;  ///< vmax, scene units per second
     VelocityMode velocity = VelocityMode::Points;
     int min_points = 1;
+    /// Frames a cluster keeps its id through a dip (below rmin or min_points, or without
+    /// points), and frames after its end in which a cluster born where it was takes its id
+    /// back (DESIGN "Coherence over time"); 0 = none, the plain algorithm.
+    int grace = 0;
 
     double min_radius() const { return radius * (1.0 - tolerance); }
     double max_radius() const { return radius * (1.0 + tolerance); }
@@ -37,6 +41,11 @@ struct ClusterSample {
     int count = 0;                     ///< member points
     float trajectory_curvature = 0.0f; ///< curvature of the centre path, 1/units
     std::vector<float> features;       ///< member means, parallel to Tracks::feature_names
+    /// A grace sample: the cluster kept its id through a dip. It may hold fewer than min_points
+    /// points, a radius below rmin, or no points at all (then its centre is advected or
+    /// interpolated and its radius, normal and features are carried); every point it holds lies
+    /// within rmax of its centre and its centre moved at most max_velocity/fps.
+    bool grace = false;
 };
 
 /// A cluster from birth to death, one sample per frame. Ids are never reused.

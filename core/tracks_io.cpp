@@ -142,8 +142,14 @@ ClusterSample read_sample(const Json& j, const std::string& where, const std::st
     s.point_velocity = r.vec3("point_velocity");
     s.cluster_velocity = r.vec3("cluster_velocity");
     s.normal = r.vec3("normal");
+    if (r.has("grace")) {
+        const Json& g = r.get("grace");
+        if (!g.is_boolean()) r.fail(r.at("grace"), "expected true or false");
+        s.grace = g.get<bool>();
+    }
     const long long count = r.integer("count");
-    if (count < 1) r.fail(r.at("count"), "must be >= 1");
+    // A grace sample may hold no points; every other sample holds at least one.
+    if (count < (s.grace ? 0 : 1)) r.fail(r.at("count"), s.grace ? "must be >= 0" : "must be >= 1");
     s.count = int(count);
     s.trajectory_curvature = float(r.number("trajectory_curvature"));
     const Json& f = r.get("features");
@@ -192,6 +198,10 @@ std::string encode_tracks(const Tracks& tracks) {
     w.string(tracks.params.velocity == VelocityMode::Points ? "points" : "cluster");
     w.raw(", \"min_points\": ");
     w.integer(tracks.params.min_points);
+    if (tracks.params.grace > 0) {  // absent when 0, so plain runs keep their bytes
+        w.raw(", \"grace\": ");
+        w.integer(tracks.params.grace);
+    }
     w.raw("},\n \"clusters\": [");
     for (size_t c = 0; c < tracks.clusters.size(); ++c) {
         const ClusterTrack& t = tracks.clusters[c];
@@ -230,6 +240,7 @@ std::string encode_tracks(const Tracks& tracks) {
             w.vec3(s.cluster_velocity, what);
             w.raw(", \"normal\": ");
             w.vec3(s.normal, what);
+            if (s.grace) w.raw(", \"grace\": true");
             w.raw(", \"count\": ");
             w.integer(s.count);
             w.raw(", \"trajectory_curvature\": ");
@@ -288,6 +299,11 @@ Tracks parse_tracks(const std::string& text, const std::string& where) {
     else
         p.fail("/params/velocity", "expected \"points\" or \"cluster\", got \"" + mode + "\"");
     tracks.params.min_points = int(p.integer("min_points"));
+    if (p.has("grace")) {
+        const long long grace = p.integer("grace");
+        if (grace < 0 || grace > 1000000) p.fail("/params/grace", "must be in [0, 1000000] frames");
+        tracks.params.grace = int(grace);
+    }
     p.done();
     validate_cluster_params(tracks.params, where + ":/params");
 

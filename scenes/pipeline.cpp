@@ -42,20 +42,25 @@ core::Tracks cluster_layer(const LayerDesc& layer, core::Sequence& input, const 
     job.labels_dir = labels_dir;
     job.progress_label = "cluster " + layer.name;
     std::unique_ptr<stamps::LuaScore> score;
+    const std::string file = layer.where.substr(0, layer.where.find(":/"));
     if (!layer.select.rule_json.empty()) {
-        const std::string file = layer.where.substr(0, layer.where.find(":/"));
         job.rule = core::parse_rule_json(layer.select.rule_json, file, layer.select.rule_pointer);
+        if (!layer.select.exit_rule_json.empty())
+            job.exit_rule = core::parse_rule_json(layer.select.exit_rule_json, file,
+                                                  layer.select.exit_rule_pointer);
     } else if (!layer.select.score_path.empty()) {
         score = std::make_unique<stamps::LuaScore>(
             stamps::ShaderSource{layer.select.score_path, core::read_file(layer.select.score_path)});
-        const double threshold = layer.select.score_threshold;
+        job.score_threshold = layer.select.score_threshold;
+        job.score_exit_threshold = layer.select.score_exit_threshold;
         // The script may read any feature: offer every standard one the frame supports.
         job.selector_features = {"P.x", "P.y", "P.z", "V.x", "V.y", "V.z", "speed", "N.x", "N.y", "N.z", "frame",
                                  "time", "age"};
-        job.selector = [&score, threshold](const core::FeatureTable& t, const core::Frame&) {
-            return core::select_by_score(score->evaluate(t), threshold);
+        job.scorer = [&score](const core::FeatureTable& t, const core::Frame&) {
+            return score->evaluate(t);
         };
     }
+    job.hold = layer.select.hold;
     return core::cluster_sequence(input, job, summary);
 }
 

@@ -55,12 +55,17 @@ struct ShaderDesc {
     std::string where;
 };
 
-/// Selection of the points a layer clusters: declarative rules or a Lua score script.
+/// Selection of the points a layer clusters: declarative rules or a Lua score script, with
+/// optional hysteresis (`{"enter": RULE, "exit": RULE, "hold": FRAMES}`).
 struct SelectDesc {
-    std::string rule_json;     ///< the rule as JSON text, empty when selecting everything
+    std::string rule_json;     ///< the (enter) rule as JSON text, empty when selecting everything
     std::string rule_pointer;  ///< JSON pointer of the rule, for messages
+    std::string exit_rule_json;  ///< the exit rule, empty without
+    std::string exit_rule_pointer;
+    int hold = 0;              ///< frames a point stays selected after enter last held
     std::string score_path;    ///< absolute path of a score script, empty without
     double score_threshold = 0.5;
+    std::optional<double> score_exit_threshold;  ///< a selected point stays while score >= this
 };
 
 /// One layer: selection → clustering → shader with its brushes.

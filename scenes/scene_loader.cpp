@@ -75,31 +75,68 @@ core::ClusterParams parse_cluster(JsonNode node) {
                                                                                         : core::VelocityMode::Points;
     p.min_points = node.integer("min_points", 1);
     if (p.min_points < 1) node.error_at("min_points", "must be >= 1");
+    p.grace = node.integer("grace", 0);
+    if (p.grace < 0) node.error_at("grace", "must be >= 0 frames");
     node.finish();
     return p;
+}
+
+void parse_score(JsonNode score, SelectDesc& s, const std::string& dir) {
+    if (!score.expect_object()) return;
+    s.score_path = resolve_path(dir, score.string("path", ""));
+    if (s.score_path.empty())
+        score.error("missing key 'path'");
+    else
+        check_exists(score, "path", s.score_path);
+    s.score_threshold = score.number("threshold", 0.5);
+    s.score_exit_threshold = score.number("exit_threshold");
+    score.finish();
+}
+
+/// Keeps a rule's text and pointer for the layer to parse again when it runs (feature names are
+/// checked against the input then); its syntax errors are listed now with the others.
+void parse_rule_node(const JsonNode& node, const std::string& file, std::string& json,
+                     std::string& pointer) {
+    json = node.json().dump();
+    pointer = node.pointer();
+    try {
+        core::parse_rule_json(json, file, pointer);
+    } catch (const Error& e) {
+        node.record(e.what());
+    }
 }
 
 SelectDesc parse_select(JsonNode node, const std::string& dir, const std::string& file) {
     SelectDesc s;
     if (node.is_object() && node.has("score")) {
-        JsonNode score = *node.get("score");
-        s.score_path = resolve_path(dir, score.string("path", ""));
-        if (s.score_path.empty()) score.error("missing key 'path'");
-        else check_exists(score, "path", s.score_path);
-        s.score_threshold = score.number("threshold", 0.5);
-        score.finish();
+        parse_score(*node.get("score"), s, dir);
         node.finish();
         return s;
     }
-    // Check the rule now so its errors are listed with the others; keep its text for the
-    // layer to parse again when it runs (feature names are checked against the input then).
-    s.rule_json = node.json().dump();
-    s.rule_pointer = node.pointer();
-    try {
-        core::parse_rule_json(s.rule_json, file, s.rule_pointer);
-    } catch (const Error& e) {
-        node.record(e.what());
+    if (!(node.is_object() && node.has("enter"))) {
+        parse_rule_node(node, file, s.rule_json, s.rule_pointer);
+        return s;
     }
+    // Hysteresis: enter by a rule (or a score), stay while the exit rule holds or for `hold`
+    // frames.
+    JsonNode enter = *node.get("enter");
+    if (enter.is_object() && enter.has("score")) {
+        parse_score(*enter.get("score"), s, dir);
+        enter.finish();
+        if (node.has("exit"))
+            node.error_at("exit", "a score selection exits by its 'exit_threshold', not by a rule");
+    } else {
+        parse_rule_node(enter, file, s.rule_json, s.rule_pointer);
+    }
+    if (auto exit = node.get("exit"); exit && s.score_path.empty())
+        parse_rule_node(*exit, file, s.exit_rule_json, s.exit_rule_pointer);
+    s.hold = node.integer("hold", 0);
+    if (s.hold < 0) node.error_at("hold", "must be >= 0 frames");
+    if (!node.has("exit") && !node.has("hold") && !s.score_exit_threshold)
+        node.error(
+            "'enter' needs 'exit' (a rule), 'hold' (frames) or both; a plain rule needs no "
+            "'enter'");
+    node.finish();
     return s;
 }
 

@@ -25,6 +25,8 @@ add_executable(core_tests
     core/spatial_clustering_test.cpp
     core/tracking_test.cpp
     core/tracks_io_test.cpp
+    core/temporal_selection_test.cpp
+    core/coherence_test.cpp
 )
 target_link_libraries(core_tests PRIVATE mstamp_core mstamp_warnings GTest::gtest_main OpenVDB::openvdb)
 target_compile_definitions(core_tests PRIVATE MSTAMP_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")

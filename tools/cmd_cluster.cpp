@@ -17,10 +17,12 @@
 namespace mstamp::tools {
 
 const char* const kClusterHelp =
-    "usage: mstamp cluster SCENE [--frames A-B] [--layer NAME] [--set POINTER=VALUE]... --out tracks.json\n"
+    "usage: mstamp cluster SCENE [--frames A-B] [--layer NAME] [--set POINTER=VALUE]... --out "
+    "tracks.json\n"
     "                      [--labels DIR]\n"
     "       mstamp cluster --input PATTERN --radius R --tolerance T --max-velocity V\n"
-    "                      [--velocity points|cluster] [--min-points N] [--select RULE]\n"
+    "                      [--velocity points|cluster] [--min-points N] [--grace N]\n"
+    "                      [--select RULE [--select-exit RULE] [--hold N]]\n"
     "                      [--frames A-B] [--fps F] --out tracks.json [--labels DIR]\n\n"
     "Clusters the selected points of an animation into clusters of radius R(1-T)..R(1+T) that\n"
     "follow the motion at most V units/s, and writes their tracks (mstamp.tracks/1).\n\n"
@@ -30,8 +32,13 @@ const char* const kClusterHelp =
     "--velocity picks how clusters are advected: the mean velocity of their points (default)\n"
     "or their own finite-difference velocity (for wrinkles). --min-points ends clusters with\n"
     "fewer members (default 1). --select keeps the points a rule selects, e.g.\n"
-    "'P.y>0.4,speed<=2' (comma: all must hold; '|': any) or a JSON rule. --fps sets the frame\n"
-    "rate (default 24).\n\n"
+    "'P.y>0.4,speed<=2' (comma: all must hold; '|': any) or a JSON rule. With --select-exit\n"
+    "RULE a selected point stays selected while that looser rule holds; with --hold N it stays\n"
+    "for N frames after --select last held (hysteresis on noisy data). --grace N lets a cluster\n"
+    "keep its id through a dip of up to N frames (below the minimum radius or point count, or\n"
+    "without points; such samples are marked \"grace\") and a cluster born where one ended in\n"
+    "the last N frames take its id back (default 0: off). --fps sets the frame rate (default "
+    "24).\n\n"
     "--labels DIR writes DIR/labels.NNNN.ply per frame: every input point in input order with\n"
     "its position and an int `cluster` property (its cluster id or -1). Each sample records\n"
     "the mean speed, age, curvature (meshes) and every attribute of its points.\n";
@@ -88,7 +95,16 @@ int cluster_input(Args& args) {
     else if (mode == "cluster") job.params.velocity = core::VelocityMode::Cluster;
     else args.fail("--velocity expects points or cluster, got '" + mode + "'");
     job.params.min_points = args.integer("min-points", 1);
+    job.params.grace = args.integer("grace", 0);
+    if (job.params.grace < 0) args.fail("--grace must be >= 0 frames");
     if (auto rule = args.get("select")) job.rule = core::parse_rule(*rule, "--select");
+    if (auto rule = args.get("select-exit")) {
+        if (!job.rule) args.fail("--select-exit needs --select (the rule a point enters by)");
+        job.exit_rule = core::parse_rule(*rule, "--select-exit");
+    }
+    job.hold = args.integer("hold", 0);
+    if (job.hold < 0) args.fail("--hold must be >= 0 frames");
+    if (job.hold > 0 && !job.rule) args.fail("--hold needs --select (the rule a point enters by)");
     const double fps = args.number("fps", 24.0);
     const auto range = args.frame_range("frames");
     const std::string out = args.require("out");

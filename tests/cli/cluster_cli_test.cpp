@@ -114,6 +114,15 @@ TEST(ClusterCli, BadParametersExitTwoWithAMessage) {
              {"--radius 1 --tolerance 0.3 --max-velocity 5 --min-points 0",
               "min points must be >= 1"},
              {"--radius 1 --tolerance 0.3 --max-velocity 5 --bogus 2", "unknown option --bogus"},
+             {"--radius 1 --tolerance 0.3 --max-velocity 5 --grace -1",
+              "--grace must be >= 0 frames"},
+             {"--radius 1 --tolerance 0.3 --max-velocity 5 --select-exit 'heat>0'",
+              "--select-exit needs --select"},
+             {"--radius 1 --tolerance 0.3 --max-velocity 5 --hold 2", "--hold needs --select"},
+             {"--radius 1 --tolerance 0.3 --max-velocity 5 --select 'heat>0' --hold -1",
+              "--hold must be >= 0 frames"},
+             {"--radius 1 --tolerance 0.3 --max-velocity 5 --select 'heat>0' --select-exit 'heat>'",
+              "--select-exit"},
          }) {
         const test::CliResult r = run(c.params);
         EXPECT_EQ(r.code, 2) << c.params << ": " << r.output;
@@ -130,6 +139,60 @@ TEST(ClusterCli, BadParametersExitTwoWithAMessage) {
     EXPECT_EQ(missing.code, 2);
     EXPECT_NE(missing.output.find("none.####.ply: no files match"), std::string::npos)
         << missing.output;
+}
+
+/// One blob whose attribute `w` flickers around 0.5 (0.6 on odd frames, 0.4 on even ones).
+std::string write_flickering_blob(const test::ScratchDir& dir) {
+    for (int f = 1; f <= 12; ++f) {
+        core::Frame frame;
+        frame.frame = f;
+        std::vector<float> w;
+        for (int i = 0; i < 200; ++i) {
+            const float x = float(2 * ((i * 37) % 101) / 101.0 - 1),
+                        y = float(2 * ((i * 53) % 97) / 97.0 - 1),
+                        z = float(2 * ((i * 71) % 89) / 89.0 - 1);
+            const float s = 0.6f / std::max(1.0f, std::sqrt(x * x + y * y + z * z));
+            frame.positions.push_back({x * s + 0.03f * float(f), y * s, z * s});
+            w.push_back(f % 2 ? 0.6f : 0.4f);
+        }
+        frame.set_attribute("w", w);
+        char name[32];
+        std::snprintf(name, sizeof name, "blob.%04d.ply", f);
+        core::write_ply(dir / name, frame);
+    }
+    return "'" + (dir / "blob.####.ply") + "'";
+}
+
+TEST(ClusterCli, HysteresisAndGraceKeepOneClusterThroughAFlicker) {
+    test::ScratchDir dir;
+    const std::string common = "cluster --input " + write_flickering_blob(dir) +
+                               " --radius 0.6 --tolerance 0.3 --max-velocity 5 --select 'w>0.5' ";
+    auto clusters = [&](const std::string& extra) {
+        const test::CliResult r = test::mstamp_cli(common + extra + " --out " + (dir / "t.json"));
+        EXPECT_EQ(r.code, 0) << r.output;
+        return core::read_tracks(dir / "t.json");
+    };
+    // Plain: the blob is selected on odd frames only, so every cluster lives one frame.
+    const core::Tracks plain = clusters("");
+    EXPECT_EQ(plain.clusters.size(), 6u);
+    // A looser exit rule, or a hold of one frame, keeps the blob selected throughout.
+    for (const char* extra : {"--select-exit 'w>0.3'", "--hold 1"}) {
+        const core::Tracks held = clusters(extra);
+        ASSERT_EQ(held.clusters.size(), 1u) << extra;
+        EXPECT_EQ(held.clusters[0].birth, 1);
+        EXPECT_EQ(held.clusters[0].death, 12);
+        for (const core::ClusterSample& s : held.clusters[0].samples)
+            EXPECT_EQ(s.count, 200) << extra;
+    }
+    // Grace keeps the id through the unselected frames, in grace samples without points.
+    const core::Tracks graced = clusters("--grace 1");
+    ASSERT_EQ(graced.clusters.size(), 1u);
+    EXPECT_EQ(graced.params.grace, 1);
+    for (const core::ClusterSample& s : graced.clusters[0].samples) {
+        EXPECT_EQ(s.grace, s.frame % 2 == 0) << s.frame;
+        EXPECT_EQ(s.count, s.grace ? 0 : 200);
+    }
+    EXPECT_NE(core::read_file(dir / "t.json").find("\"grace\": true"), std::string::npos);
 }
 
 TEST(ClusterCli, AllFramesEmptyIsAnError) {

@@ -92,6 +92,76 @@ TEST(SceneErrors, EveryErrorIsListedAtOnceAndNothingIsRendered) {
     EXPECT_FALSE(fs::exists(dir / "t.json"));
 }
 
+TEST(SceneErrors, HeldSelectionsAndGraceAreChecked) {
+    test::ScratchDir dir;
+    test::write_text(dir / "score.lua", "function score(p) return p[\"P.y\"] * 10 end\n");
+    auto layer = [&](const std::string& name, const std::string& select,
+                     const std::string& cluster_extra) {
+        return R"({"name": ")" + name + R"(", "select": )" + select +
+               R"(, "cluster": {"radius": 0.2, "tolerance": 0.3, "max_velocity": 3)" +
+               cluster_extra + R"(},
+                 "brushes": {"butterfly": {"path": ")" +
+               kScenes + R"(brushes/butterfly.glb"}},
+                 "shader": {"path": ")" +
+               kScenes + R"(shaders/butterfly.lua"}})";
+    };
+    test::write_text(
+        dir / "held.json",
+        R"({"format": "mstamp.scene/1", "frames": {"start": 1, "end": 12},
+        "input": {"type": "mesh", "path": ")" +
+            kScenes + R"(demo/wave.####.ply"},
+        "layers": [)" +
+            layer("a", R"({"enter": {"feature": "P.y", "gt": 0.06}})", "") + "," +
+            layer(
+                "b",
+                R"({"enter": {"feature": "P.y", "gt": 0.06}, "exit": {"feature": "P.y", "gtt": 0}, "hold": -2})",
+                R"(, "grace": -1)") +
+            "," +
+            layer(
+                "c",
+                R"({"enter": {"score": {"path": "score.lua", "exit_threshold": "low"}}, "exit": {"feature": "P.y", "gt": 0}})",
+                R"(, "grace": 2.5)") +
+            "]}");
+    const test::CliResult r =
+        test::mstamp_cli("cluster " + (dir / "held.json") + " --out " + (dir / "t.json"));
+    EXPECT_EQ(r.code, 2) << r.output;
+    for (const std::string& e :
+         {std::string(
+              "held.json:/layers/0/select: 'enter' needs 'exit' (a rule), 'hold' (frames) or both"),
+          std::string("held.json:/layers/1/select/exit"),
+          std::string("held.json:/layers/1/select/hold: must be >= 0 frames"),
+          std::string("held.json:/layers/1/cluster/grace: must be >= 0 frames"),
+          std::string("held.json:/layers/2/select/enter/score/exit_threshold: must be a number"),
+          std::string(
+              "held.json:/layers/2/select/exit: a score selection exits by its 'exit_threshold'"),
+          std::string("held.json:/layers/2/cluster/grace: must be an integer")})
+        EXPECT_EQ(count_of(r.output, e), 1u) << e << "\n" << r.output;
+    EXPECT_FALSE(fs::exists(dir / "t.json"));
+
+    // Written well, the same shapes load and cluster.
+    test::write_text(
+        dir / "good.json",
+        R"({"format": "mstamp.scene/1", "frames": {"start": 1, "end": 12},
+        "input": {"type": "mesh", "path": ")" +
+            kScenes + R"(demo/wave.####.ply"},
+        "layers": [)" +
+            layer(
+                "a",
+                R"({"enter": {"feature": "P.y", "gt": 0.06}, "exit": {"feature": "P.y", "gt": 0.03}, "hold": 2})",
+                R"(, "grace": 3)") +
+            "," +
+            layer(
+                "b",
+                R"({"enter": {"score": {"path": "score.lua", "threshold": 0.5, "exit_threshold": 0.2}}, "hold": 1})",
+                "") +
+            "]}");
+    const test::CliResult ok =
+        test::mstamp_cli("cluster " + (dir / "good.json") + " --out " + (dir / "t.json"));
+    EXPECT_EQ(ok.code, 0) << ok.output;
+    EXPECT_TRUE(fs::exists(dir / "t.a.json"));
+    EXPECT_TRUE(fs::exists(dir / "t.b.json"));
+}
+
 TEST(SceneErrors, AShaderNamingABrushTheLayerLacksStopsBeforeAnyFrame) {
     test::ScratchDir dir;
     test::write_text(dir / "moth.lua", "function shade(cluster, stamp)\n  stamp.brush = 'moth'\nend\n");
