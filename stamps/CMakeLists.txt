@@ -15,6 +15,7 @@ add_library(mstamp_stamps
     lua_score.cpp
     stamp_engine.cpp
     stamps_io.cpp
+    stamp_stats.cpp
 )
 target_include_directories(mstamp_stamps PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mstamp_stamps

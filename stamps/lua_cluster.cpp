@@ -33,19 +33,68 @@ const char kClusterMeta = 0;
 const char kFeaturesMeta = 0;
 
 enum Field {
-    kId = 1, kFrame, kAlive, kAge, kBirth, kDeath, kLifetime, kTime, kFps, kCenter, kRadius, kVelocity,
-    kSpeed, kPointVelocity, kClusterVelocity, kNormal, kCount, kTrajectoryCurvature, kFeatures, kAt,
-    kSplitFrom, kMergeInto, kFramesSinceDeath, kFramesToBirth
+    kId = 1,
+    kFrame,
+    kAlive,
+    kAge,
+    kBirth,
+    kDeath,
+    kLifetime,
+    kTime,
+    kFps,
+    kCenter,
+    kRadius,
+    kVelocity,
+    kSpeed,
+    kPointVelocity,
+    kClusterVelocity,
+    kNormal,
+    kCount,
+    kTrajectoryCurvature,
+    kFeatures,
+    kAt,
+    kSplitFrom,
+    kMergeInto,
+    kFramesSinceDeath,
+    kFramesToBirth,
+    kFramesToDeath,
+    kGrace,
+    kFading,
+    kFadeStart,
+    kSupport,
+    kMovingCenter
 };
 
-const std::pair<const char*, Field> kFields[] = {
-    {"id", kId}, {"frame", kFrame}, {"alive", kAlive}, {"age", kAge}, {"birth", kBirth}, {"death", kDeath},
-    {"lifetime", kLifetime}, {"time", kTime}, {"fps", kFps}, {"center", kCenter}, {"radius", kRadius},
-    {"velocity", kVelocity}, {"speed", kSpeed}, {"point_velocity", kPointVelocity},
-    {"cluster_velocity", kClusterVelocity}, {"normal", kNormal}, {"count", kCount},
-    {"trajectory_curvature", kTrajectoryCurvature}, {"features", kFeatures}, {"at", kAt},
-    {"split_from", kSplitFrom}, {"merge_into", kMergeInto}, {"frames_since_death", kFramesSinceDeath},
-    {"frames_to_birth", kFramesToBirth}};
+const std::pair<const char*, Field> kFields[] = {{"id", kId},
+                                                 {"frame", kFrame},
+                                                 {"alive", kAlive},
+                                                 {"age", kAge},
+                                                 {"birth", kBirth},
+                                                 {"death", kDeath},
+                                                 {"lifetime", kLifetime},
+                                                 {"time", kTime},
+                                                 {"fps", kFps},
+                                                 {"center", kCenter},
+                                                 {"radius", kRadius},
+                                                 {"velocity", kVelocity},
+                                                 {"speed", kSpeed},
+                                                 {"point_velocity", kPointVelocity},
+                                                 {"cluster_velocity", kClusterVelocity},
+                                                 {"normal", kNormal},
+                                                 {"count", kCount},
+                                                 {"trajectory_curvature", kTrajectoryCurvature},
+                                                 {"features", kFeatures},
+                                                 {"at", kAt},
+                                                 {"split_from", kSplitFrom},
+                                                 {"merge_into", kMergeInto},
+                                                 {"frames_since_death", kFramesSinceDeath},
+                                                 {"frames_to_birth", kFramesToBirth},
+                                                 {"frames_to_death", kFramesToDeath},
+                                                 {"grace", kGrace},
+                                                 {"fading", kFading},
+                                                 {"fade_start", kFadeStart},
+                                                 {"support", kSupport},
+                                                 {"moving_center", kMovingCenter}};
 
 Vec3 to_vec(const glm::vec3& v) { return {double(v.x), double(v.y), double(v.z)}; }
 
@@ -115,6 +164,38 @@ int cluster_index(lua_State* L) {
         }
         case kFramesSinceDeath: lua_pushinteger(L, frame > t.death ? frame - t.death : 0); return 1;
         case kFramesToBirth: lua_pushinteger(L, frame < t.birth ? t.birth - frame : 0); return 1;
+        case kFramesToDeath:
+            lua_pushinteger(L, frame <= t.death ? t.death - frame : 0);
+            return 1;
+        case kGrace:
+            lua_pushboolean(L, t.is_alive(frame) && t.at(frame).grace);
+            return 1;
+        case kFading: {
+            const int start = c->index->summary(t).fade_start;
+            lua_pushboolean(L, frame >= start && frame <= t.death);
+            return 1;
+        }
+        case kFadeStart:
+            lua_pushinteger(L, c->index->summary(t).fade_start);
+            return 1;
+        case kSupport: {
+            const double usual = c->index->summary(t).usual_count;
+            lua_pushnumber(
+                L, t.is_alive(frame) && usual > 0.0 ? double(t.at(frame).count) / usual : 0.0);
+            return 1;
+        }
+        case kMovingCenter: {
+            // Continued along the velocity before birth and after death.
+            const core::ClusterSample& s = t.at(frame);
+            const int off = frame < t.birth   ? frame - t.birth
+                            : frame > t.death ? frame - t.death
+                                              : 0;
+            const double k = double(off) / c->index->tracks().fps;
+            push_vec3(L, {double(s.center.x) + k * double(s.velocity.x),
+                          double(s.center.y) + k * double(s.velocity.y),
+                          double(s.center.z) + k * double(s.velocity.z)});
+            return 1;
+        }
     }
     const char* key = lua_tostring(L, 2);
     return raise_script_error(L, "cluster has no field '%s'", key ? key : type_name(L, 2));
@@ -163,12 +244,89 @@ int features_index(lua_State* L) {
                               key ? key : type_name(L, 2), names.empty() ? "none" : lua_tostring(L, -1));
 }
 
+double smooth(double x) {
+    x = std::clamp(x, 0.0, 1.0);
+    return x * x * (3.0 - 2.0 * x);
+}
+
+const ClusterUd& check_cluster(lua_State* L, const char* fn) {
+    const ClusterUd* c = cluster_ud(L, 1);
+    if (!c)
+        raise_script_error(L, "%s: the first argument must be a cluster, got %s", fn,
+                           type_name(L, 1));
+    return *c;
+}
+
+double check_frames(lua_State* L, int index, const char* fn) {
+    int ok = 0;
+    const double v = lua_tonumberx(L, index, &ok);
+    if (!ok || !std::isfinite(v) || v < 0.0)
+        raise_script_error(L, "%s: frames must be a number >= 0, got %s", fn, type_name(L, index));
+    return v;
+}
+
+// presence(cluster, frames_in, frames_out): 0 → 1 smoothly over the frames_in frames before
+// birth, 1 while alive, 1 → 0 over the frames_out frames after death.
+int l_presence(lua_State* L) {
+    const ClusterUd& c = check_cluster(L, "presence");
+    const double in = check_frames(L, 2, "presence"), out = check_frames(L, 3, "presence");
+    const int f = c.frame, b = c.track->birth, d = c.track->death;
+    double x = 1.0;
+    if (f < b)
+        x = (double(f - b) + in + 1.0) / (in + 1.0);
+    else if (f > d)
+        x = (double(d - f) + out + 1.0) / (out + 1.0);
+    lua_pushnumber(L, smooth(x));
+    return 1;
+}
+
+// separation(cluster, frames): for a cluster split from another, 0 up to its birth, rising
+// smoothly to 1 over `frames` frames after it; 1 for a cluster that did not split.
+int l_separation(lua_State* L) {
+    const ClusterUd& c = check_cluster(L, "separation");
+    const double n = check_frames(L, 2, "separation");
+    const int f = c.frame, b = c.track->birth;
+    const bool split = c.track->split_from && c.index->find(*c.track->split_from);
+    lua_pushnumber(L, !split ? 1.0 : f <= b ? 0.0 : n <= 0.0 ? 1.0 : smooth(double(f - b) / n));
+    return 1;
+}
+
+// merging(cluster, frames): for a cluster that merges into another, 0 up to its death, rising
+// smoothly to 1 over `frames` frames after it; 0 for a cluster that does not merge.
+int l_merging(lua_State* L) {
+    const ClusterUd& c = check_cluster(L, "merging");
+    const double n = check_frames(L, 2, "merging");
+    const int f = c.frame, d = c.track->death;
+    const bool merges = c.track->merge_into && c.index->find(*c.track->merge_into);
+    lua_pushnumber(L, !merges || f <= d ? 0.0 : n <= 0.0 ? 1.0 : smooth(double(f - d) / n));
+    return 1;
+}
+
 }  // namespace
 
 TrackIndex::TrackIndex(const core::Tracks& tracks) : m_tracks(&tracks) {
     m_by_id.reserve(tracks.clusters.size());
     for (size_t i = 0; i < tracks.clusters.size(); ++i) m_by_id.emplace_back(tracks.clusters[i].id, int(i));
     std::sort(m_by_id.begin(), m_by_id.end());
+    m_summaries.reserve(tracks.clusters.size());
+    std::vector<int> counts;
+    for (const core::ClusterTrack& t : tracks.clusters) {
+        TrackSummary s;
+        counts.clear();
+        for (const core::ClusterSample& x : t.samples)
+            if (!x.grace) counts.push_back(x.count);
+        if (!counts.empty()) {
+            // The median (the mean of the middle two for an even count).
+            std::sort(counts.begin(), counts.end());
+            const size_t n = counts.size();
+            s.usual_count =
+                n % 2 ? double(counts[n / 2]) : 0.5 * double(counts[n / 2 - 1] + counts[n / 2]);
+        }
+        s.fade_start = t.death + 1;
+        while (s.fade_start > t.birth && t.samples[size_t(s.fade_start - 1 - t.birth)].grace)
+            --s.fade_start;
+        m_summaries.push_back(s);
+    }
 }
 
 const core::ClusterTrack* TrackIndex::find(int id) const {
@@ -205,6 +363,13 @@ void register_cluster(LuaSandbox& sandbox) {
     lua_pushboolean(L, 0);
     lua_setfield(L, -2, "__metatable");
     lua_rawsetp(L, LUA_REGISTRYINDEX, &kFeaturesMeta);
+
+    const std::pair<const char*, lua_CFunction> helpers[] = {
+        {"presence", l_presence}, {"separation", l_separation}, {"merging", l_merging}};
+    for (const auto& [name, fn] : helpers) {
+        lua_pushcfunction(L, fn);
+        sandbox.set_library_value(name);
+    }
 }
 
 void push_cluster(lua_State* L, const TrackIndex& index, const core::ClusterTrack& track, int frame) {

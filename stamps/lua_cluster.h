@@ -14,6 +14,12 @@ class LuaSandbox;
 
 namespace lua {
 
+/// What the coherence fields of a cluster view read, per cluster.
+struct TrackSummary {
+    double usual_count = 0.0;  ///< median member count of the samples not in grace
+    int fade_start = 0;        ///< first frame of the grace run it ends in, death + 1 without
+};
+
 /// The tracks of one layer with an id → cluster lookup, shared read-only by every thread.
 class TrackIndex {
 public:
@@ -21,10 +27,15 @@ public:
     const core::Tracks& tracks() const { return *m_tracks; }
     /// The cluster with this id, or nullptr.
     const core::ClusterTrack* find(int id) const;
+    /// The summary of `track`, which must be one of these tracks.
+    const TrackSummary& summary(const core::ClusterTrack& track) const {
+        return m_summaries[size_t(&track - m_tracks->clusters.data())];
+    }
 
 private:
     const core::Tracks* m_tracks;
     std::vector<std::pair<int, int>> m_by_id;  ///< (id, index) sorted by id
+    std::vector<TrackSummary> m_summaries;     ///< parallel to the tracks' clusters
 };
 
 /// Registers the cluster and features metatables in the sandbox.

@@ -27,6 +27,7 @@ add_executable(core_tests
     core/tracks_io_test.cpp
     core/temporal_selection_test.cpp
     core/coherence_test.cpp
+    core/track_stats_test.cpp
 )
 target_link_libraries(core_tests PRIVATE mstamp_core mstamp_warnings GTest::gtest_main OpenVDB::openvdb)
 target_compile_definitions(core_tests PRIVATE MSTAMP_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
@@ -44,6 +45,7 @@ add_executable(stamps_tests
     stamps/shader_params_test.cpp
     stamps/shaders_test.cpp
     stamps/stamps_io_test.cpp
+    stamps/stamp_stats_test.cpp
 )
 target_compile_definitions(stamps_tests PRIVATE MSTAMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(stamps_tests PRIVATE mstamp_stamps mstamp_warnings TBB::tbb GTest::gtest_main)
@@ -71,6 +73,7 @@ add_executable(cli_tests
     cli/simulate_test.cpp
     cli/scene_cli_test.cpp
     cli/render_cli_test.cpp
+    cli/report_cli_test.cpp
     cli/shot_golden_test.cpp
     cli/turntable_cli_test.cpp
     cli/scene_doc_test.cpp

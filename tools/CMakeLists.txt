@@ -11,6 +11,7 @@ add_executable(mstamp
     cmd_make_brushes.cpp
     cmd_pose.cpp
     cmd_render.cpp
+    cmd_report.cpp
     cmd_simulate.cpp
     cmd_stamps.cpp
     cmd_turntable.cpp

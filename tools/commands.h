@@ -38,6 +38,9 @@ extern const char* const kSimulateHelp;
 int run_turntable(Args& args);
 extern const char* const kTurntableHelp;
 
+int run_report(Args& args);
+extern const char* const kReportHelp;
+
 int run_farm(Args& args);
 extern const char* const kFarmHelp;
 

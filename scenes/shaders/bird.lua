@@ -1,20 +1,49 @@
 -- Birds (the paper's splash example): flap while the cluster rises, glide while it falls,
--- heading along the velocity, banked into turns a little. Brush clips used: flap, glide.
+-- heading along the velocity. Nothing pops: a bird grows in over the frames before its
+-- cluster is born and shrinks away after it ends (into the receiver when it merges); a
+-- bird born from a split starts on its parent and fades in as it flies apart.
+-- Brush clips used: flap, glide.
 
 local BRUSH = "bird"
 local RADIUS = brush_radius(BRUSH)
 local WORLD_UP = vec3(0, 1, 0)
 local HYSTERESIS = 0.05     -- vertical speed (units/s) needed to switch between flap and glide
+local GROW, SHRINK = 4, 6   -- frames of growing in before birth and shrinking after death
+local SPLIT_FRAMES = 6      -- frames a split child takes to leave its parent
+local SIZE_RATE = 0.3       -- how fast the size follows the radius (per frame)
+
+head = GROW
+tail = SHRINK
 
 function shade(cluster, stamp)
   stamp.brush = BRUSH
-  stamp.position = cluster.center
-  stamp.scale = cluster.radius / RADIUS
+  local state = stamp.state
+  local target_radius = cluster.grace and state.radius or cluster.radius
+  local radius = state.radius and lerp(state.radius, target_radius, SIZE_RATE) or target_radius
+  state.radius = radius
+
+  local position, size = cluster.moving_center, radius
+  local parent = cluster.split_from
+  if parent then
+    local apart = separation(cluster, SPLIT_FRAMES)
+    position = lerp(parent.center, position, apart)
+    size = lerp(parent.radius, radius, apart)
+  end
+  local into = cluster.merge_into
+  if into then position = lerp(position, into.center, merging(cluster, SHRINK)) end
+
+  local present = presence(cluster, GROW, SHRINK)
+  stamp.position = position
+  if parent and cluster.frames_to_birth > 0 then
+    stamp.scale = size / RADIUS
+    stamp.opacity = present
+  else
+    stamp.scale = present * size / RADIUS
+  end
   local v = cluster.velocity
   if length(v) > 1e-6 then stamp:orient(v, WORLD_UP) end
 
   -- Switch only when the vertical motion is clear, so birds do not flicker between clips.
-  local state = stamp.state
   if state.flapping == nil then state.flapping = v.y >= 0 end
   if v.y > HYSTERESIS then state.flapping = true
   elseif v.y < -HYSTERESIS then state.flapping = false end

@@ -1,31 +1,53 @@
--- Butterflies (the paper's cloth-wave and T-shirt examples). Each cluster spawns one
--- butterfly that plays "spawn" once, then loops "idle" while the cluster lives. When the
--- cluster dies the butterfly keeps its last transform and plays "takeoff" once.
+-- Butterflies (the paper's cloth-wave and T-shirt examples). Before its cluster is born a
+-- butterfly flies down onto its patch, fading in, and lands as the cluster is born (the
+-- spawn clip folds its wings); it idles on the patch while the cluster lives, riding the
+-- cloth; when the patch stops supporting it (its cluster fades out in grace, or ends) it
+-- keeps its last transform, takes off, and fades out as it flies away. Nothing pops.
 -- Brush clips used: spawn, idle, takeoff.
 
 local BRUSH = "butterfly"
-local SPAWN = clip_frames(BRUSH, "spawn")   -- frames the spawn clip lasts
+local SPAWN = clip_frames(BRUSH, "spawn")      -- frames the landing takes
+local TAKEOFF = clip_frames(BRUSH, "takeoff")  -- frames the take-off takes
 local RADIUS = brush_radius(BRUSH)
 local WORLD_UP = vec3(0, 1, 0)
-local ONCE = {once = true}
+local FADE = 6                                 -- frames of fading in and out
+local DROP = 3.0                               -- landing height, in butterfly radii
 
-tail = clip_frames(BRUSH, "takeoff")        -- keep shading until take-off has played
+head = SPAWN
+tail = TAKEOFF
 
 function shade(cluster, stamp)
   stamp.brush = BRUSH
-  if cluster.alive then
-    stamp.position = cluster.center
-    stamp.scale = cluster.radius / RADIUS
+  local state = stamp.state
+  local leaving = cluster.frame >= cluster.fade_start   -- the patch no longer holds it
+  if not leaving then
     -- Sit on the surface when it has normals, else stand upright.
     local n = cluster.normal
-    stamp.up = length(n) > 0.5 and n or WORLD_UP
-    if cluster.age < SPAWN then
-      stamp:play("spawn", ONCE)                          -- starts at the birth frame
+    local up = length(n) > 0.5 and n or WORLD_UP
+    local radius = cluster.grace and state.radius or cluster.radius
+    state.radius = radius
+    local scale = radius / RADIUS
+    local to_birth = cluster.frames_to_birth
+    if to_birth > 0 then
+      -- Landing: down along the surface normal onto the patch, fading in.
+      local t = to_birth / SPAWN
+      stamp.position = cluster.center + up * (DROP * radius * t * t)
+      stamp.opacity = smoothstep(0, FADE, SPAWN - to_birth + 1)
+      stamp:play("spawn", {once = true, start = cluster.birth - SPAWN})
     else
-      stamp:play("idle", {loop = true, start = cluster.birth + SPAWN})
+      stamp.position = cluster.center
+      stamp:play("idle", {loop = true, start = cluster.birth})
     end
+    stamp.scale = scale
+    stamp.up = up
   else
+    local left = cluster.fade_start + TAKEOFF - 1 - cluster.frame  -- frames of take-off left
+    if left < 0 then
+      stamp.visible = false                              -- flown away
+      return
+    end
     stamp:hold()                                         -- keep the last transform
-    stamp:play("takeoff", {start = cluster.death + 1})   -- once, from the frame after death
+    stamp:play("takeoff", {start = cluster.fade_start})  -- once, from the first frame it leaves
+    stamp.opacity = smoothstep(0, FADE, left + 1)
   end
 end

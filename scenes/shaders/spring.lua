@@ -1,20 +1,31 @@
 -- Springs (the paper's procedural example): the spring's axis follows the velocity, it
 -- stretches with speed, bends with the curvature of the cluster's path, and twists more
--- and more as it ages. Procedural brush "spring" with params stretch, bend, twist.
+-- and more as it ages. It grows in over the frames before its cluster is born and shrinks
+-- away after it ends, so none pops. Procedural brush "spring" with params stretch, bend,
+-- twist.
 
 local BRUSH = "spring"
 local RADIUS = brush_radius(BRUSH)
 local STRETCH_PER_SPEED = 0.5   -- extra length (fraction) per unit of speed per radius
 local BEND_GAIN = 1.0           -- bend (radians) per unit of curvature times radius
 local TWIST_RATE = 1.5          -- radians per second of age
+local GROW, SHRINK = 4, 4       -- frames of growing in before birth and shrinking after death
+local SIZE_RATE = 0.3           -- how fast the size follows the radius (per frame)
+
+head = GROW
+tail = SHRINK
 
 function shade(cluster, stamp)
   stamp.brush = BRUSH
-  stamp.position = cluster.center
-  stamp.scale = cluster.radius / RADIUS
+  local state = stamp.state
+  local target_radius = cluster.grace and state.radius or cluster.radius
+  local r = state.radius and lerp(state.radius, target_radius, SIZE_RATE) or target_radius
+  state.radius = r
+
+  stamp.position = cluster.moving_center
+  stamp.scale = presence(cluster, GROW, SHRINK) * r / RADIUS
   if cluster.speed > 1e-6 then stamp.up = cluster.velocity end   -- the axis along the motion
 
-  local r = cluster.radius
   stamp.params = {
     stretch = 1 + clamp(cluster.speed / r * STRETCH_PER_SPEED, 0, 2),
     bend = clamp(cluster.trajectory_curvature * r * BEND_GAIN, 0, 1.5),

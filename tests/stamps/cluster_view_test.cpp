@@ -30,9 +30,8 @@ core::Tracks three_clusters() {
 using Results = std::map<std::pair<int, int>, std::map<std::string, double>>;
 
 // Runs a shader whose params are the values to check, per (cluster, frame).
-Results run(const std::string& text) {
+Results run(const std::string& text, const core::Tracks& tracks = three_clusters()) {
     const stamps::InMemoryBrushCatalog brushes = test::test_brushes();
-    const core::Tracks tracks = three_clusters();
     const stamps::StampSet set =
         stamps::evaluate_stamps({stamps::ShaderLayer{"v", {"v.lua", text}, &tracks, &brushes, {}}});
     Results out;
@@ -107,6 +106,62 @@ TEST(ClusterView, AtSplitMergeAndFeatures) {
     EXPECT_EQ(at(r, 2, 14, "merge"), -1);
     EXPECT_EQ(at(r, 1, 8, "curv"), 4);
     EXPECT_EQ(at(r, 2, 13, "py"), 2);
+}
+
+TEST(ClusterView, CoherenceFieldsAndHelpers) {
+    core::Tracks tracks = three_clusters();
+    // Cluster 1 (3..20) dips in 8-9 (recovers) and ends in a grace run 17-20; counts 10, 10, ...
+    for (core::ClusterSample& s : tracks.clusters[1].samples) {
+        if (s.frame == 8 || s.frame == 9 || s.frame >= 17) s.grace = true;
+        s.count = s.grace ? (s.frame == 9 ? 0 : 4) : 10;
+    }
+    auto r =
+        run("head = 3\n"
+            "tail = 3\n"
+            "function shade(c, s)\n"
+            "  s.brush = 'spring'\n"
+            "  s.params = {grace = c.grace and 1 or 0, fading = c.fading and 1 or 0, fade_start = "
+            "c.fade_start,\n"
+            "    support = c.support, to_death = c.frames_to_death, mx = c.moving_center.y,\n"
+            "    presence = presence(c, 3, 3), apart = separation(c, 4), merging = merging(c, 2)}\n"
+            "end\n",
+            tracks);
+    EXPECT_EQ(at(r, 1, 7, "grace"), 0);
+    EXPECT_EQ(at(r, 1, 8, "grace"), 1);
+    EXPECT_EQ(at(r, 1, 8, "fading"), 0);  // a dip it recovers from
+    EXPECT_NEAR(at(r, 1, 8, "support"), 0.4, 1e-9);
+    EXPECT_EQ(at(r, 1, 9, "support"), 0);
+    EXPECT_EQ(at(r, 1, 10, "support"), 1);
+    EXPECT_EQ(at(r, 1, 16, "fading"), 0);
+    for (int f = 17; f <= 20; ++f) EXPECT_EQ(at(r, 1, f, "fading"), 1) << f;
+    EXPECT_EQ(at(r, 1, 21, "fading"), 0);
+    EXPECT_EQ(at(r, 1, 21, "grace"), 0);  // after death: not alive
+    EXPECT_EQ(at(r, 1, 5, "fade_start"), 17);
+    EXPECT_EQ(at(r, 0, 5, "fade_start"), 11);  // death + 1 without a grace run
+    EXPECT_EQ(at(r, 1, 15, "to_death"), 5);
+    EXPECT_EQ(at(r, 1, 22, "to_death"), 0);
+    // The centre continued along the velocity (24 units/s = 1 a frame) outside the life.
+    EXPECT_NEAR(at(r, 1, 1, "mx"), 1.0, 1e-6);
+    EXPECT_NEAR(at(r, 1, 12, "mx"), 12.0, 1e-6);
+    EXPECT_NEAR(at(r, 1, 22, "mx"), 22.0, 1e-6);
+    // presence: 0 → 1 over the 3 frames before birth, 1 → 0 over the 3 after death.
+    EXPECT_NEAR(at(r, 0, 2, "presence"), 0.15625, 1e-9);  // smoothstep(1/4)
+    EXPECT_NEAR(at(r, 0, 4, "presence"), 0.84375, 1e-9);  // smoothstep(3/4)
+    EXPECT_EQ(at(r, 0, 5, "presence"), 1);
+    EXPECT_EQ(at(r, 0, 10, "presence"), 1);
+    EXPECT_NEAR(at(r, 0, 11, "presence"), 0.84375, 1e-9);
+    EXPECT_NEAR(at(r, 0, 13, "presence"), 0.15625, 1e-9);
+    // separation: cluster 2 split from 1 at 12; cluster 0 did not split.
+    EXPECT_EQ(at(r, 2, 11, "apart"), 0);
+    EXPECT_EQ(at(r, 2, 12, "apart"), 0);
+    EXPECT_NEAR(at(r, 2, 14, "apart"), 0.5, 1e-9);
+    EXPECT_EQ(at(r, 2, 16, "apart"), 1);
+    EXPECT_EQ(at(r, 0, 6, "apart"), 1);
+    // merging: cluster 0 merges into 1 after 10; cluster 2 does not merge.
+    EXPECT_EQ(at(r, 0, 10, "merging"), 0);
+    EXPECT_NEAR(at(r, 0, 11, "merging"), 0.5, 1e-9);
+    EXPECT_EQ(at(r, 0, 12, "merging"), 1);
+    EXPECT_EQ(at(r, 2, 26, "merging"), 0);
 }
 
 TEST(StampFields, VisibleHoldScaleForms) {

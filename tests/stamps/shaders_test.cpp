@@ -41,51 +41,93 @@ void expect_near(glm::vec3 a, glm::vec3 b, float tol) {
     EXPECT_NEAR(a.z, b.z, tol);
 }
 
-TEST(ButterflyShader, SpawnsIdlesThenHoldsAndTakesOff) {
+TEST(ButterflyShader, LandsIdlesThenHoldsAndTakesOffWithoutPopping) {
     const stamps::InMemoryBrushCatalog brushes = test::test_brushes();
-    core::Tracks tracks = test::make_tracks(1, 100);
+    core::Tracks tracks = test::make_tracks(1, 120);
     const glm::vec3 normal = glm::normalize(glm::vec3(0, 1, 1));
     tracks.clusters.push_back(test::make_track(
-        7, 10, 60, 0.1f, [](int f) { return glm::vec3(0.01f * float(f), 1.0f, 0.0f); },
+        7, 30, 80, 0.1f, [](int f) { return glm::vec3(0.01f * float(f), 1.0f, 0.0f); },
         [](int) { return glm::vec3(0.24f, 0, 0); }, normal));
     const StampSet set = run(test::shipped_shader("butterfly.lua"), tracks, brushes);
 
-    // spawn lasts 0.5 s = 12 frames at 24 fps; takeoff 0.75 s = 18 frames (the tail).
-    EXPECT_EQ(find(set, 9, 7), nullptr);  // no head: nothing before birth
-    const StampInstance* birth = find(set, 10, 7);
-    ASSERT_NE(birth, nullptr);
-    EXPECT_EQ(name(set, birth->brush), "butterfly");
-    EXPECT_EQ(name(set, birth->clip), "spawn");
-    EXPECT_DOUBLE_EQ(birth->clip_time, 0.0);
-    EXPECT_NEAR(find(set, 15, 7)->clip_time, 5.0 / 24.0, 1e-12);
-    EXPECT_EQ(name(set, find(set, 21, 7)->clip), "spawn");
-    EXPECT_EQ(name(set, find(set, 22, 7)->clip), "idle");
-    EXPECT_NEAR(find(set, 22, 7)->clip_time, 0.0, 1e-12);
+    // spawn lasts 0.5 s = 12 frames at 24 fps (the head: landing); takeoff 0.75 s = 18 (the tail).
+    EXPECT_EQ(find(set, 17, 7), nullptr);
+    const StampInstance* arrives = find(set, 18, 7);
+    ASSERT_NE(arrives, nullptr);
+    EXPECT_EQ(name(set, arrives->brush), "butterfly");
+    EXPECT_EQ(name(set, arrives->clip), "spawn");
+    EXPECT_DOUBLE_EQ(arrives->clip_time, 0.0);
+    EXPECT_LT(arrives->opacity, 0.1f);  // fades in: no pop
+    // It comes down along the surface normal onto the patch.
+    EXPECT_GT(glm::dot(arrives->position - glm::vec3(0.3f, 1.0f, 0.0f), normal), 0.2f);
+    for (int f = 19; f <= 30; ++f) {
+        const StampInstance* a = find(set, f - 1, 7);
+        const StampInstance* b = find(set, f, 7);
+        EXPECT_GE(b->opacity, a->opacity) << f;
+        EXPECT_LT(glm::dot(b->position - glm::vec3(0.3f, 1.0f, 0.0f), normal),
+                  glm::dot(a->position - glm::vec3(0.3f, 1.0f, 0.0f), normal) + 1e-6f)
+            << f;
+    }
+    EXPECT_NEAR(find(set, 29, 7)->clip_time, 11.0 / 24.0, 1e-12);
+    const StampInstance* landed = find(set, 30, 7);
+    EXPECT_EQ(name(set, landed->clip), "idle");
+    EXPECT_NEAR(landed->clip_time, 0.0, 1e-12);
+    EXPECT_EQ(landed->opacity, 1.0f);
+    expect_near(landed->position, glm::vec3(0.30f, 1.0f, 0.0f), 1e-6f);
 
-    const StampInstance* mid = find(set, 40, 7);  // 18 frames into idle (1 s loop)
+    const StampInstance* mid = find(set, 48, 7);  // 18 frames into idle (1 s loop)
     ASSERT_NE(mid, nullptr);
     EXPECT_EQ(name(set, mid->clip), "idle");
     EXPECT_NEAR(mid->clip_time, 18.0 / 24.0, 1e-12);
-    EXPECT_NEAR(find(set, 50, 7)->clip_time, 4.0 / 24.0, 1e-12);  // wrapped: 28 frames → 4
-    expect_near(mid->position, glm::vec3(0.40f, 1.0f, 0.0f), 1e-6f);
+    EXPECT_NEAR(find(set, 58, 7)->clip_time, 4.0 / 24.0, 1e-12);      // wrapped: 28 frames → 4
+    expect_near(mid->position, glm::vec3(0.48f, 1.0f, 0.0f), 1e-6f);  // rides its patch
     expect_near(mid->scale, glm::vec3(0.2f), 1e-6f);  // radius 0.1 / brush radius 0.5
     expect_near(up_of(*mid), normal, 1e-5f);          // sits on the surface
 
-    const StampInstance* death = find(set, 60, 7);
+    const StampInstance* death = find(set, 80, 7);
     ASSERT_NE(death, nullptr);
     EXPECT_EQ(name(set, death->clip), "idle");
-    for (int f = 61; f <= 78; ++f) {
+    for (int f = 81; f <= 98; ++f) {
         const StampInstance* s = find(set, f, 7);
         ASSERT_NE(s, nullptr) << "frame " << f;
         EXPECT_EQ(name(set, s->clip), "takeoff");
-        EXPECT_NEAR(s->clip_time, double(f - 61) / 24.0, 1e-12) << "frame " << f;
+        EXPECT_NEAR(s->clip_time, double(f - 81) / 24.0, 1e-12) << "frame " << f;
         EXPECT_EQ(s->position, death->position) << "frame " << f;
         EXPECT_EQ(s->orientation, death->orientation) << "frame " << f;
         EXPECT_EQ(s->scale, death->scale) << "frame " << f;
+        EXPECT_LE(s->opacity, find(set, f - 1, 7)->opacity) << "frame " << f;
     }
-    EXPECT_EQ(find(set, 79, 7), nullptr);  // the tail ends with the clip
+    EXPECT_EQ(find(set, 81, 7)->opacity, 1.0f);
+    EXPECT_LT(find(set, 98, 7)->opacity, 0.1f);  // fades out as it flies away: no pop
+    EXPECT_EQ(find(set, 99, 7), nullptr);        // the tail ends with the clip
     EXPECT_EQ(set.frames.front().frame, 1);
-    EXPECT_EQ(set.frames.back().frame, 100);
+    EXPECT_EQ(set.frames.back().frame, 120);
+}
+
+TEST(ButterflyShader, TakesOffWhenItsClusterStartsFadingNotWhenItDies) {
+    const stamps::InMemoryBrushCatalog brushes = test::test_brushes();
+    core::Tracks tracks = test::make_tracks(1, 120);
+    core::ClusterTrack t = test::make_track(
+        3, 10, 60, 0.1f, [](int) { return glm::vec3(0.0f, 1.0f, 0.0f); },
+        [](int) { return glm::vec3(0); });
+    // A dip in grace that recovers (30-31), then the grace run it ends in (55-60).
+    for (core::ClusterSample& s : t.samples)
+        if ((s.frame >= 30 && s.frame <= 31) || s.frame >= 55) {
+            s.grace = true;
+            s.count = 2;
+            s.radius = 0.01f;
+        }
+    tracks.clusters.push_back(t);
+    const StampSet set = run(test::shipped_shader("butterfly.lua"), tracks, brushes);
+    for (int f = 28; f <= 54; ++f) {
+        EXPECT_EQ(name(set, find(set, f, 3)->clip), "idle") << f;
+        expect_near(find(set, f, 3)->scale, glm::vec3(0.2f), 1e-6f);  // the dip does not shrink it
+    }
+    for (int f = 55; f <= 72; ++f) {
+        EXPECT_EQ(name(set, find(set, f, 3)->clip), "takeoff") << f;
+        EXPECT_NEAR(find(set, f, 3)->clip_time, double(f - 55) / 24.0, 1e-12);
+    }
+    EXPECT_EQ(find(set, 73, 3), nullptr);  // flown away
 }
 
 TEST(FishShader, HeadingFollowsVelocityWithLimitedTurnRate) {
@@ -153,6 +195,74 @@ TEST(FishShader, SplitChildStartsAlignedWithParent) {
     // Then it turns towards its own velocity at the limited rate.
     EXPECT_LT(forward_of(*find(set, 26, 1)).x, 0.2f);
     expect_near(forward_of(*find(set, 45, 1)), glm::vec3(1, 0, 0), 1e-5f);
+}
+
+TEST(FishShader, GrowsInBeforeBirthShrinksAfterDeathAndMergesIntoItsReceiver) {
+    const stamps::InMemoryBrushCatalog brushes = test::test_brushes();
+    core::Tracks tracks = test::make_tracks(1, 60);
+    auto along_x = [](int f) { return glm::vec3(float(f) / 24.0f, 0, 0); };
+    tracks.clusters.push_back(
+        test::make_track(0, 20, 40, 0.05f, along_x, [](int) { return glm::vec3(1, 0, 0); }));
+    core::ClusterTrack receiver = test::make_track(
+        1, 1, 60, 0.05f, [](int f) { return glm::vec3(float(f) / 24.0f, 1.0f, 0); },
+        [](int) { return glm::vec3(1, 0, 0); });
+    tracks.clusters.push_back(receiver);
+    tracks.clusters[0].merge_into = 1;
+    const StampSet set = run(test::shipped_shader("fish.lua"), tracks, brushes);
+
+    // Grows in over the 4 frames before birth, along its path, at full opacity.
+    EXPECT_EQ(find(set, 15, 0), nullptr);
+    float last = 0.0f;
+    for (int f = 16; f <= 20; ++f) {
+        const StampInstance* s = find(set, f, 0);
+        ASSERT_NE(s, nullptr) << f;
+        EXPECT_GT(s->scale.x, last) << f;
+        last = s->scale.x;
+        expect_near(s->position, along_x(f), 1e-5f);  // swimming in, not standing still
+    }
+    EXPECT_LT(find(set, 16, 0)->scale.x, 0.5f * 0.2f);  // appears below half its size: no pop
+    expect_near(find(set, 20, 0)->scale, glm::vec3(0.2f), 1e-6f);  // radius 0.05 / 0.25
+    // After death it swims into the receiver as it shrinks away over 6 frames.
+    for (int f = 41; f <= 46; ++f) {
+        const StampInstance* s = find(set, f, 0);
+        ASSERT_NE(s, nullptr) << f;
+        EXPECT_LT(s->scale.x, find(set, f - 1, 0)->scale.x) << f;
+        EXPECT_GT(s->position.y, find(set, f - 1, 0)->position.y) << f;  // towards y = 1
+    }
+    EXPECT_LT(find(set, 46, 0)->scale.x, 0.5f * 0.2f);
+    EXPECT_GT(find(set, 46, 0)->position.y, 0.9f);
+    EXPECT_EQ(find(set, 47, 0), nullptr);
+}
+
+TEST(FishShader, ASplitChildStartsOnItsParentAndFadesIn) {
+    const stamps::InMemoryBrushCatalog brushes = test::test_brushes();
+    core::Tracks tracks = test::make_tracks(1, 60);
+    tracks.clusters.push_back(test::make_track(
+        0, 1, 60, 0.08f, [](int f) { return glm::vec3(0, 0, float(f) / 24.0f); },
+        [](int) { return glm::vec3(0, 0, 1); }));
+    core::ClusterTrack child = test::make_track(
+        1, 20, 60, 0.05f,
+        [](int f) { return glm::vec3(float(f - 20) / 24.0f + 0.2f, 0, float(f) / 24.0f); },
+        [](int) { return glm::vec3(1, 0, 1); });
+    child.split_from = 0;
+    tracks.clusters.push_back(child);
+    const StampSet set = run(test::shipped_shader("fish.lua"), tracks, brushes);
+    for (int f = 16; f <= 20; ++f) {
+        const StampInstance* c = find(set, f, 1);
+        ASSERT_NE(c, nullptr) << f;
+        expect_near(c->position, find(set, f, 0)->position, 1e-5f);  // on its parent
+        expect_near(c->scale, find(set, f, 0)->scale, 1e-6f);        // at its size
+        if (f > 16) {
+            EXPECT_GT(c->opacity, find(set, f - 1, 1)->opacity) << f;
+        }
+    }
+    EXPECT_LT(find(set, 16, 1)->opacity, 0.2f);  // fades in: no pop
+    EXPECT_EQ(find(set, 20, 1)->opacity, 1.0f);
+    // Then separates over 6 frames, to its own place and size.
+    EXPECT_GT(glm::distance(find(set, 23, 1)->position, find(set, 23, 0)->position), 0.01f);
+    expect_near(find(set, 30, 1)->position, glm::vec3(10.0f / 24.0f + 0.2f, 0, 30.0f / 24.0f),
+                1e-5f);
+    expect_near(find(set, 30, 1)->scale, glm::vec3(0.2f), 1e-6f);
 }
 
 TEST(BirdShader, FlapsWhileRisingGlidesWhileFalling) {
