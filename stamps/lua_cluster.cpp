@@ -62,7 +62,8 @@ enum Field {
     kFading,
     kFadeStart,
     kSupport,
-    kMovingCenter
+    kMovingCenter,
+    kSteadyRadius
 };
 
 const std::pair<const char*, Field> kFields[] = {{"id", kId},
@@ -94,7 +95,8 @@ const std::pair<const char*, Field> kFields[] = {{"id", kId},
                                                  {"fading", kFading},
                                                  {"fade_start", kFadeStart},
                                                  {"support", kSupport},
-                                                 {"moving_center", kMovingCenter}};
+                                                 {"moving_center", kMovingCenter},
+                                                 {"steady_radius", kSteadyRadius}};
 
 Vec3 to_vec(const glm::vec3& v) { return {double(v.x), double(v.y), double(v.z)}; }
 
@@ -182,6 +184,13 @@ int cluster_index(lua_State* L) {
             const double usual = c->index->summary(t).usual_count;
             lua_pushnumber(
                 L, t.is_alive(frame) && usual > 0.0 ? double(t.at(frame).count) / usual : 0.0);
+            return 1;
+        }
+        case kSteadyRadius: {
+            // The latest sample not in grace, at or before this frame (births are never grace).
+            int f = std::clamp(frame, t.birth, t.death);
+            while (f > t.birth && t.at(f).grace) --f;
+            lua_pushnumber(L, double(t.at(f).radius));
             return 1;
         }
         case kMovingCenter: {

@@ -10,7 +10,6 @@ local WORLD_UP = vec3(0, 1, 0)
 local HYSTERESIS = 0.05     -- vertical speed (units/s) needed to switch between flap and glide
 local GROW, SHRINK = 4, 6   -- frames of growing in before birth and shrinking after death
 local SPLIT_FRAMES = 6      -- frames a split child takes to leave its parent
-local SIZE_RATE = 0.3       -- how fast the size follows the radius (per frame)
 
 head = GROW
 tail = SHRINK
@@ -18,16 +17,14 @@ tail = SHRINK
 function shade(cluster, stamp)
   stamp.brush = BRUSH
   local state = stamp.state
-  local target_radius = cluster.grace and state.radius or cluster.radius
-  local radius = state.radius and lerp(state.radius, target_radius, SIZE_RATE) or target_radius
-  state.radius = radius
+  local radius = cluster.steady_radius          -- held through a dip in grace
 
   local position, size = cluster.moving_center, radius
   local parent = cluster.split_from
   if parent then
     local apart = separation(cluster, SPLIT_FRAMES)
     position = lerp(parent.center, position, apart)
-    size = lerp(parent.radius, radius, apart)
+    size = lerp(parent.steady_radius, radius, apart)
   end
   local into = cluster.merge_into
   if into then position = lerp(position, into.center, merging(cluster, SHRINK)) end

@@ -12,21 +12,22 @@ local RADIUS = brush_radius(BRUSH)
 local WORLD_UP = vec3(0, 1, 0)
 local FADE = 6                                 -- frames of fading in and out
 local DROP = 3.0                               -- landing height, in butterfly radii
+local TAU = 2 * math.pi
+local SIZE = params.size or 1                  -- butterfly radius over cluster radius
 
 head = SPAWN
 tail = TAKEOFF
 
 function shade(cluster, stamp)
   stamp.brush = BRUSH
-  local state = stamp.state
   local leaving = cluster.frame >= cluster.fade_start   -- the patch no longer holds it
   if not leaving then
-    -- Sit on the surface when it has normals, else stand upright.
+    -- Sit on the upper side of the surface when it has normals, else stand upright.
     local n = cluster.normal
     local up = length(n) > 0.5 and n or WORLD_UP
-    local radius = cluster.grace and state.radius or cluster.radius
-    state.radius = radius
-    local scale = radius / RADIUS
+    if dot(up, WORLD_UP) < 0 then up = -up end
+    local radius = cluster.steady_radius      -- held through a dip in grace
+    local scale = SIZE * radius / RADIUS
     local to_birth = cluster.frames_to_birth
     if to_birth > 0 then
       -- Landing: down along the surface normal onto the patch, fading in.
@@ -39,7 +40,12 @@ function shade(cluster, stamp)
       stamp:play("idle", {loop = true, start = cluster.birth})
     end
     stamp.scale = scale
-    stamp.up = up
+    -- Each butterfly faces its own way on the surface (a heading fixed per cluster).
+    local a = rand(cluster.id, 3) * TAU
+    local heading = vec3(math.cos(a), 0, math.sin(a))
+    local forward = heading - up * dot(heading, up)
+    if length(forward) < 1e-3 then forward = cross(up, vec3(1, 0, 0)) end
+    stamp:orient(forward, up)
   else
     local left = cluster.fade_start + TAKEOFF - 1 - cluster.frame  -- frames of take-off left
     if left < 0 then

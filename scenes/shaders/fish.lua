@@ -14,7 +14,6 @@ local COS_TURN_STEP = math.cos(TURN_STEP)
 local GROW = 4                   -- frames a fish grows in before its cluster's birth
 local SHRINK = 6                 -- frames it shrinks away after its cluster's death
 local SPLIT_FRAMES = 6           -- frames a split child takes to leave its parent
-local SIZE_RATE = 0.3            -- how fast the size follows the radius (per frame)
 local BEATS_PER_LENGTH = 0.5     -- swim cycles per body length travelled
 local WORLD_UP = vec3(0, 1, 0)
 local FORWARD = vec3(1, 0, 0)
@@ -40,10 +39,8 @@ function shade(cluster, stamp)
   local parent = cluster.split_from                  -- the parent at this frame, or nil
   local apart = separation(cluster, SPLIT_FRAMES)    -- 0 on the parent, 1 on its own
 
-  -- Size: follows the radius smoothly (a cluster in grace may hold few points).
-  local target_radius = cluster.grace and state.radius or cluster.radius
-  local radius = state.radius and lerp(state.radius, target_radius, SIZE_RATE) or target_radius
-  state.radius = radius
+  -- Size: the radius of the cluster's last full sample (held through a dip in grace).
+  local radius = cluster.steady_radius
 
   -- Where the fish wants to head: along its motion, or its parent's while on it.
   local target = speed > 1e-6 and cluster.velocity / speed or nil
@@ -62,7 +59,7 @@ function shade(cluster, stamp)
   local size = radius
   if parent then
     position = lerp(parent.center, position, apart)
-    size = lerp(parent.radius, radius, apart)
+    size = lerp(parent.steady_radius, radius, apart)
   end
   local into = cluster.merge_into
   if into then position = lerp(position, into.center, merging(cluster, SHRINK)) end

@@ -10,17 +10,13 @@ local STRETCH_PER_SPEED = 0.5   -- extra length (fraction) per unit of speed per
 local BEND_GAIN = 1.0           -- bend (radians) per unit of curvature times radius
 local TWIST_RATE = 1.5          -- radians per second of age
 local GROW, SHRINK = 4, 4       -- frames of growing in before birth and shrinking after death
-local SIZE_RATE = 0.3           -- how fast the size follows the radius (per frame)
 
 head = GROW
 tail = SHRINK
 
 function shade(cluster, stamp)
   stamp.brush = BRUSH
-  local state = stamp.state
-  local target_radius = cluster.grace and state.radius or cluster.radius
-  local r = state.radius and lerp(state.radius, target_radius, SIZE_RATE) or target_radius
-  state.radius = r
+  local r = cluster.steady_radius                 -- held through a dip in grace
 
   stamp.position = cluster.moving_center
   stamp.scale = presence(cluster, GROW, SHRINK) * r / RADIUS

@@ -4,14 +4,15 @@
 //
 // Regenerate the goldens (after a deliberate change, and look at them):
 //   MSTAMP_UPDATE_GOLDEN=1 build/tests/cli_tests --gtest_filter='Shots/ShotGolden.*'
+#include <gtest/gtest.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "tests/cli_util.h"
 #include "tests/test_util.h"
@@ -21,8 +22,17 @@ namespace {
 
 namespace fs = std::filesystem;
 
+/// What one layer of a shot must show at the golden scale, whatever the exact bytes: figures of
+/// `mstamp report` (cluster life, events, clips that play) with margins below the measured ones.
+struct LayerExpect {
+    const char* layer;
+    double min_life_median;  ///< frames
+    size_t min_splits, min_merges;
+    std::vector<std::string> clips;  ///< clips that must play
+};
+
 /// One shot and how to make it tiny: simulation scale, frames, and overrides that keep
-/// clusters at that scale (fewer particles per cluster).
+/// clusters at that scale (fewer particles per cluster), and the behaviour it must show there.
 struct ShotCase {
     const char* name;
     std::vector<std::string> layers;  ///< layer names (the tracks files of a multi-layer scene)
@@ -30,19 +40,82 @@ struct ShotCase {
     int end;
     std::vector<int> frames;
     std::vector<std::string> overrides;
+    std::vector<LayerExpect> expect;
 };
 
 const std::vector<ShotCase>& shots() {
     static const std::vector<ShotCase> all = {
-        {"butterfly_wave", {"butterflies"}, 0.3, 30, {6, 24}, {"/layers/0/cluster/min_points=5"}},
-        {"butterfly_drape", {"butterflies"}, 0.3, 40, {12, 36}, {"/layers/0/cluster/min_points=3"}},
-        {"fish_bump", {"fish"}, 0.4, 20, {8, 18}, {"/render/base/radius=0.07", "/render/base/voxel_size=0.04"}},
-        {"birds_bump", {"birds"}, 0.4, 20, {8, 18}, {"/render/base/radius=0.07", "/render/base/voxel_size=0.04"}},
-        {"collide", {"fish", "birds"}, 0.4, 32, {14, 30},
-         {"/layers/1/cluster/min_points=3", "/render/base/radius=0.07", "/render/base/voxel_size=0.04"}},
-        {"springs", {"springs"}, 0.3, 20, {6, 18}, {"/layers/0/cluster/min_points=5"}},
+        // Butterflies land, idle on calm cloth for about a second and take off (median life 26
+        // measured at this scale).
+        {"butterfly_wave",
+         {"butterflies"},
+         0.3,
+         60,
+         {30, 54},
+         {},
+         {{"butterflies", 18, 0, 0, {"spawn", "idle", "takeoff"}}}},
+        {"butterfly_drape",
+         {"butterflies"},
+         0.3,
+         60,
+         {20, 56},
+         {"/layers/0/cluster/min_points=3"},
+         {{"butterflies", 10, 0, 0, {"spawn", "idle", "takeoff"}}}},
+        {"fish_bump",
+         {"fish"},
+         0.4,
+         30,
+         {10, 26},
+         {"/layers/0/cluster/min_points=10", "/render/base/radius=0.07",
+          "/render/base/voxel_size=0.04"},
+         {{"fish", 12, 1, 1, {"swim"}}}},
+        {"birds_bump",
+         {"birds"},
+         0.4,
+         30,
+         {10, 26},
+         {"/layers/0/cluster/min_points=10", "/render/base/radius=0.07",
+          "/render/base/voxel_size=0.04"},
+         {{"birds", 12, 1, 1, {"flap", "glide"}}}},
+        {"collide",
+         {"fish", "birds"},
+         0.4,
+         40,
+         {16, 34},
+         {"/layers/0/cluster/min_points=8", "/layers/1/cluster/min_points=3",
+          "/render/base/radius=0.07", "/render/base/voxel_size=0.04"},
+         {{"fish", 10, 10, 5, {"swim"}}, {"birds", 10, 1, 1, {"flap", "glide"}}}},
+        {"springs",
+         {"springs"},
+         0.3,
+         30,
+         {8, 24},
+         {"/layers/0/cluster/min_points=5"},
+         {{"springs", 20, 0, 0, {""}}}},
     };
     return all;
+}
+
+/// The behaviour checks: every layer's figures from `mstamp report` on the run's own tracks
+/// and stamps. No stamp may pop; lives, events and clips at least as the case expects.
+void expect_behaviour(const ShotCase& shot, const std::string& report_json) {
+    const nlohmann::json report = nlohmann::json::parse(report_json.substr(report_json.find('{')));
+    for (const LayerExpect& e : shot.expect) {
+        const nlohmann::json* layer = nullptr;
+        for (const nlohmann::json& l : report["layers"])
+            if (l["name"] == e.layer) layer = &l;
+        ASSERT_NE(layer, nullptr) << shot.name << ": no layer " << e.layer << " in the report";
+        const nlohmann::json& l = *layer;
+        const std::string what = std::string(shot.name) + "/" + e.layer + ": " + l.dump();
+        EXPECT_EQ(l["pops"], 0) << what;
+        EXPECT_GE(l["cluster_life_median"].get<double>(), e.min_life_median) << what;
+        EXPECT_LE(l["one_frame_clusters"].get<double>(), 0.1 * l["clusters"].get<double>()) << what;
+        EXPECT_GE(l["splits"].get<size_t>(), e.min_splits) << what;
+        EXPECT_GE(l["merges"].get<size_t>(), e.min_merges) << what;
+        for (const std::string& clip : e.clips)
+            EXPECT_TRUE(l["clips"].contains(clip.empty() ? "(rest)" : clip))
+                << "clip '" << clip << "' never plays: " << what;
+    }
 }
 
 std::string slurp(const std::string& path) {
@@ -79,6 +152,12 @@ TEST_P(ShotGolden, TracksStampsAndFramesMatchTheGoldens) {
                          " --frames " + std::to_string(shot.frames.front()) + "-" + std::to_string(shot.frames.back()) +
                          " --out " + (dir / "frames"));
     ASSERT_EQ(r.code, 0) << r.output;
+
+    // The behaviour, from the run's own tracks and stamps (before any byte comparison).
+    r = test::mstamp_cli("report " + scene + set + " --tracks " + (dir / "tracks.json") +
+                         " --stamps " + (dir / "stamps.json") + " --json");
+    ASSERT_EQ(r.code, 0) << r.output;
+    expect_behaviour(shot, r.output);
 
     std::vector<std::string> json = {"stamps.json"};
     for (const std::string& layer : shot.layers)

@@ -114,6 +114,7 @@ TEST(ClusterView, CoherenceFieldsAndHelpers) {
     for (core::ClusterSample& s : tracks.clusters[1].samples) {
         if (s.frame == 8 || s.frame == 9 || s.frame >= 17) s.grace = true;
         s.count = s.grace ? (s.frame == 9 ? 0 : 4) : 10;
+        if (s.grace) s.radius = 0.01f;
     }
     auto r =
         run("head = 3\n"
@@ -122,7 +123,8 @@ TEST(ClusterView, CoherenceFieldsAndHelpers) {
             "  s.brush = 'spring'\n"
             "  s.params = {grace = c.grace and 1 or 0, fading = c.fading and 1 or 0, fade_start = "
             "c.fade_start,\n"
-            "    support = c.support, to_death = c.frames_to_death, mx = c.moving_center.y,\n"
+            "    support = c.support, to_death = c.frames_to_death, mx = c.moving_center.y, steady "
+            "= c.steady_radius,\n"
             "    presence = presence(c, 3, 3), apart = separation(c, 4), merging = merging(c, 2)}\n"
             "end\n",
             tracks);
@@ -132,6 +134,7 @@ TEST(ClusterView, CoherenceFieldsAndHelpers) {
     EXPECT_NEAR(at(r, 1, 8, "support"), 0.4, 1e-9);
     EXPECT_EQ(at(r, 1, 9, "support"), 0);
     EXPECT_EQ(at(r, 1, 10, "support"), 1);
+    EXPECT_NEAR(at(r, 1, 9, "steady"), 0.2, 1e-6);  // the radius of frame 7, the last full sample
     EXPECT_EQ(at(r, 1, 16, "fading"), 0);
     for (int f = 17; f <= 20; ++f) EXPECT_EQ(at(r, 1, f, "fading"), 1) << f;
     EXPECT_EQ(at(r, 1, 21, "fading"), 0);
