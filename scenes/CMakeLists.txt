@@ -1,4 +1,5 @@
 add_library(mstamp_scenes
+    frame_stats.cpp
     pipeline.cpp
     render_loader.cpp
     scene_loader.cpp

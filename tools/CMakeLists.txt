@@ -12,6 +12,7 @@ add_executable(mstamp
     cmd_pose.cpp
     cmd_render.cpp
     cmd_report.cpp
+    report_html.cpp
     cmd_simulate.cpp
     cmd_stamps.cpp
     cmd_turntable.cpp

@@ -14,6 +14,7 @@
 #include "core/progress.h"
 #include "core/tracks_io.h"
 #include "render/contact_sheet.h"
+#include "scenes/frame_stats.h"
 #include "scenes/pipeline.h"
 #include "scenes/scene_desc.h"
 #include "scenes/shot.h"
@@ -230,6 +231,13 @@ int run_render(Args& args) {
         scenes::ShotRenderer renderer(scene, brushes, set, options);
         for (size_t i = 0; i < pending.size(); ++i) {
             reports.push_back(renderer.write_frame(pending[i], input));
+            // The frame's figures beside it, for mstamp report --html (the EXRs stay as they
+            // are); the frame is done either way, so a sidecar that cannot be written is a warning.
+            try {
+                scenes::write_frame_stats(reports.back());
+            } catch (const Error& e) {
+                std::fprintf(stderr, "warning: %s\n", e.what());
+            }
             print_frame_line(reports.back(), int(i) + 1, int(pending.size()));
         }
     }

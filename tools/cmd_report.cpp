@@ -1,6 +1,7 @@
 // mstamp report: the coherence figures of a shot, per layer (cluster lives, births, pops).
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -10,19 +11,23 @@
 #include "core/error.h"
 #include "core/track_stats.h"
 #include "core/tracks_io.h"
+#include "render/contact_sheet.h"
+#include "scenes/frame_stats.h"
 #include "scenes/pipeline.h"
 #include "scenes/scene_desc.h"
 #include "stamps/stamp_stats.h"
 #include "stamps/stamps_io.h"
 #include "tools/commands.h"
+#include "tools/report_html.h"
 #include "tools/scene_input.h"
 
 namespace mstamp::tools {
 
 const char* const kReportHelp =
     "usage: mstamp report SCENE [--frames A-B] [--set POINTER=VALUE]... [--tracks tracks.json]\n"
-    "                     [--stamps stamps.json] [--json]\n"
-    "       mstamp report [--tracks tracks.json [--layer NAME]] [--stamps stamps.json] [--json]\n\n"
+    "                     [--stamps stamps.json] [--json] [--html DIR [--renders DIR]]\n"
+    "       mstamp report [--tracks tracks.json [--layer NAME]] [--stamps stamps.json] [--json]\n"
+    "                     [--html DIR]\n\n"
     "Prints how coherent a shot is over time, per layer: clusters, their life (median and mean,\n"
     "frames), one-frame clusters, births per live cluster-frame, deaths, splits, merges and\n"
     "grace samples; stamps, their life (frames drawn, median) and pops; the clips that play.\n"
@@ -32,9 +37,17 @@ const char* const kReportHelp =
     "From a scene, its layers are clustered and shaded (or read from --tracks, as `mstamp\n"
     "stamps` names them, and --stamps). From files, --tracks gives one layer's clusters (named\n"
     "by --layer, else by the stamps' only layer, else \"tracks\") and --stamps the stamps of\n"
-    "every layer. --json prints one JSON object (format mstamp.report/1) instead of text.\n";
+    "every layer. --json prints one JSON object (format mstamp.report/1) instead of text.\n\n"
+    "--html DIR also writes DIR/index.html, one self-contained page (no network, images inline):\n"
+    "per layer, clusters alive, births, deaths, splits and merges per frame, the histogram of\n"
+    "cluster lives, a stamp timeline (stamps x frames, coloured by clip) and pops per frame;\n"
+    "with a scene, its contact sheet and the render seconds per frame that `mstamp render`\n"
+    "keeps beside each frame (NAME.####.render.json), looked for in the scene's output folder\n"
+    "or in --renders DIR (the --out the frames were rendered with).\n";
 
 namespace {
+
+namespace fs = std::filesystem;
 
 struct LayerReport {
     std::string name;
@@ -99,6 +112,24 @@ void print_text(const LayerReport& l, int first, int last) {
     }
 }
 
+/// The HTML page of the layers, when --html asked for one.
+void write_html(const std::string& dir, const std::string& title, const std::vector<LayerReport>& layers,
+                const std::vector<const core::Tracks*>& tracks, const stamps::StampSet* set, int first, int last,
+                const std::string& contact_sheet, std::vector<scenes::FrameReport> frames) {
+    HtmlReport page;
+    page.title = title;
+    page.first = first;
+    page.last = last;
+    page.stamps = set;
+    page.contact_sheet = contact_sheet;
+    page.frames = std::move(frames);
+    for (size_t i = 0; i < layers.size(); ++i)
+        page.layers.push_back({layers[i].name, i < tracks.size() ? tracks[i] : nullptr, layers[i].clusters,
+                               layers[i].stamps});
+    const std::string path = write_html_report(page, dir);
+    std::fprintf(stderr, "report: %s\n", path.c_str());
+}
+
 int print_report(std::vector<LayerReport>& layers, int first, int last, bool json) {
     if (json) {
         nlohmann::ordered_json j;
@@ -134,7 +165,10 @@ int report_scene(Args& args, const std::string& scene_path) {
     const std::optional<std::string> stamps_path = args.get("stamps");
     const std::vector<std::string> overrides = args.all("set");
     const bool json = args.flag("json");
+    const std::optional<std::string> html = args.get("html");
+    const std::optional<std::string> renders = args.get("renders");
     args.finish(1);
+    if (renders && !html) args.fail("--renders names where --html finds the rendered frames");
     const scenes::SceneDesc scene = load_scene_with_warnings(scene_path, overrides);
     const scenes::FrameRange range = scenes::frame_range(scene, range_override);
     std::vector<core::Tracks> tracks;
@@ -160,6 +194,25 @@ int report_scene(Args& args, const std::string& scene_path) {
     for (size_t i = 0; i < scene.layers.size(); ++i)
         layers.push_back({scene.layers[i].name, core::track_figures(tracks[i]), std::nullopt});
     add_stamp_figures(layers, set, range.first, range.second);
+    if (html) {
+        std::string sheet;
+        std::vector<scenes::FrameReport> frames;
+        if (scene.render) {
+            const std::string out_dir = renders.value_or("");
+            const std::string& pattern = scene.render->output;
+            sheet = render::contact_sheet_path(
+                out_dir.empty() ? pattern : (fs::path(out_dir) / fs::path(pattern).filename()).string());
+            std::error_code ec;
+            if (!fs::is_regular_file(sheet, ec)) sheet.clear();
+            for (int f = range.first; f <= range.second; ++f)
+                if (auto r = scenes::read_frame_stats(scenes::frame_output_path(*scene.render, out_dir, f)))
+                    frames.push_back(*r);
+        }
+        std::vector<const core::Tracks*> layer_tracks;
+        for (const core::Tracks& t : tracks) layer_tracks.push_back(&t);
+        write_html(*html, fs::path(scene_path).filename().string(), layers, layer_tracks, &set, range.first,
+                   range.second, sheet, std::move(frames));
+    }
     return print_report(layers, range.first, range.second, json);
 }
 
@@ -168,6 +221,7 @@ int report_files(Args& args) {
     const std::optional<std::string> stamps_path = args.get("stamps");
     const std::optional<std::string> layer = args.get("layer");
     const bool json = args.flag("json");
+    const std::optional<std::string> html = args.get("html");
     args.finish(0);
     if (!tracks_path && !stamps_path) args.fail("give a SCENE, or --tracks and/or --stamps files");
     if (layer && !tracks_path) args.fail("--layer names the layer of --tracks");
@@ -197,6 +251,9 @@ int report_files(Args& args) {
         layers.push_back({name, core::track_figures(*tracks), std::nullopt});
     }
     if (set) add_stamp_figures(layers, *set, first, last);
+    if (html)
+        write_html(*html, fs::path(tracks_path.value_or(stamps_path.value_or(""))).filename().string(), layers,
+                   {tracks ? &*tracks : nullptr}, set ? &*set : nullptr, first, last, "", {});
     return print_report(layers, first, last, json);
 }
 

@@ -10,6 +10,7 @@ packages=(
     libgtest-dev libgmock-dev libbenchmark-dev
     embree-tools  # pathtracer, the reference of tests/bench/render_vs_embree.sh
     slurm-wlm slurm-client munge  # the private single-node Slurm of tools/slurm_local.sh and the farm test
+    chromium  # headless, for the HTML report's browser test (tests/cli/report_html_test.cpp)
 )
 
 missing=()

@@ -288,7 +288,8 @@ TEST(RenderCli, FullDiskFailsTheFrameAndKeepsEarlierFrames) {
     EXPECT_EQ(slurp(disk + "/shot.0001.exr"), first);
     for (const auto& e : fs::directory_iterator(disk)) {
         const std::string name = e.path().filename().string();
-        EXPECT_TRUE(name == "shot.0001.exr" || name == "filler") << "left behind: " << name;
+        EXPECT_TRUE(name == "shot.0001.exr" || name == "shot.0001.render.json" || name == "filler")
+            << "left behind: " << name;
     }
 }
 
