@@ -63,7 +63,9 @@ enum Field {
     kFadeStart,
     kSupport,
     kMovingCenter,
-    kSteadyRadius
+    kSteadyRadius,
+    kNeighbours,
+    kNeighboursIn
 };
 
 const std::pair<const char*, Field> kFields[] = {{"id", kId},
@@ -96,7 +98,9 @@ const std::pair<const char*, Field> kFields[] = {{"id", kId},
                                                  {"fade_start", kFadeStart},
                                                  {"support", kSupport},
                                                  {"moving_center", kMovingCenter},
-                                                 {"steady_radius", kSteadyRadius}};
+                                                 {"steady_radius", kSteadyRadius},
+                                                 {"neighbours", kNeighbours},
+                                                 {"neighbours_in", kNeighboursIn}};
 
 Vec3 to_vec(const glm::vec3& v) { return {double(v.x), double(v.y), double(v.z)}; }
 
@@ -113,6 +117,61 @@ int cluster_at(lua_State* L) {
     if (!ok) return raise_script_error(L, "cluster:at(frame): frame must be a number, got %s", type_name(L, 2));
     const int frame = std::clamp(int(std::floor(f)), c->track->birth, c->track->death);
     push_cluster(L, *c->index, *c->track, frame);
+    return 1;
+}
+
+// Pushes an array of views of `found` at `frame`.
+void push_views(lua_State* L, const TrackIndex& index,
+                const std::vector<const core::ClusterTrack*>& found, int frame) {
+    lua_createtable(L, int(found.size()), 0);
+    for (size_t i = 0; i < found.size(); ++i) {
+        push_cluster(L, index, *found[i], frame);
+        lua_rawseti(L, -2, lua_Integer(i + 1));
+    }
+}
+
+double radius_arg(lua_State* L, int arg, const char* fn) {
+    int ok = 0;
+    const lua_Number r = lua_tonumberx(L, arg, &ok);
+    if (!ok || !std::isfinite(r) || r < 0)
+        raise_script_error(L, "%s: radius must be a number >= 0, got %s", fn, type_name(L, arg));
+    return r;
+}
+
+// cluster:neighbours(radius): the clusters of this layer alive at this frame within radius of
+// this one's centre, nearest first.
+int cluster_neighbours(lua_State* L) {
+    const ClusterUd* c = cluster_ud(L, 1);
+    if (!c)
+        return raise_script_error(L, "cluster:neighbours(radius): call it with ':' on a cluster");
+    const double radius = radius_arg(L, 2, "cluster:neighbours(radius)");
+    thread_local std::vector<const core::ClusterTrack*> found;
+    c->index->neighbours(c->frame, c->track->at(c->frame).center, radius, c->track, &found);
+    push_views(L, *c->index, found, c->frame);
+    return 1;
+}
+
+// cluster:neighbours_in(layer, radius): the same among another layer's clusters.
+int cluster_neighbours_in(lua_State* L) {
+    const ClusterUd* c = cluster_ud(L, 1);
+    if (!c)
+        return raise_script_error(
+            L, "cluster:neighbours_in(layer, radius): call it with ':' on a cluster");
+    if (lua_type(L, 2) != LUA_TSTRING)
+        return raise_script_error(
+            L, "cluster:neighbours_in(layer, radius): layer must be a string, got %s",
+            type_name(L, 2));
+    const double radius = radius_arg(L, 3, "cluster:neighbours_in(layer, radius)");
+    const LayerDirectory* dir = c->index->directory();
+    const TrackIndex* other = dir ? dir->find(lua_tostring(L, 2)) : nullptr;
+    if (!other)
+        return raise_script_error(
+            L, "cluster:neighbours_in: no layer named '%s' (the scene has: %s)", lua_tostring(L, 2),
+            dir ? dir->names().c_str() : "this layer only");
+    thread_local std::vector<const core::ClusterTrack*> found;
+    other->neighbours(c->frame, c->track->at(c->frame).center, radius,
+                      other == c->index ? c->track : nullptr, &found);
+    push_views(L, *other, found, c->frame);
     return 1;
 }
 
@@ -156,6 +215,12 @@ int cluster_index(lua_State* L) {
             return 1;
         }
         case kAt: lua_pushcfunction(L, cluster_at); return 1;
+        case kNeighbours:
+            lua_pushcfunction(L, cluster_neighbours);
+            return 1;
+        case kNeighboursIn:
+            lua_pushcfunction(L, cluster_neighbours_in);
+            return 1;
         case kSplitFrom:
         case kMergeInto: {
             const std::optional<int>& other = field == kSplitFrom ? t.split_from : t.merge_into;
@@ -313,7 +378,8 @@ int l_merging(lua_State* L) {
 
 }  // namespace
 
-TrackIndex::TrackIndex(const core::Tracks& tracks) : m_tracks(&tracks) {
+TrackIndex::TrackIndex(const core::Tracks& tracks, const LayerDirectory* directory)
+    : m_tracks(&tracks), m_directory(directory) {
     m_by_id.reserve(tracks.clusters.size());
     for (size_t i = 0; i < tracks.clusters.size(); ++i) m_by_id.emplace_back(tracks.clusters[i].id, int(i));
     std::sort(m_by_id.begin(), m_by_id.end());
@@ -336,6 +402,70 @@ TrackIndex::TrackIndex(const core::Tracks& tracks) : m_tracks(&tracks) {
             --s.fade_start;
         m_summaries.push_back(s);
     }
+}
+
+void TrackIndex::neighbours(int frame, const glm::vec3& center, double radius,
+                            const core::ClusterTrack* self,
+                            std::vector<const core::ClusterTrack*>* out) const {
+    out->clear();
+    const core::Tracks& t = *m_tracks;
+    if (!m_centres_ready) {
+        m_centres_ready = true;
+        if (t.last_frame >= t.first_frame)
+            m_centres.assign(size_t(t.last_frame - t.first_frame + 1), {});
+        for (size_t i = 0; i < t.clusters.size(); ++i)
+            for (const core::ClusterSample& s : t.clusters[i].samples)
+                if (s.frame >= t.first_frame && s.frame <= t.last_frame)
+                    m_centres[size_t(s.frame - t.first_frame)].push_back(
+                        {s.center.x, s.center.y, s.center.z, uint32_t(i)});
+        for (std::vector<Centre>& f : m_centres)
+            std::sort(f.begin(), f.end(), [](const Centre& a, const Centre& b) {
+                return a.x < b.x || (a.x == b.x && a.cluster < b.cluster);
+            });
+    }
+    if (frame < t.first_frame || frame > t.last_frame) return;
+    const std::vector<Centre>& f = m_centres[size_t(frame - t.first_frame)];
+    const double r2 = radius * radius;
+    auto first = std::lower_bound(f.begin(), f.end(), double(center.x) - radius,
+                                  [](const Centre& c, double x) { return double(c.x) < x; });
+    thread_local std::vector<std::pair<double, const core::ClusterTrack*>> hits;
+    hits.clear();
+    for (auto it = first; it != f.end() && double(it->x) <= double(center.x) + radius; ++it) {
+        const core::ClusterTrack* track = &t.clusters[it->cluster];
+        if (track == self) continue;
+        const double dx = double(it->x) - double(center.x), dy = double(it->y) - double(center.y),
+                     dz = double(it->z) - double(center.z);
+        const double d2 = dx * dx + dy * dy + dz * dz;
+        if (d2 <= r2) hits.push_back({d2, track});
+    }
+    std::sort(hits.begin(), hits.end(), [](const auto& a, const auto& b) {
+        return a.first < b.first || (a.first == b.first && a.second->id < b.second->id);
+    });
+    for (const auto& h : hits) out->push_back(h.second);
+}
+
+LayerDirectory::LayerDirectory(std::vector<std::pair<std::string, const core::Tracks*>> layers,
+                               const std::string& own)
+    : m_layers(std::move(layers)), m_indexes(m_layers.size()) {
+    for (size_t i = 0; i < m_layers.size(); ++i)
+        if (m_layers[i].first == own) m_own = i;
+    MSTAMP_CHECK(m_own < m_layers.size() && m_layers[m_own].first == own);
+    m_indexes[m_own] = std::make_unique<TrackIndex>(*m_layers[m_own].second, this);
+}
+
+const TrackIndex* LayerDirectory::find(const std::string& name) const {
+    for (size_t i = 0; i < m_layers.size(); ++i) {
+        if (m_layers[i].first != name) continue;
+        if (!m_indexes[i]) m_indexes[i] = std::make_unique<TrackIndex>(*m_layers[i].second, this);
+        return m_indexes[i].get();
+    }
+    return nullptr;
+}
+
+std::string LayerDirectory::names() const {
+    std::string out;
+    for (const auto& [name, tracks] : m_layers) out += (out.empty() ? "" : ", ") + name;
+    return out;
 }
 
 const core::ClusterTrack* TrackIndex::find(int id) const {

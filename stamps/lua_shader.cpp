@@ -19,9 +19,17 @@
 namespace mstamp::stamps {
 
 struct ShaderRuntime::State {
-    explicit State(const ShaderLayer& layer) : sandbox(layer.limits), index(*layer.tracks) {}
+    explicit State(const ShaderLayer& layer)
+        : sandbox(layer.limits),
+          directory(layer.peers.empty()
+                        ? std::vector<std::pair<std::string, const core::Tracks*>>{{layer.name,
+                                                                                    layer.tracks}}
+                        : layer.peers,
+                    layer.name),
+          index(directory.own()) {}
     LuaSandbox sandbox;
-    lua::TrackIndex index;
+    lua::LayerDirectory directory;
+    const lua::TrackIndex& index;
     lua::StampSlot slot;
     const BrushCatalog* brushes = nullptr;
     double fps = 24.0;

@@ -37,6 +37,9 @@ struct ShaderLayer {
     const BrushCatalog* brushes = nullptr;
     SandboxLimits limits;
     std::vector<ShaderParam> params{};     ///< the read-only global table `params`
+    /// Every layer of the run (name, tracks), this one included, for
+    /// `cluster:neighbours_in(layer, radius)`; empty: this layer alone (evaluate_stamps fills it).
+    std::vector<std::pair<std::string, const core::Tracks*>> peers{};
 };
 
 /// Name ids of a layer, its brushes and their clips in the StampSet being built.

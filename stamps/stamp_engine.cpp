@@ -121,9 +121,16 @@ StampSet evaluate_stamps(const std::vector<ShaderLayer>& layers, StampRunStats* 
     std::vector<ClusterStamps> clusters;                 // every layer's clusters, in layer order
     std::vector<std::vector<std::string>> unread(layers.size());
     int next_id = 0;
+    // Every layer sees every other layer's clusters (cluster:neighbours_in): all tracks are
+    // known before any shader runs, so no order between shader calls is needed.
+    std::vector<std::pair<std::string, const core::Tracks*>> peers;
+    for (const ShaderLayer& layer : layers) peers.push_back({layer.name, layer.tracks});
     for (size_t l = 0; l < layers.size(); ++l) {
         std::vector<bool> read;
-        std::vector<ClusterStamps> r = evaluate_layer(layers[l], names[l], next_id, arenas, &calls, &read);
+        ShaderLayer layer = layers[l];
+        if (layer.peers.empty()) layer.peers = peers;
+        std::vector<ClusterStamps> r =
+            evaluate_layer(layer, names[l], next_id, arenas, &calls, &read);
         if (!r.empty())
             for (size_t p = 0; p < read.size(); ++p)
                 if (!read[p]) unread[l].push_back(layers[l].params[p].name);

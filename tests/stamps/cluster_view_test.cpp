@@ -1,9 +1,10 @@
 // The cluster view and the stamp fields as shaders see them: head/tail as functions,
 // at() clamping, split/merge views, event counters, features; hold, visible, scale forms.
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
 #include <cmath>
 #include <map>
-
-#include <gtest/gtest.h>
 
 #include "stamps/stamp_engine.h"
 #include "tests/stamps/stamps_test_util.h"
@@ -165,6 +166,93 @@ TEST(ClusterView, CoherenceFieldsAndHelpers) {
     EXPECT_NEAR(at(r, 0, 11, "merging"), 0.5, 1e-9);
     EXPECT_EQ(at(r, 0, 12, "merging"), 1);
     EXPECT_EQ(at(r, 2, 26, "merging"), 0);
+}
+
+// Runs `text` over `tracks` as layer "a" beside a second layer "b" and returns layer a's results.
+Results run_two_layers(const std::string& text, const core::Tracks& a, const core::Tracks& b) {
+    const stamps::InMemoryBrushCatalog brushes = test::test_brushes();
+    const std::string other = "function shade(c, s) s.brush = 'spring' end\n";
+    const stamps::StampSet set =
+        stamps::evaluate_stamps({stamps::ShaderLayer{"a", {"a.lua", text}, &a, &brushes, {}},
+                                 stamps::ShaderLayer{"b", {"b.lua", other}, &b, &brushes, {}}});
+    Results out;
+    for (const stamps::StampFrame& f : set.frames)
+        for (const stamps::StampInstance& s : set.stamps_of(f)) {
+            if (set.name(s.layer) != "a") continue;
+            auto& m = out[{s.cluster, f.frame}];
+            for (const stamps::StampParam& p : set.params_of(s)) m[set.name(p.name)] = p.value;
+        }
+    return out;
+}
+
+TEST(ClusterView, NeighboursAreTheClustersAliveWithinTheRadiusNearestFirst) {
+    // Layer a: clusters on the x axis at 0, 1, 1 (tie), 3 and, from frame 5, one at 0.5.
+    core::Tracks a = test::make_tracks(1, 8);
+    const float xs[] = {0.0f, 1.0f, -1.0f, 3.0f};
+    for (int id = 0; id < 4; ++id)
+        a.clusters.push_back(test::make_track(
+            id, 1, 8, 0.1f, [=](int) { return glm::vec3(xs[id], 0, 0); },
+            [](int) { return glm::vec3(0); }));
+    a.clusters.push_back(test::make_track(
+        4, 5, 8, 0.1f, [](int) { return glm::vec3(0.5f, 0, 0); },
+        [](int) { return glm::vec3(0); }));
+    // Layer b: one cluster at (0, 0.2, 0).
+    core::Tracks b = test::make_tracks(1, 8);
+    b.clusters.push_back(test::make_track(
+        7, 1, 8, 0.1f, [](int) { return glm::vec3(0, 0.2f, 0); },
+        [](int) { return glm::vec3(0); }));
+    const std::string shader =
+        "function shade(c, s)\n"
+        "  s.brush = 'spring'\n"
+        "  local n = c:neighbours(1.5)\n"
+        "  local p = {count = #n, far = #c:neighbours(10), none = #c:neighbours(0)}\n"
+        "  for i, v in ipairs(n) do p['id' .. i] = v.id; p['frame' .. i] = v.frame end\n"
+        "  local o = c:neighbours_in('b', 0.5)\n"
+        "  p.other = #o; p.other_id = o[1] and o[1].id or -1\n"
+        "  p.same = #c:neighbours_in('a', 1.5)\n"
+        "  s.params = p\n"
+        "end\n";
+    for (int threads : {1, 2}) {
+        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
+        auto r = run_two_layers(shader, a, b);
+        // Cluster 0 at frame 2: 1 and 2 at distance 1 (by id), not itself, not 3 (too far).
+        EXPECT_EQ(at(r, 0, 2, "count"), 2);
+        EXPECT_EQ(at(r, 0, 2, "id1"), 1);
+        EXPECT_EQ(at(r, 0, 2, "id2"), 2);
+        EXPECT_EQ(at(r, 0, 2, "frame1"), 2);
+        EXPECT_EQ(at(r, 0, 2, "far"), 3);
+        EXPECT_EQ(at(r, 0, 2, "none"), 0);
+        // From frame 5 cluster 4 is alive and nearest.
+        EXPECT_EQ(at(r, 0, 6, "count"), 3);
+        EXPECT_EQ(at(r, 0, 6, "id1"), 4);
+        EXPECT_EQ(at(r, 0, 6, "far"), 4);
+        // The other layer, and this layer by name (itself excluded as with neighbours()).
+        EXPECT_EQ(at(r, 0, 2, "other"), 1);
+        EXPECT_EQ(at(r, 0, 2, "other_id"), 7);
+        EXPECT_EQ(at(r, 3, 2, "other"), 0);
+        EXPECT_EQ(at(r, 0, 2, "same"), 2);
+    }
+}
+
+TEST(ClusterView, NeighbourQueriesCheckTheirArguments) {
+    const stamps::InMemoryBrushCatalog brushes = test::test_brushes();
+    const core::Tracks tracks = three_clusters();
+    for (const auto& [call, message] : std::vector<std::pair<std::string, std::string>>{
+             {"c:neighbours(-1)", "radius must be a number >= 0"},
+             {"c:neighbours('x')", "radius must be a number >= 0"},
+             {"c:neighbours_in('fishes', 1)", "no layer named 'fishes' (the scene has: v)"},
+             {"c:neighbours_in(3, 1)", "layer must be a string"}}) {
+        const std::string text =
+            "function shade(c, s)\n  s.brush = 'spring'\n  local n = " + call + "\nend\n";
+        try {
+            stamps::evaluate_stamps(
+                {stamps::ShaderLayer{"v", {"v.lua", text}, &tracks, &brushes, {}}});
+            ADD_FAILURE() << call << " did not fail";
+        } catch (const Error& e) {
+            EXPECT_NE(std::string(e.what()).find("v.lua:3: "), std::string::npos) << e.what();
+            EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+        }
+    }
 }
 
 TEST(StampFields, VisibleHoldScaleForms) {
