@@ -37,6 +37,7 @@ struct ClusterSample {
     int count = 0;                     ///< member points
     float trajectory_curvature = 0.0f; ///< curvature of the centre path, 1/units
     std::vector<float> features;       ///< member means, parallel to Tracks::feature_names
+    bool grace = false;                ///< kept alive by cluster.grace (tracks.json "grace": true)
 };
 
 /// A cluster from birth to death, one sample per frame. Ids are never reused.

@@ -2,6 +2,7 @@
 #include "core/tracks_io.h"
 
 #include <charconv>
+#include <climits>
 #include <cmath>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -9,6 +10,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/json_pointer.h"
 #include "core/tracking.h"
 
 namespace mstamp::core {
@@ -89,15 +91,32 @@ class Reader {
     }
     bool has(const std::string& key) const { return m_json.contains(key); }
 
-    double number(const std::string& key) {
+    /// A finite number (one that also fits a float when `as_float`).
+    double number(const std::string& key, bool as_float = false) {
         const Json& v = get(key);
         if (!v.is_number()) fail(at(key), "expected a number");
-        return v.get<double>();
+        return finite(v.get<double>(), at(key), as_float);
     }
+    /// An integer that fits an int.
     long long integer(const std::string& key) {
         const Json& v = get(key);
         if (!v.is_number_integer()) fail(at(key), "expected an integer");
+        if (v.is_number_unsigned() ? v.get<unsigned long long>() > unsigned(INT_MAX)
+                                   : v.get<long long>() < INT_MIN || v.get<long long>() > INT_MAX)
+            fail(at(key), "is out of range");
         return v.get<long long>();
+    }
+    /// An optional boolean: `fallback` when the key is absent.
+    bool boolean(const std::string& key, bool fallback) {
+        if (!has(key)) return fallback;
+        const Json& v = get(key);
+        if (!v.is_boolean()) fail(at(key), "expected true or false");
+        return v.get<bool>();
+    }
+    double finite(double v, const std::string& pointer, bool as_float) const {
+        if (!std::isfinite(v) || (as_float && !std::isfinite(float(v))))
+            fail(pointer, "must be finite");
+        return v;
     }
     std::string text(const std::string& key) {
         const Json& v = get(key);
@@ -109,12 +128,15 @@ class Reader {
         if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() ||
             !v[2].is_number())
             fail(at(key), "expected an array of 3 numbers");
+        for (size_t i = 0; i < 3; ++i)
+            finite(v[i].get<double>(), at(key) + "/" + std::to_string(i), true);
         return {v[0].get<float>(), v[1].get<float>(), v[2].get<float>()};
     }
     std::optional<int> optional_id(const std::string& key) {
         const Json& v = get(key);
         if (v.is_null()) return std::nullopt;
-        if (!v.is_number_integer()) fail(at(key), "expected a cluster id or null");
+        if (!v.is_number_integer() || v.get<long long>() < 0 || v.get<long long>() > INT_MAX)
+            fail(at(key), "expected a cluster id or null");
         return int(v.get<long long>());
     }
 
@@ -136,16 +158,19 @@ ClusterSample read_sample(const Json& j, const std::string& where, const std::st
     ClusterSample s;
     s.frame = int(r.integer("frame"));
     s.center = r.vec3("center");
-    s.radius = float(r.number("radius"));
+    s.radius = float(r.number("radius", true));
     if (!(s.radius >= 0.0f)) r.fail(r.at("radius"), "must be >= 0");
     s.velocity = r.vec3("velocity");
     s.point_velocity = r.vec3("point_velocity");
     s.cluster_velocity = r.vec3("cluster_velocity");
     s.normal = r.vec3("normal");
+    // Optional keys: absent means the default. A grace sample (cluster.grace kept the cluster's
+    // id while it was too small) may hold no point.
+    s.grace = r.boolean("grace", false);
     const long long count = r.integer("count");
-    if (count < 1) r.fail(r.at("count"), "must be >= 1");
+    if (count < (s.grace ? 0 : 1)) r.fail(r.at("count"), s.grace ? "must be >= 0" : "must be >= 1");
     s.count = int(count);
-    s.trajectory_curvature = float(r.number("trajectory_curvature"));
+    s.trajectory_curvature = float(r.number("trajectory_curvature", true));
     const Json& f = r.get("features");
     if (!f.is_object()) r.fail(r.at("features"), "expected an object");
     if (!names_known) {
@@ -162,8 +187,9 @@ ClusterSample read_sample(const Json& j, const std::string& where, const std::st
             r.fail(r.at("features") + "/" + it.key(),
                    "expected feature \"" + feature_names[i] +
                        "\" here (features follow the first sample)");
-        if (!it->is_number()) r.fail(r.at("features") + "/" + it.key(), "expected a number");
-        s.features.push_back(it->get<float>());
+        const std::string fp = r.at("features") + "/" + json_pointer_token(it.key());
+        if (!it->is_number()) r.fail(fp, "expected a number");
+        s.features.push_back(float(r.finite(it->get<double>(), fp, true)));
     }
     r.done();
     return s;
@@ -230,6 +256,7 @@ std::string encode_tracks(const Tracks& tracks) {
             w.vec3(s.cluster_velocity, what);
             w.raw(", \"normal\": ");
             w.vec3(s.normal, what);
+            if (s.grace) w.raw(", \"grace\": true");
             w.raw(", \"count\": ");
             w.integer(s.count);
             w.raw(", \"trajectory_curvature\": ");

@@ -236,9 +236,22 @@ int stamp_newindex(lua_State* L) {
             } else {
                 return raise_script_error(L, "stamp.scale must be a number or a vec3, got %s", type_name(L, 3));
             }
+            // What stamps.json accepts (stamps/stamps_io.h): a zero or negative scale has no
+            // inverse for the renderer's normals.
+            if (!(d.scale.x > 0 && d.scale.y > 0 && d.scale.z > 0))
+                return raise_script_error(
+                    L, "stamp.scale must be > 0 (set stamp.visible = false to hide a stamp)");
             return 0;
-        case kOpacity: d.opacity = check_finite_number(L, 3, "stamp.opacity"); return 0;
-        case kTint: d.tint = check_vec3(L, 3, "stamp.tint"); return 0;
+        case kOpacity:
+            d.opacity = check_finite_number(L, 3, "stamp.opacity");
+            if (!(d.opacity >= 0 && d.opacity <= 1))
+                return raise_script_error(L, "stamp.opacity must be in [0, 1], got %f", d.opacity);
+            return 0;
+        case kTint:
+            d.tint = check_vec3(L, 3, "stamp.tint");
+            if (!(d.tint.x >= 0 && d.tint.y >= 0 && d.tint.z >= 0))
+                return raise_script_error(L, "stamp.tint must be >= 0 in every channel");
+            return 0;
         case kVisible:
             if (!lua_isboolean(L, 3))
                 return raise_script_error(L, "stamp.visible must be a boolean, got %s", type_name(L, 3));

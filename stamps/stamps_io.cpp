@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <climits>
 #include <cmath>
 #include <cstdio>
 
@@ -11,6 +12,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/json_pointer.h"
 
 namespace mstamp::stamps {
 
@@ -61,32 +63,121 @@ using Json = nlohmann::json;
     throw Error(pointer.empty() ? where : where + ": " + pointer, message);
 }
 
-const Json& member(const Json& obj, const char* key, const std::string& where, const std::string& pointer) {
-    auto it = obj.find(key);
-    if (it == obj.end()) fail(where, pointer, std::string("missing \"") + key + "\"");
-    return *it;
-}
+/// One JSON object of a stamps file: each key is read at most once through required() or
+/// optional(), and finish() rejects every key nobody read. A new optional stamp field is one
+/// `if (const Json* v = r.optional("name"))` line and its check.
+class ObjectReader {
+  public:
+    ObjectReader(const Json& j, const std::string& where, std::string pointer)
+        : m_json(j), m_where(where), m_pointer(std::move(pointer)) {
+        if (!j.is_object()) fail(m_where, m_pointer, "must be an object");
+    }
+    const std::string& where() const { return m_where; }
+    std::string at(const std::string& key) const {
+        return m_pointer + "/" + core::json_pointer_token(key);
+    }
+    const Json& required(const char* key) {
+        const Json* v = optional(key);
+        if (!v) fail(m_where, m_pointer, std::string("missing \"") + key + "\"");
+        return *v;
+    }
+    const Json* optional(const char* key) {
+        auto it = m_json.find(key);
+        if (it == m_json.end()) return nullptr;
+        m_used.push_back(key);
+        return &*it;
+    }
+    void finish() const {
+        for (auto it = m_json.begin(); it != m_json.end(); ++it)
+            if (std::find(m_used.begin(), m_used.end(), it.key()) == m_used.end())
+                fail(m_where, at(it.key()), "unknown key");
+    }
 
-double number(const Json& j, const std::string& where, const std::string& pointer) {
+  private:
+    const Json& m_json;
+    const std::string& m_where;
+    std::string m_pointer;
+    std::vector<std::string> m_used;
+};
+
+/// A finite number (finite as a float too when `as_float`).
+double number(const Json& j, const std::string& where, const std::string& pointer,
+              bool as_float = false) {
     if (!j.is_number()) fail(where, pointer, "must be a number");
     const double v = j.get<double>();
-    if (!std::isfinite(v)) fail(where, pointer, "must be finite");
+    if (!std::isfinite(v) || (as_float && !std::isfinite(float(v))))
+        fail(where, pointer, "must be finite");
     return v;
 }
 
-int integer(const Json& j, const std::string& where, const std::string& pointer) {
+int integer(const Json& j, const std::string& where, const std::string& pointer,
+            long long lo = INT_MIN) {
     if (!j.is_number_integer()) fail(where, pointer, "must be an integer");
+    const bool fits = j.is_number_unsigned()
+                          ? j.get<unsigned long long>() <= unsigned(INT_MAX)
+                          : j.get<long long>() >= INT_MIN && j.get<long long>() <= INT_MAX;
+    if (!fits || j.get<long long>() < lo)
+        fail(where, pointer, "must be an integer >= " + std::to_string(lo));
     return j.get<int>();
 }
 
-std::string string(const Json& j, const std::string& where, const std::string& pointer) {
+std::string string(const Json& j, const std::string& where, const std::string& pointer,
+                   bool allow_empty = true) {
     if (!j.is_string()) fail(where, pointer, "must be a string");
-    return j.get<std::string>();
+    std::string v = j.get<std::string>();
+    if (v.empty() && !allow_empty) fail(where, pointer, "must not be empty");
+    return v;
 }
 
 void vector_of(const Json& j, float* out, size_t n, const std::string& where, const std::string& pointer) {
     if (!j.is_array() || j.size() != n) fail(where, pointer, "must be an array of " + std::to_string(n) + " numbers");
-    for (size_t i = 0; i < n; ++i) out[i] = float(number(j[i], where, pointer + "/" + std::to_string(i)));
+    for (size_t i = 0; i < n; ++i)
+        out[i] = float(number(j[i], where, pointer + "/" + std::to_string(i), true));
+}
+
+/// One stamp, every value checked for type and range.
+StampInstance read_stamp(const Json& j, const std::string& where, const std::string& sp,
+                         StampSet& set) {
+    ObjectReader r(j, where, sp);
+    StampInstance s;
+    s.id = integer(r.required("id"), where, sp + "/id", 0);
+    s.cluster = integer(r.required("cluster"), where, sp + "/cluster", 0);
+    s.layer = set.intern(string(r.required("layer"), where, sp + "/layer", false));
+    s.brush = set.intern(string(r.required("brush"), where, sp + "/brush", false));
+    s.clip = set.intern(string(r.required("clip"), where, sp + "/clip"));
+    s.clip_time = number(r.required("clip_time"), where, sp + "/clip_time");
+    vector_of(r.required("position"), &s.position.x, 3, where, sp + "/position");
+    float q[4];
+    vector_of(r.required("orientation"), q, 4, where, sp + "/orientation");
+    double norm_sq = 0;
+    for (const float c : q) norm_sq += double(c) * double(c);
+    const double norm = std::sqrt(norm_sq);
+    if (!(std::abs(norm - 1.0) <= 1e-3))
+        fail(where, sp + "/orientation",
+             "must be a unit quaternion [w, x, y, z], has length " + std::to_string(norm));
+    s.orientation = glm::quat(q[0], q[1], q[2], q[3]);
+    vector_of(r.required("scale"), &s.scale.x, 3, where, sp + "/scale");
+    for (int i = 0; i < 3; ++i)
+        if (!(s.scale[i] > 0)) fail(where, sp + "/scale/" + std::to_string(i), "must be > 0");
+    s.opacity = float(number(r.required("opacity"), where, sp + "/opacity"));
+    if (!(s.opacity >= 0 && s.opacity <= 1)) fail(where, sp + "/opacity", "must be in [0, 1]");
+    const Json& params = r.required("params");
+    if (!params.is_object()) fail(where, sp + "/params", "must be an object");
+    std::vector<std::pair<std::string, double>> named;
+    for (auto it = params.begin(); it != params.end(); ++it) {
+        const std::string pp = sp + "/params/" + core::json_pointer_token(it.key());
+        if (it.key().empty()) fail(where, pp, "a parameter needs a name");
+        named.emplace_back(it.key(), number(it.value(), where, pp));
+    }
+    std::sort(named.begin(), named.end());
+    s.params_begin = uint32_t(set.params.size());
+    s.params_count = uint32_t(named.size());
+    for (const auto& [name, value] : named) set.params.push_back({set.intern(name), value});
+    vector_of(r.required("tint"), &s.tint.x, 3, where, sp + "/tint");
+    for (int i = 0; i < 3; ++i)
+        if (!(s.tint[i] >= 0)) fail(where, sp + "/tint/" + std::to_string(i), "must be >= 0");
+    r.finish();
+    return s;
 }
 
 }  // namespace
@@ -154,63 +245,84 @@ StampSet parse_stamps(const std::string& text, const std::string& where) {
         throw Error(where, std::string("not valid JSON: ") + e.what());
     }
     if (!doc.is_object()) fail(where, "", "must be a JSON object");
-    const std::string format = string(member(doc, "format", where, ""), where, "/format");
+    ObjectReader root(doc, where, "");
+    const std::string format = string(root.required("format"), where, "/format");
     if (format != "mstamp.stamps/1") fail(where, "/format", "expected \"mstamp.stamps/1\", got \"" + format + "\"");
     StampSet set;
-    set.fps = number(member(doc, "fps", where, ""), where, "/fps");
+    set.fps = number(root.required("fps"), where, "/fps");
     if (!(set.fps > 0)) fail(where, "/fps", "must be > 0");
-    const Json& frames = member(doc, "frames", where, "");
+    const Json& frames = root.required("frames");
     if (!frames.is_array()) fail(where, "/frames", "must be an array");
+    root.finish();
+    std::vector<int> ids;
     for (size_t fi = 0; fi < frames.size(); ++fi) {
         const std::string fp = "/frames/" + std::to_string(fi);
-        const Json& fj = frames[fi];
-        if (!fj.is_object()) fail(where, fp, "must be an object");
+        ObjectReader fr(frames[fi], where, fp);
         StampFrame frame;
-        frame.frame = integer(member(fj, "frame", where, fp), where, fp + "/frame");
+        frame.frame = integer(fr.required("frame"), where, fp + "/frame");
         frame.first = uint32_t(set.stamps.size());
         if (!set.frames.empty() && frame.frame <= set.frames.back().frame)
             fail(where, fp + "/frame", "frames must be in increasing order");
-        const Json& stamps = member(fj, "stamps", where, fp);
+        const Json& stamps = fr.required("stamps");
         if (!stamps.is_array()) fail(where, fp + "/stamps", "must be an array");
+        fr.finish();
+        ids.clear();
         for (size_t si = 0; si < stamps.size(); ++si) {
             const std::string sp = fp + "/stamps/" + std::to_string(si);
-            const Json& sj = stamps[si];
-            if (!sj.is_object()) fail(where, sp, "must be an object");
-            StampInstance s;
-            s.id = integer(member(sj, "id", where, sp), where, sp + "/id");
-            s.cluster = integer(member(sj, "cluster", where, sp), where, sp + "/cluster");
-            s.layer = set.intern(string(member(sj, "layer", where, sp), where, sp + "/layer"));
-            s.brush = set.intern(string(member(sj, "brush", where, sp), where, sp + "/brush"));
-            s.clip = set.intern(string(member(sj, "clip", where, sp), where, sp + "/clip"));
-            s.clip_time = number(member(sj, "clip_time", where, sp), where, sp + "/clip_time");
-            vector_of(member(sj, "position", where, sp), &s.position.x, 3, where, sp + "/position");
-            float q[4];
-            vector_of(member(sj, "orientation", where, sp), q, 4, where, sp + "/orientation");
-            s.orientation = glm::quat(q[0], q[1], q[2], q[3]);
-            vector_of(member(sj, "scale", where, sp), &s.scale.x, 3, where, sp + "/scale");
-            s.opacity = float(number(member(sj, "opacity", where, sp), where, sp + "/opacity"));
-            const Json& params = member(sj, "params", where, sp);
-            if (!params.is_object()) fail(where, sp + "/params", "must be an object");
-            std::vector<std::pair<std::string, double>> named;
-            for (auto it = params.begin(); it != params.end(); ++it)
-                named.emplace_back(it.key(), number(it.value(), where, sp + "/params/" + it.key()));
-            std::sort(named.begin(), named.end());
-            s.params_begin = uint32_t(set.params.size());
-            s.params_count = uint32_t(named.size());
-            for (const auto& [name, value] : named) set.params.push_back({set.intern(name), value});
-            vector_of(member(sj, "tint", where, sp), &s.tint.x, 3, where, sp + "/tint");
-            for (auto it = sj.begin(); it != sj.end(); ++it) {
-                static const char* const known[] = {"id", "cluster", "layer", "brush", "clip", "clip_time", "position",
-                                                    "orientation", "scale", "opacity", "params", "tint"};
-                if (std::find(std::begin(known), std::end(known), it.key()) == std::end(known))
-                    fail(where, sp + "/" + it.key(), "unknown key");
-            }
+            const StampInstance s = read_stamp(stamps[si], where, sp, set);
+            ids.push_back(s.id);
             set.stamps.push_back(s);
+        }
+        // Stamp ids are unique within a frame (one stamp per id and frame).
+        std::sort(ids.begin(), ids.end());
+        if (auto dup = std::adjacent_find(ids.begin(), ids.end()); dup != ids.end()) {
+            for (size_t si = 0, seen = 0; si < stamps.size(); ++si)
+                if (set.stamps[frame.first + si].id == *dup && seen++ == 1)
+                    fail(where, fp + "/stamps/" + std::to_string(si) + "/id",
+                         "stamp id " + std::to_string(*dup) + " appears twice in this frame");
         }
         frame.count = uint32_t(set.stamps.size() - frame.first);
         set.frames.push_back(frame);
     }
     return set;
+}
+
+void check_stamp_names(const StampSet& set, const KnownBrushes& known, const std::string& where) {
+    for (size_t fi = 0; fi < set.frames.size(); ++fi) {
+        const std::span<const StampInstance> stamps = set.stamps_of(set.frames[fi]);
+        for (size_t si = 0; si < stamps.size(); ++si) {
+            const StampInstance& s = stamps[si];
+            const std::string sp =
+                "/frames/" + std::to_string(fi) + "/stamps/" + std::to_string(si);
+            auto list = [](const auto& names) {
+                std::string out;
+                for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+                return out.empty() ? std::string("none") : out;
+            };
+            auto layer = known.find(set.name(s.layer));
+            if (layer == known.end()) {
+                std::vector<std::string> names;
+                for (const auto& [name, _] : known) names.push_back(name);
+                fail(where, sp + "/layer",
+                     "no layer '" + set.name(s.layer) +
+                         "' in the scene (its layers: " + list(names) + ")");
+            }
+            auto brush = layer->second.find(set.name(s.brush));
+            if (brush == layer->second.end()) {
+                std::vector<std::string> names;
+                for (const auto& [name, _] : layer->second) names.push_back(name);
+                fail(where, sp + "/brush",
+                     "brush '" + set.name(s.brush) + "' is not a brush of layer '" +
+                         set.name(s.layer) + "' (its brushes: " + list(names) + ")");
+            }
+            const std::vector<std::string>& clips = brush->second;
+            if (s.clip != 0 &&
+                std::find(clips.begin(), clips.end(), set.name(s.clip)) == clips.end())
+                fail(where, sp + "/clip",
+                     "brush '" + set.name(s.brush) + "' has no clip '" + set.name(s.clip) +
+                         "' (its clips: " + list(clips) + ")");
+        }
+    }
 }
 
 void write_stamps(const std::string& path, const StampSet& set) {

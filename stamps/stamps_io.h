@@ -1,7 +1,9 @@
 // Reading and writing stamp sets as mstamp.stamps/1 JSON.
 #pragma once
 
+#include <map>
 #include <string>
+#include <vector>
 
 #include "stamps/stamp.h"
 
@@ -11,9 +13,19 @@ namespace mstamp::stamps {
 /// so the same stamps always give the same bytes.
 std::string encode_stamps(const StampSet& set);
 
-/// Parses mstamp.stamps/1 JSON; errors name `where` and the JSON pointer
-/// ("stamps.json: /frames/3/stamps/0/scale: must be an array of 3 numbers").
+/// Parses mstamp.stamps/1 JSON, checking every value's type and range: ids and clusters
+/// integers >= 0 and stamp ids unique within a frame, layer and brush non-empty names, finite
+/// numbers (as floats for the transform), a unit orientation (|q| within 1e-3 of 1), scale > 0,
+/// opacity in [0, 1], tint >= 0, no unknown key. Errors name `where` and the JSON pointer
+/// ("stamps.json: /frames/3/stamps/0/opacity: must be in [0, 1]").
 StampSet parse_stamps(const std::string& text, const std::string& where);
+
+/// The brushes of each layer of a scene and the clips of each brush: layer → brush → clips.
+using KnownBrushes = std::map<std::string, std::map<std::string, std::vector<std::string>>>;
+
+/// Checks that every stamp of `set` names a layer of `known`, one of that layer's brushes and
+/// (unless empty) one of that brush's clips; throws mstamp::Error at "where: /frames/F/stamps/S/…".
+void check_stamp_names(const StampSet& set, const KnownBrushes& known, const std::string& where);
 
 /// Writes `set` to `path` atomically (never a truncated file).
 void write_stamps(const std::string& path, const StampSet& set);

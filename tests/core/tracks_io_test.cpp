@@ -116,6 +116,54 @@ TEST(TracksIo, ErrorsNameTheFileAndPointer) {
                        {"/nonexistent/tracks.json"});
 }
 
+TEST(TracksIo, EveryValueIsCheckedForTypeAndRange) {
+    // Numbers too large for the floats they are read into are not finite.
+    expect_bad("\"center\": [0.1, -2.5, 1e-07]", "\"center\": [0.1, 1e39, 1e-07]",
+               {"t.json:/clusters/0/samples/0/center/1: must be finite"});
+    expect_bad("\"velocity\": [0.33333334, 0, 0]", "\"velocity\": [0.33333334, 0, -1e300]",
+               {"t.json:/clusters/0/samples/0/velocity/2: must be finite"});
+    expect_bad("\"normal\": [0, 1, 0]", "\"normal\": [0, \"up\", 0]",
+               {"t.json:/clusters/0/samples/0/normal: expected an array of 3 numbers"});
+    expect_bad("\"radius\": 0.09", "\"radius\": 1e40",
+               {"t.json:/clusters/0/samples/0/radius: must be finite"});
+    expect_bad("\"trajectory_curvature\": 1.5", "\"trajectory_curvature\": -1e45",
+               {"t.json:/clusters/0/samples/0/trajectory_curvature: must be finite"});
+    expect_bad("\"features\": {\"curvature\": 1.2, \"speed\": 1}",
+               "\"features\": {\"curvature\": 1e99, \"speed\": 1}",
+               {"t.json:/clusters/0/samples/0/features/curvature: must be finite"});
+    expect_bad("\"count\": 413", "\"count\": 0",
+               {"t.json:/clusters/0/samples/0/count: must be >= 1"});
+    expect_bad("\"count\": 413", "\"count\": 4294967297",
+               {"t.json:/clusters/0/samples/0/count: is out of range"});
+    expect_bad("\"frames\": [1, 3]", "\"frames\": [1, 3.5]",
+               {"t.json:/frames: expected [first, last]"});
+    expect_bad("\"fps\": 24", "\"fps\": \"24\"", {"t.json:/fps: expected a number"});
+    expect_bad("\"birth\": 2", "\"birth\": 2.0", {"t.json:/clusters/1/birth: expected an integer"});
+    expect_bad("\"split_from\": 0", "\"split_from\": -3",
+               {"t.json:/clusters/1/split_from: expected a cluster id or null"});
+    expect_bad("\"count\": 413", "\"count\": 413, \"grace\": 1",
+               {"t.json:/clusters/0/samples/0/grace: expected true or false"});
+}
+
+TEST(TracksIo, GraceSamplesRoundTripAndMayHoldNoPoint) {
+    core::Tracks t = sample_tracks();
+    t.clusters[0].samples[2].grace = true;
+    t.clusters[0].samples[2].count = 0;
+    const std::string text = core::encode_tracks(t);
+    EXPECT_NE(text.find("\"grace\": true, \"count\": 0"), std::string::npos) << text;
+    EXPECT_EQ(text.find("\"grace\": false"), std::string::npos)
+        << "only grace samples carry the key";
+    const core::Tracks back = core::parse_tracks(text, "t.json");
+    EXPECT_TRUE(back.clusters[0].samples[2].grace);
+    EXPECT_FALSE(back.clusters[0].samples[1].grace);
+    EXPECT_EQ(core::encode_tracks(back), text);
+    // A sample without the key is not a grace sample; "grace": false is accepted too.
+    std::string explicit_false = text;
+    explicit_false.replace(explicit_false.find("\"count\": 414"), 12,
+                           "\"grace\": false, \"count\": 414");
+    EXPECT_EQ(core::encode_tracks(core::parse_tracks(explicit_false, "t.json")), text);
+}
+
 TEST(TracksIo, NonFiniteValuesAreRefused) {
     core::Tracks t = sample_tracks();
     t.clusters[1].samples[0].features[1] = std::nanf("");

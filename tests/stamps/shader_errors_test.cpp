@@ -81,6 +81,20 @@ TEST(ShaderErrors, WrongFieldType) {
     run_bad(kHead + "  local r = cluster.radios\nend\n", {"bad.lua:4: cluster has no field 'radios'"});
 }
 
+TEST(ShaderErrors, OutOfRangeValuesAreRefusedWhereStampsFilesWouldRefuseThem) {
+    // What stamps.json does not accept (stamps/stamps_io.h), a shader cannot set.
+    run_bad(kHead + "  stamp.opacity = 1.5\nend\n",
+            {"bad.lua:4: stamp.opacity must be in [0, 1], got 1.5",
+             "(layer fish, cluster 3, frame 7)"});
+    run_bad(kHead + "  stamp.opacity = -0.25\nend\n",
+            {"bad.lua:4: stamp.opacity must be in [0, 1], got -0.25"});
+    run_bad(kHead + "  stamp.scale = 0\nend\n", {"bad.lua:4: stamp.scale must be > 0"});
+    run_bad(kHead + "  stamp.scale = vec3(1, -1, 1)\nend\n",
+            {"bad.lua:4: stamp.scale must be > 0"});
+    run_bad(kHead + "  stamp.tint = vec3(1, -0.5, 1)\nend\n",
+            {"bad.lua:4: stamp.tint must be >= 0 in every channel"});
+}
+
 TEST(ShaderErrors, BrushLeftUnset) {
     run_bad("function shade(cluster, stamp)\n  stamp.opacity = 1\nend\n",
             {"shaders/bad.lua:1: shade() left stamp.brush unset", "(layer fish, cluster 0, frame 1)"});
@@ -159,11 +173,12 @@ TEST(ShaderRuntime, GlobalsDoNotLeakBetweenClusters) {
     const std::string text =
         "count = 0\nlocal calls = 0\n"
         "function shade(cluster, stamp)\n  count = count + 1\n  calls = calls + 1\n"
-        "  stamp.brush = 'fish'\n  stamp.opacity = count + calls * 100\nend\n";
+        "  stamp.brush = 'fish'\n  stamp.position = vec3(count + calls * 100, 0, 0)\nend\n";
     const stamps::StampSet set =
         stamps::evaluate_stamps({stamps::ShaderLayer{"fish", {"g.lua", text}, &tracks, &brushes, {}}});
     for (const stamps::StampFrame& f : set.frames)
-        for (const stamps::StampInstance& s : set.stamps_of(f)) EXPECT_EQ(s.opacity, float(f.frame * 101)) << s.cluster;
+        for (const stamps::StampInstance& s : set.stamps_of(f))
+            EXPECT_EQ(s.position.x, float(f.frame * 101)) << s.cluster;
 }
 
 }  // namespace

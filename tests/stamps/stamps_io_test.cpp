@@ -73,6 +73,83 @@ TEST(StampsIo, BadFilesNameTheFileAndPlace) {
     test::expect_error([] { stamps::read_stamps("/nonexistent/s.json"); }, {"/nonexistent/s.json"});
 }
 
+/// The text of sample_set() with its first `from` replaced by `to` must fail with `fragments`.
+void expect_bad(const std::string& from, const std::string& to,
+                std::initializer_list<std::string> fragments) {
+    std::string text = stamps::encode_stamps(sample_set());
+    const size_t at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from << " not in " << text;
+    text.replace(at, from.size(), to);
+    test::expect_error([&] { stamps::parse_stamps(text, "s.json"); }, fragments);
+}
+
+TEST(StampsIo, EveryValueIsCheckedForTypeAndRange) {
+    expect_bad("\"opacity\": 0.75", "\"opacity\": -5",
+               {"s.json: /frames/0/stamps/0/opacity: must be in [0, 1]"});
+    expect_bad("\"opacity\": 0.75", "\"opacity\": 1.5",
+               {"s.json: /frames/0/stamps/0/opacity: must be in [0, 1]"});
+    expect_bad("\"scale\": [0.3, 0.3, 0.3]", "\"scale\": [0.3, 0, 0.3]",
+               {"s.json: /frames/0/stamps/0/scale/1: must be > 0"});
+    expect_bad("\"scale\": [0.3, 0.3, 0.3]", "\"scale\": [0.3, 0.3, -2]",
+               {"s.json: /frames/0/stamps/0/scale/2: must be > 0"});
+    expect_bad("\"position\": [0.1, -2.5, 3]", "\"position\": [0.1, 1e39, 3]",
+               {"s.json: /frames/0/stamps/0/position/1: must be finite"});
+    expect_bad("\"orientation\": [0.5, 0.5, -0.5, 0.5]", "\"orientation\": [1, 1, 0, 0]",
+               {"s.json: /frames/0/stamps/0/orientation: must be a unit quaternion"});
+    expect_bad("\"orientation\": [0.5, 0.5, -0.5, 0.5]", "\"orientation\": [0, 0, 0, 0]",
+               {"s.json: /frames/0/stamps/0/orientation: must be a unit quaternion"});
+    expect_bad("\"tint\": [1, 0.5, 0.25]", "\"tint\": [1, -0.5, 0.25]",
+               {"s.json: /frames/0/stamps/0/tint/1: must be >= 0"});
+    expect_bad("\"id\": 1", "\"id\": 0",
+               {"s.json: /frames/0/stamps/1/id: stamp id 0 appears twice in this frame"});
+    expect_bad("\"id\": 0", "\"id\": -1",
+               {"s.json: /frames/0/stamps/0/id: must be an integer >= 0"});
+    expect_bad("\"cluster\": 12", "\"cluster\": 3000000000",
+               {"s.json: /frames/0/stamps/0/cluster: must be an integer >= 0"});
+    expect_bad("\"brush\": \"fish\"", "\"brush\": \"\"",
+               {"s.json: /frames/0/stamps/0/brush: must not be empty"});
+    expect_bad("\"layer\": \"fish\"", "\"layer\": 7",
+               {"s.json: /frames/0/stamps/0/layer: must be a string"});
+    expect_bad("\"clip_time\": 0.25", "\"clip_time\": null",
+               {"s.json: /frames/0/stamps/0/clip_time: must be a number"});
+    expect_bad("\"bend\": 0.4", "\"bend\": true",
+               {"s.json: /frames/0/stamps/0/params/bend: must be a number"});
+    expect_bad("\"tint\": [1, 0.5, 0.25]}", "\"tint\": [1, 0.5, 0.25], \"glow\": 1}",
+               {"s.json: /frames/0/stamps/0/glow: unknown key"});
+    expect_bad("{\"frame\": 2, \"stamps\": []}", "{\"frame\": 2, \"stamps\": [], \"note\": 1}",
+               {"s.json: /frames/1/note: unknown key"});
+    expect_bad("\"fps\": 24", "\"fps\": 24, \"version\": 2", {"s.json: /version: unknown key"});
+    expect_bad("{\"frame\": 2,", "{\"frame\": 1,",
+               {"s.json: /frames/1/frame: frames must be in increasing order"});
+}
+
+TEST(StampsIo, NamesAreCheckedAgainstTheKnownBrushesAndClips) {
+    const stamps::StampSet set = sample_set();
+    // sample_set's layers are "fish" and "say \"hi\"", both with brush fish; a clip "swim".
+    const stamps::KnownBrushes known = {{"fish", {{"fish", {"swim", "turn"}}}},
+                                        {"say \"hi\"", {{"fish", {"swim"}}}}};
+    EXPECT_NO_THROW(stamps::check_stamp_names(set, known, "s.json"));
+    test::expect_error(
+        [&] {
+            stamps::check_stamp_names(set, {{"fish", {{"fish", {"swim"}}}}}, "s.json");
+        },
+        {"s.json: /frames/0/stamps/1/layer: no layer 'say \"hi\"' in the scene (its layers: "
+         "fish)"});
+    test::expect_error(
+        [&] {
+            stamps::check_stamp_names(set, {{"fish", {{"shark", {"swim"}}}}, {"say \"hi\"", {}}},
+                                      "s.json");
+        },
+        {"s.json: /frames/0/stamps/0/brush: brush 'fish' is not a brush of layer 'fish' (its "
+         "brushes: shark)"});
+    test::expect_error(
+        [&] {
+            stamps::check_stamp_names(
+                set, {{"fish", {{"fish", {"turn"}}}}, {"say \"hi\"", {{"fish", {}}}}}, "s.json");
+        },
+        {"s.json: /frames/0/stamps/0/clip: brush 'fish' has no clip 'swim' (its clips: turn)"});
+}
+
 TEST(ClipPlayback, LoopOncePingPong) {
     using stamps::Playback;
     using stamps::PlayMode;
