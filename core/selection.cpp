@@ -88,8 +88,9 @@ class JsonRuleParser {
         for (const auto& [key, value] : j.items()) {
             if (key == "feature") continue;
             const std::string p = pointer + "/" + json_pointer_token(key);
+            const std::string& name = key;  // (clang 14 cannot capture a structured binding)
             const auto op = std::find_if(std::begin(kOps), std::end(kOps),
-                                         [&](const OpName& o) { return key == o.key; });
+                                         [&](const OpName& o) { return name == o.key; });
             if (op == std::end(kOps))
                 fail(p, "unknown key '" + key + "' (expected lt, le, gt, ge, eq, ne or in)");
             Rule leaf;
