@@ -5,17 +5,17 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <map>
-#include <set>
-
 #include <glm/geometric.hpp>
 #include <glm/gtc/constants.hpp>
+#include <map>
+#include <set>
 
 #include "core/error.h"
 #include "core/frame_pattern.h"
 #include "core/frame_reader.h"
 #include "core/mesh_geometry.h"
 #include "scenes/loader_util.h"
+#include "scenes/render_limits.h"
 
 namespace mstamp::scenes {
 
@@ -445,15 +445,19 @@ RenderDesc parse_render(JsonNode node, const std::string& dir, const std::string
     if (!node.expect_object()) return r;
 
     const auto resolution = node.numbers("resolution", 2, {double(r.width), double(r.height)});
-    const auto whole = [](double v) { return v >= 1 && v <= 65536 && std::floor(v) == v; };
-    if (whole(resolution[0]) && whole(resolution[1])) {
+    const auto whole = [](double v) { return v >= 1 && v <= kMaxImageSide && std::floor(v) == v; };
+    if (whole(resolution[0]) && whole(resolution[1]) &&
+        check_image_size((long long)resolution[0], (long long)resolution[1]).empty()) {
         r.width = int(resolution[0]);
         r.height = int(resolution[1]);
     } else {
-        node.error_at("resolution", "must be two whole numbers in [1, 65536]");
+        node.error_at("resolution", "must be two whole numbers, each in [1, " +
+                                        std::to_string(kMaxImageSide) + "], at most " +
+                                        std::to_string(kMaxImagePixels) + " pixels in all");
     }
     r.samples = node.integer("samples", r.samples);
-    if (r.samples < 1) node.error_at("samples", "must be >= 1");
+    if (r.samples < 1 || r.samples > kMaxSamples)
+        node.error_at("samples", "must be in [1, " + std::to_string(kMaxSamples) + "]");
     const int seed = node.integer("seed", int(r.seed));
     if (seed < 0) node.error_at("seed", "must be >= 0");
     r.seed = uint32_t(std::max(seed, 0));

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "scenes/render_limits.h"
 
 namespace mstamp::tools {
 
@@ -100,7 +101,39 @@ std::optional<std::pair<int, int>> Args::frame_range(const std::string& name) {
     auto [q, ec2] = std::from_chars(p + 1, end, b);
     if (ec2 != std::errc() || q != end) fail("--" + name + " expects A-B, got '" + s + "'");
     if (b < a) fail("--" + name + " range " + s + " is reversed");
+    if ((long long)b - a + 1 > scenes::kMaxFrameCount)
+        fail("--" + name + " " + s + " spans more than " + std::to_string(scenes::kMaxFrameCount) +
+             " frames");
     return std::make_pair(a, b);
+}
+
+std::optional<std::pair<int, int>> Args::resolution(const std::string& name) {
+    auto v = get(name);
+    if (!v) return std::nullopt;
+    const std::string& s = *v;
+    const size_t x = s.find_first_of("xX");
+    long long w = 0, h = 0;
+    const char* end = s.data() + s.size();
+    bool ok = x != std::string::npos;
+    if (ok) {
+        auto [p, ec] = std::from_chars(s.data(), s.data() + x, w);
+        auto [q, ec2] = std::from_chars(s.data() + x + 1, end, h);
+        ok = ec == std::errc() && p == s.data() + x && ec2 == std::errc() && q == end;
+    }
+    if (!ok) fail("--" + name + " must be WxH (e.g. 640x360), got '" + s + "'");
+    const std::string why = scenes::check_image_size(w, h);
+    if (!why.empty()) fail("--" + name + " " + why);
+    return std::make_pair(int(w), int(h));
+}
+
+int Args::integer_in(const std::string& name, int fallback, int lo, int hi) {
+    auto v = get(name);
+    if (!v) return fallback;
+    const int i = integer(name, fallback);
+    if (i < lo || i > hi)
+        fail("--" + name + " must be in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+             "], got " + *v);
+    return i;
 }
 
 void Args::finish(size_t max_positional) {

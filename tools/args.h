@@ -30,6 +30,10 @@ public:
     bool flag(const std::string& name);
     /// Parses "A-B" or "A" into an inclusive frame range.
     std::optional<std::pair<int, int>> frame_range(const std::string& name);
+    /// Parses "WxH" within the render size limits (scenes/render_limits.h), or a usage error.
+    std::optional<std::pair<int, int>> resolution(const std::string& name);
+    /// An integer in [lo, hi], or `fallback` when absent; a usage error naming the range.
+    int integer_in(const std::string& name, int fallback, int lo, int hi);
 
     /// Throws for any option that was given but not read, or extra positionals beyond `max`.
     void finish(size_t max_positional);

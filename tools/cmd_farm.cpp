@@ -8,11 +8,11 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <regex>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "render/contact_sheet.h"
+#include "scenes/render_limits.h"
 #include "scenes/scene_desc.h"
 #include "tools/commands.h"
 #include "tools/farm_plan.h"
@@ -104,17 +104,15 @@ int farm_submit(Args& args) {
     const int chunk = args.integer("chunk", 0);
     const std::optional<std::string> out_arg = args.get("out");
     const auto range = args.frame_range("frames");
-    const std::optional<double> spp = args.number("spp");
-    const std::string resolution = args.get("resolution").value_or("");
+    const int spp = args.integer_in("spp", 0, 1, scenes::kMaxSamples);  // 0: not given
+    const std::optional<std::pair<int, int>> size = args.resolution("resolution");
+    const std::string resolution =
+        size ? std::to_string(size->first) + "x" + std::to_string(size->second) : "";
     const std::string partition = args.get("partition").value_or("");
     const int cpus = args.integer("cpus", 0);
     const bool dry_run = args.flag("dry-run");
     args.finish(2);
     if (chunk < 1) args.fail("--chunk N (frames per array task, >= 1) is required");
-    if (spp && (*spp < 1 || *spp != double(int(*spp))))
-        args.fail("--spp must be a whole number >= 1");
-    if (!resolution.empty() && !std::regex_match(resolution, std::regex("[1-9][0-9]*x[1-9][0-9]*")))
-        args.fail("--resolution expects WxH, got '" + resolution + "'");
     if (cpus < 0) args.fail("--cpus must be >= 1");
     if (!partition.empty() && partition.find_first_of(" \t\n'\"") != std::string::npos)
         args.fail("--partition '" + partition + "' is not a partition name");
@@ -138,7 +136,7 @@ int farm_submit(Args& args) {
                   " is outside the scene's " + std::to_string(scene.frames.start) + "-" +
                   std::to_string(scene.frames.end));
     r.chunk = chunk;
-    if (spp) r.spp = int(*spp);
+    if (spp > 0) r.spp = spp;
     r.resolution = resolution;
     r.partition = partition;
     r.cpus = cpus;

@@ -4,10 +4,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -15,6 +14,7 @@
 #include "core/tracks_io.h"
 #include "render/contact_sheet.h"
 #include "scenes/pipeline.h"
+#include "scenes/render_limits.h"
 #include "scenes/scene_desc.h"
 #include "scenes/shot.h"
 #include "stamps/stamps_io.h"
@@ -53,15 +53,6 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-std::pair<int, int> parse_resolution(Args& args, const std::string& text) {
-    int w = 0, h = 0;
-    char x = 0;
-    char rest = 0;
-    if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 || (x != 'x' && x != 'X') || w < 1 || h < 1)
-        args.fail("--resolution must be WxH with W, H >= 1 (e.g. 640x360), got '" + text + "'");
-    return {w, h};
-}
-
 /// Every layer clustered over the scene's whole range, or read from `tracks_path`.
 std::vector<core::Tracks> layer_tracks(const scenes::SceneDesc& scene, const std::optional<std::string>& tracks_path) {
     std::vector<core::Tracks> tracks;
@@ -95,9 +86,10 @@ std::string scene_digest(const std::string& text, const std::vector<std::string>
 
 const char* const kPreparedFormat = "mstamp.prepared/1";
 
-/// The stamps `mstamp prepare` left in `cache` for `scene`; throws when they belong to
-/// another scene or the scene changed since.
-stamps::StampSet read_prepared(const std::string& cache, const scenes::SceneDesc& scene) {
+/// The stamps `mstamp prepare` left in `cache` for `scene` (their file in `*path`); throws when
+/// they belong to another scene or the scene changed since.
+stamps::StampSet read_prepared(const std::string& cache, const scenes::SceneDesc& scene,
+                               std::string* path) {
     const std::string record_path = (fs::path(cache) / "prepared.json").string();
     std::error_code ec;
     if (!fs::exists(record_path, ec))
@@ -114,7 +106,24 @@ stamps::StampSet read_prepared(const std::string& cache, const scenes::SceneDesc
     if (record.value("scene_digest", "") != digest)
         throw Error(record_path, "was prepared from another version of " + scene.path +
                                      "; run `mstamp prepare` again");
-    return stamps::read_stamps((fs::path(cache) / record.value("stamps", "stamps.json")).string());
+    *path = (fs::path(cache) / record.value("stamps", "stamps.json")).string();
+    return stamps::read_stamps(*path);
+}
+
+/// Layer → brush → clips of `scene`: what the stamps a render reads from a file must name.
+stamps::KnownBrushes known_brushes(
+    const scenes::SceneDesc& scene,
+    const std::vector<std::unique_ptr<scenes::LayerBrushes>>& brushes) {
+    stamps::KnownBrushes known;
+    for (size_t l = 0; l < scene.layers.size(); ++l) {
+        auto& layer = known[scene.layers[l].name];
+        for (size_t b = 0; b < scene.layers[l].brushes.size(); ++b) {
+            auto& clips = layer[scene.layers[l].brushes[b].name];
+            for (const stamps::ClipInfo& c : brushes[l]->brushes[b]->clips())
+                clips.push_back(c.name);
+        }
+    }
+    return known;
 }
 
 void print_frame_line(const scenes::FrameReport& r, int index, int count) {
@@ -177,12 +186,8 @@ int run_render(Args& args) {
     const std::string scene_path = args.positional(0, "SCENE");
     const auto range_arg = args.frame_range("frames");
     scenes::ShotOptions options;
-    if (auto spp = args.get("spp")) {
-        const int n = args.integer("spp", 0);
-        if (n < 1) args.fail("--spp must be >= 1, got " + *spp);
-        options.samples = n;
-    }
-    if (auto res = args.get("resolution")) options.resolution = parse_resolution(args, *res);
+    if (args.get("spp")) options.samples = args.integer_in("spp", 1, 1, scenes::kMaxSamples);
+    options.resolution = args.resolution("resolution");
     options.out_dir = args.get("out").value_or("");
     const bool resume = args.flag("resume");
     const std::optional<std::string> from = args.get("from");
@@ -196,6 +201,11 @@ int run_render(Args& args) {
 
     const scenes::SceneDesc scene = load_scene_with_warnings(scene_path, overrides);
     if (!scene.render) throw Error(scene_path, "the scene has no 'render' section; see scenes/README.md");
+    if (range_arg &&
+        (range_arg->first < scene.frames.start || range_arg->second > scene.frames.end))
+        args.fail("--frames " + std::to_string(range_arg->first) + "-" +
+                  std::to_string(range_arg->second) + " is outside the scene's frames " +
+                  std::to_string(scene.frames.start) + "-" + std::to_string(scene.frames.end));
     const scenes::FrameRange range = scenes::frame_range(scene, range_arg);
     options.show_progress = core::Progress::is_terminal();
 
@@ -214,9 +224,13 @@ int run_render(Args& args) {
     for (const scenes::LayerDesc& layer : scene.layers) brushes.push_back(scenes::load_brushes(layer));
     stamps::StampSet set;
     if (!pending.empty()) {
-        if (from) set = read_prepared(*from, scene);
-        else if (stamps_path) set = stamps::read_stamps(*stamps_path);
-        else {
+        if (from || stamps_path) {
+            // Stamps from a file: every name they use must be the scene's, checked before any
+            // frame.
+            std::string path = stamps_path.value_or("");
+            set = from ? read_prepared(*from, scene, &path) : stamps::read_stamps(path);
+            stamps::check_stamp_names(set, known_brushes(scene, brushes), path);
+        } else {
             std::vector<std::string> warnings;
             set = scenes::shade_layers(scene, layer_tracks(scene, tracks_path), brushes, &warnings);
             for (const std::string& w : warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());

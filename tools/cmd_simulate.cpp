@@ -4,6 +4,7 @@
 
 #include "core/error.h"
 #include "core/progress.h"
+#include "scenes/render_limits.h"
 #include "tools/commands.h"
 #include "tools/sim/sim_config.h"
 #include "tools/sim/simulation.h"
@@ -34,8 +35,7 @@ int run_simulate(Args& args) {
     const std::optional<std::string> frames_text = args.get("frames");
     std::optional<int> frames;
     if (frames_text) {
-        frames = args.integer("frames", 0);
-        if (*frames < 1) args.fail("--frames must be >= 1");
+        frames = args.integer_in("frames", 0, 1, scenes::kMaxFrameCount);
     }
     args.finish(2);
 

@@ -10,6 +10,7 @@
 #include "render/image_io.h"
 #include "render/renderer.h"
 #include "render/turntable.h"
+#include "scenes/render_limits.h"
 #include "stamps/brush.h"
 #include "tools/commands.h"
 
@@ -34,19 +35,6 @@ const char* const kTurntableHelp =
 
 namespace {
 
-// "640x360" → {640, 360}; anything else is a usage error naming the option.
-std::pair<int, int> parse_resolution(Args& args, const std::string& text) {
-    const size_t x = text.find('x');
-    auto positive = [&](const std::string& part) {
-        if (part.empty() || part.size() > 6 || part.find_first_not_of("0123456789") != std::string::npos) return 0;
-        return std::stoi(part);
-    };
-    const int w = x == std::string::npos ? 0 : positive(text.substr(0, x));
-    const int h = x == std::string::npos ? 0 : positive(text.substr(x + 1));
-    if (w < 1 || h < 1) args.fail("--resolution must be WxH with positive integers (e.g. 640x360), got '" + text + "'");
-    return {w, h};
-}
-
 double seconds_since(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
@@ -56,18 +44,16 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 int run_turntable(Args& args) {
     const std::string spec = args.positional(0, "ASSET.glb");
     render::TurntableOptions options;
-    options.frames = args.integer("frames", options.frames);
+    options.frames = args.integer_in("frames", options.frames, 1, scenes::kMaxFrameCount);
     const std::optional<std::string> clip_name = args.get("clip");
-    const std::optional<std::string> resolution = args.get("resolution");
-    options.samples = args.integer("spp", options.samples);
+    const std::optional<std::pair<int, int>> resolution = args.resolution("resolution");
+    options.samples = args.integer_in("spp", options.samples, 1, scenes::kMaxSamples);
     const int seed = args.integer("seed", int(options.seed));
     const std::string out_dir = args.get("out").value_or("out/turntable");
     args.finish(1);
-    if (options.frames < 1) args.fail("--frames must be >= 1, got " + std::to_string(options.frames));
-    if (options.samples < 1) args.fail("--spp must be >= 1, got " + std::to_string(options.samples));
     if (seed < 0) args.fail("--seed must be >= 0, got " + std::to_string(seed));
     options.seed = uint32_t(seed);
-    if (resolution) std::tie(options.width, options.height) = parse_resolution(args, *resolution);
+    if (resolution) std::tie(options.width, options.height) = *resolution;
     if (clip_name && clip_name->empty()) args.fail("--clip needs a clip name or 'none'");
 
     // Everything that can be wrong with the input is found before anything is written.

@@ -1,14 +1,16 @@
 // mstamp render and mstamp prepare: frames, AOVs, --resume, determinism, and the write faults.
+#include <gtest/gtest.h>
 #include <sys/mount.h>
 #include <unistd.h>
 
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
+#include <nlohmann/json.hpp>
 #include <string>
-
-#include <gtest/gtest.h>
+#include <vector>
 
 #include "render/image_io.h"
 #include "tests/cli_util.h"
@@ -204,12 +206,13 @@ TEST(RenderCli, BadInputStopsBeforeAnyFrame) {
     test::write_text(dir / "bad_stamps.json", stamps);
     r = test::mstamp_cli("render " + scene + " --stamps " + (dir / "bad_stamps.json") + " --frames 1-4");
     EXPECT_EQ(r.code, 2) << r.output;
-    EXPECT_NE(r.output.find("frame 3: stamp"), std::string::npos) << r.output;
-    EXPECT_NE(r.output.find("brush 'moth' is not a brush of layer 'butterflies' (its brushes: butterfly)"),
-              std::string::npos)
+    EXPECT_NE(r.output.find(dir / "bad_stamps.json: /frames/"), std::string::npos) << r.output;
+    EXPECT_NE(
+        r.output.find(
+            "/brush: brush 'moth' is not a brush of layer 'butterflies' (its brushes: butterfly)"),
+        std::string::npos)
         << r.output;
-    EXPECT_TRUE(fs::exists(dir / "frames/shot.0002.exr"));  // frames before it were written
-    EXPECT_FALSE(fs::exists(dir / "frames/shot.0003.exr"));
+    EXPECT_FALSE(fs::exists(dir / "frames"));  // checked before the first frame
 
     for (const std::string& args : {std::string(" --spp 0"), std::string(" --resolution 12"),
                                     std::string(" --resolution 0x5"), std::string(" --frames 5-2")}) {
@@ -226,11 +229,137 @@ TEST(RenderCli, BadInputStopsBeforeAnyFrame) {
     EXPECT_NE(r.output.find("must be POINTER=VALUE"), std::string::npos) << r.output;
     r = test::mstamp_cli("render " + scene + " --set /render/samples=-3");
     EXPECT_EQ(r.code, 2) << r.output;
-    EXPECT_NE(r.output.find(scene + ":/render/samples: must be >= 1"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(scene + ":/render/samples: must be in [1, 65536]"), std::string::npos)
+        << r.output;
 
     r = test::mstamp_cli("render " + kSource + "/scenes/demo/butterflies.json");
     EXPECT_EQ(r.code, 2) << r.output;
     EXPECT_NE(r.output.find("no 'render' section"), std::string::npos) << r.output;
+}
+
+TEST(RenderCli, SizesBeyondTheLimitsFailAtOnceBeforeAnyWork) {
+    test::ScratchDir dir;
+    const std::string scene = write_scene(dir);
+    const std::vector<std::pair<std::string, std::string>> cases = {
+        {"render " + scene + " --resolution 100000x100000",
+         "mstamp render: --resolution is 100000x100000: each side must be in [1, 16384] and the "
+         "image at most "
+         "33554432 pixels"},
+        {"render " + scene + " --resolution 16384x16384", "--resolution is 16384x16384"},
+        {"render " + scene + " --resolution 640by360",
+         "--resolution must be WxH (e.g. 640x360), got '640by360'"},
+        {"render " + scene + " --spp 0", "mstamp render: --spp must be in [1, 65536], got 0"},
+        {"render " + scene + " --spp 100000", "--spp must be in [1, 65536], got 100000"},
+        {"render " + scene + " --frames 5-40",
+         "mstamp render: --frames 5-40 is outside the scene's frames 1-12"},
+        {"render " + scene + " --frames 1-2000000000",
+         "--frames 1-2000000000 spans more than 1000000 frames"},
+        {"render " + scene + " --set '/render/resolution=[100000,100000]'",
+         scene + ":/render/resolution: must be two whole numbers, each in [1, 16384]"},
+        {"render " + scene + " --set /render/samples=70000",
+         scene + ":/render/samples: must be in [1, 65536]"},
+        {"cluster " + scene + " --frames 1-2000000000 --out " + (dir / "t.json"),
+         "spans more than 1000000 frames"},
+        {"turntable spring --resolution 20000x10 --out " + (dir / "tt"),
+         "--resolution is 20000x10"},
+        {"turntable spring --frames 0 --out " + (dir / "tt"),
+         "--frames must be in [1, 1000000], got 0"},
+        {"farm submit " + scene + " --chunk 2 --resolution 100000x100000 --dry-run",
+         "--resolution is 100000x100000"},
+        {"farm submit " + scene + " --chunk 2 --spp 0 --dry-run",
+         "--spp must be in [1, 65536], got 0"},
+        {"simulate cloth " + kSource + "/scenes/sims/cloth_wave.json --frames 5000000 --out " +
+             (dir / "sim"),
+         "--frames must be in [1, 1000000], got 5000000"},
+    };
+    for (const auto& [args, message] : cases) {
+        const test::CliResult r = test::mstamp_cli(args);
+        EXPECT_EQ(r.code, 2) << args << "\n" << r.output;
+        EXPECT_NE(r.output.find(message), std::string::npos) << args << "\n" << r.output;
+        // Nothing ran: no clustering, no frame, no simulation.
+        EXPECT_EQ(r.output.find("clusters over"), std::string::npos) << args << "\n" << r.output;
+    }
+    EXPECT_FALSE(fs::exists(dir / "frames"));
+    EXPECT_FALSE(fs::exists(dir / "tt"));
+    EXPECT_FALSE(fs::exists(dir / "sim"));
+}
+
+TEST(RenderCli, BadStampsAndTracksFilesFailBeforeAnyFrameNamingFileAndPointer) {
+    test::ScratchDir dir;
+    const std::string scene = write_scene(dir, 4);
+    const std::string tracks = dir / "tracks.json", stamps = dir / "stamps.json",
+                      bad = dir / "bad.json";
+    test::CliResult r = test::mstamp_cli("cluster " + scene + " --out " + tracks);
+    ASSERT_EQ(r.code, 0) << r.output;
+    r = test::mstamp_cli("stamps " + scene + " --tracks " + tracks + " --out " + stamps);
+    ASSERT_EQ(r.code, 0) << r.output;
+    const nlohmann::json good = nlohmann::json::parse(slurp(stamps));
+    // The first frame with a stamp, and the first with two.
+    size_t one = 0, two = 0;
+    while (one < good["frames"].size() && good["frames"][one]["stamps"].empty()) ++one;
+    while (two < good["frames"].size() && good["frames"][two]["stamps"].size() < 2) ++two;
+    ASSERT_LT(two, good["frames"].size()) << "the demo has frames with two butterflies";
+    const std::string at = ": /frames/" + std::to_string(one) + "/stamps/0/";
+
+    // Each broken stamps file: the render stops before its first frame, naming the place.
+    auto broken = [&](const std::function<void(nlohmann::json&)>& edit) {
+        nlohmann::json j = good;
+        edit(j["frames"][one]["stamps"][0]);
+        return j;
+    };
+    const std::vector<std::pair<nlohmann::json, std::string>> stamp_cases = {
+        {broken([](auto& s) { s["opacity"] = -5; }), at + "opacity: must be in [0, 1]"},
+        {broken([](auto& s) {
+             s["scale"] = {1, 0, 1};
+         }),
+         at + "scale/1: must be > 0"},
+        {broken([](auto& s) { s["position"][0] = 1e39; }), at + "position/0: must be finite"},
+        {broken([](auto& s) {
+             s["orientation"] = {1, 1, 0, 0};
+         }),
+         at + "orientation: must be a unit quaternion"},
+        {broken([](auto& s) { s["brush"] = "moth"; }),
+         at + "brush: brush 'moth' is not a brush of layer 'butterflies' (its brushes: butterfly)"},
+        {broken([](auto& s) { s["clip"] = "dance"; }),
+         at + "clip: brush 'butterfly' has no clip 'dance'"},
+        {broken([](auto& s) { s["layer"] = "bees"; }),
+         at + "layer: no layer 'bees' in the scene (its layers: butterflies)"},
+        {[&] {
+             nlohmann::json j = good;
+             j["frames"][two]["stamps"][1]["id"] = j["frames"][two]["stamps"][0]["id"];
+             return j;
+         }(),
+         ": /frames/" + std::to_string(two) + "/stamps/1/id: stamp id"},
+    };
+    for (const auto& [json, message] : stamp_cases) {
+        test::write_text(bad, json.dump());
+        r = test::mstamp_cli("render " + scene + " --stamps " + bad + " --out " + (dir / "frames"));
+        EXPECT_EQ(r.code, 2) << message << "\n" << r.output;
+        EXPECT_NE(r.output.find(bad + message), std::string::npos) << r.output;
+        EXPECT_FALSE(fs::exists(dir / "frames")) << message;
+    }
+    // mstamp info reads stamps files with the same checks.
+    test::write_text(bad, stamp_cases.front().first.dump());
+    r = test::mstamp_cli("info " + bad);
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find(bad + at + "opacity: must be in [0, 1]"), std::string::npos)
+        << r.output;
+
+    // Broken tracks: the shaders and the render stop with the place.
+    nlohmann::json broken_tracks = nlohmann::json::parse(slurp(tracks));
+    broken_tracks["clusters"][0]["samples"][0]["radius"] = 1e40;
+    test::write_text(bad, broken_tracks.dump());
+    for (const std::string& args :
+         {"stamps " + scene + " --tracks " + bad + " --out " + (dir / "s2.json"),
+          "render " + scene + " --tracks " + bad + " --out " + (dir / "frames")}) {
+        r = test::mstamp_cli(args);
+        EXPECT_EQ(r.code, 2) << args << "\n" << r.output;
+        EXPECT_NE(r.output.find(bad + ":/clusters/0/samples/0/radius: must be finite"),
+                  std::string::npos)
+            << r.output;
+    }
+    EXPECT_FALSE(fs::exists(dir / "s2.json"));
+    EXPECT_FALSE(fs::exists(dir / "frames"));
 }
 
 TEST(RenderCli, UnwritableFolderIsAnErrorAndLeavesNothing) {

@@ -67,10 +67,12 @@ TEST(SceneErrors, EveryErrorIsListedAtOnceAndNothingIsRendered) {
         "bad.json:/layers/0/cluster/radius: must be > 0, got -0.2",
         "bad.json:/layers/0/cluster/tolerence: unknown key 'tolerence' (did you mean 'tolerance'?)",
         "bad.json:/layers/0/brushes/butterfly/path: no such file: " + (dir / "missing.glb"),
-        "bad.json:/layers/0/brushes/coil/procedural: unknown value 'sprng' (did you mean 'spring'?)",
+        "bad.json:/layers/0/brushes/coil/procedural: unknown value 'sprng' (did you mean "
+        "'spring'?)",
         "bad.json:/layers/0/brushes/both: give either 'path' or 'procedural', not both",
         "bad.json:/layers/0/shader/path: no such file: " + (dir / "nowhere.lua"),
-        "bad.json:/render/resolution: must be two whole numbers in [1, 65536]",
+        "bad.json:/render/resolution: must be two whole numbers, each in [1, 16384], at most "
+        "33554432 pixels in all",
         "bad.json:/render/base/material: no material named 'clth' (did you mean 'cloth'?)",
         "bad.json:/render/set/0/radius: must be > 0, got -1",
         "bad.json:/render/aovs/0: unknown AOV 'albdo' (did you mean 'albedo'?)",
