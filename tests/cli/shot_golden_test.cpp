@@ -1,9 +1,16 @@
 // Golden shot tests: every shipped shot (scenes/shots) run end to end at a tiny size — its
 // simulation scaled down, a few frames at 96×54 — with the tracks and stamps compared exactly
-// with stored JSON and the frames compared through `mstamp diff` under a FLIP threshold.
+// with stored JSON and the frames compared channel by channel (tests/golden_compare.h): beauty by
+// RMSE on the unclamped values and by FLIP, every id and Cryptomatte channel exactly, albedo / N /
+// Z within a tight tolerance, under thresholds measured from the seed-to-seed noise
+// (tests/golden/README.md; `Shots/ShotGolden.DISABLED_SeedToSeedNoise/*` prints it).
 //
 // Regenerate the goldens (after a deliberate change, and look at them):
 //   MSTAMP_UPDATE_GOLDEN=1 build/tests/cli_tests --gtest_filter='Shots/ShotGolden.*'
+// Only the value 1 updates. The checks that need no golden still run first, the old-vs-new
+// figures are printed, and every test is reported as skipped, never passed.
+#include <gtest/gtest.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -11,9 +18,11 @@
 #include <string>
 #include <vector>
 
-#include <gtest/gtest.h>
-
+#include "core/tracks_io.h"
+#include "render/image_io.h"
+#include "stamps/stamps_io.h"
 #include "tests/cli_util.h"
+#include "tests/golden_compare.h"
 #include "tests/test_util.h"
 
 namespace mstamp {
@@ -50,10 +59,57 @@ std::string slurp(const std::string& path) {
     return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
+// Measured with ShotGolden.DISABLED_SeedToSeedNoise (tests/golden/README.md): re-seeding a
+// 4 spp shot frame gives a beauty relative RMSE of at least 0.091 (butterfly_wave; up to 0.67,
+// springs) and a mean FLIP of at least 0.043 (butterfly_wave; up to 0.076). The thresholds are a
+// tenth of the smallest, rounded down.
+test::GoldenTolerances frame_tolerances() {
+    test::GoldenTolerances t;
+    t.beauty_relative_rmse = 0.009;
+    t.beauty_flip = 0.004;
+    return t;
+}
+
+// Every AOV a frame can hold, so that every one is compared with the goldens.
+const char* const kAllAovs =
+    "'/render/"
+    "aovs=[\"albedo\",\"N\",\"Z\",\"stamp_id\",\"cluster_id\",\"brush\",\"crypto_stamp\",\"crypto_"
+    "brush\"]'";
+
+/// What an update prints for a JSON golden: its counts before and after, and whether the bytes
+/// changed.
+std::string json_figures(const std::string& name, const std::string& old_text,
+                         const std::string& new_text) {
+    auto counts = [&](const std::string& text) -> std::string {
+        if (text.empty()) return "none";
+        if (name.rfind("stamps", 0) == 0) {
+            const stamps::StampSet set = stamps::parse_stamps(text, name);
+            return std::to_string(set.frames.size()) + " frames, " +
+                   std::to_string(set.instance_count()) + " stamps";
+        }
+        const core::Tracks tracks = core::parse_tracks(text, name);
+        size_t samples = 0;
+        for (const core::ClusterTrack& t : tracks.clusters) samples += t.samples.size();
+        return std::to_string(tracks.clusters.size()) + " clusters, " + std::to_string(samples) +
+               " samples";
+    };
+    return name + ": old " + counts(old_text) + "; new " + counts(new_text) +
+           (old_text == new_text ? " (same bytes)" : " (bytes differ)");
+}
+
 std::string frame_name(const std::string& shot, int frame) {
     char buf[16];
     std::snprintf(buf, sizeof buf, "%04d", frame);
     return shot + "." + buf + ".exr";
+}
+
+/// The --set options that make `shot` tiny, its simulation cached in `dir`, every AOV on.
+std::string shot_overrides(const ShotCase& shot, const test::ScratchDir& dir) {
+    std::string set = " --set /input/simulate/scale=" + std::to_string(shot.scale) +
+                      " --set /input/simulate/cache=" + (dir / "cache") +
+                      " --set /frames/end=" + std::to_string(shot.end) + " --set " + kAllAovs;
+    for (const std::string& o : shot.overrides) set += " --set '" + o + "'";
+    return set;
 }
 
 class ShotGolden : public ::testing::TestWithParam<ShotCase> {};
@@ -63,12 +119,9 @@ TEST_P(ShotGolden, TracksStampsAndFramesMatchTheGoldens) {
     test::ScratchDir dir;
     const std::string scene = std::string(MSTAMP_SOURCE_DIR) + "/scenes/shots/" + shot.name + ".json";
     const fs::path golden = fs::path(MSTAMP_SOURCE_DIR) / "tests/golden/shots" / shot.name;
-    const bool update = std::getenv("MSTAMP_UPDATE_GOLDEN") != nullptr;
+    const bool update = test::is_golden_update_mode();
 
-    std::string set = " --set /input/simulate/scale=" + std::to_string(shot.scale) + " --set /input/simulate/cache=" +
-                      (dir / "cache") + " --set /frames/end=" + std::to_string(shot.end) +
-                      " --set '/render/aovs=[\"stamp_id\"]'";
-    for (const std::string& o : shot.overrides) set += " --set '" + o + "'";
+    const std::string set = shot_overrides(shot, dir);
 
     test::CliResult r = test::mstamp_cli("cluster " + scene + set + " --out " + (dir / "tracks.json"));
     ASSERT_EQ(r.code, 0) << r.output;
@@ -83,27 +136,91 @@ TEST_P(ShotGolden, TracksStampsAndFramesMatchTheGoldens) {
     std::vector<std::string> json = {"stamps.json"};
     for (const std::string& layer : shot.layers)
         json.push_back(shot.layers.size() == 1 ? "tracks.json" : "tracks." + layer + ".json");
+
+    // Checks that need no golden; they run in update mode too, before anything is rewritten.
+    for (const std::string& f : json) ASSERT_TRUE(fs::exists(dir / f)) << f << " was not written";
+    // The shot does something: stamps on the golden frames.
+    EXPECT_NE(slurp(dir / "stamps.json").find("\"brush\": \""), std::string::npos);
+
     if (update) {
+        if (::testing::Test::HasFailure())
+            FAIL() << shot.name << ": the checks above failed; goldens not rewritten";
         fs::create_directories(golden);
-        for (const std::string& f : json) fs::copy_file(dir / f, golden / f, fs::copy_options::overwrite_existing);
-        for (int frame : shot.frames)
-            fs::copy_file(dir / ("frames/" + frame_name(shot.name, frame)), golden / frame_name(shot.name, frame),
+        for (const std::string& f : json) {
+            const std::string old_text = fs::exists(golden / f) ? slurp((golden / f).string()) : "";
+            std::printf("%s %s\n", shot.name, json_figures(f, old_text, slurp(dir / f)).c_str());
+            fs::copy_file(dir / f, golden / f, fs::copy_options::overwrite_existing);
+        }
+        for (int frame : shot.frames) {
+            const std::string name = frame_name(shot.name, frame);
+            const std::string figures =
+                fs::exists(golden / name)
+                    ? test::compare_golden_images(render::read_image((golden / name).string()),
+                                                  render::read_image(dir / ("frames/" + name)),
+                                                  frame_tolerances())
+                          .figures
+                    : "(no old golden)";
+            std::printf("%s old vs new: %s\n", name.c_str(), figures.c_str());
+            fs::copy_file(dir / ("frames/" + name), golden / name,
                           fs::copy_options::overwrite_existing);
-        GTEST_SKIP() << "goldens of " << shot.name << " written to " << golden;
+        }
+        GTEST_SKIP() << "rewrote the goldens of " << shot.name << " in " << golden
+                     << " (update mode: not a pass; commit them on their own with the figures)";
     }
 
     for (const std::string& f : json) {
         ASSERT_TRUE(fs::exists(golden / f)) << (golden / f) << " is missing; see the top of this file";
         EXPECT_TRUE(slurp(dir / f) == slurp((golden / f).string())) << f << " differs from " << (golden / f);
     }
-    // The shot does something: stamps on the golden frames.
-    EXPECT_NE(slurp(dir / "stamps.json").find("\"brush\": \""), std::string::npos);
     for (int frame : shot.frames) {
         const std::string name = frame_name(shot.name, frame);
-        r = test::mstamp_cli("diff " + (golden / name).string() + " " + (dir / ("frames/" + name)) +
-                             " --metric flip --max 0.02");
-        EXPECT_EQ(r.code, 0) << name << ": " << r.output;
+        ASSERT_TRUE(fs::exists(golden / name))
+            << (golden / name) << " is missing; see the top of this file";
+        const test::GoldenReport report = test::compare_golden_images(
+            render::read_image((golden / name).string()),
+            render::read_image(dir / ("frames/" + name)), frame_tolerances());
+        std::string why;
+        for (const std::string& f : report.failures) why += "\n  " + f;
+        EXPECT_TRUE(report.passed())
+            << name << " differs from its golden:" << why << "\n  (" << report.figures << ")";
     }
+}
+
+// Prints what re-seeding the render (seeds 2-5 against seed 1) does to each golden frame, the
+// measurement behind frame_tolerances() (tests/golden/README.md). Run with
+//   build/tests/cli_tests --gtest_filter='Shots/ShotGolden.DISABLED_SeedToSeedNoise/*'
+//   --gtest_also_run_disabled_tests
+TEST_P(ShotGolden, DISABLED_SeedToSeedNoise) {
+    const ShotCase& shot = GetParam();
+    test::ScratchDir dir;
+    const std::string scene =
+        std::string(MSTAMP_SOURCE_DIR) + "/scenes/shots/" + shot.name + ".json";
+    const std::string set = shot_overrides(shot, dir);
+    test::CliResult r =
+        test::mstamp_cli("cluster " + scene + set + " --out " + (dir / "tracks.json"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    r = test::mstamp_cli("stamps " + scene + set + " --tracks " + (dir / "tracks.json") +
+                         " --out " + (dir / "stamps.json"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    for (int seed = 1; seed <= 5; ++seed) {
+        r = test::mstamp_cli(
+            "render " + scene + set + " --set /render/seed=" + std::to_string(seed) + " --stamps " +
+            (dir / "stamps.json") + " --resolution 96x54 --spp 4 --frames " +
+            std::to_string(shot.frames.front()) + "-" + std::to_string(shot.frames.back()) +
+            " --out " + (dir / ("frames" + std::to_string(seed))));
+        ASSERT_EQ(r.code, 0) << r.output;
+    }
+    test::GoldenTolerances report_only;
+    report_only.beauty_relative_rmse = report_only.beauty_flip = 1e30;
+    for (int frame : shot.frames)
+        for (int seed = 2; seed <= 5; ++seed) {
+            const std::string name = frame_name(shot.name, frame);
+            const test::GoldenReport report = test::compare_golden_images(
+                render::read_image(dir / ("frames1/" + name)),
+                render::read_image(dir / ("frames" + std::to_string(seed) + "/" + name)),
+                report_only);
+            std::printf("%s seed 1 vs %d: %s\n", name.c_str(), seed, report.figures.c_str());
+        }
 }
 
 INSTANTIATE_TEST_SUITE_P(Shots, ShotGolden, ::testing::ValuesIn(shots()),
