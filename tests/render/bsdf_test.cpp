@@ -88,7 +88,8 @@ ChiSquareResult chi_square(const Bsdf& bsdf, const vec3& wo, int samples, uint32
         const vec3 f = bsdf.eval(wo, s.wi);
         const float pdf = bsdf.pdf(wo, s.wi);
         EXPECT_NEAR(s.pdf, pdf, 1e-3f * std::max(1.0f, pdf));
-        EXPECT_NEAR(s.f.x, f.x, 1e-3f * std::max(1.0f, f.x));
+        for (int c = 0; c < 3; ++c)
+            EXPECT_NEAR(s.f[c], f[c], 1e-3f * std::max(1.0f, f[c])) << "channel " << c;
         const float theta = std::acos(std::clamp(s.wi.z, -1.0f, 1.0f));
         float phi = std::atan2(s.wi.y, s.wi.x);
         if (phi < 0) phi += 2 * kPi;
@@ -157,6 +158,51 @@ TEST(Bsdf, SamplingMatchesPdfByChiSquare) {
     }
 }
 
+TEST(Bsdf, SampleWeightsAverageToTheIntegratedReflectanceInEveryChannel) {
+    // E[f·|cos θi| / pdf] over sample() (a failed sample contributes 0) is the directional
+    // reflectance ∫ f·|cos θi| dωi, channel by channel: sampling and evaluation agree on every
+    // colour channel and on every lobe (diffuse, specular, transmission), not only on red.
+    const int n = 200000;
+    uint32_t seed = 21;
+    for (const Case& c : cases()) {
+        const vec3 wo = outgoing(c.theta_o);
+        std::mt19937 rng(seed++);
+        std::uniform_real_distribution<float> uni(0.0f, 1.0f);
+        double sum[3] = {0, 0, 0}, sum_sq[3] = {0, 0, 0};
+        for (int i = 0; i < n; ++i) {
+            BsdfSample s;
+            const float uc = uni(rng);
+            const vec2 u(uni(rng), uni(rng));
+            if (!c.bsdf.sample(wo, uc, u, s) || !(s.pdf > 0)) continue;
+            for (int ch = 0; ch < 3; ++ch) {
+                const double w = double(s.f[ch]) * std::abs(double(s.wi.z)) / double(s.pdf);
+                sum[ch] += w;
+                sum_sq[ch] += w * w;
+            }
+        }
+        // The reflectance by a midpoint rule over the whole sphere (fine enough for the
+        // narrowest lobe here, GGX alpha 0.09).
+        const int nt = 600, np = 1200;
+        const double dt = double(kPi) / nt, dp = 2 * double(kPi) / np;
+        double integral[3] = {0, 0, 0};
+        for (int a = 0; a < nt; ++a)
+            for (int b = 0; b < np; ++b) {
+                const double theta = (a + 0.5) * dt, phi = (b + 0.5) * dp;
+                const vec3 wi = direction(float(theta), float(phi));
+                const vec3 f = c.bsdf.eval(wo, wi);
+                for (int ch = 0; ch < 3; ++ch)
+                    integral[ch] +=
+                        double(f[ch]) * std::abs(std::cos(theta)) * std::sin(theta) * dt * dp;
+            }
+        for (int ch = 0; ch < 3; ++ch) {
+            const double mean = sum[ch] / n;
+            const double stderr_mean = std::sqrt(std::max(0.0, sum_sq[ch] / n - mean * mean) / n);
+            EXPECT_NEAR(mean, integral[ch], 5 * stderr_mean + 0.005 * integral[ch] + 1e-4)
+                << c.name << " channel " << ch;
+        }
+    }
+}
+
 TEST(Bsdf, PdfIntegratesToOneOrToTheAcceptedFraction) {
     // Lambert's density integrates to exactly 1. Microfacet lobes lose the samples whose
     // microfacet sends them below (or, refracting, above) the surface: there the density must
@@ -189,8 +235,8 @@ TEST(Bsdf, Reciprocity) {
         for (int i = 0; i < 200; ++i) {
             const vec3 a = upper(), c = upper();
             const vec3 f1 = b.eval(a, c), f2 = b.eval(c, a);
-            EXPECT_NEAR(f1.x, f2.x, 1e-4f * std::max(1.0f, f1.x));
-            EXPECT_NEAR(f1.z, f2.z, 1e-4f * std::max(1.0f, f1.z));
+            for (int ch = 0; ch < 3; ++ch)
+                EXPECT_NEAR(f1[ch], f2[ch], 1e-4f * std::max(1.0f, f1[ch])) << "channel " << ch;
         }
     // Refraction carries radiance: f(inside → outside) = η² f(outside → inside).
     const float eta = 1.5f;
@@ -200,9 +246,12 @@ TEST(Bsdf, Reciprocity) {
         const vec3 out = upper();
         vec3 in = upper();
         in.z = -in.z;
-        const float f_out_in = glass.eval(out, in).x, f_in_out = glass.eval(in, out).x;
-        if (f_out_in > 0) ++nonzero;
-        EXPECT_NEAR(f_in_out, eta * eta * f_out_in, 1e-3f * std::max(1.0f, f_in_out));
+        const vec3 f_out_in = glass.eval(out, in), f_in_out = glass.eval(in, out);
+        if (f_out_in.x > 0) ++nonzero;
+        for (int ch = 0; ch < 3; ++ch)
+            EXPECT_NEAR(f_in_out[ch], eta * eta * f_out_in[ch],
+                        1e-3f * std::max(1.0f, f_in_out[ch]))
+                << "channel " << ch;
     }
     EXPECT_GT(nonzero, 30);
 }
