@@ -14,13 +14,27 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 option(MSTAMP_BUILD_TESTS "Build the tests" ON)
 option(MSTAMP_BUILD_BENCH "Build the benchmarks" ON)
 set(MSTAMP_SANITIZE "" CACHE STRING "Sanitizers to enable, e.g. address,undefined")
+# libFuzzer targets (tests/fuzz): a build of their own with clang, every target instrumented for
+# coverage and built with ASan + UBSan.
+option(MSTAMP_FUZZ "Build the libFuzzer targets (clang; implies MSTAMP_SANITIZE=address,undefined)" OFF)
+if(MSTAMP_FUZZ)
+    if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+        message(FATAL_ERROR "MSTAMP_FUZZ needs clang (e.g. CXX=clang++-14 with a fresh build folder)")
+    endif()
+    set(MSTAMP_SANITIZE "address,undefined" CACHE STRING "" FORCE)
+endif()
 
 # Every target links this for the project's warning flags.
 add_library(mstamp_warnings INTERFACE)
 target_compile_options(mstamp_warnings INTERFACE -Wall -Wextra -Wdouble-promotion)
 if(MSTAMP_SANITIZE)
-    target_compile_options(mstamp_warnings INTERFACE -fsanitize=${MSTAMP_SANITIZE} -fno-omit-frame-pointer)
+    # Undefined behaviour aborts (a test or fuzz run fails) instead of printing and going on.
+    target_compile_options(mstamp_warnings INTERFACE -fsanitize=${MSTAMP_SANITIZE} -fno-sanitize-recover=all
+                                                     -fno-omit-frame-pointer)
     target_link_options(mstamp_warnings INTERFACE -fsanitize=${MSTAMP_SANITIZE})
+endif()
+if(MSTAMP_FUZZ)
+    target_compile_options(mstamp_warnings INTERFACE -fsanitize=fuzzer-no-link)
 endif()
 
 find_package(PkgConfig REQUIRED)

@@ -260,6 +260,11 @@ JsonDocument::JsonDocument(const std::string& text, std::string file) : m_file(s
         const size_t cut = what.find("error: ");
         if (cut != std::string::npos) what = what.substr(cut + 7);
         throw Error(m_file + ":" + std::to_string(line) + ":" + std::to_string(col), "invalid JSON: " + what);
+    } catch (const nlohmann::json::exception& e) {  // a number out of range (1e400)
+        std::string what = e.what();
+        const size_t cut = what.find("] ");
+        throw Error(m_file,
+                    "invalid JSON: " + (cut != std::string::npos ? what.substr(cut + 2) : what));
     }
 }
 
@@ -269,7 +274,7 @@ void JsonDocument::set(const std::string& pointer, const std::string& value_text
     nlohmann::json value;
     try {
         value = nlohmann::json::parse(value_text);
-    } catch (const nlohmann::json::parse_error&) {
+    } catch (const nlohmann::json::exception&) {
         value = value_text;  // not JSON: a plain string (`--set /render/output=out/a.####.exr`)
     }
     if (pointer.empty() || pointer[0] != '/') throw Error(where, "'" + pointer + "' is not a JSON pointer (/a/b/0)");

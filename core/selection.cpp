@@ -315,6 +315,9 @@ Rule parse_rule_json(const std::string& json_text, const std::string& file,
     } catch (const json::parse_error& e) {
         throw Error(file + ":" + (base_pointer.empty() ? "/" : base_pointer),
                     "invalid JSON rule at byte " + std::to_string(e.byte) + ": " + e.what());
+    } catch (const json::exception& e) {  // a number out of range (1e400)
+        throw Error(file + ":" + (base_pointer.empty() ? "/" : base_pointer),
+                    std::string("invalid JSON rule: ") + e.what());
     }
     return JsonRuleParser(file).parse(j, base_pointer);
 }

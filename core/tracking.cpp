@@ -42,6 +42,24 @@ struct Choice {
 typedef float Lanes4f __attribute__((vector_size(16)));
 typedef int32_t Lanes4i __attribute__((vector_size(16)));
 
+// Lane permutations: GCC spells them __builtin_shuffle, clang __builtin_shufflevector.
+template <typename V>
+V swap_pairs(V v) {
+#if defined(__clang__)
+    return __builtin_shufflevector(v, v, 1, 0, 3, 2);
+#else
+    return __builtin_shuffle(v, Lanes4i{1, 0, 3, 2});
+#endif
+}
+template <typename V>
+V swap_halves(V v) {
+#if defined(__clang__)
+    return __builtin_shufflevector(v, v, 2, 3, 0, 1);
+#else
+    return __builtin_shuffle(v, Lanes4i{2, 3, 0, 1});
+#endif
+}
+
 /// The nearest predicted centre within `rmax2`: the first choice of every point, four
 /// centres at a time without branches. Each lane keeps its first minimum (lowest index) and
 /// the lanes are reduced by (distance, index), so the result is the scalar (d2, index) minimum.
@@ -71,15 +89,12 @@ Choice first_choice(const CentreGrid& grid, const glm::vec3& x, float rmax2) {
     }
     // Across lanes in registers: the smallest distance, then the lowest index holding it
     // (lanes that took no centre hold their start value and index -1, mapped above all).
-    const Lanes4i swap_pairs = {1, 0, 3, 2}, swap_halves = {2, 3, 0, 1};
-    Lanes4f m = best_d2 < __builtin_shuffle(best_d2, swap_pairs)
-                    ? best_d2
-                    : __builtin_shuffle(best_d2, swap_pairs);
-    m = m < __builtin_shuffle(m, swap_halves) ? m : __builtin_shuffle(m, swap_halves);
+    Lanes4f m = best_d2 < swap_pairs(best_d2) ? best_d2 : swap_pairs(best_d2);
+    m = m < swap_halves(m) ? m : swap_halves(m);
     const Lanes4i none = {INT32_MAX, INT32_MAX, INT32_MAX, INT32_MAX};
-    Lanes4i id = (best_d2 == m) & (best >= 0) ? best : none;
-    id = id < __builtin_shuffle(id, swap_pairs) ? id : __builtin_shuffle(id, swap_pairs);
-    id = id < __builtin_shuffle(id, swap_halves) ? id : __builtin_shuffle(id, swap_halves);
+    Lanes4i id = ((best_d2 == m) & (best >= 0)) ? best : none;
+    id = id < swap_pairs(id) ? id : swap_pairs(id);
+    id = id < swap_halves(id) ? id : swap_halves(id);
     Choice result;
     result.d2 = inf;
     if (id[0] != INT32_MAX) result = {m[0], uint32_t(id[0])};

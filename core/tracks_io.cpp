@@ -286,7 +286,7 @@ Tracks parse_tracks(const std::string& text, const std::string& where) {
     Json root;
     try {
         root = Json::parse(text);
-    } catch (const nlohmann::json::parse_error& e) {
+    } catch (const nlohmann::json::exception& e) {  // syntax, or a number out of range (1e400)
         throw Error(where, std::string("invalid JSON: ") + e.what());
     }
     Reader r(root, where, "");

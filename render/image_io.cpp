@@ -1,14 +1,16 @@
 // OpenImageIO-backed image reading and EXR/PNG writing.
 #include "render/image_io.h"
 
+#include <OpenImageIO/imageio.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <filesystem>
-
-#include <OpenImageIO/imageio.h>
+#include <fstream>
+#include <iterator>
+#include <memory>
 
 #include "core/error.h"
 
@@ -31,14 +33,77 @@ float srgb_to_linear(float x) {
     return x <= 0.04045f ? x / 12.92f : std::pow((x + 0.055f) / 1.055f, 2.4f);
 }
 
+namespace {
+
+/// Checks the attribute sizes of an OpenEXR file's header(s) against the file's length before
+/// OpenEXR reads it: OpenEXR allocates whatever size a header claims, so a few corrupt bytes
+/// could make it allocate gigabytes. Throws mstamp::Error naming the file; files that are not
+/// OpenEXR (other magic number) are left to their reader.
+void check_exr_header(const std::string& path) {
+    std::error_code ec;
+    const uintmax_t file_size = fs::file_size(path, ec);
+    if (ec) return;  // the reader reports it
+    // Headers are small: the first 16 MiB hold them (a longer one is not checked past that).
+    std::string bytes(size_t(std::min<uintmax_t>(file_size, uintmax_t(1) << 24)), '\0');
+    std::ifstream in(path, std::ios::binary);
+    in.read(bytes.data(), std::streamsize(bytes.size()));
+    if (bytes.size() < 8 || bytes.compare(0, 4, "\x76\x2f\x31\x01") != 0) return;
+    const bool multipart = (uint8_t(bytes[5]) & 0x10) != 0;
+    size_t at = 8;
+    auto name = [&]() {
+        const size_t end = bytes.find('\0', at);
+        if (end == std::string::npos && bytes.size() < file_size) return std::string("?");
+        if (end == std::string::npos || end - at > 255) throw Error(path, "corrupt OpenEXR header");
+        std::string n = bytes.substr(at, end - at);
+        at = end + 1;
+        return n;
+    };
+    for (int header = 0;; ++header) {
+        if (header > 0 && (!multipart || (at < bytes.size() && bytes[at] == '\0'))) return;
+        for (;;) {
+            if (name().empty()) break;  // the end of this header
+            (void)name();               // the attribute's type
+            if (at + 4 > bytes.size()) {
+                if (bytes.size() < file_size) return;  // past what was read
+                throw Error(path, "corrupt OpenEXR header (truncated)");
+            }
+            uint32_t size = 0;
+            for (int i = 3; i >= 0; --i) size = (size << 8) | uint8_t(bytes[at + size_t(i)]);
+            at += 4;
+            if (size > file_size - at)
+                throw Error(path, "corrupt OpenEXR header: an attribute of " +
+                                      std::to_string(size) + " bytes in a file of " +
+                                      std::to_string(file_size));
+            at += size;
+            if (at >= bytes.size()) return;  // past what was read (a huge attribute)
+        }
+        if (header > 1024) throw Error(path, "corrupt OpenEXR header (too many parts)");
+    }
+}
+
+}  // namespace
+
 Image read_image(const std::string& path) {
     std::error_code ec;
     if (!fs::exists(path, ec)) throw Error(path, "no such file");
-    auto in = OIIO::ImageInput::open(path);
+    check_exr_header(path);
+    // The reader of the file's extension when there is one (no probing of every format).
+    std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::create(path);
+    if (in) {
+        OIIO::ImageSpec opened;
+        if (!in->open(path, opened)) throw Error(path, "cannot read image: " + in->geterror());
+    } else {
+        in = OIIO::ImageInput::open(path);
+    }
     if (!in) throw Error(path, "cannot read image: " + OIIO::geterror());
     const OIIO::ImageSpec& spec = in->spec();
     if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
         throw Error(path, "image has no pixels");
+    if (double(spec.width) * double(spec.height) * double(spec.nchannels) > double(kMaxImageValues))
+        throw Error(path, "image is " + std::to_string(spec.width) + "x" +
+                              std::to_string(spec.height) + " with " +
+                              std::to_string(spec.nchannels) + " channels, more than " +
+                              std::to_string(kMaxImageValues) + " values");
     Image image;
     image.width = spec.width;
     image.height = spec.height;

@@ -24,7 +24,13 @@ struct Image {
     }
 };
 
-/// Reads any image OpenImageIO understands as float; throws mstamp::Error naming `path`.
+/// Largest image read_image() accepts, in values (pixels × channels; 4 GiB of floats).
+constexpr size_t kMaxImageValues = size_t(1) << 30;
+
+/// Reads any image OpenImageIO understands as float; throws mstamp::Error naming `path`. A file
+/// whose extension names a format is read by that format's reader only (a broken .exr is an
+/// error, not a search through every other format); an image beyond kMaxImageValues is refused
+/// before its pixels are allocated.
 Image read_image(const std::string& path);
 
 /// Writes an OpenEXR file, ZIP compressed: channels R, G, B, A as half, all others as float,

@@ -71,7 +71,9 @@ double Brush::key_param(const PoseKey& key, size_t i) const {
 std::vector<double> Brush::param_values(const std::map<std::string, double>& named) const {
     std::vector<double> values;
     for (const ParamInfo& p : m_params) values.push_back(p.default_value);
-    for (const auto& [name, value] : named) {
+    for (const auto& entry : named) {
+        const std::string& name = entry.first;  // (clang 14 cannot capture a structured binding)
+        const double value = entry.second;
         auto it = std::find_if(m_params.begin(), m_params.end(),
                                [&](const ParamInfo& p) { return p.name == name; });
         if (it == m_params.end()) {

@@ -241,7 +241,7 @@ StampSet parse_stamps(const std::string& text, const std::string& where) {
     Json doc;
     try {
         doc = Json::parse(text);
-    } catch (const Json::parse_error& e) {
+    } catch (const Json::exception& e) {  // syntax, or a number out of range (1e400)
         throw Error(where, std::string("not valid JSON: ") + e.what());
     }
     if (!doc.is_object()) fail(where, "", "must be a JSON object");

@@ -92,10 +92,10 @@ if(MSTAMP_BUILD_BENCH)
     add_subdirectory(bench)
 endif()
 
-
-# Mutation fuzzer for the glTF loader (not a test: run it by hand, ideally in a sanitizer build).
-add_executable(gltf_mutate fuzz/gltf_mutate.cpp)
-target_link_libraries(gltf_mutate PRIVATE mstamp_core mstamp_warnings)
+# libFuzzer targets (a clang build of their own, -DMSTAMP_FUZZ=ON; see tests/fuzz/run_fuzzers.sh).
+if(MSTAMP_FUZZ)
+    add_subdirectory(fuzz)
+endif()
 
 # Unit and physics tests of the renderer; links mstamp_render alone.
 add_executable(render_tests

@@ -10,6 +10,7 @@ packages=(
     libgtest-dev libgmock-dev libbenchmark-dev
     embree-tools  # pathtracer, the reference of tests/bench/render_vs_embree.sh
     slurm-wlm slurm-client munge  # the private single-node Slurm of tools/slurm_local.sh and the farm test
+    clang-14 libclang-rt-14-dev   # the libFuzzer + ASan/UBSan build of .ci/run (libclang_rt.fuzzer)
 )
 
 missing=()

@@ -39,6 +39,16 @@ TEST(JsonReader, SyntaxErrorNamesLineAndColumn) {
     test::expect_error([] { JsonDocument("{\n  \"a\": 1,\n  \"b\": }\n", "s.json"); }, {"s.json:3:", "invalid JSON"});
 }
 
+TEST(JsonReader, NumberBeyondADoubleIsAnErrorNamingTheFile) {
+    // nlohmann-json throws out_of_range (not parse_error) for 1e400: still bad input.
+    test::expect_error([] { JsonDocument("{\"a\": 1e400}", "s.json"); },
+                       {"s.json: invalid JSON", "1e400"});
+    // As a --set value it is no number: a plain string, which the scene check then reports.
+    JsonDocument doc("{\"a\": 1}", "s.json");
+    doc.set("/a", "1e400", "--set /a=1e400");
+    EXPECT_TRUE(doc.root().json()["a"].is_string());
+}
+
 TEST(JsonReader, Vec3AndIntegers) {
     JsonDocument doc(R"({"p": [1, 2, 3], "q": [1, 2], "n": 2.5})", "v.json");
     JsonNode root = doc.root();

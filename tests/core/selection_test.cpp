@@ -137,6 +137,10 @@ TEST(Selection, JsonErrorsCarryThePointer) {
     bad(R"({"speed": 3})", "scene.json:/layers/0/select: a rule needs 'feature'");
     bad(R"({"a/b~": 3, "feature": "x"})", "scene.json:/layers/0/select/a~1b~0: unknown key 'a/b~'");
     bad(R"({"feature": "x", "gt": 1)", "scene.json:/layers/0/select: invalid JSON rule at byte");
+    // A number beyond a double is bad input too (found by tests/fuzz/selection_fuzz.cpp).
+    bad(R"({"feature": "x", "gt": 1e400})", "scene.json:/layers/0/select: invalid JSON rule");
+    test::expect_error([] { parse_rule_json("1e400-03|0&P\"[", "s.json"); },
+                       {"s.json:/: invalid JSON rule"});
     test::expect_error([] { parse_rule_json("[1]", "s.json"); },
                        {"s.json:/: a rule must be an object"});
 }

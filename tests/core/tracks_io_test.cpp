@@ -112,6 +112,7 @@ TEST(TracksIo, ErrorsNameTheFileAndPointer) {
     expect_bad("\"fps\": 24,", "", {"t.json:/: missing key \"fps\""});
     test::expect_error([] { core::parse_tracks("{\"format\": ", "broken.json"); },
                        {"broken.json: invalid JSON"});
+    expect_bad("\"fps\": 24", "\"fps\": 1e400", {"t.json: invalid JSON", "1e400"});
     test::expect_error([] { core::read_tracks("/nonexistent/tracks.json"); },
                        {"/nonexistent/tracks.json"});
 }

@@ -1,8 +1,10 @@
 // Bad input gives a clear mstamp::Error naming the thing; NaN radiance never reaches the film.
-#include <cmath>
-#include <limits>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <iterator>
+#include <limits>
 
 #include "render/camera.h"
 #include "render/image_io.h"
@@ -41,6 +43,30 @@ TEST(BadInput, UnreadableExr) {
     s.environment.type = EnvironmentDesc::Type::Map;
     s.environment.path = dir / "broken.exr";
     test::expect_error([&] { Scene scene(s); }, {"environment/path", "broken.exr"});
+}
+
+TEST(BadInput, ExrHeaderClaimingMoreThanTheFileIsRefusedBeforeOpenExrReadsIt) {
+    // A corrupt attribute size made OpenEXR allocate what the header claims (found by
+    // tests/fuzz/exr_diff_fuzz.cpp): now an error naming the file, before any allocation.
+    test::ScratchDir dir;
+    Image image;
+    image.width = image.height = 2;
+    image.channels = {"R", "G", "B"};
+    image.pixels.assign(12, 0.5f);
+    write_exr(dir / "ok.exr", image);
+    std::string bytes;
+    {
+        std::ifstream in(dir / "ok.exr", std::ios::binary);
+        bytes.assign(std::istreambuf_iterator<char>(in), {});
+    }
+    const size_t size_at = bytes.find("chlist") + 7;  // the channel list's size field
+    ASSERT_LT(size_at + 4, bytes.size());
+    bytes.replace(size_at, 4, "\xff\xff\xff\x7f");
+    test::write_text(dir / "bad.exr", bytes);
+    test::expect_error(
+        [&] { read_image(dir / "bad.exr"); },
+        {dir / "bad.exr", "corrupt OpenEXR header: an attribute of 2147483647 bytes"});
+    EXPECT_EQ(read_image(dir / "ok.exr").width, 2);  // the check passes a good file
 }
 
 TEST(BadInput, ResolutionAndSamples) {

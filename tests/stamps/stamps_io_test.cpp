@@ -119,6 +119,7 @@ TEST(StampsIo, EveryValueIsCheckedForTypeAndRange) {
     expect_bad("{\"frame\": 2, \"stamps\": []}", "{\"frame\": 2, \"stamps\": [], \"note\": 1}",
                {"s.json: /frames/1/note: unknown key"});
     expect_bad("\"fps\": 24", "\"fps\": 24, \"version\": 2", {"s.json: /version: unknown key"});
+    expect_bad("\"opacity\": 0.75", "\"opacity\": 1e400", {"s.json: not valid JSON", "1e400"});
     expect_bad("{\"frame\": 2,", "{\"frame\": 1,",
                {"s.json: /frames/1/frame: frames must be in increasing order"});
 }

@@ -138,7 +138,7 @@ class Reader {
 json parse_json(const std::string& text, const std::string& where) {
     try {
         return json::parse(text);
-    } catch (const json::parse_error& e) {
+    } catch (const json::exception& e) {  // syntax, or a number out of range (1e400)
         throw Error(where, std::string("invalid JSON: ") + e.what());
     }
 }

@@ -1,0 +1,17 @@
+# libFuzzer targets, one per reader of outside data (MSTAMP_FUZZ=ON, clang): each links the
+# library it fuzzes; tests/fuzz/run_fuzzers.sh runs them over tests/fuzz/corpus/<target>/.
+set(MSTAMP_FUZZ_TARGETS ply obj gltf scene tracks stamps selection exr_diff)
+foreach(name IN LISTS MSTAMP_FUZZ_TARGETS)
+    add_executable(${name}_fuzz ${name}_fuzz.cpp)
+    target_link_options(${name}_fuzz PRIVATE -fsanitize=fuzzer)
+    target_link_libraries(${name}_fuzz PRIVATE mstamp_warnings)
+endforeach()
+target_link_libraries(ply_fuzz PRIVATE mstamp_core)
+target_link_libraries(obj_fuzz PRIVATE mstamp_core)
+target_link_libraries(gltf_fuzz PRIVATE mstamp_core)
+target_link_libraries(tracks_fuzz PRIVATE mstamp_core)
+target_link_libraries(selection_fuzz PRIVATE mstamp_core)
+target_link_libraries(stamps_fuzz PRIVATE mstamp_stamps)
+target_link_libraries(exr_diff_fuzz PRIVATE mstamp_render)
+target_link_libraries(scene_fuzz PRIVATE mstamp_scenes)
+target_compile_definitions(scene_fuzz PRIVATE MSTAMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
