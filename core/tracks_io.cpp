@@ -164,8 +164,8 @@ ClusterSample read_sample(const Json& j, const std::string& where, const std::st
     s.point_velocity = r.vec3("point_velocity");
     s.cluster_velocity = r.vec3("cluster_velocity");
     s.normal = r.vec3("normal");
-    // Optional keys: absent means the default. A grace sample (cluster.grace kept the cluster's
-    // id while it was too small) may hold no point.
+    // Optional: absent means false. A grace sample may hold no points; every other sample holds
+    // at least one.
     s.grace = r.boolean("grace", false);
     const long long count = r.integer("count");
     if (count < (s.grace ? 0 : 1)) r.fail(r.at("count"), s.grace ? "must be >= 0" : "must be >= 1");
@@ -218,6 +218,10 @@ std::string encode_tracks(const Tracks& tracks) {
     w.string(tracks.params.velocity == VelocityMode::Points ? "points" : "cluster");
     w.raw(", \"min_points\": ");
     w.integer(tracks.params.min_points);
+    if (tracks.params.grace > 0) {  // absent when 0, so plain runs keep their bytes
+        w.raw(", \"grace\": ");
+        w.integer(tracks.params.grace);
+    }
     w.raw("},\n \"clusters\": [");
     for (size_t c = 0; c < tracks.clusters.size(); ++c) {
         const ClusterTrack& t = tracks.clusters[c];
@@ -315,6 +319,11 @@ Tracks parse_tracks(const std::string& text, const std::string& where) {
     else
         p.fail("/params/velocity", "expected \"points\" or \"cluster\", got \"" + mode + "\"");
     tracks.params.min_points = int(p.integer("min_points"));
+    if (p.has("grace")) {
+        const long long grace = p.integer("grace");
+        if (grace < 0 || grace > 1000000) p.fail("/params/grace", "must be in [0, 1000000] frames");
+        tracks.params.grace = int(grace);
+    }
     p.done();
     validate_cluster_params(tracks.params, where + ":/params");
 
