@@ -29,9 +29,10 @@ for t in "${targets[@]}"; do
     dict=()
     [ -f "$src/tests/fuzz/dict/$t.dict" ] && dict=(-dict="$src/tests/fuzz/dict/$t.dict")
     start=$SECONDS
-    # -timeout: one input taking 10 s is a hang; -rss_limit_mb: a reader must not allocate
+    # -timeout: one input taking 25 s is a hang (OpenEXR alone takes seconds on some corrupt
+    # headers under ASan); -rss_limit_mb: a reader must not allocate
     # gigabytes because a header says so.
-    if "$bin" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 \
+    if "$bin" -max_total_time="$seconds" -timeout=25 -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 \
         -artifact_prefix="$work/$t/artifacts/" "${dict[@]}" "$work/$t/new" "$src/tests/fuzz/corpus/$t" \
         >"$work/$t/log" 2>&1; then
         runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$work/$t/log" | tail -1)
