@@ -15,7 +15,8 @@ namespace {
 core::Tracks three_clusters() {
     core::Tracks tracks = test::make_tracks(1, 30);
     tracks.feature_names = {"curvature", "P.y"};
-    for (auto [id, birth, death] : {std::tuple{0, 5, 10}, std::tuple{1, 3, 20}, std::tuple{2, 12, 25}}) {
+    for (auto [id_, birth, death] : {std::tuple{0, 5, 10}, std::tuple{1, 3, 20}, std::tuple{2, 12, 25}}) {
+        const int id = id_;  // (clang 14 cannot capture a structured binding)
         core::ClusterTrack t = test::make_track(
             id, birth, death, 0.1f * float(id + 1), [=](int f) { return glm::vec3(float(id), float(f), 0); },
             [](int) { return glm::vec3(0, 24, 0); });
