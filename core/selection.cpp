@@ -88,8 +88,9 @@ class JsonRuleParser {
         for (const auto& [key, value] : j.items()) {
             if (key == "feature") continue;
             const std::string p = pointer + "/" + json_pointer_token(key);
+            const std::string& name = key;  // (clang 14 cannot capture a structured binding)
             const auto op = std::find_if(std::begin(kOps), std::end(kOps),
-                                         [&](const OpName& o) { return key == o.key; });
+                                         [&](const OpName& o) { return name == o.key; });
             if (op == std::end(kOps))
                 fail(p, "unknown key '" + key + "' (expected lt, le, gt, ge, eq, ne or in)");
             Rule leaf;
@@ -314,6 +315,9 @@ Rule parse_rule_json(const std::string& json_text, const std::string& file,
     } catch (const json::parse_error& e) {
         throw Error(file + ":" + (base_pointer.empty() ? "/" : base_pointer),
                     "invalid JSON rule at byte " + std::to_string(e.byte) + ": " + e.what());
+    } catch (const json::exception& e) {  // a number out of range (1e400)
+        throw Error(file + ":" + (base_pointer.empty() ? "/" : base_pointer),
+                    std::string("invalid JSON rule: ") + e.what());
     }
     return JsonRuleParser(file).parse(j, base_pointer);
 }
