@@ -3,6 +3,7 @@
 
 #include <bit>
 #include <charconv>
+#include <cmath>
 #include <cstring>
 #include <limits>
 #include <optional>
@@ -279,7 +280,13 @@ void read_vertices(BodyReader& body, const Element& e, Frame& frame, const std::
                 case kNX: frame.normals[v].x = float(d); break;
                 case kNY: frame.normals[v].y = float(d); break;
                 case kNZ: frame.normals[v].z = float(d); break;
-                case kId: frame.ids[v] = int64_t(d); break;
+                case kId:
+                    // An id stored as a float must still be an integer an int64 holds.
+                    if (!(d >= -9.2e18 && d <= 9.2e18) || d != std::floor(d))
+                        throw Error(where, "vertex " + std::to_string(v) +
+                                               ": id is not an integer (" + std::to_string(d) + ")");
+                    frame.ids[v] = int64_t(d);
+                    break;
                 default: frame.attributes[attr_of[i]].values[v] = float(d); break;
             }
         }
@@ -308,15 +315,16 @@ void read_faces(BodyReader& body, const Element& e, Frame& frame, const std::str
             }
             double count_d;
             if (!body.read(p.count_type, count_d)) throw_truncated(where, e, f);
-            if (count_d < 0 || count_d > double(body.remaining_bytes()) + 1)
+            if (!(count_d >= 0 && count_d <= double(body.remaining_bytes()) + 1))
                 throw_truncated(where, e, f);
             const size_t count = size_t(count_d);
             poly.resize(count);
             for (size_t k = 0; k < count; ++k) {
                 double d;
                 if (!body.read(p.type, d)) throw_truncated(where, e, f);
-                if (d < 0 || d > double(std::numeric_limits<uint32_t>::max()))
-                    throw Error(where, "face " + std::to_string(f) + " has a negative vertex index");
+                if (!(d >= 0 && d <= double(std::numeric_limits<uint32_t>::max())))
+                    throw Error(where, "face " + std::to_string(f) +
+                                           " has a vertex index out of range");
                 poly[k] = uint32_t(d);
             }
             if (int(i) != list_index) continue;
@@ -336,7 +344,9 @@ void skip_element(BodyReader& body, const Element& e, const std::string& where) 
                 continue;
             }
             double count_d;
-            if (!body.read(p.count_type, count_d) || count_d < 0) throw_truncated(where, e, r);
+            if (!body.read(p.count_type, count_d) ||
+                !(count_d >= 0 && count_d <= double(body.remaining_bytes()) + 1))
+                throw_truncated(where, e, r);
             for (size_t k = 0; k < size_t(count_d); ++k)
                 if (!body.skip(p.type)) throw_truncated(where, e, r);
         }

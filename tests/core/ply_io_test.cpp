@@ -168,6 +168,30 @@ TEST(Ply, NonFinitePositionIsRejected) {
     test::expect_error([&] { parse_ply(text, "n.ply"); }, {"n.ply", "point 0 has a non-finite position"});
 }
 
+// Found by the ply fuzzer: an id property stored as a float far beyond int64 was converted
+// without a check (undefined behaviour).
+TEST(Ply, FloatIdMustBeAnInteger) {
+    const std::string head =
+        "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n"
+        "property float id\nend_header\n";
+    EXPECT_EQ(parse_ply(head + "0 0 0 42\n", "i.ply").ids.at(0), 42);
+    test::expect_error([&] { parse_ply(head + "0 0 0 7.4e31\n", "i.ply"); },
+                       {"i.ply", "vertex 0: id is not an integer"});
+    test::expect_error([&] { parse_ply(head + "0 0 0 2.5\n", "i.ply"); },
+                       {"i.ply", "vertex 0: id is not an integer"});
+    test::expect_error([&] { parse_ply(head + "0 0 0 nan\n", "i.ply"); },
+                       {"i.ply", "vertex 0: id is not an integer"});
+}
+
+TEST(Ply, NonFiniteFaceCountOrIndexIsAnError) {
+    const std::string head =
+        "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+        "element face 1\nproperty list float float vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n";
+    test::expect_error([&] { parse_ply(head + "nan 0 1 2\n", "f.ply"); }, {"f.ply"});
+    test::expect_error([&] { parse_ply(head + "3 0 nan 2\n", "f.ply"); },
+                       {"f.ply", "face 0 has a vertex index out of range"});
+}
+
 TEST(Ply, MissingFileIsNamed) {
     test::expect_error([] { read_ply("/nonexistent/x.ply"); }, {"/nonexistent/x.ply", "no such file"});
 }
