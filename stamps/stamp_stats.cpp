@@ -23,7 +23,7 @@ double median(std::vector<double>& v) {
 
 }  // namespace
 
-std::vector<StampFigures> stamp_figures(const StampSet& set, int first, int last) {
+std::vector<StampFigures> stamp_figures(const StampSet& set, int first, int last, const BrushRadii* radii) {
     const size_t frames = last >= first ? size_t(last - first + 1) : 0;
     // Per (layer, stamp id): its instances in frame order (frames are ascending in the set).
     std::vector<NameId> layer_order;
@@ -73,6 +73,29 @@ std::vector<StampFigures> stamp_figures(const StampSet& set, int first, int last
             }
         }
         fig.life_median = median(lives);
+        if (radii) {
+            fig.has_overlaps = true;
+            fig.overlaps_per_frame.assign(frames, 0);
+            std::vector<std::pair<glm::vec3, double>> spheres;
+            for (const StampFrame& f : set.frames) {
+                if (f.frame < first || f.frame > last) continue;
+                spheres.clear();
+                for (const StampInstance& s : set.stamps_of(f)) {
+                    if (s.layer != layer) continue;
+                    const auto it = radii->find(set.name(layer) + "/" + set.name(s.brush));
+                    spheres.push_back({s.position, size_of(s) * (it == radii->end() ? 0.0 : it->second)});
+                }
+                int n = 0;
+                for (size_t i = 0; i < spheres.size(); ++i)
+                    for (size_t j = i + 1; j < spheres.size(); ++j) {
+                        const glm::dvec3 d = glm::dvec3(spheres[i].first) - glm::dvec3(spheres[j].first);
+                        const double reach = spheres[i].second + spheres[j].second;
+                        n += d.x * d.x + d.y * d.y + d.z * d.z < reach * reach;
+                    }
+                fig.overlaps_per_frame[size_t(f.frame - first)] = n;
+                fig.overlaps += size_t(n);
+            }
+        }
         for (const auto& [clip, n] : clips[layer]) fig.clips.push_back({set.name(clip), n});
         std::sort(fig.clips.begin(), fig.clips.end());
         out.push_back(std::move(fig));

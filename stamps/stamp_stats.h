@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstddef>
+#include <map>
 #include <string>
 #include <utility>
 #include <vector>
@@ -28,12 +29,23 @@ struct StampFigures {
     std::vector<std::pair<std::string, size_t>> clips;
     /// Per frame of the range (index 0 = first frame): stamps drawn, pops there.
     std::vector<int> drawn, pops;
+    /// With brush radii: pairs of stamps of the layer closer than the sum of their bounding
+    /// radii (largest scale component × the brush's radius), summed over frames, and per frame.
+    size_t overlaps = 0;
+    std::vector<int> overlaps_per_frame;
+    bool has_overlaps = false;
 
     size_t popped() const { return pops_in + pops_out; }
+    double overlaps_mean() const {
+        return overlaps_per_frame.empty() ? 0.0 : double(overlaps) / double(overlaps_per_frame.size());
+    }
 };
 
+/// Bounding radius of each brush, keyed "layer/brush" (for the overlap figure).
+using BrushRadii = std::map<std::string, double>;
+
 /// The figures of every layer of `set` over the frame range [first, last], layers in the
-/// order they first appear.
-std::vector<StampFigures> stamp_figures(const StampSet& set, int first, int last);
+/// order they first appear; overlaps too when `radii` is given.
+std::vector<StampFigures> stamp_figures(const StampSet& set, int first, int last, const BrushRadii* radii = nullptr);
 
 }  // namespace mstamp::stamps

@@ -33,7 +33,9 @@ const char* const kReportHelp =
     "grace samples; stamps, their life (frames drawn, median) and pops; the clips that play.\n"
     "A pop is a stamp that appears or disappears inside the frame range at an opacity of at\n"
     "least 0.99 and at least half its own median size (the largest component of its scale),\n"
-    "whatever clip it plays: bring stamps in and out by scale or opacity.\n\n"
+    "whatever clip it plays: bring stamps in and out by scale or opacity. From a scene it also\n"
+    "counts overlaps: pairs of a layer's stamps closer than the sum of their bounding radii\n"
+    "(largest scale component times the brush's radius), per frame.\n\n"
     "From a scene, its layers are clustered and shaded (or read from --tracks, as `mstamp\n"
     "stamps` names them, and --stamps). From files, --tracks gives one layer's clusters (named\n"
     "by --layer, else by the stamps' only layer, else \"tracks\") and --stamps the stamps of\n"
@@ -83,6 +85,10 @@ nlohmann::ordered_json to_json(const LayerReport& l) {
         nlohmann::ordered_json clips = nlohmann::ordered_json::object();
         for (const auto& [clip, n] : s.clips) clips[clip.empty() ? "(rest)" : clip] = n;
         j["clips"] = clips;
+        if (s.has_overlaps) {
+            j["overlapping_pairs"] = s.overlaps;
+            j["overlapping_pairs_per_frame"] = s.overlaps_mean();
+        }
     }
     return j;
 }
@@ -109,6 +115,9 @@ void print_text(const LayerReport& l, int first, int last) {
             clips += (clips.empty() ? "" : ", ") + (clip.empty() ? std::string("(rest)") : clip) +
                      " " + std::to_string(n);
         std::printf("  clips     %s\n", clips.empty() ? "none" : clips.c_str());
+        if (s.has_overlaps)
+            std::printf("  overlaps  %.1f pairs of stamps per frame closer than the sum of their bounding radii\n",
+                        s.overlaps_mean());
     }
 }
 
@@ -146,8 +155,8 @@ int print_report(std::vector<LayerReport>& layers, int first, int last, bool jso
 
 /// Attaches stamp figures to the layer of the same name, adding layers the stamps name alone.
 void add_stamp_figures(std::vector<LayerReport>& layers, const stamps::StampSet& set, int first,
-                       int last) {
-    for (stamps::StampFigures& s : stamps::stamp_figures(set, first, last)) {
+                       int last, const stamps::BrushRadii* radii = nullptr) {
+    for (stamps::StampFigures& s : stamps::stamp_figures(set, first, last, radii)) {
         LayerReport* into = nullptr;
         for (LayerReport& l : layers)
             if (l.name == s.layer) into = &l;
@@ -181,19 +190,20 @@ int report_scene(Args& args, const std::string& scene_path) {
         core::Sequence input = scenes::open_input(scene, range);
         tracks.push_back(scenes::cluster_layer(scene.layers[i], input));
     }
-    stamps::StampSet set;
-    if (stamps_path) {
-        set = stamps::read_stamps(*stamps_path);
-    } else {
-        std::vector<std::unique_ptr<scenes::LayerBrushes>> brushes;
-        for (const scenes::LayerDesc& layer : scene.layers)
-            brushes.push_back(scenes::load_brushes(layer));
-        set = scenes::shade_layers(scene, tracks, brushes);
+    // The brushes give the bounding radii of the overlap figure (and shade, without --stamps).
+    std::vector<std::unique_ptr<scenes::LayerBrushes>> brushes;
+    stamps::BrushRadii radii;
+    for (const scenes::LayerDesc& layer : scene.layers) {
+        brushes.push_back(scenes::load_brushes(layer));
+        for (const std::string& name : brushes.back()->catalog.names())
+            radii[layer.name + "/" + name] = brushes.back()->catalog.find(name)->radius;
     }
+    const stamps::StampSet set =
+        stamps_path ? stamps::read_stamps(*stamps_path) : scenes::shade_layers(scene, tracks, brushes);
     std::vector<LayerReport> layers;
     for (size_t i = 0; i < scene.layers.size(); ++i)
         layers.push_back({scene.layers[i].name, core::track_figures(tracks[i]), std::nullopt});
-    add_stamp_figures(layers, set, range.first, range.second);
+    add_stamp_figures(layers, set, range.first, range.second, &radii);
     if (html) {
         std::string sheet;
         std::vector<scenes::FrameReport> frames;

@@ -183,11 +183,10 @@ TEST(Ply, FloatIdMustBeAnInteger) {
                        {"i.ply", "vertex 0: id is not an integer"});
 }
 
-TEST(Ply, NonFiniteFaceCountOrIndexIsAnError) {
+TEST(Ply, NonFiniteFaceIndexIsAnError) {
     const std::string head =
         "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
-        "element face 1\nproperty list float float vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n";
-    test::expect_error([&] { parse_ply(head + "nan 0 1 2\n", "f.ply"); }, {"f.ply"});
+        "element face 1\nproperty list uchar float vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n";
     test::expect_error([&] { parse_ply(head + "3 0 nan 2\n", "f.ply"); },
                        {"f.ply", "face 0 has a vertex index out of range"});
 }

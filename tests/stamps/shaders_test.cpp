@@ -17,8 +17,9 @@ using stamps::StampInstance;
 using stamps::StampSet;
 
 StampSet run(const stamps::ShaderSource& shader, const core::Tracks& tracks,
-             const stamps::BrushCatalog& brushes, const std::string& layer = "test") {
-    return stamps::evaluate_stamps({stamps::ShaderLayer{layer, shader, &tracks, &brushes, {}}});
+             const stamps::BrushCatalog& brushes, const std::string& layer = "test",
+             std::vector<stamps::ShaderParam> params = {}) {
+    return stamps::evaluate_stamps({stamps::ShaderLayer{layer, shader, &tracks, &brushes, {}, std::move(params)}});
 }
 
 // The brush, clip or layer name of a stamp field.
@@ -185,7 +186,8 @@ TEST(FishShader, SplitChildStartsAlignedWithParent) {
         [](int) { return glm::vec3(1, 0, 0); });
     child.split_from = 0;
     tracks.clusters.push_back(child);
-    const StampSet set = run(test::shipped_shader("fish.lua"), tracks, brushes);
+    // Without schooling, so the parent keeps its own heading (schooling is tested below).
+    const StampSet set = run(test::shipped_shader("fish.lua"), tracks, brushes, "test", {{"schooling", false}});
 
     // For its first 6 frames the child swims along its parent's heading (+Z), not its own.
     for (int f = 20; f < 26; ++f) {
@@ -263,6 +265,35 @@ TEST(FishShader, ASplitChildStartsOnItsParentAndFadesIn) {
     expect_near(find(set, 30, 1)->position, glm::vec3(10.0f / 24.0f + 0.2f, 0, 30.0f / 24.0f),
                 1e-5f);
     expect_near(find(set, 30, 1)->scale, glm::vec3(0.2f), 1e-6f);
+}
+
+TEST(FishShader, SchoolingKeepsNeighboursApartAndAlignsThem) {
+    // Three clusters swimming side by side closer than the sum of their radii (0.1 each,
+    // 0.12 apart), the middle one heading a little off the others.
+    const stamps::InMemoryBrushCatalog brushes = test::test_brushes();
+    core::Tracks tracks = test::make_tracks(1, 40);
+    for (int id = 0; id < 3; ++id)
+        tracks.clusters.push_back(test::make_track(
+            id, 1, 40, 0.1f, [=](int f) { return glm::vec3(float(f) / 24.0f, 0.0f, 0.12f * float(id)); },
+            [=](int) { return id == 1 ? glm::normalize(glm::vec3(1, 0, 0.4f)) : glm::vec3(1, 0, 0); }));
+    // The fish's bounding radius is its scale times the brush radius (0.25).
+    auto gap = [](const StampInstance& a, const StampInstance& b) {
+        return glm::distance(a.position, b.position) - 0.25f * (a.scale.x + b.scale.x);
+    };
+    const StampSet apart = run(test::shipped_shader("fish.lua"), tracks, brushes);
+    const StampSet together = run(test::shipped_shader("fish.lua"), tracks, brushes, "test", {{"schooling", false}});
+    // From RAMP (4) frames after birth to RAMP frames before the end the pairs are established.
+    for (int f = 5; f <= 36; ++f) {
+        for (int a = 0; a < 2; ++a) {
+            // Without schooling neighbours overlap by 0.08; with it they clear each other.
+            EXPECT_NEAR(gap(*find(together, f, a), *find(together, f, a + 1)), -0.08f, 1e-4f) << f;
+            EXPECT_GT(gap(*find(apart, f, a), *find(apart, f, a + 1)), -1e-3f) << f;
+            EXPECT_GT(glm::distance(find(apart, f, a)->position, find(apart, f, a + 1)->position),
+                      glm::distance(find(together, f, a)->position, find(together, f, a + 1)->position));
+        }
+        // The middle fish turns part of the way towards its neighbours' heading (+X).
+        EXPECT_LT(forward_of(*find(apart, f, 1)).z, forward_of(*find(together, f, 1)).z - 0.05f) << f;
+    }
 }
 
 TEST(BirdShader, FlapsWhileRisingGlidesWhileFalling) {

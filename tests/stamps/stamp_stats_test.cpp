@@ -77,5 +77,30 @@ TEST(StampFigures, ThresholdsAreTheDocumentedOnes) {
     EXPECT_EQ(f.pops_out, 0u);
 }
 
+TEST(StampFigures, OverlapsArePairsCloserThanTheSumOfTheirBoundingRadii) {
+    // Three stamps on a line at x = 0, 1.5, 3.5 with scales 1 (largest component) and a brush
+    // radius 0.8: reach 1.6 per pair; the first two (1.5 apart) overlap, and the last two once
+    // the third stays at 3.5; from frame 6 it is at 2.1, 0.6 from the second.
+    std::vector<Row> rows;
+    for (int f = 1; f <= 10; ++f)
+        for (int id = 0; id < 3; ++id) rows.push_back({f, id, 1.0f, 1.0f, "swim"});
+    stamps::StampSet set = make_set(rows);
+    const uint32_t brush = set.intern("fish");
+    for (const stamps::StampFrame& f : set.frames)
+        for (uint32_t k = f.first; k < f.first + f.count; ++k) {
+            StampInstance& s = set.stamps[k];
+            s.brush = brush;
+            const float x[3] = {0.0f, 1.5f, f.frame >= 6 ? 2.1f : 3.5f};
+            s.position = glm::vec3(x[s.id], 0.0f, 0.0f);
+        }
+    EXPECT_FALSE(stamps::stamp_figures(set, 1, 10)[0].has_overlaps);  // no radii, no figure
+    const stamps::BrushRadii radii{{"l/fish", 0.8}};
+    const stamps::StampFigures f = stamps::stamp_figures(set, 1, 10, &radii)[0];
+    EXPECT_TRUE(f.has_overlaps);
+    EXPECT_EQ(f.overlaps_per_frame, (std::vector<int>{1, 1, 1, 1, 1, 2, 2, 2, 2, 2}));
+    EXPECT_EQ(f.overlaps, 15u);
+    EXPECT_DOUBLE_EQ(f.overlaps_mean(), 1.5);
+}
+
 }  // namespace
 }  // namespace mstamp
