@@ -83,7 +83,7 @@ vec3 EnvironmentLight::radiance(const vec3& dir) const {
         case EnvironmentDesc::Type::Map: {
             vec2 uv = direction_to_uv(dir);
             uv.x -= rotation_u();
-            return vec3(m_map->lookup(uv)) * m_desc.color * m_desc.intensity;
+            return vec3(m_map->lookup(uv, /*clamp_v=*/true)) * m_desc.color * m_desc.intensity;
         }
     }
     return vec3(0.0f);

@@ -153,11 +153,8 @@ void write_with_oiio(const std::string& path, const OIIO::ImageSpec& spec, OIIO:
 void write_exr(const std::string& path, const Image& image) {
     OIIO::ImageSpec spec(image.width, image.height, image.channel_count(), OIIO::TypeDesc::FLOAT);
     spec.channelnames = image.channels;
-    spec.channelformats.clear();
-    for (const std::string& c : image.channels) {
-        const bool is_beauty = c == "R" || c == "G" || c == "B" || c == "A";
-        spec.channelformats.push_back(is_beauty ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT);
-    }
+    // Every channel float, beauty included: half tops out at 65504 (a visible sun disk is
+    // brighter) and would write Inf.
     spec.alpha_channel = image.channel("A");
     spec.z_channel = image.channel("Z");
     spec.attribute("compression", "zip");

@@ -33,7 +33,7 @@ constexpr size_t kMaxImageValues = size_t(1) << 30;
 /// before its pixels are allocated.
 Image read_image(const std::string& path);
 
-/// Writes an OpenEXR file, ZIP compressed: channels R, G, B, A as half, all others as float,
+/// Writes an OpenEXR file, ZIP compressed, every channel 32-bit float (beauty included),
 /// `image.metadata` as string attributes. No time stamp (unless the metadata has DateTime): the
 /// same image gives the same bytes. Written to a temporary beside `path` and renamed.
 void write_exr(const std::string& path, const Image& image);

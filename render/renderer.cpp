@@ -63,7 +63,9 @@ void render(const Scene& scene, Film& film, RenderStats* stats) {
     if (s.show_progress) progress = std::make_unique<core::Progress>("render", int64_t(tile_count));
 
     tbb::parallel_for(tbb::blocked_range<int>(0, tile_count, 1), [&](const tbb::blocked_range<int>& range) {
-        // Denormals cost far more than they are worth in shading; same mode on every worker.
+        // Denormals cost far more than they are worth in shading; same mode on every worker,
+        // and the thread's own mode back afterwards (the caller's arithmetic is not ours).
+        const unsigned ftz = _MM_GET_FLUSH_ZERO_MODE(), daz = _MM_GET_DENORMALS_ZERO_MODE();
         _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
         _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
         Sampler sampler(s.seed);
@@ -79,12 +81,17 @@ void render(const Scene& scene, Film& film, RenderStats* stats) {
                     int stamp = -1, cluster = -1, brush = -1;
                     stamp_counts.clear();
                     brush_counts.clear();
+                    int finite = 0;  // samples whose radiance counts (NaN/Inf ones are left out)
                     for (int i = 0; i < s.samples; ++i) {
                         sampler.start(x, y, uint32_t(i));
                         const PathResult r = trace_path(scene, vec2(float(x), float(y)), sampler);
                         tile_rays += r.rays;
-                        if (is_finite(r.radiance)) sum += r.radiance;
-                        else ++tile_nans;
+                        if (is_finite(r.radiance)) {
+                            sum += r.radiance;
+                            ++finite;
+                        } else {
+                            ++tile_nans;
+                        }
                         alpha += r.alpha;
                         albedo += r.albedo;
                         normal += r.normal;
@@ -100,9 +107,10 @@ void render(const Scene& scene, Film& film, RenderStats* stats) {
                         }
                     }
                     const float inv = 1.0f / float(s.samples);
+                    const float inv_finite = finite > 0 ? 1.0f / float(finite) : 0.0f;
                     const size_t p = size_t(y) * size_t(s.width) + size_t(x);
                     for (int c = 0; c < 3; ++c) {
-                        film.rgba[4 * p + size_t(c)] = sum[c] * inv;
+                        film.rgba[4 * p + size_t(c)] = sum[c] * inv_finite;
                         film.albedo[3 * p + size_t(c)] = albedo[c] * inv;
                         film.normal[3 * p + size_t(c)] = normal[c] * inv;
                     }
@@ -120,6 +128,8 @@ void render(const Scene& scene, Film& film, RenderStats* stats) {
         }
         rays += tile_rays;
         nans += tile_nans;
+        _MM_SET_FLUSH_ZERO_MODE(ftz);
+        _MM_SET_DENORMALS_ZERO_MODE(daz);
     });
     if (progress) progress->finish();
     if (stats) {

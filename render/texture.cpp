@@ -1,6 +1,8 @@
 // Texture loading and bilinear lookups.
 #include "render/texture.h"
 
+#include <algorithm>
+
 #include <glm/vec4.hpp>
 
 #include "core/error.h"
@@ -33,7 +35,7 @@ Texture::Texture(int width, int height, std::vector<glm::vec4> texels)
         throw Error("texture", "texel count does not match " + std::to_string(width) + "x" + std::to_string(height));
 }
 
-glm::vec4 Texture::lookup(const vec2& uv) const {
+glm::vec4 Texture::lookup(const vec2& uv, bool clamp_v) const {
     const float fx = uv.x * float(m_width) - 0.5f;
     const float fy = uv.y * float(m_height) - 0.5f;
     const float x0f = std::floor(fx), y0f = std::floor(fy);
@@ -43,7 +45,8 @@ glm::vec4 Texture::lookup(const vec2& uv) const {
         return m < 0 ? m + n : m;
     };
     const int x0 = wrap(int(x0f), m_width), x1 = wrap(int(x0f) + 1, m_width);
-    const int y0 = wrap(int(y0f), m_height), y1 = wrap(int(y0f) + 1, m_height);
+    const int y0 = clamp_v ? std::clamp(int(y0f), 0, m_height - 1) : wrap(int(y0f), m_height);
+    const int y1 = clamp_v ? std::clamp(int(y0f) + 1, 0, m_height - 1) : wrap(int(y0f) + 1, m_height);
     auto at = [&](int x, int y) { return m_texels[size_t(y) * size_t(m_width) + size_t(x)]; };
     return (1 - ty) * ((1 - tx) * at(x0, y0) + tx * at(x1, y0)) + ty * ((1 - tx) * at(x0, y1) + tx * at(x1, y1));
 }

@@ -21,8 +21,9 @@ public:
     /// A texture from linear RGBA pixels (row-major, top row first).
     Texture(int width, int height, std::vector<glm::vec4> texels);
 
-    /// Bilinear lookup at uv.
-    glm::vec4 lookup(const vec2& uv) const;
+    /// Bilinear lookup at uv; u always wraps, v wraps too unless `clamp_v` (a latitude-longitude
+    /// map, whose rows do not continue across the poles).
+    glm::vec4 lookup(const vec2& uv, bool clamp_v = false) const;
     int width() const { return m_width; }
     int height() const { return m_height; }
     const std::vector<glm::vec4>& texels() const { return m_texels; }

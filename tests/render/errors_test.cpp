@@ -1,5 +1,7 @@
 // Bad input gives a clear mstamp::Error naming the thing; NaN radiance never reaches the film.
 #include <gtest/gtest.h>
+#include <pmmintrin.h>
+#include <xmmintrin.h>
 
 #include <cmath>
 #include <fstream>
@@ -10,6 +12,7 @@
 #include "render/image_io.h"
 #include "render/renderer.h"
 #include "render/scene.h"
+#include "render/texture.h"
 #include "tests/render/test_scenes.h"
 #include "tests/test_util.h"
 
@@ -152,6 +155,43 @@ TEST(Film, NonFiniteRadianceIsCountedAndNeverWritten) {
     const Film film = render(Scene(s), &stats);
     EXPECT_GT(stats.nan_samples, 0u);
     for (float v : film.rgba) EXPECT_TRUE(std::isfinite(v));
+}
+
+TEST(Film, RenderingRestoresTheThreadsFloatingPointModes) {
+    // The workers switch flush-to-zero and denormals-are-zero on for shading; the calling
+    // thread (which runs tiles too) must get its own modes back.
+    _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_OFF);
+    _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_OFF);
+    render(Scene(small_box()));
+    EXPECT_EQ(_MM_GET_FLUSH_ZERO_MODE(), unsigned(_MM_FLUSH_ZERO_OFF));
+    EXPECT_EQ(_MM_GET_DENORMALS_ZERO_MODE(), unsigned(_MM_DENORMALS_ZERO_OFF));
+    volatile float tiny = 1e-39f;  // a denormal survives arithmetic again
+    EXPECT_GT(tiny * 1.0f, 0.0f);
+}
+
+TEST(Film, BeautyBeyondHalfRangeIsWrittenAsItIs) {
+    // A sun disk is far brighter than half's 65504: the EXR keeps the value, never Inf.
+    Image image;
+    image.width = image.height = 1;
+    image.channels = {"R", "G", "B", "A"};
+    image.pixels = {1.5e6f, 7e4f, 0.25f, 1.0f};
+    test::ScratchDir dir;
+    write_exr(dir / "bright.exr", image);
+    const Image back = read_image(dir / "bright.exr");
+    ASSERT_EQ(back.pixels.size(), 4u);
+    EXPECT_EQ(back.pixels[0], 1.5e6f);
+    EXPECT_EQ(back.pixels[1], 7e4f);
+    EXPECT_EQ(back.pixels[2], 0.25f);
+}
+
+TEST(Texture, LatitudeLongitudeLookupsClampAtThePoles) {
+    // Top row 1, bottom row 0: at the top pole (v = 0) a clamped lookup stays on the top row,
+    // a wrapping one bleeds in the bottom row from across the pole. u still wraps.
+    Texture t(2, 2, {glm::vec4(1), glm::vec4(1), glm::vec4(0), glm::vec4(0)});
+    EXPECT_EQ(t.lookup({0.25f, 0.0f}, true).x, 1.0f);
+    EXPECT_EQ(t.lookup({0.25f, 1.0f}, true).x, 0.0f);
+    EXPECT_NEAR(t.lookup({0.25f, 0.0f}).x, 0.5f, 1e-6f);
+    EXPECT_EQ(t.lookup({1.25f, 0.25f}, true).x, t.lookup({0.25f, 0.25f}, true).x);
 }
 
 TEST(Instances, IdsReachTheAovsAndTransformsApply) {
