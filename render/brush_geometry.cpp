@@ -4,7 +4,7 @@
 #include <unordered_map>
 
 #include "core/error.h"
-#include "core/gltf_asset.h"
+#include "core/io/gltf_asset.h"
 #include "render/embree_scene.h"
 #include "render/image_io.h"
 #include "stamps/gltf_brush.h"

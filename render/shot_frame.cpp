@@ -9,7 +9,7 @@
 #include <tbb/parallel_for.h>
 
 #include "core/error.h"
-#include "core/gltf_pose.h"
+#include "core/io/gltf_pose.h"
 #include "render/brush_geometry.h"
 #include "render/motion.h"
 

@@ -7,7 +7,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "core/error.h"
-#include "core/gltf_pose.h"
+#include "core/io/gltf_pose.h"
 
 namespace mstamp::render {
 

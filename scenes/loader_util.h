@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <string>
 
-#include "core/json_reader.h"
+#include "core/io/json_reader.h"
 
 namespace mstamp::scenes {
 

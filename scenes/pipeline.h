@@ -7,8 +7,8 @@
 #include <utility>
 #include <vector>
 
-#include "core/cluster_sequence.h"
-#include "core/sequence.h"
+#include "core/cluster/cluster_sequence.h"
+#include "core/io/sequence.h"
 #include "core/tracks.h"
 #include "scenes/scene_desc.h"
 #include "stamps/brush.h"

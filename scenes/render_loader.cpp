@@ -11,8 +11,8 @@
 #include <set>
 
 #include "core/error.h"
-#include "core/frame_pattern.h"
-#include "core/frame_reader.h"
+#include "core/io/frame_pattern.h"
+#include "core/io/frame_reader.h"
 #include "core/mesh_geometry.h"
 #include "scenes/loader_util.h"
 #include "scenes/render_limits.h"

@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "core/json_reader.h"
+#include "core/io/json_reader.h"
 #include "scenes/render_desc.h"
 
 namespace mstamp::scenes {

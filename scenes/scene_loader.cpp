@@ -3,7 +3,7 @@
 #include <set>
 
 #include "core/error.h"
-#include "core/json_reader.h"
+#include "core/io/json_reader.h"
 #include "core/selection.h"
 #include "scenes/loader_util.h"
 #include "scenes/render_loader.h"

@@ -13,7 +13,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
-#include "core/frame_pattern.h"
+#include "core/io/frame_pattern.h"
 #include "render/base_geometry.h"
 #include "render/cryptomatte.h"
 #include "render/film.h"

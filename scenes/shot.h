@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "core/sequence.h"
+#include "core/io/sequence.h"
 #include "render/image_io.h"
 #include "render/prototype_cache.h"
 #include "scenes/pipeline.h"

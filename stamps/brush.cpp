@@ -8,7 +8,7 @@
 
 #include "core/error.h"
 #include "core/frame.h"
-#include "core/gltf_source.h"
+#include "core/io/gltf_source.h"
 #include "stamps/gltf_brush.h"
 #include "stamps/leaf_brush.h"
 #include "stamps/spring_brush.h"

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "core/gltf_pose.h"
+#include "core/io/gltf_pose.h"
 #include "core/mesh.h"
 
 namespace mstamp::stamps {

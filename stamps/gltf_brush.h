@@ -4,8 +4,8 @@
 #include <memory>
 #include <string>
 
-#include "core/gltf_asset.h"
-#include "core/gltf_pose.h"
+#include "core/io/gltf_asset.h"
+#include "core/io/gltf_pose.h"
 #include "stamps/brush.h"
 
 namespace mstamp::stamps {

@@ -6,7 +6,7 @@
 #include <glm/geometric.hpp>
 
 #include "core/frame.h"
-#include "core/gltf_pose.h"
+#include "core/io/gltf_pose.h"
 #include "core/mesh.h"
 
 namespace mstamp::tools {

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "core/gltf_asset.h"
+#include "core/io/gltf_asset.h"
 
 namespace mstamp::tools {
 

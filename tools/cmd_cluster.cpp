@@ -3,12 +3,12 @@
 #include <string>
 #include <vector>
 
-#include "core/cluster_sequence.h"
+#include "core/cluster/cluster_sequence.h"
 #include "core/error.h"
 #include "core/selection.h"
-#include "core/sequence.h"
-#include "core/tracking.h"
-#include "core/tracks_io.h"
+#include "core/io/sequence.h"
+#include "core/cluster/tracking.h"
+#include "core/io/tracks_io.h"
 #include "scenes/pipeline.h"
 #include "scenes/scene_desc.h"
 #include "tools/commands.h"

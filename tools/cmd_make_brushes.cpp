@@ -2,7 +2,7 @@
 #include <cstdio>
 
 #include "core/atomic_file.h"
-#include "core/gltf_asset.h"
+#include "core/io/gltf_asset.h"
 #include "tools/brush_models.h"
 #include "tools/commands.h"
 

@@ -7,7 +7,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/frame.h"
-#include "core/ply_io.h"
+#include "core/io/ply_io.h"
 #include "stamps/brush.h"
 #include "tools/commands.h"
 

@@ -11,7 +11,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/progress.h"
-#include "core/tracks_io.h"
+#include "core/io/tracks_io.h"
 #include "render/contact_sheet.h"
 #include "scenes/frame_stats.h"
 #include "scenes/pipeline.h"

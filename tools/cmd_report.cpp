@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "core/error.h"
-#include "core/track_stats.h"
-#include "core/tracks_io.h"
+#include "core/cluster/track_stats.h"
+#include "core/io/tracks_io.h"
 #include "render/contact_sheet.h"
 #include "scenes/frame_stats.h"
 #include "scenes/pipeline.h"

@@ -9,7 +9,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
-#include "core/tracks_io.h"
+#include "core/io/tracks_io.h"
 #include "scenes/pipeline.h"
 #include "scenes/scene_desc.h"
 #include "stamps/brush.h"

@@ -7,7 +7,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
-#include "core/frame_pattern.h"
+#include "core/io/frame_pattern.h"
 #include "render/contact_sheet.h"
 #include "scenes/shot.h"
 #include "tools/slurm.h"

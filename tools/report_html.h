@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "core/track_stats.h"
+#include "core/cluster/track_stats.h"
 #include "core/tracks.h"
 #include "scenes/shot.h"
 #include "stamps/stamp.h"

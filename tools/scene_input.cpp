@@ -5,7 +5,7 @@
 #include <filesystem>
 
 #include "core/error.h"
-#include "core/frame_pattern.h"
+#include "core/io/frame_pattern.h"
 #include "core/progress.h"
 #include "tools/sim/sim_config.h"
 #include "tools/sim/simulation.h"

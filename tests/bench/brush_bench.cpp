@@ -1,7 +1,7 @@
 // Brush speed: posing the shipped (skinned) fish, and pose-cache hits.
 #include <benchmark/benchmark.h>
 
-#include "core/gltf_pose.h"
+#include "core/io/gltf_pose.h"
 #include "stamps/gltf_brush.h"
 #include "stamps/pose_cache.h"
 

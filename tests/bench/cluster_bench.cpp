@@ -24,12 +24,12 @@
 #include <string>
 #include <vector>
 
-#include "core/centre_grid.h"
+#include "core/cluster/centre_grid.h"
 #include "core/features.h"
 #include "core/frame.h"
-#include "core/spatial_clustering.h"
-#include "core/tracking.h"
-#include "core/tracks_io.h"
+#include "core/cluster/spatial_clustering.h"
+#include "core/cluster/tracking.h"
+#include "core/io/tracks_io.h"
 
 namespace {
 

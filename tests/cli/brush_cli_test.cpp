@@ -5,7 +5,7 @@
 #include <string>
 
 #include "core/atomic_file.h"
-#include "core/ply_io.h"
+#include "core/io/ply_io.h"
 #include "tests/cli_util.h"
 #include "tests/test_util.h"
 

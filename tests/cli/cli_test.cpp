@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "core/frame.h"
-#include "core/ply_io.h"
+#include "core/io/ply_io.h"
 #include "tests/cli_util.h"
 #include "tests/test_util.h"
 

@@ -7,8 +7,8 @@
 
 #include "core/atomic_file.h"
 #include "core/frame.h"
-#include "core/ply_io.h"
-#include "core/tracks_io.h"
+#include "core/io/ply_io.h"
+#include "core/io/tracks_io.h"
 #include "tests/cli_util.h"
 #include "tests/test_util.h"
 

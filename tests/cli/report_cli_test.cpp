@@ -4,8 +4,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "core/track_stats.h"
-#include "core/tracks_io.h"
+#include "core/cluster/track_stats.h"
+#include "core/io/tracks_io.h"
 #include "stamps/stamp_stats.h"
 #include "stamps/stamps_io.h"
 #include "tests/cli_util.h"

@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "core/tracks_io.h"
+#include "core/io/tracks_io.h"
 #include "tests/cli_util.h"
 #include "tests/test_util.h"
 

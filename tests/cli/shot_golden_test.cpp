@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "core/tracks_io.h"
+#include "core/io/tracks_io.h"
 #include "render/image_io.h"
 #include "stamps/stamps_io.h"
 #include "tests/cli_util.h"

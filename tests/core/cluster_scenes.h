@@ -9,7 +9,7 @@
 
 #include "core/features.h"
 #include "core/frame.h"
-#include "core/tracking.h"
+#include "core/cluster/tracking.h"
 #include "core/tracks.h"
 
 namespace mstamp::test {

@@ -1,6 +1,6 @@
 // Per-cluster sums of a labelled frame: the means and radii a member-by-member pass gives,
 // for any thread count.
-#include "core/cluster_sums.h"
+#include "core/cluster/cluster_sums.h"
 
 #include <gtest/gtest.h>
 #include <tbb/task_arena.h>

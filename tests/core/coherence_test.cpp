@@ -9,8 +9,8 @@
 #include <set>
 
 #include "core/error.h"
-#include "core/tracking.h"
-#include "core/tracks_io.h"
+#include "core/cluster/tracking.h"
+#include "core/io/tracks_io.h"
 #include "tests/core/cluster_scenes.h"
 
 namespace mstamp {

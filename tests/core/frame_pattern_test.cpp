@@ -1,5 +1,5 @@
 // Frame patterns: formatting, matching, directory scans.
-#include "core/frame_pattern.h"
+#include "core/io/frame_pattern.h"
 
 #include <gtest/gtest.h>
 

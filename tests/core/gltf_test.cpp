@@ -6,9 +6,9 @@
 #include <filesystem>
 
 #include "core/error.h"
-#include "core/gltf_asset.h"
-#include "core/gltf_pose.h"
-#include "core/sequence.h"
+#include "core/io/gltf_asset.h"
+#include "core/io/gltf_pose.h"
+#include "core/io/sequence.h"
 #include "tests/core/gltf_test_assets.h"
 #include "tests/test_util.h"
 

@@ -1,5 +1,5 @@
 // Located JSON reading: pointers in messages, unknown keys with suggestions, all errors at once.
-#include "core/json_reader.h"
+#include "core/io/json_reader.h"
 
 #include <gtest/gtest.h>
 

@@ -1,9 +1,9 @@
 // OBJ reader: corner forms, negative indices, polygon fans, normals, and malformed lines.
-#include "core/obj_io.h"
+#include "core/io/obj_io.h"
 
 #include <gtest/gtest.h>
 
-#include "core/frame_reader.h"
+#include "core/io/frame_reader.h"
 #include "tests/test_util.h"
 
 namespace mstamp::core {

@@ -1,5 +1,5 @@
 // PLY reader and writer: round trips, format agreement, and every malformed-input case.
-#include "core/ply_io.h"
+#include "core/io/ply_io.h"
 
 #include <gtest/gtest.h>
 

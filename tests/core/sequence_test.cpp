@@ -1,10 +1,10 @@
 // Sequences: frame ranges, missing frames, streaming and derived velocities.
-#include "core/sequence.h"
+#include "core/io/sequence.h"
 
 #include <gtest/gtest.h>
 
-#include "core/frame_pattern.h"
-#include "core/ply_io.h"
+#include "core/io/frame_pattern.h"
+#include "core/io/ply_io.h"
 #include "tests/test_util.h"
 
 namespace mstamp::core {

@@ -1,5 +1,5 @@
 // Spatial clustering of one frame: radius bounds, isolated points, independent regions, tiles.
-#include "core/spatial_clustering.h"
+#include "core/cluster/spatial_clustering.h"
 
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>

@@ -1,5 +1,5 @@
 // Coherence figures of tracks: lives, one-frame clusters, births per live cluster-frame, events.
-#include "core/track_stats.h"
+#include "core/cluster/track_stats.h"
 
 #include <gtest/gtest.h>
 

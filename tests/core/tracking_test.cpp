@@ -1,5 +1,5 @@
 // Space-time clustering on synthetic animations: invariants, events, velocity modes, determinism.
-#include "core/tracking.h"
+#include "core/cluster/tracking.h"
 
 #include <gtest/gtest.h>
 #include <tbb/task_arena.h>
@@ -9,8 +9,8 @@
 #include <map>
 #include <tuple>
 
-#include "core/centre_grid.h"
-#include "core/tracks_io.h"
+#include "core/cluster/centre_grid.h"
+#include "core/io/tracks_io.h"
 #include "tests/core/cluster_scenes.h"
 #include "tests/test_util.h"
 

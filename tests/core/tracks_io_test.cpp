@@ -1,5 +1,5 @@
 // mstamp.tracks/1 round trips and located errors.
-#include "core/tracks_io.h"
+#include "core/io/tracks_io.h"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // OpenVDB PointDataGrid reader: Houdini-style attributes written by OpenVDB itself, read back.
-#include "core/vdb_points.h"
+#include "core/io/vdb_points.h"
 
 #include <gtest/gtest.h>
 
@@ -8,8 +8,8 @@
 #include <map>
 #include <random>
 
-#include "core/frame_reader.h"
-#include "core/sequence.h"
+#include "core/io/frame_reader.h"
+#include "core/io/sequence.h"
 #include "tests/test_util.h"
 #include "tests/vdb_writer.h"
 

@@ -2,8 +2,8 @@
 // an asset that loads is posed at rest and at a few times of every clip.
 #include <memory>
 
-#include "core/gltf_asset.h"
-#include "core/gltf_pose.h"
+#include "core/io/gltf_asset.h"
+#include "core/io/gltf_pose.h"
 #include "tests/fuzz/fuzz_util.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

@@ -1,5 +1,5 @@
 // libFuzzer target: the OBJ reader (vertices, normals, faces with negative and slashed indices).
-#include "core/obj_io.h"
+#include "core/io/obj_io.h"
 #include "tests/fuzz/fuzz_util.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

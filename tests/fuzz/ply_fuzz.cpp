@@ -1,6 +1,6 @@
 // libFuzzer target: the PLY reader (ascii and binary, points and meshes, any properties). A
 // frame that loads is written back and read again: the same positions come back.
-#include "core/ply_io.h"
+#include "core/io/ply_io.h"
 #include "tests/fuzz/fuzz_util.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

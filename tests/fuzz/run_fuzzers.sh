@@ -3,7 +3,9 @@
 # time each: first over its committed corpus (tests/fuzz/corpus/<target>/: valid seeds and the
 # regression input of every crash found so far), then mutating from it. Fails on any crash,
 # leak, undefined behaviour, timeout or out-of-memory, printing the input that caused it (hex).
-# New inputs go to a scratch folder; the committed corpus is only read.
+# New inputs go to a scratch folder; the committed corpus is only read. The mutation seed is
+# fixed (FUZZ_SEED, default 1) so that CI explores the same inputs each run and a finding
+# reproduces; FUZZ_SEED=0 lets libFuzzer pick one (to explore further by hand).
 #
 # usage: run_fuzzers.sh FUZZ_BUILD_DIR [SECONDS_PER_TARGET (30)] [TARGET...]
 set -euo pipefail
@@ -32,7 +34,7 @@ for t in "${targets[@]}"; do
     # -timeout: one input taking 25 s is a hang (OpenEXR alone takes seconds on some corrupt
     # headers under ASan); -rss_limit_mb: a reader must not allocate
     # gigabytes because a header says so.
-    if "$bin" -max_total_time="$seconds" -timeout=25 -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 \
+    if "$bin" -seed="${FUZZ_SEED:-1}" -max_total_time="$seconds" -timeout=25 -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 \
         -artifact_prefix="$work/$t/artifacts/" "${dict[@]}" "$work/$t/new" "$src/tests/fuzz/corpus/$t" \
         >"$work/$t/log" 2>&1; then
         runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$work/$t/log" | tail -1)

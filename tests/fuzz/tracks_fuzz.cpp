@@ -1,6 +1,6 @@
 // libFuzzer target: the mstamp.tracks/1 reader. Tracks that load are written and read back:
 // the second reading gives the same text again (the writer and reader agree).
-#include "core/tracks_io.h"
+#include "core/io/tracks_io.h"
 #include "tests/fuzz/fuzz_util.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

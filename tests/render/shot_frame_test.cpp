@@ -7,7 +7,7 @@
 #include <tbb/global_control.h>
 
 #include "core/error.h"
-#include "core/gltf_asset.h"
+#include "core/io/gltf_asset.h"
 #include "render/brush_geometry.h"
 #include "render/renderer.h"
 #include "render/shot_frame.h"

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "core/error.h"
-#include "core/ply_io.h"
+#include "core/io/ply_io.h"
 #include "tests/test_util.h"
 #include "tools/sim/simulation.h"
 

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "core/error.h"
-#include "core/ply_io.h"
+#include "core/io/ply_io.h"
 #include "tests/test_util.h"
 
 namespace mstamp::sim {

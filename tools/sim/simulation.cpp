@@ -9,7 +9,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
-#include "core/ply_io.h"
+#include "core/io/ply_io.h"
 #include "tools/sim/cloth_solver.h"
 #include "tools/sim/fluid_solver.h"
 

@@ -1,5 +1,5 @@
 // glTF 2.0 animation evaluation: samplers, node hierarchy, morph targets, skinning.
-#include "core/gltf_pose.h"
+#include "core/io/gltf_pose.h"
 
 #include <algorithm>
 #include <cmath>

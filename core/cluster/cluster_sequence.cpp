@@ -1,16 +1,16 @@
 // The per-frame clustering driver shared by `mstamp cluster` and the scene pipeline.
-#include "core/cluster_sequence.h"
+#include "core/cluster/cluster_sequence.h"
 
 #include <algorithm>
 #include <cstdio>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
-#include "core/ply_io.h"
+#include "core/io/ply_io.h"
 #include "core/progress.h"
 #include "core/temporal_selection.h"
-#include "core/track_stats.h"
-#include "core/tracking.h"
+#include "core/cluster/track_stats.h"
+#include "core/cluster/tracking.h"
 
 namespace mstamp::core {
 

@@ -1,14 +1,14 @@
 // Pattern-backed frame sources, the streaming frame cache and velocity derivation.
-#include "core/sequence.h"
+#include "core/io/sequence.h"
 
 #include <algorithm>
 #include <filesystem>
 #include <unordered_map>
 
 #include "core/error.h"
-#include "core/frame_pattern.h"
-#include "core/frame_reader.h"
-#include "core/gltf_source.h"
+#include "core/io/frame_pattern.h"
+#include "core/io/frame_reader.h"
+#include "core/io/gltf_source.h"
 
 namespace mstamp::core {
 

@@ -1,13 +1,13 @@
 // The glTF frame source: one posed mesh per frame of the chosen animation.
-#include "core/gltf_source.h"
+#include "core/io/gltf_source.h"
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 
 #include "core/error.h"
-#include "core/gltf_asset.h"
-#include "core/gltf_pose.h"
+#include "core/io/gltf_asset.h"
+#include "core/io/gltf_pose.h"
 
 namespace mstamp::core {
 

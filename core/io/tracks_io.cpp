@@ -1,5 +1,5 @@
 // mstamp.tracks/1 JSON: a deterministic writer and a validating reader.
-#include "core/tracks_io.h"
+#include "core/io/tracks_io.h"
 
 #include <charconv>
 #include <climits>
@@ -11,7 +11,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/json_pointer.h"
-#include "core/tracking.h"
+#include "core/cluster/tracking.h"
 
 namespace mstamp::core {
 

@@ -12,7 +12,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
-#include "core/gltf_asset.h"
+#include "core/io/gltf_asset.h"
 
 namespace mstamp::core {
 

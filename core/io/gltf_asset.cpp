@@ -1,5 +1,5 @@
 // Consistency of a glTF asset: hierarchy order, cross references, keyframe tables.
-#include "core/gltf_asset.h"
+#include "core/io/gltf_asset.h"
 
 #include <cmath>
 

@@ -1,5 +1,5 @@
 // Dense centre grid with per-cell candidate lists.
-#include "core/centre_grid.h"
+#include "core/cluster/centre_grid.h"
 
 #include <algorithm>
 #include <cmath>

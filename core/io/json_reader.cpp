@@ -1,5 +1,5 @@
 // Located JSON reading with used-key tracking and collected errors.
-#include "core/json_reader.h"
+#include "core/io/json_reader.h"
 
 #include <algorithm>
 #include <limits>

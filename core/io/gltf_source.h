@@ -4,7 +4,7 @@
 #include <memory>
 #include <string>
 
-#include "core/sequence.h"
+#include "core/io/sequence.h"
 
 namespace mstamp::core {
 

@@ -9,7 +9,7 @@
 
 #include "core/features.h"
 #include "core/selection.h"
-#include "core/sequence.h"
+#include "core/io/sequence.h"
 #include "core/tracks.h"
 
 namespace mstamp::core {

@@ -1,5 +1,5 @@
 // Frame pattern parsing, formatting, matching and directory scans.
-#include "core/frame_pattern.h"
+#include "core/io/frame_pattern.h"
 
 #include <algorithm>
 #include <cstdio>

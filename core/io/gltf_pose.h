@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "core/gltf_asset.h"
+#include "core/io/gltf_asset.h"
 #include "core/mesh.h"
 
 namespace mstamp::core {

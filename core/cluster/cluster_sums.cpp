@@ -1,5 +1,5 @@
 // Per-cluster member sums in fixed point blocks, reduced in block order.
-#include "core/cluster_sums.h"
+#include "core/cluster/cluster_sums.h"
 
 #include <tbb/parallel_for.h>
 

@@ -1,5 +1,5 @@
 // Radius-bounded agglomerative clustering over a k-nearest-neighbour graph, region-parallel.
-#include "core/spatial_clustering.h"
+#include "core/cluster/spatial_clustering.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -17,7 +17,7 @@
 #include <numeric>
 
 #include "core/error.h"
-#include "core/pair_heap.h"
+#include "core/cluster/pair_heap.h"
 
 namespace mstamp::core {
 

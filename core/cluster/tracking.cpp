@@ -1,5 +1,5 @@
 // Space-time clustering: per-frame advection, deferred-acceptance assignment, births and events.
-#include "core/tracking.h"
+#include "core/cluster/tracking.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -14,10 +14,10 @@
 #include <numeric>
 #include <span>
 
-#include "core/centre_grid.h"
-#include "core/cluster_sums.h"
+#include "core/cluster/centre_grid.h"
+#include "core/cluster/cluster_sums.h"
 #include "core/error.h"
-#include "core/spatial_clustering.h"
+#include "core/cluster/spatial_clustering.h"
 
 namespace mstamp::core {
 

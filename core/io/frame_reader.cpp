@@ -1,13 +1,13 @@
 // Extension dispatch for per-frame files.
-#include "core/frame_reader.h"
+#include "core/io/frame_reader.h"
 
 #include <algorithm>
 #include <filesystem>
 
 #include "core/error.h"
-#include "core/obj_io.h"
-#include "core/ply_io.h"
-#include "core/vdb_points.h"
+#include "core/io/obj_io.h"
+#include "core/io/ply_io.h"
+#include "core/io/vdb_points.h"
 
 namespace mstamp::core {
 

@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "core/centre_grid.h"
-#include "core/cluster_sums.h"
+#include "core/cluster/centre_grid.h"
+#include "core/cluster/cluster_sums.h"
 #include "core/features.h"
 #include "core/frame.h"
 #include "core/tracks.h"

@@ -1,5 +1,5 @@
 // PointDataGrid decoding; the only place in core/ that includes the OpenVDB points headers.
-#include "core/vdb_points.h"
+#include "core/io/vdb_points.h"
 
 #include <openvdb/io/Stream.h>
 #include <openvdb/openvdb.h>

@@ -1,5 +1,5 @@
 // PLY parsing and encoding. The whole file is read into memory and decoded in one pass.
-#include "core/ply_io.h"
+#include "core/io/ply_io.h"
 
 #include <bit>
 #include <charconv>

@@ -1,5 +1,5 @@
 // Coherence figures of cluster tracks: lives, births, events, per-frame series.
-#include "core/track_stats.h"
+#include "core/cluster/track_stats.h"
 
 #include <algorithm>
 

@@ -1,5 +1,5 @@
 // OBJ parsing: one pass over the text, corners resolved against the vertices read so far.
-#include "core/obj_io.h"
+#include "core/io/obj_io.h"
 
 #include <array>
 #include <charconv>
