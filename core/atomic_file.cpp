@@ -1,6 +1,8 @@
 // Temporary-file-and-rename writes, folder creation and whole-file reads.
 #include "core/atomic_file.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -65,6 +67,37 @@ std::string read_file(const std::string& path) {
     std::ostringstream ss;
     ss << in.rdbuf();
     return std::move(ss).str();
+}
+
+std::string_view read_file_into(const std::string& path, std::vector<char>& buffer) {
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) {
+        const int err = errno;
+        if (err == ENOENT) throw Error(path, "no such file");
+        throw Error(path, std::string("cannot read: ") + std::strerror(err));
+    }
+    struct Closer {
+        int fd;
+        ~Closer() { ::close(fd); }
+    } closer{fd};
+    struct stat st {};
+    if (::fstat(fd, &st) != 0) throw Error(path, std::string("cannot read: ") + std::strerror(errno));
+    if (S_ISDIR(st.st_mode)) throw Error(path, "is a folder, not a file");
+    // The size is a hint: read to the end, growing the buffer, so a file that changes size
+    // (or reports none, as pipes do) is still read whole.
+    size_t size = 0;
+    if (buffer.size() < size_t(st.st_size) + 1) buffer.resize(size_t(st.st_size) + 1);
+    while (true) {
+        if (size == buffer.size()) buffer.resize(buffer.size() * 2 + 4096);
+        const ssize_t got = ::read(fd, buffer.data() + size, buffer.size() - size);
+        if (got < 0) {
+            if (errno == EINTR) continue;
+            throw Error(path, std::string("cannot read: ") + std::strerror(errno));
+        }
+        if (got == 0) break;
+        size += size_t(got);
+    }
+    return std::string_view(buffer.data(), size);
 }
 
 }  // namespace mstamp::core

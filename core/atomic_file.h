@@ -4,6 +4,8 @@
 #include <functional>
 #include <ostream>
 #include <string>
+#include <string_view>
+#include <vector>
 
 namespace mstamp::core {
 
@@ -18,5 +20,10 @@ void make_directories(const std::string& dir);
 
 /// The whole content of a file; throws mstamp::Error naming the file when it cannot be read.
 std::string read_file(const std::string& path);
+
+/// The whole content of a file read into `buffer` (grown as needed, reused between calls so a
+/// sequence of frames costs no allocation); the view is valid until `buffer` changes. Throws
+/// mstamp::Error naming the file when it cannot be read.
+std::string_view read_file_into(const std::string& path, std::vector<char>& buffer);
 
 }  // namespace mstamp::core

@@ -7,7 +7,9 @@
 #include <cstring>
 #include <limits>
 #include <optional>
+#include <type_traits>
 #include <sstream>
+#include <string_view>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -72,7 +74,7 @@ std::vector<std::string> split_words(const std::string& line) {
     return words;
 }
 
-Header parse_header(const std::string& bytes, const std::string& where) {
+Header parse_header(std::string_view bytes, const std::string& where) {
     Header h;
     size_t pos = 0;
     int line_no = 0;
@@ -80,8 +82,8 @@ Header parse_header(const std::string& bytes, const std::string& where) {
     auto next_line = [&](std::string& line) {
         if (pos >= bytes.size()) return false;
         size_t end = bytes.find('\n', pos);
-        if (end == std::string::npos) end = bytes.size();
-        line.assign(bytes, pos, end - pos);
+        if (end == std::string_view::npos) end = bytes.size();
+        line.assign(bytes.substr(pos, end - pos));
         if (!line.empty() && line.back() == '\r') line.pop_back();
         pos = end + 1;
         ++line_no;
@@ -141,8 +143,8 @@ Header parse_header(const std::string& bytes, const std::string& where) {
 /// Reads values from the body, ascii or binary, with the error for running out of data.
 class BodyReader {
 public:
-    BodyReader(const std::string& bytes, const Header& h, const std::string& where)
-        : m_data(bytes.data()), m_end(bytes.data() + bytes.size()), m_pos(bytes.data() + h.body_offset),
+    BodyReader(std::string_view bytes, const Header& h, const std::string& where)
+        : m_end(bytes.data() + bytes.size()), m_pos(bytes.data() + h.body_offset),
           m_format(h.format), m_line(h.body_line), m_where(where) {}
 
     /// Returns false when the data ends before the value.
@@ -181,6 +183,13 @@ public:
     }
 
     bool is_binary() const { return m_format != PlyFormat::Ascii; }
+    bool is_big_endian() const { return m_format == PlyFormat::BinaryBigEndian; }
+    /// The next `n` bytes of a binary body (the caller checked they are there).
+    const char* take(size_t n) {
+        const char* p = m_pos;
+        m_pos += n;
+        return p;
+    }
     size_t remaining_bytes() const { return size_t(m_end - m_pos); }
     int line() const { return m_line; }
 
@@ -204,7 +213,6 @@ private:
         return true;
     }
 
-    const char* m_data;
     const char* m_end;
     const char* m_pos;
     PlyFormat m_format;
@@ -224,6 +232,105 @@ std::string plural(const std::string& element) {
 }
 
 enum Slot : int { kX, kY, kZ, kVX, kVY, kVZ, kNX, kNY, kNZ, kId, kFirstAttribute };
+
+// The binary vertex path: the row layout is fixed by the header, so each property gets one
+// typed copy loop chosen once (type, byte order, float or id destination) and rows are copied
+// block by block, a block small enough to stay in cache while each of its columns is copied.
+
+template <typename T, bool Swap>
+T load(const char* p) {
+    T v;
+    if constexpr (!Swap || sizeof(T) == 1) {
+        std::memcpy(&v, p, sizeof(T));
+    } else if constexpr (sizeof(T) == 2) {
+        uint16_t b;
+        std::memcpy(&b, p, 2);
+        b = __builtin_bswap16(b);
+        std::memcpy(&v, &b, 2);
+    } else if constexpr (sizeof(T) == 4) {
+        uint32_t b;
+        std::memcpy(&b, p, 4);
+        b = __builtin_bswap32(b);
+        std::memcpy(&v, &b, 4);
+    } else {
+        uint64_t b;
+        std::memcpy(&b, p, 8);
+        b = __builtin_bswap64(b);
+        std::memcpy(&v, &b, 8);
+    }
+    return v;
+}
+
+/// Copies one property of `rows` rows starting at `src` (`row_bytes` apart) to `dest`, a float
+/// or (IsId) int64 array `stride` elements apart; `first_row` numbers the rows in errors.
+using ColumnCopyFn = void (*)(const char* src, size_t row_bytes, size_t rows, void* dest,
+                              size_t stride, size_t first_row, const std::string& where);
+
+template <typename T, bool Swap, bool IsId>
+void copy_column(const char* src, size_t row_bytes, size_t rows, void* dest, size_t stride,
+                 size_t first_row, const std::string& where) {
+    if constexpr (IsId) {
+        int64_t* out = static_cast<int64_t*>(dest);
+        for (size_t r = 0; r < rows; ++r, src += row_bytes, out += stride) {
+            const T v = load<T, Swap>(src);
+            if constexpr (std::is_floating_point_v<T>) {
+                // An id stored as a float must still be an integer an int64 holds.
+                const double d = double(v);
+                if (!(d >= -9.2e18 && d <= 9.2e18) || d != std::floor(d))
+                    throw Error(where, "vertex " + std::to_string(first_row + r) +
+                                           ": id is not an integer (" + std::to_string(d) + ")");
+                *out = int64_t(d);
+            } else {
+                *out = int64_t(v);
+            }
+        }
+    } else {
+        float* out = static_cast<float*>(dest);
+        for (size_t r = 0; r < rows; ++r, src += row_bytes, out += stride)
+            *out = float(load<T, Swap>(src));
+    }
+}
+
+template <bool Swap, bool IsId>
+ColumnCopyFn column_copy(PlyType t) {
+    switch (t) {
+        case PlyType::Int8: return &copy_column<int8_t, Swap, IsId>;
+        case PlyType::UInt8: return &copy_column<uint8_t, Swap, IsId>;
+        case PlyType::Int16: return &copy_column<int16_t, Swap, IsId>;
+        case PlyType::UInt16: return &copy_column<uint16_t, Swap, IsId>;
+        case PlyType::Int32: return &copy_column<int32_t, Swap, IsId>;
+        case PlyType::UInt32: return &copy_column<uint32_t, Swap, IsId>;
+        case PlyType::Float32: return &copy_column<float, Swap, IsId>;
+        case PlyType::Float64: return &copy_column<double, Swap, IsId>;
+    }
+    return nullptr;
+}
+
+ColumnCopyFn column_copy(PlyType t, bool swap, bool is_id) {
+    if (swap) return is_id ? column_copy<true, true>(t) : column_copy<true, false>(t);
+    return is_id ? column_copy<false, true>(t) : column_copy<false, false>(t);
+}
+
+/// One property of the fixed binary row: its byte offset and where its values go.
+struct ColumnPlan {
+    ColumnCopyFn copy = nullptr;
+    size_t offset = 0;       // bytes into the row
+    char* dest = nullptr;    // the first row's destination value
+    size_t stride = 1;       // destination values between rows
+    size_t value_bytes = 4;  // float or int64
+};
+
+void copy_rows(const char* rows, size_t row_bytes, size_t n, const std::vector<ColumnPlan>& plan,
+               const std::string& where) {
+    constexpr size_t kBlockRows = 2048;
+    for (size_t first = 0; first < n; first += kBlockRows) {
+        const size_t count = std::min(kBlockRows, n - first);
+        const char* block = rows + first * row_bytes;
+        for (const ColumnPlan& c : plan)
+            c.copy(block + c.offset, row_bytes, count, c.dest + first * c.stride * c.value_bytes,
+                   c.stride, first, where);
+    }
+}
 
 void read_vertices(BodyReader& body, const Element& e, Frame& frame, const std::string& where) {
     std::vector<int> slot(e.properties.size(), -1);
@@ -265,6 +372,39 @@ void read_vertices(BodyReader& body, const Element& e, Frame& frame, const std::
     if (has_n) frame.normals.resize(n);
     if (iid >= 0) frame.ids.resize(n);
     for (Attribute& a : frame.attributes) a.values.resize(n);
+
+    if (body.is_binary()) {
+        const bool swap = body.is_big_endian() == (std::endian::native == std::endian::little);
+        std::vector<ColumnPlan> plan(e.properties.size());
+        size_t offset = 0;
+        auto vec_dest = [](std::vector<glm::vec3>& v, int axis) {
+            return reinterpret_cast<char*>(reinterpret_cast<float*>(v.data()) + axis);
+        };
+        for (size_t i = 0; i < e.properties.size(); ++i) {
+            ColumnPlan& c = plan[i];
+            c.offset = offset;
+            offset += type_size(e.properties[i].type);
+            c.copy = column_copy(e.properties[i].type, swap, slot[i] == kId);
+            c.stride = 3;
+            switch (slot[i]) {
+                case kX: case kY: case kZ: c.dest = vec_dest(frame.positions, slot[i] - kX); break;
+                case kVX: case kVY: case kVZ: c.dest = vec_dest(frame.velocities, slot[i] - kVX); break;
+                case kNX: case kNY: case kNZ: c.dest = vec_dest(frame.normals, slot[i] - kNX); break;
+                case kId:
+                    c.dest = reinterpret_cast<char*>(frame.ids.data());
+                    c.stride = 1;
+                    c.value_bytes = sizeof(int64_t);
+                    break;
+                default:
+                    c.dest = reinterpret_cast<char*>(frame.attributes[attr_of[i]].values.data());
+                    c.stride = 1;
+                    break;
+            }
+        }
+        static_assert(sizeof(glm::vec3) == 3 * sizeof(float));
+        copy_rows(body.take(n * row_bytes), row_bytes, n, plan, where);
+        return;
+    }
 
     for (size_t v = 0; v < n; ++v) {
         for (size_t i = 0; i < e.properties.size(); ++i) {
@@ -359,9 +499,7 @@ void put(std::string& out, T v) {
     out.append(buf, sizeof(T));
 }
 
-}  // namespace
-
-Frame parse_ply(const std::string& bytes, const std::string& where) {
+Frame parse_ply_view(std::string_view bytes, const std::string& where) {
     const Header h = parse_header(bytes, where);
     Frame frame;
     BodyReader body(bytes, h, where);
@@ -382,7 +520,17 @@ Frame parse_ply(const std::string& bytes, const std::string& where) {
     return frame;
 }
 
-Frame read_ply(const std::string& path) { return parse_ply(read_file(path), path); }
+}  // namespace
+
+Frame parse_ply(const std::string& bytes, const std::string& where) {
+    return parse_ply_view(bytes, where);
+}
+
+Frame read_ply(const std::string& path) {
+    // One buffer per thread, reused frame after frame: no allocation, no page faults.
+    thread_local std::vector<char> buffer;
+    return parse_ply_view(read_file_into(path, buffer), path);
+}
 
 std::string encode_ply(const Frame& frame, const PlyWriteOptions& options) {
     const size_t n = frame.size();

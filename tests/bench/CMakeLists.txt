@@ -35,3 +35,11 @@ target_link_libraries(sim_bench PRIVATE mstamp_sim mstamp_warnings benchmark::be
 add_executable(shot_bench shot_bench.cpp)
 target_compile_definitions(shot_bench PRIVATE MSTAMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(shot_bench PRIVATE mstamp_render mstamp_warnings benchmark::benchmark TBB::tbb)
+
+# Frame readers on one thread from the page cache (binary PLY target: >= 1.5 GB/s).
+add_executable(reader_bench reader_bench.cpp)
+target_link_libraries(reader_bench PRIVATE mstamp_core mstamp_warnings benchmark::benchmark)
+
+# The river of cluster_bench written as a PLY sequence, for tests/bench/cluster_from_files.sh.
+add_executable(make_river_sequence make_river_sequence.cpp)
+target_link_libraries(make_river_sequence PRIVATE mstamp_core mstamp_warnings)

@@ -3,6 +3,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <limits>
+
 #include "core/error.h"
 #include "tests/test_util.h"
 
@@ -183,13 +189,106 @@ TEST(Ply, FloatIdMustBeAnInteger) {
                        {"i.ply", "vertex 0: id is not an integer"});
 }
 
+/// Appends `v` to `out` in little (big = false) or big endian byte order.
+template <typename T>
+void put_value(std::string& out, T v, bool big) {
+    char b[sizeof(T)];
+    std::memcpy(b, &v, sizeof(T));
+    if (big == (std::endian::native == std::endian::little)) std::reverse(b, b + sizeof(T));
+    out.append(b, sizeof(T));
+}
+
+std::string binary_head(bool big, int vertices, const std::string& properties) {
+    return std::string("ply\nformat ") + (big ? "binary_big_endian" : "binary_little_endian") +
+           " 1.0\nelement vertex " + std::to_string(vertices) + "\n" + properties + "end_header\n";
+}
+
+class PlyBinary : public ::testing::TestWithParam<bool> {};  // big endian?
+
+TEST_P(PlyBinary, EveryPropertyTypeInBothByteOrders) {
+    const bool big = GetParam();
+    std::string bytes = binary_head(
+        big, 3,
+        "property double x\nproperty float y\nproperty short z\nproperty uchar red\n"
+        "property uint id\nproperty char s\nproperty ushort u\nproperty int w\n"
+        "property float vx\nproperty float vy\nproperty float vz\n");
+    for (int i = 0; i < 3; ++i) {
+        put_value<double>(bytes, 0.5 + i, big);
+        put_value<float>(bytes, -1.25f * float(i), big);
+        put_value<int16_t>(bytes, int16_t(-300 + i), big);
+        put_value<uint8_t>(bytes, uint8_t(250 + i), big);
+        put_value<uint32_t>(bytes, 4000000000u + uint32_t(i), big);
+        put_value<int8_t>(bytes, int8_t(-100 - i), big);
+        put_value<uint16_t>(bytes, uint16_t(65000 + i), big);
+        put_value<int32_t>(bytes, -2000000 * (i + 1), big);
+        put_value<float>(bytes, 1.0f, big);
+        put_value<float>(bytes, float(i), big);
+        put_value<float>(bytes, -2.0f, big);
+    }
+    const Frame f = parse_ply(bytes, "types.ply");
+    ASSERT_EQ(f.size(), 3u);
+    for (int i = 0; i < 3; ++i) {
+        EXPECT_EQ(f.positions[i], glm::vec3(0.5f + float(i), -1.25f * float(i), float(-300 + i))) << i;
+        EXPECT_EQ(f.velocities[i], glm::vec3(1.0f, float(i), -2.0f)) << i;
+        EXPECT_EQ(f.ids[i], 4000000000ll + i) << i;
+        EXPECT_EQ(f.attribute("red")->values[i], float(250 + i)) << i;
+        EXPECT_EQ(f.attribute("s")->values[i], float(-100 - i)) << i;
+        EXPECT_EQ(f.attribute("u")->values[i], float(65000 + i)) << i;
+        EXPECT_EQ(f.attribute("w")->values[i], float(-2000000 * (i + 1))) << i;
+    }
+}
+
+TEST_P(PlyBinary, RowsPastOneCopyBlockRoundTrip) {
+    Frame f;
+    for (int i = 0; i < 5003; ++i) {
+        f.positions.push_back({0.001f * float(i), std::sin(float(i)), -float(i % 17)});
+        f.velocities.push_back({float(i % 5), 0.5f, -0.25f * float(i)});
+        f.normals.push_back({0.0f, 0.0f, 1.0f});
+        f.ids.push_back(int64_t(i) * 7 - 300);
+    }
+    f.set_attribute("age", std::vector<float>(5003, 1.5f));
+    PlyWriteOptions opts;
+    opts.format = GetParam() ? PlyFormat::BinaryBigEndian : PlyFormat::BinaryLittleEndian;
+    expect_same(f, parse_ply(encode_ply(f, opts), "big.ply"));
+}
+
+TEST_P(PlyBinary, FloatIdMustBeAnIntegerAndNamesTheVertex) {
+    const bool big = GetParam();
+    for (const double bad : {2.5, 7.4e31, std::numeric_limits<double>::quiet_NaN()}) {
+        std::string bytes = binary_head(big, 4,
+                                        "property float x\nproperty float y\nproperty float z\n"
+                                        "property double id\n");
+        for (int i = 0; i < 4; ++i) {
+            for (int k = 0; k < 3; ++k) put_value<float>(bytes, float(i), big);
+            put_value<double>(bytes, i == 2 ? bad : double(i), big);
+        }
+        test::expect_error([&] { parse_ply(bytes, "i.ply"); }, {"i.ply", "vertex 2: id is not an integer"});
+    }
+}
+
+TEST_P(PlyBinary, NonFinitePositionIsRejected) {
+    const bool big = GetParam();
+    std::string bytes = binary_head(big, 2, "property float x\nproperty float y\nproperty float z\n");
+    for (float v : {0.0f, 1.0f, 2.0f, 3.0f, std::numeric_limits<float>::infinity(), 5.0f})
+        put_value<float>(bytes, v, big);
+    test::expect_error([&] { parse_ply(bytes, "n.ply"); }, {"n.ply", "point 1 has a non-finite position"});
+}
+
+INSTANTIATE_TEST_SUITE_P(ByteOrders, PlyBinary, ::testing::Values(false, true));
+
 TEST(Ply, NonFiniteFaceCountOrIndexIsAnError) {
     const std::string head =
         "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
         "element face 1\nproperty list float float vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n";
     test::expect_error([&] { parse_ply(head + "nan 0 1 2\n", "f.ply"); }, {"f.ply"});
-    test::expect_error([&] { parse_ply(head + "3 0 nan 2\n", "f.ply"); },
+    // A float count type is refused by the header, so a NaN index needs an integer count.
+    const std::string int_count_head =
+        "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+        "element face 1\nproperty list uchar float vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n";
+    test::expect_error([&] { parse_ply(int_count_head + "3 0 nan 2\n", "f.ply"); },
                        {"f.ply", "face 0 has a vertex index out of range"});
+    test::expect_error([&] { parse_ply(int_count_head + "nan 0 1 2\n", "f.ply"); },
+                       {"f.ply", "declares 1 faces, file ends after 0"});
 }
 
 TEST(Ply, MissingFileIsNamed) {
