@@ -92,14 +92,19 @@ Sequence::~Sequence() = default;
 
 std::vector<int> Sequence::missing_frames() const { return m_source->missing_frames(); }
 
-const Frame& Sequence::raw(int frame) {
-    auto it = m_cache.find(frame);
-    if (it != m_cache.end()) return it->second;
+Frame Sequence::read_raw(int frame) const {
     if (frame < m_first || frame > m_last)
         throw Error(m_source->where(frame), "frame " + std::to_string(frame) + " is outside the range " +
                                                 std::to_string(m_first) + "-" + std::to_string(m_last));
     Frame f = m_source->read(frame);
     f.frame = frame;
+    return f;
+}
+
+const Frame& Sequence::raw(int frame) {
+    auto it = m_cache.find(frame);
+    if (it != m_cache.end()) return it->second;
+    Frame f = read_raw(frame);
     // Keep the cache to the frames around this one: streaming never holds the sequence.
     for (auto c = m_cache.begin(); c != m_cache.end();)
         c = std::abs(c->first - frame) > 2 ? m_cache.erase(c) : std::next(c);

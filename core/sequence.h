@@ -59,6 +59,9 @@ public:
     Frame frame(int frame);
     /// The frame as stored, without derived velocities.
     const Frame& raw(int frame);
+    /// The frame as stored, read afresh and not cached: for one pass over the frames (which
+    /// may run on another thread than the one that uses the sequence otherwise).
+    Frame read_raw(int frame) const;
 
 private:
     std::unique_ptr<FrameSource> m_source;

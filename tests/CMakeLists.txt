@@ -18,6 +18,7 @@ add_executable(core_tests
     core/obj_io_test.cpp
     core/gltf_test.cpp
     core/ply_io_test.cpp
+    core/read_ahead_test.cpp
     core/selection_test.cpp
     core/sequence_test.cpp
     core/vdb_points_test.cpp

@@ -1,4 +1,6 @@
 // mstamp info: describes what a file or file pattern holds.
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <limits>
@@ -10,6 +12,7 @@
 #include "core/frame_pattern.h"
 #include "core/gltf_asset.h"
 #include "core/gltf_source.h"
+#include "core/read_ahead.h"
 #include "core/sequence.h"
 #include "core/tracks_io.h"
 #include "core/vdb_points.h"
@@ -63,24 +66,47 @@ int info_sequence(const std::string& path) {
     size_t min_faces = std::numeric_limits<size_t>::max(), max_faces = 0;
     std::map<std::string, Range> channels;
     std::vector<std::string> order;
-    auto add = [&](const std::string& name, double v) {
+    // Each frame's ranges are found locally and merged once per channel: a map look-up per
+    // value would cost more than reading the file.
+    auto merge = [&](const std::string& name, const Range& r) {
         auto [it, inserted] = channels.try_emplace(name);
         if (inserted) order.push_back(name);
-        it->second.add(v);
+        it->second.min = std::min(it->second.min, r.min);
+        it->second.max = std::max(it->second.max, r.max);
     };
     core::Bounds bounds;
-    const core::Frame first = seq.raw(seq.first_frame());
+    core::Frame first;
+    // Frames are read a few ahead on another thread while this one sums up the last.
+    core::ReadAhead<core::Frame> frames(seq.first_frame(), seq.last_frame(), 2,
+                                        [&seq](int f) { return seq.read_raw(f); });
     for (int f = seq.first_frame(); f <= seq.last_frame(); ++f) {
-        const core::Frame& frame = seq.raw(f);
+        const core::Frame frame = frames.next();
+        if (f == seq.first_frame()) first = frame;
         min_points = std::min(min_points, frame.size());
         max_points = std::max(max_points, frame.size());
         min_faces = std::min(min_faces, frame.triangles.size());
         max_faces = std::max(max_faces, frame.triangles.size());
         for (const glm::vec3& p : frame.positions) bounds.extend(p);
-        for (const glm::vec3& v : frame.velocities) add("speed", double(glm::length(v)));
-        for (int64_t id : frame.ids) add("id", double(id));
-        for (const core::Attribute& a : frame.attributes)
-            for (float v : a.values) add(a.name, double(v));
+        if (!frame.velocities.empty()) {
+            // |v| = sqrt(v.v) rounds monotonically, so the range of v.v gives the speed's.
+            float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+            for (const glm::vec3& v : frame.velocities) {
+                const float d = glm::dot(v, v);
+                lo = std::min(lo, d);
+                hi = std::max(hi, d);
+            }
+            merge("speed", {double(std::sqrt(lo)), double(std::sqrt(hi))});
+        }
+        if (!frame.ids.empty()) {
+            const auto [lo, hi] = std::minmax_element(frame.ids.begin(), frame.ids.end());
+            merge("id", {double(*lo), double(*hi)});
+        }
+        for (const core::Attribute& a : frame.attributes) {
+            if (a.values.empty()) continue;
+            Range r;
+            for (float v : a.values) r.add(double(v));
+            merge(a.name, r);
+        }
     }
     std::printf("%s\n", path.c_str());
     if (seq.frame_count() > 1)
