@@ -4,10 +4,13 @@
 #include <algorithm>
 #include <cstdio>
 
+#include <tbb/global_control.h>
+
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/ply_io.h"
 #include "core/progress.h"
+#include "core/read_ahead.h"
 #include "core/temporal_selection.h"
 #include "core/track_stats.h"
 #include "core/tracking.h"
@@ -15,6 +18,14 @@
 namespace mstamp::core {
 
 namespace {
+
+/// One frame made ready for clustering: read, with velocities, features and rule selection.
+struct PreparedFrame {
+    Frame frame;
+    FeatureTable table;     // every requested feature (kept for a score script only)
+    FeatureTable averaged;  // the columns clusters average
+    std::vector<uint8_t> mask, exit;
+};
 
 void add_unique(std::vector<std::string>& names, const std::string& name) {
     if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
@@ -66,11 +77,17 @@ Tracks cluster_sequence(Sequence& seq, const ClusterJob& job, ClusterSummary* su
 
     SpaceTimeClustering clustering(job.params, seq.fps());
     Progress progress(job.progress_label, seq.frame_count());
+
+    // Reading a frame, deriving its velocities, its features and rule selection run on another
+    // thread, a few frames ahead, while this one clusters the frame before: these steps see the
+    // frames one at a time in order, as before, so results do not change. What this thread
+    // keeps for itself: the score script (shader state), hysteresis and clustering.
     std::optional<FeatureExtractor> extractor;
     std::vector<std::string> averaged;
-    size_t selected_total = 0;
-    for (int f = seq.first_frame(); f <= seq.last_frame(); ++f) {
-        const Frame frame = seq.frame(f);
+    auto prepare = [&](int f) {
+        PreparedFrame p;
+        p.frame = seq.frame(f);
+        const Frame& frame = p.frame;
         const std::string where = seq.where(f);
         if (!extractor) {
             // The first frame fixes the columns: averaged features plus what selection reads.
@@ -86,30 +103,45 @@ Tracks cluster_sequence(Sequence& seq, const ClusterJob& job, ClusterSummary* su
             for (const std::string& n : job.selector_features) add_unique(names, n);
             extractor.emplace(seq.fps(), names);
         }
-        FeatureTable table;
-        std::vector<uint8_t> mask;
+        try {
+            p.table = extractor->extract(frame, where);
+            if (job.rule) {
+                p.mask = evaluate_rule(*job.rule, p.table);
+                if (job.exit_rule) p.exit = evaluate_rule(*job.exit_rule, p.table);
+            }
+            p.averaged.frame = p.table.frame;
+            p.averaged.time_seconds = p.table.time_seconds;
+            p.averaged.point_count = p.table.point_count;
+            for (const std::string& n : averaged)
+                if (const Attribute* c = p.table.find(n)) p.averaged.columns.push_back(*c);
+            if (!job.scorer) p.table.columns.clear();  // only a score script reads it later
+        } catch (const Error& e) {
+            if (e.where().find(where) != std::string::npos) throw;
+            rethrow_with_context(e, where);
+        }
+        return p;
+    };
+    // One thread asked for (--threads 1): everything on this one, in the same order.
+    const size_t depth =
+        tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism) > 1 ? 2 : 0;
+    ReadAhead<PreparedFrame> frames(seq.first_frame(), seq.last_frame(), depth, prepare);
+
+    size_t selected_total = 0;
+    for (int f = seq.first_frame(); f <= seq.last_frame(); ++f) {
+        PreparedFrame p = frames.next();
+        const Frame& frame = p.frame;
+        const std::string where = seq.where(f);
         std::vector<int32_t> labels;
         try {
-            table = extractor->extract(frame, where);
-            std::vector<uint8_t> exit;
-            if (job.rule) {
-                mask = evaluate_rule(*job.rule, table);
-                if (job.exit_rule) exit = evaluate_rule(*job.exit_rule, table);
-            } else if (job.scorer) {
-                const std::vector<float> scores = job.scorer(table, frame);
+            std::vector<uint8_t>& mask = p.mask;
+            if (!job.rule && job.scorer) {
+                const std::vector<float> scores = job.scorer(p.table, frame);
                 mask = select_by_score(scores, job.score_threshold);
-                if (job.score_exit_threshold)
-                    exit = select_by_score(scores, *job.score_exit_threshold);
+                if (job.score_exit_threshold) p.exit = select_by_score(scores, *job.score_exit_threshold);
             }
-            if (!hold_params.is_plain()) mask = temporal.apply(frame, mask, exit);
+            if (!hold_params.is_plain()) mask = temporal.apply(frame, mask, p.exit);
             selected_total += mask.empty() ? frame.size() : selected_count(mask);
-            FeatureTable averaged_table;
-            averaged_table.frame = table.frame;
-            averaged_table.time_seconds = table.time_seconds;
-            averaged_table.point_count = table.point_count;
-            for (const std::string& n : averaged)
-                if (const Attribute* c = table.find(n)) averaged_table.columns.push_back(*c);
-            labels = clustering.add_frame(frame, mask, averaged_table);
+            labels = clustering.add_frame(frame, mask, p.averaged);
         } catch (const Error& e) {
             if (e.where().find(where) != std::string::npos) throw;
             rethrow_with_context(e, where);
@@ -117,7 +149,7 @@ Tracks cluster_sequence(Sequence& seq, const ClusterJob& job, ClusterSummary* su
         if (!job.labels_dir.empty()) {
             Frame out;
             out.frame = f;
-            out.positions = frame.positions;
+            out.positions = std::move(p.frame.positions);
             PlyWriteOptions ply;
             ply.int_channels.push_back({"cluster", std::move(labels)});
             write_ply(labels_path(job.labels_dir, f), out, ply);

@@ -101,17 +101,27 @@ Frame Sequence::read_raw(int frame) const {
     return f;
 }
 
-const Frame& Sequence::raw(int frame) {
-    auto it = m_cache.find(frame);
-    if (it != m_cache.end()) return it->second;
-    Frame f = read_raw(frame);
+const Frame& Sequence::keep(int frame, Frame f) {
     // Keep the cache to the frames around this one: streaming never holds the sequence.
     for (auto c = m_cache.begin(); c != m_cache.end();)
         c = std::abs(c->first - frame) > 2 ? m_cache.erase(c) : std::next(c);
     return m_cache.emplace(frame, std::move(f)).first->second;
 }
 
+const Frame& Sequence::raw(int frame) {
+    auto it = m_cache.find(frame);
+    if (it != m_cache.end()) return it->second;
+    return keep(frame, read_raw(frame));
+}
+
 Frame Sequence::frame(int frame) {
+    if (!m_cache.count(frame)) {
+        // A frame that carries its velocities needs no neighbours: hand it over without a copy
+        // in the cache (a neighbour without velocities reads it again should it need it).
+        Frame read = read_raw(frame);
+        if (read.has_velocities()) return read;
+        keep(frame, std::move(read));
+    }
     Frame current = raw(frame);
     if (current.has_velocities()) return current;
     const Frame* prev = frame > m_first ? &raw(frame - 1) : nullptr;

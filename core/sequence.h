@@ -64,6 +64,9 @@ public:
     Frame read_raw(int frame) const;
 
 private:
+    /// Caches `f` as frame `frame`, dropping frames more than two away.
+    const Frame& keep(int frame, Frame f);
+
     std::unique_ptr<FrameSource> m_source;
     double m_fps;
     int m_first = 0;
