@@ -46,18 +46,21 @@ class ObjParser {
   public:
     explicit ObjParser(const std::string& where) : m_where(where) {}
 
-    Frame parse(const std::string& text) {
+    Frame parse(std::string_view text) {
         size_t pos = 0;
         int line_no = 0;
         std::string joined;
         while (pos < text.size()) {
-            // Gather one statement; a trailing backslash joins the next physical line.
+            // Gather one statement; a trailing backslash joins the next physical line. A
+            // statement on one line (nearly all) is read in place, not copied.
             m_line = line_no + 1;
             joined.clear();
+            std::string_view line;
             bool continues = true;
+            bool is_joined = false;
             while (continues && pos < text.size()) {
                 size_t end = text.find('\n', pos);
-                if (end == std::string::npos) end = text.size();
+                if (end == std::string_view::npos) end = text.size();
                 std::string_view piece(text.data() + pos, end - pos);
                 pos = end + 1;
                 ++line_no;
@@ -65,10 +68,15 @@ class ObjParser {
                     piece.remove_suffix(1);
                 continues = !piece.empty() && piece.back() == '\\';
                 if (continues) piece.remove_suffix(1);
+                if (!continues && !is_joined) {
+                    line = piece;
+                    break;
+                }
+                is_joined = true;
                 joined.append(piece);
                 if (continues) joined.push_back(' ');
             }
-            std::string_view line(joined);
+            if (is_joined) line = joined;
             const size_t hash = line.find('#');
             if (hash != std::string_view::npos) line = line.substr(0, hash);
             split_words(line, m_words);
@@ -232,6 +240,10 @@ Frame parse_obj(const std::string& text, const std::string& where) {
     return ObjParser(where).parse(text);
 }
 
-Frame read_obj(const std::string& path) { return parse_obj(read_file(path), path); }
+Frame read_obj(const std::string& path) {
+    // One buffer per thread, reused frame after frame.
+    thread_local std::vector<char> buffer;
+    return ObjParser(path).parse(read_file_into(path, buffer));
+}
 
 }  // namespace mstamp::core
