@@ -48,10 +48,16 @@ run() {
 }
 # median FILE COLUMN
 median() { sort -g -k"$2,$2" "$1" | awk -v c="$2" '{v[NR] = $c} END {print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2}'; }
-# in-memory clustering seconds of one cluster_bench run (its manual time: add_frame and finish)
+# One cluster_bench run: "wall cpu" seconds of the in-memory clustering alone (its manual time
+# and process CPU of add_frame and finish; generating the frames is not counted).
 in_memory() {
     "$build/tests/bench/cluster_bench" --benchmark_filter='BM_ClusterWaterFish$|BM_ClusterWaterFish/' \
-        --benchmark_format=csv 2>/dev/null | awk -F, '/BM_ClusterWaterFish/{print $3 / 1e9}'
+        --benchmark_format=csv 2>/dev/null | awk -F, '
+        NR == 1 { for (i = 1; i <= NF; ++i) { gsub(/"/, "", $i); col[$i] = i } }
+        /BM_ClusterWaterFish/ {
+            scale = $col["time_unit"] == "s" ? 1 : $col["time_unit"] == "ms" ? 1e-3 : $col["time_unit"] == "us" ? 1e-6 : 1e-9
+            printf "%.3f %.3f\n", $col["real_time"] * scale, $col["cluster_cpu_s"]
+        }'
 }
 
 for i in $(seq "$rounds"); do
@@ -62,7 +68,7 @@ for i in $(seq "$rounds"); do
     in_memory >>"$out/memory"
     echo "round $i: info $(tail -1 "$out/info_new" | cut -d' ' -f1) s${old:+ (old $(tail -1 "$out/info_old" | cut -d' ' -f1) s)}," \
         "cluster $(tail -1 "$out/cluster_new" | cut -d' ' -f1) s${old:+ (old $(tail -1 "$out/cluster_old" | cut -d' ' -f1) s)}," \
-        "in memory $(tail -1 "$out/memory") s"
+        "in memory $(tail -1 "$out/memory" | cut -d' ' -f1) s"
 done
 run cluster_half "$new" cluster "${cluster_args[@]}" --frames 1-63 --out "$out/half.json"
 run cluster_one_thread "$new" cluster "${cluster_args[@]}" --threads 1 --out "$out/one.json"
@@ -75,9 +81,10 @@ report info_new "mstamp info (new)"
 [ -z "$old" ] || report info_old "mstamp info (old)"
 report cluster_new "mstamp cluster (new)"
 [ -z "$old" ] || report cluster_old "mstamp cluster (old)"
-mem=$(sort -g "$out/memory" | awk '{v[NR] = $1} END {print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2}')
-echo "in-memory clustering (cluster_bench): $mem s"
-awk -v a="$(median "$out/cluster_new" 1)" -v b="$mem" 'BEGIN {printf "cluster end to end / in memory: %.2f (target <= 1.3)\n", a / b}'
+mem=$(median "$out/memory" 1)
+echo "in-memory clustering (cluster_bench): wall $mem s, cpu $(median "$out/memory" 2) s"
+awk -v a="$(median "$out/cluster_new" 1)" -v b="$mem" 'BEGIN {printf "cluster end to end / in memory, wall: %.2f (target <= 1.3)\n", a / b}'
+awk -v a="$(median "$out/cluster_new" 2)" -v b="$(median "$out/memory" 2)" 'BEGIN {printf "cluster end to end / in memory, cpu: %.2f\n", a / b}'
 if [ -n "$old" ]; then
     awk -v a="$(median "$out/info_new" 1)" -v b="$(median "$out/info_old" 1)" 'BEGIN {printf "info new / old wall: %.2f\n", a / b}'
     awk -v a="$(median "$out/cluster_new" 1)" -v b="$(median "$out/cluster_old" 1)" 'BEGIN {printf "cluster new / old wall: %.2f\n", a / b}'
