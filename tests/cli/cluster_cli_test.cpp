@@ -90,6 +90,30 @@ TEST(ClusterCli, SameBytesForOneAndTwoThreads) {
     EXPECT_EQ(core::read_file(dir / "one.json"), core::read_file(dir / "two.json"));
 }
 
+// Frames are read ahead of the clustering on another thread; a broken frame must still stop
+// the run where it did when frames were read one by one: frame 4's velocities need frame 5,
+// so labels of frames 1-3 are written, then the error names frame 5's file, at any thread count.
+TEST(ClusterCli, ABrokenFrameStopsTheRunAtItsPlaceAtAnyThreadCount) {
+    for (const char* threads : {"1", "2"}) {
+        test::ScratchDir dir;
+        const std::string input = write_blobs(dir);
+        const std::string broken = dir / "blobs.0005.ply";
+        std::filesystem::resize_file(broken, std::filesystem::file_size(broken) - 100);
+        const test::CliResult r = test::mstamp_cli(
+            "cluster --input " + input + " --radius 0.7 --tolerance 0.3 --max-velocity 5 --threads " +
+            threads + " --out " + (dir / "tracks.json") + " --labels " + (dir / "labels"));
+        EXPECT_EQ(r.code, 2) << threads << " threads: " << r.output;
+        EXPECT_NE(r.output.find(broken + ": header declares 300 vertices, file ends after"),
+                  std::string::npos)
+            << r.output;
+        for (int f = 1; f <= 8; ++f)
+            EXPECT_EQ(std::filesystem::exists(dir / ("labels/labels.000" + std::to_string(f) + ".ply")),
+                      f <= 3)
+                << threads << " threads, frame " << f;
+        EXPECT_FALSE(std::filesystem::exists(dir / "tracks.json"));
+    }
+}
+
 TEST(ClusterCli, BadParametersExitTwoWithAMessage) {
     test::ScratchDir dir;
     const std::string input = write_blobs(dir);
