@@ -92,21 +92,36 @@ Sequence::~Sequence() = default;
 
 std::vector<int> Sequence::missing_frames() const { return m_source->missing_frames(); }
 
-const Frame& Sequence::raw(int frame) {
-    auto it = m_cache.find(frame);
-    if (it != m_cache.end()) return it->second;
+Frame Sequence::read_raw(int frame) const {
     if (frame < m_first || frame > m_last)
         throw Error(m_source->where(frame), "frame " + std::to_string(frame) + " is outside the range " +
                                                 std::to_string(m_first) + "-" + std::to_string(m_last));
     Frame f = m_source->read(frame);
     f.frame = frame;
+    return f;
+}
+
+const Frame& Sequence::keep(int frame, Frame f) {
     // Keep the cache to the frames around this one: streaming never holds the sequence.
     for (auto c = m_cache.begin(); c != m_cache.end();)
         c = std::abs(c->first - frame) > 2 ? m_cache.erase(c) : std::next(c);
     return m_cache.emplace(frame, std::move(f)).first->second;
 }
 
+const Frame& Sequence::raw(int frame) {
+    auto it = m_cache.find(frame);
+    if (it != m_cache.end()) return it->second;
+    return keep(frame, read_raw(frame));
+}
+
 Frame Sequence::frame(int frame) {
+    if (!m_cache.count(frame)) {
+        // A frame that carries its velocities needs no neighbours: hand it over without a copy
+        // in the cache (a neighbour without velocities reads it again should it need it).
+        Frame read = read_raw(frame);
+        if (read.has_velocities()) return read;
+        keep(frame, std::move(read));
+    }
     Frame current = raw(frame);
     if (current.has_velocities()) return current;
     const Frame* prev = frame > m_first ? &raw(frame - 1) : nullptr;
