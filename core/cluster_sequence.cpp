@@ -72,6 +72,10 @@ Tracks cluster_sequence(Sequence& seq, const ClusterJob& job, ClusterSummary* su
     for (int f = seq.first_frame(); f <= seq.last_frame(); ++f) {
         const Frame frame = seq.frame(f);
         const std::string where = seq.where(f);
+        if (job.params.max_velocity_spread && !seq.has_velocities(f))
+            throw Error(where, "the frame has no velocities (no velocity attribute and no "
+                               "neighbouring frame to derive them from), which "
+                               "max_velocity_spread needs");
         if (!extractor) {
             // The first frame fixes the columns: averaged features plus what selection reads.
             averaged = averaged_features(frame);

@@ -50,7 +50,7 @@ void ClusterSums::clear_block(size_t b) {
     std::fill(acc, acc + m_clusters * m_stride, 0.0);
 }
 
-void ClusterSums::finish(std::span<const uint32_t> labels) {
+void ClusterSums::finish(std::span<const uint32_t> labels, bool with_velocity_spread) {
     MSTAMP_CHECK(labels.size() == m_points.size());
     const size_t clusters = m_clusters, stride = m_stride;
     m_total.assign(clusters * stride, 0.0);
@@ -82,6 +82,29 @@ void ClusterSums::finish(std::span<const uint32_t> labels) {
     for (size_t b = 0; b < m_blocks; ++b)
         for (size_t c = 0; c < clusters; ++c)
             m_radius2[c] = std::max(m_radius2[c], m_block_r2[b * clusters + c]);
+    if (!with_velocity_spread) return;
+
+    // Velocity spreads likewise, around the mean velocities.
+    std::vector<dvec3> mean_velocity(clusters, dvec3(0.0));
+    for (size_t c = 0; c < clusters; ++c) {
+        const double* t = m_total.data() + c * stride;
+        if (m_count[c] > 0) mean_velocity[c] = dvec3(t[4], t[5], t[6]) * (1.0 / t[0]);
+    }
+    m_block_s2.resize(m_blocks * clusters);
+    tbb::parallel_for(size_t(0), m_blocks, [&](size_t b) {
+        double* s2 = m_block_s2.data() + b * clusters;
+        std::fill(s2, s2 + clusters, 0.0);
+        for (size_t j = block_begin(b); j < block_end(b); ++j) {
+            const uint32_t c = labels[j];
+            if (c == UINT32_MAX) continue;
+            const dvec3 d = dvec3(m_frame->velocities[m_points[j]]) - mean_velocity[c];
+            s2[c] = std::max(s2[c], glm::dot(d, d));
+        }
+    });
+    m_spread2.assign(clusters, 0.0);
+    for (size_t b = 0; b < m_blocks; ++b)
+        for (size_t c = 0; c < clusters; ++c)
+            m_spread2[c] = std::max(m_spread2[c], m_block_s2[b * clusters + c]);
 }
 
 void ClusterSums::compute(const Frame& frame, std::span<const uint32_t> points,

@@ -57,9 +57,9 @@ class ClusterSums {
         for (size_t f = 0; f < m_column_count; ++f)
             a[m_feature_at + f] += double((*m_columns)[f][p]);
     }
-    /// Adds the blocks up in block order and finds the radii; `labels[j]` is the cluster
-    /// of points[j] (UINT32_MAX for none), as added.
-    void finish(std::span<const uint32_t> labels);
+    /// Adds the blocks up in block order and finds the radii (and, when asked, the velocity
+    /// spreads); `labels[j]` is the cluster of points[j] (UINT32_MAX for none), as added.
+    void finish(std::span<const uint32_t> labels, bool with_velocity_spread = false);
 
     /// All of the above for labels known beforehand.
     void compute(const Frame& frame, std::span<const uint32_t> points,
@@ -71,6 +71,9 @@ class ClusterSums {
     const glm::dvec3& center(size_t c) const { return m_center[c]; }
     /// Largest squared distance from the centre to a member.
     double radius2(size_t c) const { return m_radius2[c]; }
+    /// Largest squared distance from the mean velocity to a member's velocity (units/s)², when
+    /// finish() was asked for it.
+    double velocity_spread2(size_t c) const { return m_spread2[c]; }
 
     /// The sample of cluster c (which must have members) at frame `frame_number`: centre,
     /// radius, point velocity, normal and feature means; the cluster velocity and the
@@ -93,10 +96,12 @@ class ClusterSums {
     std::vector<uint32_t> m_count;
     std::vector<glm::dvec3> m_center;
     std::vector<double> m_radius2;
+    std::vector<double> m_spread2;
     std::vector<double> m_total;    // per cluster: the sums over every block
     std::vector<double> m_partial;  // per block and cluster: count, P, V, (N), features
     double* m_acc = nullptr;        // m_partial's first cache-line boundary
     std::vector<double> m_block_r2;
+    std::vector<double> m_block_s2;
 };
 
 }  // namespace mstamp::core

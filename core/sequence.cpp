@@ -116,14 +116,29 @@ Frame Sequence::frame(int frame) {
     return current;
 }
 
+namespace {
+
+/// Whether `f` can give velocities to `current`: its points correspond by id or by index.
+bool corresponds(const Frame& current, const Frame* f) {
+    if (!f) return false;
+    if (current.has_ids()) return f->has_ids();
+    return f->size() == current.size();  // vertex index correspondence
+}
+
+}  // namespace
+
+bool Sequence::has_velocities(int frame) {
+    if (raw(frame).has_velocities() || raw(frame).size() == 0) return true;
+    const Frame* prev = frame > m_first ? &raw(frame - 1) : nullptr;
+    const Frame* next = frame < m_last ? &raw(frame + 1) : nullptr;
+    const Frame& current = raw(frame);
+    return corresponds(current, prev) || corresponds(current, next);
+}
+
 void derive_velocities(Frame& current, const Frame* previous, const Frame* next, double dt) {
     const size_t n = current.size();
     current.velocities.assign(n, glm::vec3(0.0f));
-    auto usable = [&](const Frame* f) {
-        if (!f) return false;
-        if (current.has_ids()) return f->has_ids();
-        return f->size() == n;  // vertex index correspondence
-    };
+    auto usable = [&](const Frame* f) { return corresponds(current, f); };
     const Frame* p = usable(previous) ? previous : nullptr;
     const Frame* q = usable(next) ? next : nullptr;
     if (!p && !q) return;

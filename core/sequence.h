@@ -59,6 +59,9 @@ public:
     Frame frame(int frame);
     /// The frame as stored, without derived velocities.
     const Frame& raw(int frame);
+    /// Whether frame() gives real velocities for `frame`: stored, or derivable from a
+    /// neighbouring frame whose points correspond (by id, or by index at equal counts).
+    bool has_velocities(int frame);
 
 private:
     std::unique_ptr<FrameSource> m_source;

@@ -383,12 +383,15 @@ std::vector<std::vector<uint32_t>> neighbour_graph(const FineCells& fine, double
 /// radius is a linear scan rather than a walk through the whole region.
 class Agglomeration {
   public:
-    Agglomeration(const std::vector<glm::vec3>& positions, const std::vector<uint32_t>& region,
+    /// `velocities` is read only with a velocity spread bound (then it must be non-empty).
+    Agglomeration(const std::vector<glm::vec3>& positions,
+                  const std::vector<glm::vec3>& velocities, const std::vector<uint32_t>& region,
                   const ClusterParams& params, size_t coarse_cells)
         : m_region(region),
           m_rmin(params.min_radius()),
           m_rmax(params.max_radius()),
-          m_min_points(uint32_t(std::max(1, params.min_points))) {
+          m_min_points(uint32_t(std::max(1, params.min_points))),
+          m_has_spread(params.max_velocity_spread.has_value()) {
         const size_t m = region.size();
         m_point_count = uint32_t(m);
         const size_t slots = 2 * m;
@@ -408,6 +411,16 @@ class Agglomeration {
             s.count = 1;
             m_active[i] = 1;
         }
+        if (m_has_spread) {
+            m_smax = *params.max_velocity_spread;
+            m_spread_scale = m_rmax / m_smax;
+            m_vel.resize(m);
+            m_vslot.resize(slots);
+            for (size_t i = 0; i < m; ++i) {
+                m_vel[i] = velocities[region[i]];
+                m_vslot[i].center = dvec3(m_vel[i]);
+            }
+        }
         m_slots = uint32_t(m);
     }
 
@@ -421,10 +434,15 @@ class Agglomeration {
             }
             // The key bounds the merged radius from above: at most rmax means the merge is
             // allowed without looking at the members.
-            double merged_radius = -1.0;
-            const double key = merged_key(m_slot[e.a], m_slot[e.b]);
-            if (key <= m_rmax || exact_merged_radius(e.a, e.b, &merged_radius))
-                merge(e.a, e.b, key <= m_rmax ? -1.0 : merged_radius);
+            // With a spread bound the key bounds the scaled spread too, and both exact values
+            // must hold otherwise.
+            double merged_radius = -1.0, merged_spread = -1.0;
+            const double key = merged_key(e.a, e.b);
+            if (key <= m_rmax)
+                merge(e.a, e.b, -1.0, -1.0);
+            else if (exact_merged_radius(e.a, e.b, &merged_radius) &&
+                     (!m_has_spread || exact_merged_spread(e.a, e.b, &merged_spread)))
+                merge(e.a, e.b, merged_radius, merged_spread);
             else
                 reject(e.a, e.b);
         }
@@ -449,12 +467,33 @@ class Agglomeration {
         uint32_t point;
     };
 
-    /// Bounding-sphere radius of the union of two clusters around their joint mean.
-    static double merged_key(const Slot& a, const Slot& b) {
+    /// A cluster's velocities: mean and exact spread (with a spread bound only).
+    struct VelocitySlot {
+        dvec3 center{0.0};
+        double radius = 0.0;
+    };
+
+    /// Bounding-sphere radius of the union of two balls (centres, radii, member counts)
+    /// around their joint mean.
+    static double union_bound(const dvec3& ca, double ra, double na, const dvec3& cb, double rb,
+                              double nb) {
+        const double len = glm::length(cb - ca);
+        return std::max(len * nb / (na + nb) + ra, len * na / (na + nb) + rb);
+    }
+
+    /// The merge key of slots a and b: the bounding-sphere radius of their union; with a
+    /// spread bound, the larger of it and the union's velocity bounding-sphere radius scaled
+    /// by rmax/S (so that key <= rmax means both bounds hold).
+    double merged_key(uint32_t ia, uint32_t ib) const {
+        const Slot& a = m_slot[ia];
+        const Slot& b = m_slot[ib];
         const double na = a.count, nb = b.count;
-        const dvec3 d = b.center - a.center;
-        const double len = glm::length(d);
-        return std::max(len * nb / (na + nb) + a.radius, len * na / (na + nb) + b.radius);
+        const double key = union_bound(a.center, a.radius, na, b.center, b.radius, nb);
+        if (!m_has_spread) return key;
+        const VelocitySlot& va = m_vslot[ia];
+        const VelocitySlot& vb = m_vslot[ib];
+        return std::max(key, m_spread_scale * union_bound(va.center, va.radius, na, vb.center,
+                                                          vb.radius, nb));
     }
 
     static dvec3 merged_center(const Slot& a, const Slot& b) {
@@ -487,6 +526,39 @@ class Agglomeration {
         return r2;
     }
 
+    /// Largest squared distance from `c` to a member velocity of s, stopping early above
+    /// `limit2`.
+    double max_velocity_distance2(uint32_t s, const dvec3& c, double limit2) const {
+        if (s < m_point_count) {
+            const dvec3 d = dvec3(m_vel[s]) - c;
+            return glm::dot(d, d);
+        }
+        double r2 = 0.0;
+        for (const Member& p : m_members[s - m_point_count]) {
+            const dvec3 d = dvec3(m_vel[p.point]) - c;
+            r2 = std::max(r2, glm::dot(d, d));
+            if (r2 > limit2) break;
+        }
+        return r2;
+    }
+
+    dvec3 merged_velocity(uint32_t a, uint32_t b) const {
+        const double na = m_slot[a].count, nb = m_slot[b].count;
+        return (m_vslot[a].center * na + m_vslot[b].center * nb) / (na + nb);
+    }
+
+    /// Exact velocity spread of the union; false when it exceeds the bound.
+    bool exact_merged_spread(uint32_t a, uint32_t b, double* spread) const {
+        const dvec3 c = merged_velocity(a, b);
+        const double limit2 = m_smax * m_smax;
+        double r2 = max_velocity_distance2(a, c, limit2);
+        if (r2 > limit2) return false;
+        r2 = std::max(r2, max_velocity_distance2(b, c, limit2));
+        if (r2 > limit2) return false;
+        *spread = std::sqrt(r2);
+        return true;
+    }
+
     /// Exact radius of the union; false when it exceeds rmax.
     bool exact_merged_radius(uint32_t a, uint32_t b, double* radius) const {
         const dvec3 c = merged_center(m_slot[a], m_slot[b]);
@@ -501,7 +573,6 @@ class Agglomeration {
 
     void find_best(uint32_t a) {
         std::vector<uint32_t>& adj = m_adj[a];
-        const Slot& sa = m_slot[a];
         size_t kept = 0;
         uint32_t pick = UINT32_MAX;
         double pick_key = std::numeric_limits<double>::infinity();
@@ -513,7 +584,7 @@ class Agglomeration {
         }
         adj.resize(kept);
         for (uint32_t b : adj) {
-            const double k = merged_key(sa, m_slot[b]);
+            const double k = merged_key(a, b);
             const bool take = (k < pick_key) | ((k == pick_key) & (b < pick));
             pick_key = take ? k : pick_key;
             pick = take ? b : pick;
@@ -522,7 +593,7 @@ class Agglomeration {
         double best_key = best < 0 ? 0.0 : pick_key;
         if (best < 0 && rescue(a)) {
             for (uint32_t b : adj) {
-                const double k = merged_key(m_slot[a], m_slot[b]);
+                const double k = merged_key(a, b);
                 if (best < 0 || k < best_key || (k == best_key && b < uint32_t(best))) {
                     best = int32_t(b);
                     best_key = k;
@@ -582,7 +653,7 @@ class Agglomeration {
         for (uint32_t b : adj) {
             m_adj[b].push_back(a);
             Slot& sb = m_slot[b];
-            const double k = merged_key(sb, m_slot[a]);
+            const double k = merged_key(b, a);
             if (sb.best < 0 || k < sb.best_key) {
                 sb.best = int32_t(a);
                 sb.best_key = k;
@@ -592,15 +663,16 @@ class Agglomeration {
         return !adj.empty();
     }
 
-    /// Merges the heap's top pair (a, b) into a new slot; `exact_radius` < 0 when it is still
-    /// to be computed.
-    void merge(uint32_t a, uint32_t b, double exact_radius) {
+    /// Merges the heap's top pair (a, b) into a new slot; `exact_radius` (and, with a spread
+    /// bound, `exact_spread`) < 0 when it is still to be computed.
+    void merge(uint32_t a, uint32_t b, double exact_radius, double exact_spread) {
         const uint32_t c = m_slots++;
         Slot& sa = m_slot[a];
         Slot& sb = m_slot[b];
         Slot& sc = m_slot[c];
         m_parent[a] = m_parent[b] = c;
         sc.center = merged_center(sa, sb);
+        if (m_has_spread) m_vslot[c].center = merged_velocity(a, b);
         sc.count = sa.count + sb.count;
         // The larger list is taken over and the smaller appended (member order does not
         // matter: radii are maxima and emitted lists are sorted).
@@ -620,6 +692,12 @@ class Agglomeration {
                 std::sqrt(max_distance2(c, sc.center, std::numeric_limits<double>::infinity()));
         }
         sc.radius = exact_radius;
+        if (m_has_spread) {
+            if (exact_spread < 0.0)
+                exact_spread = std::sqrt(max_velocity_distance2(
+                    c, m_vslot[c].center, std::numeric_limits<double>::infinity()));
+            m_vslot[c].radius = exact_spread;
+        }
         m_active[a] = m_active[b] = 0;
         m_heap.remove(b);  // a's entry (the top) is handed to c at the end
         m_active[c] = 1;
@@ -639,7 +717,7 @@ class Agglomeration {
                 sx.mark = c;
                 adj.push_back(x);
                 m_adj[x].push_back(c);
-                const double k = merged_key(sx, sc);
+                const double k = merged_key(x, c);
                 if (sx.best < 0 || k < sx.best_key) {
                     sx.best = int32_t(c);
                     sx.best_key = k;
@@ -711,6 +789,11 @@ class Agglomeration {
     const std::vector<uint32_t>& m_region;
     double m_rmin, m_rmax;
     uint32_t m_min_points;
+    bool m_has_spread;
+    double m_smax = 0.0;          // the velocity spread bound S
+    double m_spread_scale = 1.0;  // rmax / S: spreads in key units
+    std::vector<glm::vec3> m_vel;         // with a spread bound: region velocities, local order
+    std::vector<VelocitySlot> m_vslot;    // with a spread bound: per slot
     uint32_t m_point_count = 0;
     std::vector<Slot> m_slot;
     std::vector<uint8_t> m_active;  // per slot, apart from Slot: scans test it for every entry
@@ -812,7 +895,8 @@ using ClusterLists = std::vector<std::vector<uint32_t>>;
 /// One pass: regions in parallel, those above `tile_points` cut into tiles clustered in
 /// parallel too. Appends the clusters to `out` in region order (a tiled region's tiles in
 /// bisection order) and the points tiles left unclustered to `leftovers`.
-void cluster_pass(const std::vector<glm::vec3>& positions, const std::vector<uint32_t>& indices,
+void cluster_pass(const std::vector<glm::vec3>& positions,
+                  const std::vector<glm::vec3>& velocities, const std::vector<uint32_t>& indices,
                   const ClusterParams& params, size_t tile_points, ClusterLists& out,
                   std::vector<uint32_t>& leftovers) {
     const double rmax = params.max_radius();
@@ -841,7 +925,8 @@ void cluster_pass(const std::vector<glm::vec3>& positions, const std::vector<uin
         const std::vector<uint32_t>& part = parts[r];
         // A lone point has radius 0 < rmin: it is never a cluster.
         if (part.size() >= 2) {
-            Agglomeration agg(positions, part, params, count_coarse_cells(positions, part, rmax));
+            Agglomeration agg(positions, velocities, part, params,
+                              count_coarse_cells(positions, part, rmax));
             agg.run(per_part[r]);
         }
         if (!is_tile[r]) return;
@@ -865,20 +950,30 @@ void cluster_pass(const std::vector<glm::vec3>& positions, const std::vector<uin
 PointClusters cluster_spatially(const std::vector<glm::vec3>& positions,
                                 const std::vector<uint32_t>& indices, const ClusterParams& params,
                                 size_t tile_points) {
+    MSTAMP_CHECK(!params.max_velocity_spread);
+    return cluster_spatially(positions, {}, indices, params, tile_points);
+}
+
+PointClusters cluster_spatially(const std::vector<glm::vec3>& positions,
+                                const std::vector<glm::vec3>& velocities,
+                                const std::vector<uint32_t>& indices, const ClusterParams& params,
+                                size_t tile_points) {
     MSTAMP_CHECK(params.radius > 0.0 && params.tolerance >= 0.0 && params.tolerance < 1.0);
     MSTAMP_CHECK(tile_points >= 1);
+    MSTAMP_CHECK(!params.max_velocity_spread ||
+                 (*params.max_velocity_spread > 0.0 && velocities.size() == positions.size()));
     PointClusters result;
     if (indices.empty()) return result;
     ClusterLists clusters;
     std::vector<uint32_t> leftovers;
-    cluster_pass(positions, indices, params, tile_points, clusters, leftovers);
+    cluster_pass(positions, velocities, indices, params, tile_points, clusters, leftovers);
     if (!leftovers.empty()) {
         // The points tiles left out, clustered once more untiled: clusters may straddle
         // tile borders here.
         std::sort(leftovers.begin(), leftovers.end());
         std::vector<uint32_t> none;
-        cluster_pass(positions, leftovers, params, std::numeric_limits<size_t>::max(), clusters,
-                     none);
+        cluster_pass(positions, velocities, leftovers, params, std::numeric_limits<size_t>::max(),
+                     clusters, none);
     }
     for (const std::vector<uint32_t>& c : clusters) {
         result.members.insert(result.members.end(), c.begin(), c.end());

@@ -55,6 +55,22 @@ inline constexpr size_t kSpatialTilePoints = 32768;
 /// clusters are ordered by region (regions by their smallest index), a tiled region's by tile
 /// in bisection order (lower half first), and by emission order inside a region or tile; the
 /// second pass's clusters come after all of these, in the same order among themselves.
+///
+/// With `params.max_velocity_spread` S, `velocities` (one per position, units/s) must be given
+/// and every returned cluster also has a velocity spread (largest distance from its mean
+/// velocity to a member's velocity) of at most S: two clusters merge only when both the radius
+/// and the spread bound hold. The merge order then ranks a pair by the larger of its two
+/// bounds as fractions of their limits, max(R/rmax, Sv/S) (R and Sv the bounding-sphere radii
+/// of the merged positions and velocities; the key is kept in distance units as
+/// max(R, Sv·rmax/S)), so a pair that is close in space but far apart in velocity comes late;
+/// the decision uses the exact radius and spread. Without the bound, velocities are not read
+/// and the result is the spatial-only one above, byte for byte.
+PointClusters cluster_spatially(const std::vector<glm::vec3>& positions,
+                                const std::vector<glm::vec3>& velocities,
+                                const std::vector<uint32_t>& indices, const ClusterParams& params,
+                                size_t tile_points = kSpatialTilePoints);
+
+/// cluster_spatially without velocities: `params` must not hold a velocity spread bound.
 PointClusters cluster_spatially(const std::vector<glm::vec3>& positions,
                                 const std::vector<uint32_t>& indices, const ClusterParams& params,
                                 size_t tile_points = kSpatialTilePoints);

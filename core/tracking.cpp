@@ -102,9 +102,11 @@ Choice first_choice(const CentreGrid& grid, const glm::vec3& x, float rmax2) {
     return result;
 }
 
-/// The nearest predicted centre within `rmax2` that comes after `after` in (distance, index)
-/// order: a rejected point tries its next cluster.
-Choice next_choice(const CentreGrid& grid, const glm::vec3& x, float rmax2, const Choice& after) {
+/// The nearest predicted centre within `rmax2` that `accept(index)` takes and that comes after
+/// `after` (when given) in (distance, index) order.
+template <class Accept>
+Choice filtered_choice(const CentreGrid& grid, const glm::vec3& x, float rmax2,
+                       const Choice* after, Accept&& accept) {
     Choice best;
     best.d2 = std::numeric_limits<float>::infinity();
     const CentreGrid::Cell cell = grid.near(x);
@@ -114,11 +116,17 @@ Choice next_choice(const CentreGrid& grid, const glm::vec3& x, float rmax2, cons
             if (b.index[l] == UINT32_MAX) continue;
             const float dx = x.x - b.x[l], dy = x.y - b.y[l], dz = x.z - b.z[l];
             const Choice here{dx * dx + dy * dy + dz * dz, b.index[l]};
-            if (here.d2 > rmax2 || !(after < here)) continue;
-            if (here < best) best = here;
+            if (here.d2 > rmax2 || (after && !(*after < here))) continue;
+            if (here < best && accept(here.cluster)) best = here;
         }
     }
     return best;
+}
+
+/// The nearest predicted centre within `rmax2` that comes after `after` in (distance, index)
+/// order: a rejected point tries its next cluster.
+Choice next_choice(const CentreGrid& grid, const glm::vec3& x, float rmax2, const Choice& after) {
+    return filtered_choice(grid, x, rmax2, &after, [](uint32_t) { return true; });
 }
 
 }  // namespace
@@ -134,6 +142,10 @@ void validate_cluster_params(const ClusterParams& params, const std::string& whe
         throw Error(where, "min points must be >= 1, got " + std::to_string(params.min_points));
     if (params.grace < 0)
         throw Error(where, "grace must be >= 0 frames, got " + std::to_string(params.grace));
+    if (params.max_velocity_spread &&
+        !(std::isfinite(*params.max_velocity_spread) && *params.max_velocity_spread > 0.0))
+        throw Error(where, "max velocity spread must be > 0 units/s, got " +
+                               number(*params.max_velocity_spread));
 }
 
 SpaceTimeClustering::SpaceTimeClustering(const ClusterParams& params, double fps)
@@ -277,22 +289,41 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame,
     // Most clusters keep every first proposer: their sums, taken in point order while the
     // proposals are made, settle them without gathering their members. Only the others go
     // through deferred acceptance.
+    // With a velocity spread bound S a point proposes only to clusters whose mean velocity
+    // (of the previous frame) lies within S of its own.
+    const bool with_spread = m_params.max_velocity_spread.has_value();
+    const double spread2 = with_spread ? *m_params.max_velocity_spread * *m_params.max_velocity_spread
+                                       : 0.0;
+    auto velocity_fits = [&](size_t j) {
+        return [&, v = dvec3(frame.velocities[sel[j]])](uint32_t c) {
+            const dvec3 d = v - m_live[c].point_velocity;
+            return glm::dot(d, d) <= spread2;
+        };
+    };
+    auto next_proposal = [&](size_t j) {
+        const glm::vec3& x = frame.positions[sel[j]];
+        return with_spread ? filtered_choice(grid, x, rmax2, &tried[j], velocity_fits(j))
+                           : next_choice(grid, x, rmax2, tried[j]);
+    };
     m_sums.begin(frame, sel, n_live, columns);
     tbb::parallel_for(size_t(0), m_sums.blocks(), [&](size_t b) {
         m_sums.clear_block(b);
         for (size_t j = m_sums.block_begin(b); j != m_sums.block_end(b); ++j) {
-            tried[j] = first_choice(grid, frame.positions[sel[j]], rmax2);
+            const glm::vec3& x = frame.positions[sel[j]];
+            tried[j] = with_spread ? filtered_choice(grid, x, rmax2, nullptr, velocity_fits(j))
+                                   : first_choice(grid, x, rmax2);
             first[j] = tried[j].cluster;
             if (first[j] != UINT32_MAX) m_sums.add(b, j, first[j]);
         }
     });
-    m_sums.finish(first);
+    m_sums.finish(first, with_spread);
     std::vector<std::vector<uint32_t>> holdings(n_live);
     std::vector<uint8_t> reordered(n_live, 0);
     std::vector<uint32_t> dirty;
     for (size_t c = 0; c < n_live; ++c)
         if (m_sums.count(c) > 0 && (glm::length(m_sums.center(c) - m_live[c].center) > step ||
-                                    m_sums.radius2(c) > rmax * rmax))
+                                    m_sums.radius2(c) > rmax * rmax ||
+                                    (with_spread && m_sums.velocity_spread2(c) > spread2)))
             dirty.push_back(uint32_t(c));
     // The member lists of the clusters deferred acceptance looks at, in increasing point
     // order: built on demand, each from one pass over the first proposals (a cluster that
@@ -326,6 +357,18 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame,
         const dvec3 d = dvec3(frame.positions[sel[j]]) - predicted[c];
         return glm::dot(d, d);
     };
+    // The largest squared velocity distance from the mean of the points sel[list[i]].
+    auto velocity_spread2 = [&](const auto& list, auto point_of) {
+        dvec3 mean(0.0);
+        for (const auto& e : list) mean += dvec3(frame.velocities[sel[point_of(e)]]);
+        mean /= double(list.size());
+        double s2 = 0.0;
+        for (const auto& e : list) {
+            const dvec3 d = dvec3(frame.velocities[sel[point_of(e)]]) - mean;
+            s2 = std::max(s2, glm::dot(d, d));
+        }
+        return std::pair{s2, mean};
+    };
     auto settle = [&](uint32_t c) {
         std::vector<uint32_t>& h = holdings[c];
         rejected[c].clear();
@@ -344,7 +387,8 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame,
                 const dvec3 d = dvec3(x) - center;
                 r2 = std::max(r2, glm::dot(d, d));
             }
-            if (r2 <= rmax * rmax) {
+            if (r2 <= rmax * rmax &&
+                (!with_spread || velocity_spread2(h, [](uint32_t j) { return j; }).first <= spread2)) {
                 // Kept as first proposed (the usual case): sample it while the positions
                 // are at hand. A cluster that takes rejected points later is sampled again.
                 if (!reordered[c] && h.size() >= min_points) {
@@ -356,34 +400,56 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame,
                 return;
             }
         }
-        // Reject the farthest proposers until both bounds hold.
+        // Reject the farthest proposers until both bounds hold; with a spread bound, then
+        // the proposers whose velocity lies farther than S from the mean of those kept, and
+        // again until all three hold (each round rejects at least one point).
         std::vector<std::pair<double, uint32_t>> order(h.size());
         for (size_t i = 0; i < h.size(); ++i) order[i] = {dist2(c, h[i]), h[i]};
         std::sort(order.begin(), order.end());
         size_t m = order.size();
-        int exact_checks = 3;
-        while (m > 0) {
-            center = sum / double(m);
-            if (glm::length(center - prev) <= step) {
-                // Every kept point lies within sqrt(d2) of the prediction, hence within
-                // sqrt(d2) + |center - prediction| of the centre.
-                if (std::sqrt(order[m - 1].first) + glm::length(center - predicted[c]) <= rmax)
-                    break;
-                if (exact_checks-- > 0) {
-                    double r2 = 0.0;
-                    for (size_t i = 0; i < m; ++i) {
-                        const dvec3 d = dvec3(frame.positions[sel[order[i].second]]) - center;
-                        r2 = std::max(r2, glm::dot(d, d));
+        for (;;) {
+            int exact_checks = 3;
+            while (m > 0) {
+                center = sum / double(m);
+                if (glm::length(center - prev) <= step) {
+                    // Every kept point lies within sqrt(d2) of the prediction, hence within
+                    // sqrt(d2) + |center - prediction| of the centre.
+                    if (std::sqrt(order[m - 1].first) + glm::length(center - predicted[c]) <=
+                        rmax)
+                        break;
+                    if (exact_checks-- > 0) {
+                        double r2 = 0.0;
+                        for (size_t i = 0; i < m; ++i) {
+                            const dvec3 d = dvec3(frame.positions[sel[order[i].second]]) - center;
+                            r2 = std::max(r2, glm::dot(d, d));
+                        }
+                        if (r2 <= rmax * rmax) break;
                     }
-                    if (r2 <= rmax * rmax) break;
                 }
+                --m;
+                sum -= dvec3(frame.positions[sel[order[m].second]]);
             }
-            --m;
-            sum -= dvec3(frame.positions[sel[order[m].second]]);
+            for (size_t i = m; i < order.size(); ++i) rejected[c].push_back(order[i].second);
+            order.resize(m);
+            if (!with_spread || m == 0) break;
+            const auto [s2, mean] = velocity_spread2(order, [](const auto& e) { return e.second; });
+            if (s2 <= spread2) break;
+            // Kept in distance order, so that the positional trimming above stays valid.
+            size_t kept = 0;
+            for (size_t i = 0; i < m; ++i) {
+                const dvec3 d = dvec3(frame.velocities[sel[order[i].second]]) - mean;
+                if (glm::dot(d, d) <= spread2)
+                    order[kept++] = order[i];
+                else
+                    rejected[c].push_back(order[i].second);
+            }
+            order.resize(kept);
+            m = kept;
+            sum = dvec3(0.0);
+            for (size_t i = 0; i < m; ++i) sum += dvec3(frame.positions[sel[order[i].second]]);
         }
         h.resize(m);
         for (size_t i = 0; i < m; ++i) h[i] = order[i].second;
-        for (size_t i = m; i < order.size(); ++i) rejected[c].push_back(order[i].second);
         reordered[c] = 1;
     };
     while (!dirty.empty()) {
@@ -391,7 +457,7 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame,
         std::vector<uint32_t> touched, moved, unbuilt;
         for (uint32_t c : dirty)
             for (uint32_t j : rejected[c]) {
-                tried[j] = next_choice(grid, frame.positions[sel[j]], rmax2, tried[j]);
+                tried[j] = next_proposal(j);
                 const uint32_t to = tried[j].cluster;
                 if (to == UINT32_MAX) continue;
                 moved.push_back(j);
@@ -477,15 +543,16 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame,
             m_params.velocity == VelocityMode::Points ? s.point_velocity : s.cluster_velocity;
         track.samples.push_back(s);
         track.death = frame.frame;
-        live.push_back(
-            {old.id, dvec3(s.center), dvec3(s.velocity), s.grace ? old.grace_run + 1 : 0});
+        live.push_back({old.id, dvec3(s.center), dvec3(s.velocity), s.grace ? old.grace_run + 1 : 0,
+                        dvec3(s.point_velocity)});
     }
 
     // 4. Leftover points are clustered spatially and born.
     std::vector<uint32_t> leftover;
     for (size_t j = 0; j < sel.size(); ++j)
         if (!taken[j]) leftover.push_back(sel[j]);
-    const PointClusters born_clusters = cluster_spatially(frame.positions, leftover, m_params);
+    const PointClusters born_clusters =
+        cluster_spatially(frame.positions, frame.velocities, leftover, m_params);
     std::vector<ClusterSample> born_samples(born_clusters.size());
     tbb::parallel_for(size_t(0), born_clusters.size(), [&](size_t b) {
         const std::vector<uint32_t> m(born_clusters.begin(b), born_clusters.end(b));
@@ -516,7 +583,7 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame,
         for (const uint32_t* p = born_clusters.begin(b); p != born_clusters.end(b); ++p)
             labels[*p] = id;
         const ClusterSample& s = m_tracks[size_t(id)].samples.back();
-        live.push_back({id, dvec3(s.center), dvec3(s.velocity), 0});
+        live.push_back({id, dvec3(s.center), dvec3(s.velocity), 0, dvec3(s.point_velocity)});
     }
 
     // 5. Events against the previous and the current frame.

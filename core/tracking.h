@@ -14,7 +14,7 @@
 namespace mstamp::core {
 
 /// Throws mstamp::Error located at `where` unless radius > 0, tolerance in [0, 1),
-/// max_velocity > 0 and min_points >= 1 (all finite).
+/// max_velocity > 0, min_points >= 1 and max_velocity_spread (when given) > 0 (all finite).
 void validate_cluster_params(const ClusterParams& params, const std::string& where);
 
 /// Clusters an animation one frame at a time (paper §4.2, DESIGN "Space-time clustering").
@@ -37,6 +37,13 @@ void validate_cluster_params(const ClusterParams& params, const std::string& whe
 /// max_velocity reach of its last centre takes its id back, the frames between filled with
 /// interpolated grace samples without points. Samples that are not grace keep every guarantee
 /// above; ids are never given to another cluster. N = 0 is the plain algorithm, byte for byte.
+///
+/// With `max_velocity_spread` S: a point proposes only to clusters whose mean member velocity
+/// at the previous frame lies within S of its velocity, and a cluster also rejects the
+/// proposers whose velocity lies farther than S from the mean velocity of those it keeps
+/// (after the farthest in space), until its radius, displacement and velocity spread all hold;
+/// births are clustered with the same bound (cluster_spatially). Every sample holding points
+/// has a velocity spread of at most S. Without S, velocities only advect, as above.
 ///
 /// Memory holds the tracks and one frame's working set. Results (tracks and labels) are
 /// identical for any thread count.
@@ -66,6 +73,7 @@ class SpaceTimeClustering {
         glm::dvec3 center;
         glm::dvec3 velocity;  // of the chosen mode, units/s
         int grace_run;        // consecutive grace samples up to now
+        glm::dvec3 point_velocity;  // mean member velocity, units/s
     };
     /// A cluster that ended within the grace window: a cluster born where it would be takes
     /// its id back.

@@ -24,6 +24,9 @@ struct ClusterParams {
     /// points), and frames after its end in which a cluster born where it was takes its id
     /// back (DESIGN "Coherence over time"); 0 = none, the plain algorithm.
     int grace = 0;
+    /// The largest distance from a cluster's mean velocity to a member's velocity, units/s;
+    /// absent = no bound (the plain, spatial-only algorithm, byte for byte).
+    std::optional<double> max_velocity_spread;
 
     double min_radius() const { return radius * (1.0 - tolerance); }
     double max_radius() const { return radius * (1.0 + tolerance); }

@@ -222,6 +222,10 @@ std::string encode_tracks(const Tracks& tracks) {
         w.raw(", \"grace\": ");
         w.integer(tracks.params.grace);
     }
+    if (tracks.params.max_velocity_spread) {  // absent without the bound, likewise
+        w.raw(", \"max_velocity_spread\": ");
+        w.number(*tracks.params.max_velocity_spread, "params");
+    }
     w.raw("},\n \"clusters\": [");
     for (size_t c = 0; c < tracks.clusters.size(); ++c) {
         const ClusterTrack& t = tracks.clusters[c];
@@ -324,6 +328,8 @@ Tracks parse_tracks(const std::string& text, const std::string& where) {
         if (grace < 0 || grace > 1000000) p.fail("/params/grace", "must be in [0, 1000000] frames");
         tracks.params.grace = int(grace);
     }
+    if (p.has("max_velocity_spread"))
+        tracks.params.max_velocity_spread = p.number("max_velocity_spread");
     p.done();
     validate_cluster_params(tracks.params, where + ":/params");
 

@@ -1,4 +1,5 @@
 // Scene file parsing and validation into SceneDesc records.
+#include <cmath>
 #include <filesystem>
 #include <set>
 
@@ -77,6 +78,13 @@ core::ClusterParams parse_cluster(JsonNode node) {
     if (p.min_points < 1) node.error_at("min_points", "must be >= 1");
     p.grace = node.integer("grace", 0);
     if (p.grace < 0) node.error_at("grace", "must be >= 0 frames");
+    if (node.has("max_velocity_spread")) {
+        const double spread = node.number("max_velocity_spread", 1.0);  // records a non-number
+        if (!(std::isfinite(spread) && spread > 0))
+            node.error_at("max_velocity_spread",
+                          "must be > 0 units/s, got " + node.json()["max_velocity_spread"].dump());
+        p.max_velocity_spread = spread;
+    }
     node.finish();
     return p;
 }

@@ -27,6 +27,7 @@ add_executable(core_tests
     core/tracks_io_test.cpp
     core/temporal_selection_test.cpp
     core/coherence_test.cpp
+    core/velocity_clustering_test.cpp
     core/track_stats_test.cpp
 )
 target_link_libraries(core_tests PRIVATE mstamp_core mstamp_warnings GTest::gtest_main OpenVDB::openvdb)

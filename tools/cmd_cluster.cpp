@@ -1,4 +1,5 @@
 // mstamp cluster: space-time clustering of a sequence (or of a scene's layers) into tracks.
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -22,6 +23,7 @@ const char* const kClusterHelp =
     "                      [--labels DIR]\n"
     "       mstamp cluster --input PATTERN --radius R --tolerance T --max-velocity V\n"
     "                      [--velocity points|cluster] [--min-points N] [--grace N]\n"
+    "                      [--max-velocity-spread S]\n"
     "                      [--select RULE [--select-exit RULE] [--hold N]]\n"
     "                      [--frames A-B] [--fps F] --out tracks.json [--labels DIR]\n\n"
     "Clusters the selected points of an animation into clusters of radius R(1-T)..R(1+T) that\n"
@@ -37,8 +39,10 @@ const char* const kClusterHelp =
     "for N frames after --select last held (hysteresis on noisy data). --grace N lets a cluster\n"
     "keep its id through a dip of up to N frames (below the minimum radius or point count, or\n"
     "without points; such samples are marked \"grace\") and a cluster born where one ended in\n"
-    "the last N frames take its id back (default 0: off). --fps sets the frame rate (default "
-    "24).\n\n"
+    "the last N frames take its id back (default 0: off). --max-velocity-spread S keeps every\n"
+    "member's velocity within S units/s of its cluster's mean velocity (two streams crossing\n"
+    "give separate clusters; needs velocities, stored or derivable). --fps sets the frame rate\n"
+    "(default 24).\n\n"
     "--labels DIR writes DIR/labels.NNNN.ply per frame: every input point in input order with\n"
     "its position and an int `cluster` property (its cluster id or -1). Each sample records\n"
     "the mean speed, age, curvature (meshes) and every attribute of its points.\n";
@@ -97,6 +101,11 @@ int cluster_input(Args& args) {
     job.params.min_points = args.integer("min-points", 1);
     job.params.grace = args.integer("grace", 0);
     if (job.params.grace < 0) args.fail("--grace must be >= 0 frames");
+    if (const std::optional<double> spread = args.number("max-velocity-spread")) {
+        if (!(std::isfinite(*spread) && *spread > 0.0))
+            args.fail("--max-velocity-spread must be > 0 units/s");
+        job.params.max_velocity_spread = *spread;
+    }
     if (auto rule = args.get("select")) job.rule = core::parse_rule(*rule, "--select");
     if (auto rule = args.get("select-exit")) {
         if (!job.rule) args.fail("--select-exit needs --select (the rule a point enters by)");

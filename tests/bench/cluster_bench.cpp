@@ -21,6 +21,7 @@
 #include <ctime>
 #include <glm/geometric.hpp>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -103,13 +104,20 @@ void dump_result(const char* name, const core::Tracks& tracks, uint64_t label_ha
     }
 }
 
-void run_river(benchmark::State& state, const River& river, const char* name) {
+// The velocity spread bound of the *Spread benchmarks (units/s): the river's flow varies from
+// 0.86 to 2.0 units/s across its width (and the wobble adds about as much), so this bound
+// binds on most clusters of the radius used.
+constexpr double kBenchSpread = 0.3;
+
+void run_river(benchmark::State& state, const River& river, const char* name,
+               std::optional<double> spread = std::nullopt) {
     const double fps = 24;
     core::ClusterParams params;
     params.radius = river.radius;
     params.tolerance = 0.3;
     params.max_velocity = 3.0 * river.flow_per_frame * fps;
     params.velocity = core::VelocityMode::Points;
+    params.max_velocity_spread = spread;
     core::Frame frame;
     core::FeatureTable features;
     size_t clusters = 0, births = 0, splits = 0, merges = 0, unclustered = 0, alive = 0;
@@ -176,22 +184,32 @@ void BM_ClusterWaterFish(benchmark::State& state) { run_river(state, kWaterFish,
 void BM_ClusterButterflyShirt(benchmark::State& state) {
     run_river(state, kButterflyShirt, "butterfly_shirt");
 }
+// The same runs with the velocity spread bound: its cost (and the clusters it makes).
+void BM_ClusterWaterFishSpread(benchmark::State& state) {
+    run_river(state, kWaterFish, "water_fish_spread", kBenchSpread);
+}
+void BM_ClusterButterflyShirtSpread(benchmark::State& state) {
+    run_river(state, kButterflyShirt, "butterfly_shirt_spread", kBenchSpread);
+}
 
 // The first frame alone: spatial clustering of every point.
 // `tile_points` as in cluster_spatially (SIZE_MAX: one greedy order over the whole region).
 void spatial_first_frame(benchmark::State& state, const River& river,
-                         size_t tile_points = core::kSpatialTilePoints) {
+                         size_t tile_points = core::kSpatialTilePoints,
+                         std::optional<double> spread = std::nullopt) {
     core::Frame frame;
     core::FeatureTable features;
     river.frame(1, 24, frame, features);
     core::ClusterParams params;
     params.radius = river.radius;
+    params.max_velocity_spread = spread;
     std::vector<uint32_t> all(frame.size());
     for (size_t i = 0; i < all.size(); ++i) all[i] = uint32_t(i);
     core::PointClusters result;
     const double c0 = process_cpu_seconds();
     for (auto _ : state)
-        result = core::cluster_spatially(frame.positions, all, params, tile_points);
+        result = core::cluster_spatially(frame.positions, frame.velocities, all, params,
+                                         tile_points);
     state.counters["cpu_per_iter_s"] =
         (process_cpu_seconds() - c0) / double(std::max<int64_t>(1, state.iterations()));
     // Quality: clusters, points left out, mean radius recomputed from the members.
@@ -260,10 +278,24 @@ void BM_SpatialButterflyShirtFrameUntiled(benchmark::State& state) {
 
 BENCHMARK(BM_SpatialWaterFishFrame)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SpatialButterflyShirtFrame)->Unit(benchmark::kMillisecond);
+void BM_SpatialWaterFishFrameSpread(benchmark::State& state) {
+    spatial_first_frame(state, kWaterFish, core::kSpatialTilePoints, kBenchSpread);
+}
+void BM_SpatialButterflyShirtFrameSpread(benchmark::State& state) {
+    spatial_first_frame(state, kButterflyShirt, core::kSpatialTilePoints, kBenchSpread);
+}
+
 BENCHMARK(BM_SpatialWaterFishFrameUntiled)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SpatialWaterFishFrameSpread)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SpatialButterflyShirtFrameSpread)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SpatialButterflyShirtFrameUntiled)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ClusterWaterFish)->UseManualTime()->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK(BM_ClusterButterflyShirt)->UseManualTime()->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_ClusterWaterFishSpread)->UseManualTime()->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_ClusterButterflyShirtSpread)
+    ->UseManualTime()
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1);
 
 }  // namespace
 

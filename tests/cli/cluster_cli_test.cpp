@@ -123,6 +123,14 @@ TEST(ClusterCli, BadParametersExitTwoWithAMessage) {
               "--hold must be >= 0 frames"},
              {"--radius 1 --tolerance 0.3 --max-velocity 5 --select 'heat>0' --select-exit 'heat>'",
               "--select-exit"},
+             {"--radius 1 --tolerance 0.3 --max-velocity 5 --max-velocity-spread -1",
+              "--max-velocity-spread must be > 0 units/s"},
+             {"--radius 1 --tolerance 0.3 --max-velocity 5 --max-velocity-spread 0",
+              "--max-velocity-spread must be > 0 units/s"},
+             {"--radius 1 --tolerance 0.3 --max-velocity 5 --max-velocity-spread inf",
+              "--max-velocity-spread expects a number, got 'inf'"},
+             {"--radius 1 --tolerance 0.3 --max-velocity 5 --max-velocity-spread nan",
+              "--max-velocity-spread expects a number, got 'nan'"},
          }) {
         const test::CliResult r = run(c.params);
         EXPECT_EQ(r.code, 2) << c.params << ": " << r.output;
@@ -139,6 +147,41 @@ TEST(ClusterCli, BadParametersExitTwoWithAMessage) {
     EXPECT_EQ(missing.code, 2);
     EXPECT_NE(missing.output.find("none.####.ply: no files match"), std::string::npos)
         << missing.output;
+}
+
+TEST(ClusterCli, VelocitySpreadBoundIsRecordedAndNeedsVelocities) {
+    test::ScratchDir dir;
+    const std::string input = write_blobs(dir);
+    // The blobs move rigidly (derived velocities): the bound changes nothing but the record.
+    const std::string params = " --radius 0.7 --tolerance 0.3 --max-velocity 5";
+    const test::CliResult r =
+        test::mstamp_cli("cluster --input " + input + params + " --max-velocity-spread 0.5 --out " +
+                         (dir / "tracks.json"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    const core::Tracks tracks = core::read_tracks(dir / "tracks.json");
+    ASSERT_TRUE(tracks.params.max_velocity_spread.has_value());
+    EXPECT_EQ(*tracks.params.max_velocity_spread, 0.5);
+    EXPECT_EQ(tracks.clusters.size(), 2u);
+
+    // One frame without a velocity attribute: nothing to derive velocities from.
+    core::Frame frame;
+    for (int i = 0; i < 50; ++i)
+        frame.positions.push_back({0.01f * float(i), 0.02f * float(i % 7), 0.0f});
+    core::write_ply(dir / "still.ply", frame);
+    const test::CliResult still =
+        test::mstamp_cli("cluster --input " + (dir / "still.ply") + params +
+                         " --max-velocity-spread 0.5 --out " + (dir / "still.json"));
+    EXPECT_EQ(still.code, 2) << still.output;
+    EXPECT_NE(still.output.find("still.ply"), std::string::npos) << still.output;
+    EXPECT_NE(still.output.find("the frame has no velocities"), std::string::npos)
+        << still.output;
+    EXPECT_EQ(std::count(still.output.begin(), still.output.end(), '\n'), 1) << still.output;
+    EXPECT_FALSE(std::filesystem::exists(dir / "still.json"));
+    // Without the bound the same frame clusters (its velocities are zero).
+    EXPECT_EQ(test::mstamp_cli("cluster --input " + (dir / "still.ply") + params + " --out " +
+                               (dir / "still.json"))
+                  .code,
+              0);
 }
 
 /// One blob whose attribute `w` flickers around 0.5 (0.6 on odd frames, 0.4 on even ones).

@@ -123,6 +123,8 @@ TEST(SceneErrors, HeldSelectionsAndGraceAreChecked) {
                 "c",
                 R"({"enter": {"score": {"path": "score.lua", "exit_threshold": "low"}}, "exit": {"feature": "P.y", "gt": 0}})",
                 R"(, "grace": 2.5)") +
+            "," + layer("d", R"({"feature": "P.y", "gt": 0.06})", R"(, "max_velocity_spread": -0.5)") +
+            "," + layer("e", R"({"feature": "P.y", "gt": 0.06})", R"(, "max_velocity_spread": "fast")") +
             "]}");
     const test::CliResult r =
         test::mstamp_cli("cluster " + (dir / "held.json") + " --out " + (dir / "t.json"));
@@ -136,7 +138,9 @@ TEST(SceneErrors, HeldSelectionsAndGraceAreChecked) {
           std::string("held.json:/layers/2/select/enter/score/exit_threshold: must be a number"),
           std::string(
               "held.json:/layers/2/select/exit: a score selection exits by its 'exit_threshold'"),
-          std::string("held.json:/layers/2/cluster/grace: must be an integer")})
+          std::string("held.json:/layers/2/cluster/grace: must be an integer"),
+          std::string("held.json:/layers/3/cluster/max_velocity_spread: must be > 0 units/s, got -0.5"),
+          std::string("held.json:/layers/4/cluster/max_velocity_spread: must be a number")})
         EXPECT_EQ(count_of(r.output, e), 1u) << e << "\n" << r.output;
     EXPECT_FALSE(fs::exists(dir / "t.json"));
 
@@ -155,7 +159,7 @@ TEST(SceneErrors, HeldSelectionsAndGraceAreChecked) {
             layer(
                 "b",
                 R"({"enter": {"score": {"path": "score.lua", "threshold": 0.5, "exit_threshold": 0.2}}, "hold": 1})",
-                "") +
+                R"(, "max_velocity_spread": 0.8)") +
             "]}");
     const test::CliResult ok =
         test::mstamp_cli("cluster " + (dir / "good.json") + " --out " + (dir / "t.json"));
