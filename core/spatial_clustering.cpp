@@ -384,14 +384,19 @@ std::vector<std::vector<uint32_t>> neighbour_graph(const FineCells& fine, double
 class Agglomeration {
   public:
     /// `velocities` is read only with a velocity spread bound (then it must be non-empty).
+    /// `reach_rmax` is the largest world radius a cluster of the region may have (rmax in world
+    /// units; with a camera, at the region's largest depth); `frame` places the camera.
     Agglomeration(const std::vector<glm::vec3>& positions,
                   const std::vector<glm::vec3>& velocities, const std::vector<uint32_t>& region,
-                  const ClusterParams& params, size_t coarse_cells)
+                  const ClusterParams& params, size_t coarse_cells, double reach_rmax, int frame)
         : m_region(region),
           m_rmin(params.min_radius()),
           m_rmax(params.max_radius()),
           m_min_points(uint32_t(std::max(1, params.min_points))),
-          m_has_spread(params.max_velocity_spread.has_value()) {
+          m_has_spread(params.max_velocity_spread.has_value()),
+          m_screen(params.screen ? &*params.screen : nullptr),
+          m_frame(frame),
+          m_reach_rmax(reach_rmax) {
         const size_t m = region.size();
         m_point_count = uint32_t(m);
         const size_t slots = 2 * m;
@@ -399,8 +404,8 @@ class Agglomeration {
         m_active.assign(slots, 0);
         m_members.resize(m);
         m_heap = PairHeap(slots);
-        m_fine = build_fine_cells(positions, region, m_rmax, coarse_cells);
-        m_adj = neighbour_graph(m_fine, m_rmax);
+        m_fine = build_fine_cells(positions, region, m_reach_rmax, coarse_cells);
+        m_adj = neighbour_graph(m_fine, m_reach_rmax);
         m_adj.resize(slots);
         m_rejected.resize(slots);
         m_parent.resize(slots);
@@ -481,14 +486,21 @@ class Agglomeration {
         return std::max(len * nb / (na + nb) + ra, len * na / (na + nb) + rb);
     }
 
-    /// The merge key of slots a and b: the bounding-sphere radius of their union; with a
-    /// spread bound, the larger of it and the union's velocity bounding-sphere radius scaled
+    /// Scene units per radius unit at `p` (1 without a camera).
+    double scale(const dvec3& p) const {
+        return m_screen ? m_screen->world_per_pixel(p, m_frame) : 1.0;
+    }
+
+    /// The merge key of slots a and b: the bounding-sphere radius of their union (with a
+    /// camera, in pixels at the depth of the union's centre); with a spread bound, the larger of it and the union's velocity bounding-sphere radius scaled
     /// by rmax/S (so that key <= rmax means both bounds hold).
     double merged_key(uint32_t ia, uint32_t ib) const {
         const Slot& a = m_slot[ia];
         const Slot& b = m_slot[ib];
         const double na = a.count, nb = b.count;
-        const double key = union_bound(a.center, a.radius, na, b.center, b.radius, nb);
+        double key = union_bound(a.center, a.radius, na, b.center, b.radius, nb);
+        // With a camera, in pixels at the merged centre's depth.
+        if (m_screen) key /= scale(merged_center(a, b));
         if (!m_has_spread) return key;
         const VelocitySlot& va = m_vslot[ia];
         const VelocitySlot& vb = m_vslot[ib];
@@ -562,7 +574,8 @@ class Agglomeration {
     /// Exact radius of the union; false when it exceeds rmax.
     bool exact_merged_radius(uint32_t a, uint32_t b, double* radius) const {
         const dvec3 c = merged_center(m_slot[a], m_slot[b]);
-        const double limit2 = m_rmax * m_rmax;
+        const double rmax = m_screen ? m_rmax * scale(c) : m_rmax;
+        const double limit2 = rmax * rmax;
         double r2 = max_distance2(a, c, limit2);
         if (r2 > limit2) return false;
         r2 = std::max(r2, max_distance2(b, c, limit2));
@@ -622,7 +635,7 @@ class Agglomeration {
     /// clusters it has not been rejected by, and adopts them as neighbours.
     bool rescue(uint32_t a) {
         const CellIndex& cells = m_fine.cells;
-        const double reach = 2.0 * m_rmax;
+        const double reach = 2.0 * m_reach_rmax;
         const dvec3 c = m_slot[a].center;
         const double inv_h = 1.0 / m_fine.h;
         const glm::i64vec3 lo(glm::floor((c - dvec3(reach)) * inv_h)),
@@ -762,7 +775,8 @@ class Agglomeration {
     }
 
     bool is_valid(uint32_t s) const {
-        return m_slot[s].radius >= m_rmin && m_slot[s].count >= m_min_points;
+        const double rmin = m_screen ? m_rmin * scale(m_slot[s].center) : m_rmin;
+        return m_slot[s].radius >= rmin && m_slot[s].count >= m_min_points;
     }
 
     /// No partner is left: emit the cluster when it is valid, otherwise leave its points out.
@@ -794,6 +808,9 @@ class Agglomeration {
     double m_spread_scale = 1.0;  // rmax / S: spreads in key units
     std::vector<glm::vec3> m_vel;         // with a spread bound: region velocities, local order
     std::vector<VelocitySlot> m_vslot;    // with a spread bound: per slot
+    const ScreenCamera* m_screen;  // radii in its pixels, or null (world units)
+    int m_frame;
+    double m_reach_rmax;  // the largest world radius of a cluster here
     uint32_t m_point_count = 0;
     std::vector<Slot> m_slot;
     std::vector<uint8_t> m_active;  // per slot, apart from Slot: scans test it for every entry
@@ -895,11 +912,23 @@ using ClusterLists = std::vector<std::vector<uint32_t>>;
 /// One pass: regions in parallel, those above `tile_points` cut into tiles clustered in
 /// parallel too. Appends the clusters to `out` in region order (a tiled region's tiles in
 /// bisection order) and the points tiles left unclustered to `leftovers`.
+/// The largest world radius a cluster of `points` may have: rmax, or with a camera rmax at
+/// the largest depth among them.
+double world_rmax(const std::vector<glm::vec3>& positions, const std::vector<uint32_t>& points,
+                  const ClusterParams& params, int frame) {
+    if (!params.screen) return params.max_radius();
+    double most = 0.0;
+    for (uint32_t i : points)
+        most = std::max(most, params.screen->world_per_pixel(dvec3(positions[i]), frame));
+    return params.max_radius() * std::max(most, params.screen->world_per_pixel(
+                                                    params.screen->at(frame).position, frame));
+}
+
 void cluster_pass(const std::vector<glm::vec3>& positions,
                   const std::vector<glm::vec3>& velocities, const std::vector<uint32_t>& indices,
-                  const ClusterParams& params, size_t tile_points, ClusterLists& out,
+                  const ClusterParams& params, size_t tile_points, int frame, ClusterLists& out,
                   std::vector<uint32_t>& leftovers) {
-    const double rmax = params.max_radius();
+    const double rmax = world_rmax(positions, indices, params, frame);
     std::vector<std::vector<uint32_t>> parts = split_regions(positions, indices, rmax);
     std::vector<uint8_t> is_tile(parts.size(), 0);
     if (std::any_of(parts.begin(), parts.end(),
@@ -925,8 +954,9 @@ void cluster_pass(const std::vector<glm::vec3>& positions,
         const std::vector<uint32_t>& part = parts[r];
         // A lone point has radius 0 < rmin: it is never a cluster.
         if (part.size() >= 2) {
+            const double part_rmax = params.screen ? world_rmax(positions, part, params, frame) : rmax;
             Agglomeration agg(positions, velocities, part, params,
-                              count_coarse_cells(positions, part, rmax));
+                              count_coarse_cells(positions, part, part_rmax), part_rmax, frame);
             agg.run(per_part[r]);
         }
         if (!is_tile[r]) return;
@@ -950,14 +980,14 @@ void cluster_pass(const std::vector<glm::vec3>& positions,
 PointClusters cluster_spatially(const std::vector<glm::vec3>& positions,
                                 const std::vector<uint32_t>& indices, const ClusterParams& params,
                                 size_t tile_points) {
-    MSTAMP_CHECK(!params.max_velocity_spread);
-    return cluster_spatially(positions, {}, indices, params, tile_points);
+    MSTAMP_CHECK(!params.max_velocity_spread && !params.screen);
+    return cluster_spatially(positions, {}, indices, params, tile_points, 0);
 }
 
 PointClusters cluster_spatially(const std::vector<glm::vec3>& positions,
                                 const std::vector<glm::vec3>& velocities,
                                 const std::vector<uint32_t>& indices, const ClusterParams& params,
-                                size_t tile_points) {
+                                size_t tile_points, int frame) {
     MSTAMP_CHECK(params.radius > 0.0 && params.tolerance >= 0.0 && params.tolerance < 1.0);
     MSTAMP_CHECK(tile_points >= 1);
     MSTAMP_CHECK(!params.max_velocity_spread ||
@@ -966,14 +996,14 @@ PointClusters cluster_spatially(const std::vector<glm::vec3>& positions,
     if (indices.empty()) return result;
     ClusterLists clusters;
     std::vector<uint32_t> leftovers;
-    cluster_pass(positions, velocities, indices, params, tile_points, clusters, leftovers);
+    cluster_pass(positions, velocities, indices, params, tile_points, frame, clusters, leftovers);
     if (!leftovers.empty()) {
         // The points tiles left out, clustered once more untiled: clusters may straddle
         // tile borders here.
         std::sort(leftovers.begin(), leftovers.end());
         std::vector<uint32_t> none;
         cluster_pass(positions, velocities, leftovers, params, std::numeric_limits<size_t>::max(),
-                     clusters, none);
+                     frame, clusters, none);
     }
     for (const std::vector<uint32_t>& c : clusters) {
         result.members.insert(result.members.end(), c.begin(), c.end());

@@ -65,12 +65,18 @@ inline constexpr size_t kSpatialTilePoints = 32768;
 /// max(R, Sv·rmax/S)), so a pair that is close in space but far apart in velocity comes late;
 /// the decision uses the exact radius and spread. Without the bound, velocities are not read
 /// and the result is the spatial-only one above, byte for byte.
+///
+/// With `params.screen` (a camera) the radius and its bounds are in pixels at `frame`: a
+/// cluster's world radius must lie within [rmin, rmax]·world_per_pixel(its centre), the key
+/// is the merged bounding-sphere radius over world_per_pixel at the merged centre, and
+/// regions and neighbours reach as far as rmax at the largest depth of their points.
 PointClusters cluster_spatially(const std::vector<glm::vec3>& positions,
                                 const std::vector<glm::vec3>& velocities,
                                 const std::vector<uint32_t>& indices, const ClusterParams& params,
-                                size_t tile_points = kSpatialTilePoints);
+                                size_t tile_points = kSpatialTilePoints, int frame = 0);
 
-/// cluster_spatially without velocities: `params` must not hold a velocity spread bound.
+/// cluster_spatially without velocities: `params` must hold neither a velocity spread bound
+/// nor a camera.
 PointClusters cluster_spatially(const std::vector<glm::vec3>& positions,
                                 const std::vector<uint32_t>& indices, const ClusterParams& params,
                                 size_t tile_points = kSpatialTilePoints);

@@ -102,7 +102,7 @@ Choice first_choice(const CentreGrid& grid, const glm::vec3& x, float rmax2) {
     return result;
 }
 
-/// The nearest predicted centre within `rmax2` that `accept(index)` takes and that comes after
+/// The nearest predicted centre within `rmax2` that `accept(choice)` takes and that comes after
 /// `after` (when given) in (distance, index) order.
 template <class Accept>
 Choice filtered_choice(const CentreGrid& grid, const glm::vec3& x, float rmax2,
@@ -117,7 +117,7 @@ Choice filtered_choice(const CentreGrid& grid, const glm::vec3& x, float rmax2,
             const float dx = x.x - b.x[l], dy = x.y - b.y[l], dz = x.z - b.z[l];
             const Choice here{dx * dx + dy * dy + dz * dz, b.index[l]};
             if (here.d2 > rmax2 || (after && !(*after < here))) continue;
-            if (here < best && accept(here.cluster)) best = here;
+            if (here < best && accept(here)) best = here;
         }
     }
     return best;
@@ -126,7 +126,7 @@ Choice filtered_choice(const CentreGrid& grid, const glm::vec3& x, float rmax2,
 /// The nearest predicted centre within `rmax2` that comes after `after` in (distance, index)
 /// order: a rejected point tries its next cluster.
 Choice next_choice(const CentreGrid& grid, const glm::vec3& x, float rmax2, const Choice& after) {
-    return filtered_choice(grid, x, rmax2, &after, [](uint32_t) { return true; });
+    return filtered_choice(grid, x, rmax2, &after, [](const Choice&) { return true; });
 }
 
 }  // namespace
@@ -146,6 +146,18 @@ void validate_cluster_params(const ClusterParams& params, const std::string& whe
         !(std::isfinite(*params.max_velocity_spread) && *params.max_velocity_spread > 0.0))
         throw Error(where, "max velocity spread must be > 0 units/s, got " +
                                number(*params.max_velocity_spread));
+    if (const std::optional<ScreenCamera>& cam = params.screen) {
+        if (cam->image_height < 1)
+            throw Error(where, "the camera's image height must be >= 1 pixel, got " +
+                                   std::to_string(cam->image_height));
+        if (cam->poses.empty()) throw Error(where, "the camera has no poses");
+        for (const ScreenCamera::Pose& p : cam->poses)
+            if (!(p.fov_degrees > 0.0 && p.fov_degrees < 180.0) ||
+                !(std::abs(glm::length(p.forward) - 1.0) < 1e-6) ||
+                !std::isfinite(p.position.x + p.position.y + p.position.z))
+                throw Error(where, "the camera needs a field of view in (0, 180) degrees, a unit "
+                                   "view direction and a finite position at every frame");
+    }
 }
 
 SpaceTimeClustering::SpaceTimeClustering(const ClusterParams& params, double fps)
@@ -281,9 +293,29 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame,
 
     // 2. Deferred acceptance: points propose nearest first; each cluster keeps its nearest
     //    proposers while radius and displacement stay within bounds.
-    m_grid.rebuild(predicted, rmax);
+    // With a camera the bounds are per cluster, at its own depth: for proposals at its
+    // predicted centre, for its radius at its centre, and the grid reaches the largest.
+    const bool with_screen = m_params.screen.has_value();
+    auto rmax_at = [&](const dvec3& p) {
+        return with_screen ? rmax * m_params.screen->world_per_pixel(p, frame.frame) : rmax;
+    };
+    auto rmin_at = [&](const dvec3& p) {
+        return with_screen ? rmin * m_params.screen->world_per_pixel(p, frame.frame) : rmin;
+    };
+    std::vector<float> reach2_of;  // with a camera: per live cluster, its rmax² at its prediction
+    double grid_rmax = rmax;
+    if (with_screen) {
+        grid_rmax = rmax * ScreenCamera::kMinDepth;
+        reach2_of.resize(n_live);
+        for (size_t c = 0; c < n_live; ++c) {
+            const double r = rmax_at(predicted[c]);
+            reach2_of[c] = float(r * r);
+            grid_rmax = std::max(grid_rmax, r);
+        }
+    }
+    m_grid.rebuild(predicted, grid_rmax);
     const CentreGrid& grid = m_grid;
-    const float rmax2 = float(rmax * rmax);
+    const float rmax2 = float(grid_rmax * grid_rmax);
     std::vector<Choice> tried(sel.size());    // the cluster each point proposed to last
     std::vector<uint32_t> first(sel.size());  // the cluster each point proposed to first
     // Most clusters keep every first proposer: their sums, taken in point order while the
@@ -294,24 +326,27 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame,
     const bool with_spread = m_params.max_velocity_spread.has_value();
     const double spread2 = with_spread ? *m_params.max_velocity_spread * *m_params.max_velocity_spread
                                        : 0.0;
-    auto velocity_fits = [&](size_t j) {
-        return [&, v = dvec3(frame.velocities[sel[j]])](uint32_t c) {
-            const dvec3 d = v - m_live[c].point_velocity;
+    const bool filtered = with_spread || with_screen;
+    auto fits = [&](size_t j) {
+        return [&, v = dvec3(frame.velocities[sel[j]])](const Choice& here) {
+            if (with_screen && here.d2 > reach2_of[here.cluster]) return false;
+            if (!with_spread) return true;
+            const dvec3 d = v - m_live[here.cluster].point_velocity;
             return glm::dot(d, d) <= spread2;
         };
     };
     auto next_proposal = [&](size_t j) {
         const glm::vec3& x = frame.positions[sel[j]];
-        return with_spread ? filtered_choice(grid, x, rmax2, &tried[j], velocity_fits(j))
-                           : next_choice(grid, x, rmax2, tried[j]);
+        return filtered ? filtered_choice(grid, x, rmax2, &tried[j], fits(j))
+                        : next_choice(grid, x, rmax2, tried[j]);
     };
     m_sums.begin(frame, sel, n_live, columns);
     tbb::parallel_for(size_t(0), m_sums.blocks(), [&](size_t b) {
         m_sums.clear_block(b);
         for (size_t j = m_sums.block_begin(b); j != m_sums.block_end(b); ++j) {
             const glm::vec3& x = frame.positions[sel[j]];
-            tried[j] = with_spread ? filtered_choice(grid, x, rmax2, nullptr, velocity_fits(j))
-                                   : first_choice(grid, x, rmax2);
+            tried[j] = filtered ? filtered_choice(grid, x, rmax2, nullptr, fits(j))
+                                : first_choice(grid, x, rmax2);
             first[j] = tried[j].cluster;
             if (first[j] != UINT32_MAX) m_sums.add(b, j, first[j]);
         }
@@ -322,7 +357,8 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame,
     std::vector<uint32_t> dirty;
     for (size_t c = 0; c < n_live; ++c)
         if (m_sums.count(c) > 0 && (glm::length(m_sums.center(c) - m_live[c].center) > step ||
-                                    m_sums.radius2(c) > rmax * rmax ||
+                                    m_sums.radius2(c) > rmax_at(m_sums.center(c)) *
+                                                            rmax_at(m_sums.center(c)) ||
                                     (with_spread && m_sums.velocity_spread2(c) > spread2)))
             dirty.push_back(uint32_t(c));
     // The member lists of the clusters deferred acceptance looks at, in increasing point
@@ -340,7 +376,7 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame,
         // A point a dirty cluster rejects lies within rmax of its prediction and proposes
         // next to a cluster within rmax of the point: those clusters are built at once.
         std::vector<uint32_t> wanted = dirty;
-        const double reach2 = 4.0 * rmax * rmax * 1.0001;
+        const double reach2 = 4.0 * grid_rmax * grid_rmax * 1.0001;
         for (uint32_t c : dirty)
             for (size_t o = 0; o < n_live; ++o) {
                 const dvec3 d = predicted[o] - predicted[c];
@@ -387,7 +423,8 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame,
                 const dvec3 d = dvec3(x) - center;
                 r2 = std::max(r2, glm::dot(d, d));
             }
-            if (r2 <= rmax * rmax &&
+            const double rmax_c = rmax_at(center);
+            if (r2 <= rmax_c * rmax_c &&
                 (!with_spread || velocity_spread2(h, [](uint32_t j) { return j; }).first <= spread2)) {
                 // Kept as first proposed (the usual case): sample it while the positions
                 // are at hand. A cluster that takes rejected points later is sampled again.
@@ -414,8 +451,9 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame,
                 if (glm::length(center - prev) <= step) {
                     // Every kept point lies within sqrt(d2) of the prediction, hence within
                     // sqrt(d2) + |center - prediction| of the centre.
+                    const double rmax_c = rmax_at(center);
                     if (std::sqrt(order[m - 1].first) + glm::length(center - predicted[c]) <=
-                        rmax)
+                        rmax_c)
                         break;
                     if (exact_checks-- > 0) {
                         double r2 = 0.0;
@@ -423,7 +461,7 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame,
                             const dvec3 d = dvec3(frame.positions[sel[order[i].second]]) - center;
                             r2 = std::max(r2, glm::dot(d, d));
                         }
-                        if (r2 <= rmax * rmax) break;
+                        if (r2 <= rmax_c * rmax_c) break;
                     }
                 }
                 --m;
@@ -487,7 +525,9 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame,
             if (m_sums.count(c) < sample_points) return;
             samples[c] = m_sums.sample(c, frame.frame);
             has_sample[c] = 1;
-            if (m_sums.count(c) >= min_points && double(samples[c].radius) >= rmin) survives[c] = 1;
+            if (m_sums.count(c) >= min_points &&
+                double(samples[c].radius) >= rmin_at(dvec3(samples[c].center)))
+                survives[c] = 1;
             return;
         }
         std::vector<uint32_t>& h = holdings[c];
@@ -499,7 +539,9 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame,
             samples[c] = make_sample(frame, members[c], columns);
         }
         has_sample[c] = 1;
-        if (h.size() >= min_points && double(samples[c].radius) >= rmin) survives[c] = 1;
+        if (h.size() >= min_points &&
+            double(samples[c].radius) >= rmin_at(dvec3(samples[c].center)))
+            survives[c] = 1;
     });
     // Kept: surviving, or in grace (then its held points stay its members).
     std::vector<uint8_t> kept(n_live, 0);
@@ -552,7 +594,8 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame,
     for (size_t j = 0; j < sel.size(); ++j)
         if (!taken[j]) leftover.push_back(sel[j]);
     const PointClusters born_clusters =
-        cluster_spatially(frame.positions, frame.velocities, leftover, m_params);
+        cluster_spatially(frame.positions, frame.velocities, leftover, m_params,
+                          kSpatialTilePoints, frame.frame);
     std::vector<ClusterSample> born_samples(born_clusters.size());
     tbb::parallel_for(size_t(0), born_clusters.size(), [&](size_t b) {
         const std::vector<uint32_t> m(born_clusters.begin(b), born_clusters.end(b));
@@ -619,7 +662,9 @@ std::vector<int> SpaceTimeClustering::match_revivals(const std::vector<ClusterSa
             const dvec3 c(newborns[b].center);
             if (glm::length(c - e.center) > step * double(gap)) continue;  // vmax binds every step
             const double d2 = glm::dot(c - advected, c - advected);
-            if (d2 <= rmax * rmax) pairs.push_back({d2, e.id, b});
+            const double reach =
+                m_params.screen ? rmax * m_params.world_per_unit(advected, frame) : rmax;
+            if (d2 <= reach * reach) pairs.push_back({d2, e.id, b});
         }
     }
     std::sort(pairs.begin(), pairs.end());
@@ -717,6 +762,13 @@ Tracks SpaceTimeClustering::finish() {
     tracks.params = m_params;
     tracks.feature_names = m_feature_names;
     for (ClusterTrack& t : m_tracks) compute_trajectory_curvature(t);
+    if (m_params.screen)
+        for (ClusterTrack& t : m_tracks)
+            for (ClusterSample& s : t.samples) {
+                const dvec3 c(s.center);
+                s.depth = float(m_params.screen->depth(c, s.frame));
+                s.screen_radius = float(double(s.radius) / m_params.screen->world_per_pixel(c, s.frame));
+            }
     tracks.clusters = std::move(m_tracks);
     m_tracks.clear();
     m_live.clear();

@@ -8,6 +8,8 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include <glm/geometric.hpp>
+
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/json_pointer.h"
@@ -153,7 +155,8 @@ class Reader {
 };
 
 ClusterSample read_sample(const Json& j, const std::string& where, const std::string& pointer,
-                          std::vector<std::string>& feature_names, bool& names_known) {
+                          std::vector<std::string>& feature_names, bool& names_known,
+                          bool has_screen) {
     Reader r(j, where, pointer);
     ClusterSample s;
     s.frame = int(r.integer("frame"));
@@ -171,6 +174,11 @@ ClusterSample read_sample(const Json& j, const std::string& where, const std::st
     if (count < (s.grace ? 0 : 1)) r.fail(r.at("count"), s.grace ? "must be >= 0" : "must be >= 1");
     s.count = int(count);
     s.trajectory_curvature = float(r.number("trajectory_curvature", true));
+    if (has_screen) {  // written with a camera only
+        s.depth = float(r.number("depth", true));
+        s.screen_radius = float(r.number("screen_radius", true));
+        if (!(s.screen_radius >= 0.0f)) r.fail(r.at("screen_radius"), "must be >= 0");
+    }
     const Json& f = r.get("features");
     if (!f.is_object()) r.fail(r.at("features"), "expected an object");
     if (!names_known) {
@@ -226,6 +234,26 @@ std::string encode_tracks(const Tracks& tracks) {
         w.raw(", \"max_velocity_spread\": ");
         w.number(*tracks.params.max_velocity_spread, "params");
     }
+    if (const std::optional<ScreenCamera>& cam = tracks.params.screen) {
+        // Radii in pixels of this camera: one pose per frame, [position, forward, fov].
+        w.raw(", \"camera\": {\"image_height\": ");
+        w.integer(cam->image_height);
+        w.raw(", \"first_frame\": ");
+        w.integer(cam->first_frame);
+        w.raw(", \"poses\": [");
+        for (size_t i = 0; i < cam->poses.size(); ++i) {
+            const ScreenCamera::Pose& q = cam->poses[i];
+            w.raw(i ? ", [" : "[");
+            const double v[7] = {q.position.x, q.position.y, q.position.z, q.forward.x,
+                                 q.forward.y,  q.forward.z,  q.fov_degrees};
+            for (int k = 0; k < 7; ++k) {
+                if (k) w.raw(", ");
+                w.number(v[k], "params camera");
+            }
+            w.raw("]");
+        }
+        w.raw("]}");
+    }
     w.raw("},\n \"clusters\": [");
     for (size_t c = 0; c < tracks.clusters.size(); ++c) {
         const ClusterTrack& t = tracks.clusters[c];
@@ -269,6 +297,12 @@ std::string encode_tracks(const Tracks& tracks) {
             w.integer(s.count);
             w.raw(", \"trajectory_curvature\": ");
             w.number(s.trajectory_curvature, what);
+            if (tracks.params.screen) {
+                w.raw(", \"depth\": ");
+                w.number(s.depth, what);
+                w.raw(", \"screen_radius\": ");
+                w.number(s.screen_radius, what);
+            }
             w.raw(", \"features\": {");
             MSTAMP_CHECK(s.features.size() == tracks.feature_names.size());
             for (size_t f = 0; f < s.features.size(); ++f) {
@@ -330,6 +364,39 @@ Tracks parse_tracks(const std::string& text, const std::string& where) {
     }
     if (p.has("max_velocity_spread"))
         tracks.params.max_velocity_spread = p.number("max_velocity_spread");
+    if (p.has("camera")) {
+        Reader c(p.get("camera"), where, "/params/camera");
+        ScreenCamera cam;
+        const long long height = c.integer("image_height");
+        if (height < 1 || height > 1000000) c.fail("/params/camera/image_height", "must be in [1, 1000000]");
+        cam.image_height = int(height);
+        cam.first_frame = int(c.integer("first_frame"));
+        const Json& poses = c.get("poses");
+        if (!poses.is_array() || poses.empty())
+            c.fail("/params/camera/poses", "expected a non-empty array");
+        for (size_t i = 0; i < poses.size(); ++i) {
+            const std::string pp = "/params/camera/poses/" + std::to_string(i);
+            const Json& q = poses[i];
+            if (!q.is_array() || q.size() != 7)
+                c.fail(pp, "expected [x, y, z, forward x, y, z, fov degrees]");
+            double v[7];
+            for (size_t k = 0; k < 7; ++k) {
+                if (!q[k].is_number()) c.fail(pp + "/" + std::to_string(k), "expected a number");
+                v[k] = c.finite(q[k].get<double>(), pp + "/" + std::to_string(k), false);
+            }
+            ScreenCamera::Pose pose;
+            pose.position = glm::dvec3(v[0], v[1], v[2]);
+            pose.forward = glm::dvec3(v[3], v[4], v[5]);
+            pose.fov_degrees = v[6];
+            const double len = glm::length(pose.forward);
+            if (!(std::abs(len - 1.0) < 1e-6)) c.fail(pp, "the forward direction must be a unit vector");
+            if (!(pose.fov_degrees > 0.0 && pose.fov_degrees < 180.0))
+                c.fail(pp + "/6", "the field of view must be in (0, 180) degrees");
+            cam.poses.push_back(pose);
+        }
+        c.done();
+        tracks.params.screen = std::move(cam);
+    }
     p.done();
     validate_cluster_params(tracks.params, where + ":/params");
 
@@ -366,7 +433,8 @@ Tracks parse_tracks(const std::string& text, const std::string& where) {
                                           std::to_string(samples.size()));
         for (size_t i = 0; i < samples.size(); ++i) {
             const std::string sp = ptr + "/samples/" + std::to_string(i);
-            ClusterSample s = read_sample(samples[i], where, sp, tracks.feature_names, names_known);
+            ClusterSample s = read_sample(samples[i], where, sp, tracks.feature_names, names_known,
+                                          tracks.params.screen.has_value());
             if (s.frame != t.birth + int(i))
                 cr.fail(sp + "/frame", "expected frame " + std::to_string(t.birth + int(i)) +
                                            ", got " + std::to_string(s.frame));

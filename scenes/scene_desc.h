@@ -73,6 +73,9 @@ struct LayerDesc {
     std::string name;
     SelectDesc select;
     core::ClusterParams cluster;
+    /// "file:/pointer" of `cluster.radius_px` when the radius is in pixels (cluster.screen is
+    /// then filled from the render camera), empty for a world radius.
+    std::string radius_px_where;
     std::vector<BrushDesc> brushes;
     ShaderDesc shader;
     std::string where;
@@ -89,6 +92,10 @@ struct SceneDesc {
     std::vector<std::string> warnings;
     std::vector<std::string> overrides;  ///< the `--set` overrides it was loaded with
 };
+
+/// The render camera of `render` as the clustering sees it (ClusterParams::screen): its pose
+/// and field of view at every frame first..last (keys interpolated), and the image height.
+core::ScreenCamera screen_camera(const RenderDesc& render, int first, int last);
 
 /// Reads and validates a scene file. Every error found is listed at once, each with the file
 /// and JSON pointer (`scene.json:/layers/0/cluster/radius: must be > 0, got -1`), in one

@@ -1,6 +1,7 @@
 // Scene file parsing and validation into SceneDesc records.
 #include <cmath>
 #include <filesystem>
+#include <glm/geometric.hpp>
 #include <set>
 
 #include "core/error.h"
@@ -60,12 +61,23 @@ InputDesc parse_input(JsonNode node, const std::string& dir) {
     return in;
 }
 
-core::ClusterParams parse_cluster(JsonNode node) {
+core::ClusterParams parse_cluster(JsonNode node, std::string& radius_px_where) {
     core::ClusterParams p;
     if (!node.expect_object()) return p;
-    p.radius = node.number("radius", p.radius);
-    if (!node.has("radius")) node.error("missing key 'radius'");
-    else if (p.radius <= 0) node.error_at("radius", "must be > 0, got " + node.json()["radius"].dump());
+    if (node.has("radius_px")) {
+        // In pixels of the render camera (filled in once the render section is read).
+        if (node.has("radius"))
+            node.error_at("radius_px", "give either 'radius' (scene units) or 'radius_px' (pixels), not both");
+        node.get("radius");
+        p.radius = node.number("radius_px", p.radius);
+        if (p.radius <= 0)
+            node.error_at("radius_px", "must be > 0, got " + node.json()["radius_px"].dump());
+        radius_px_where = node.where() + "/radius_px";
+    } else {
+        p.radius = node.number("radius", p.radius);
+        if (!node.has("radius")) node.error("missing key 'radius' (or 'radius_px')");
+        else if (p.radius <= 0) node.error_at("radius", "must be > 0, got " + node.json()["radius"].dump());
+    }
     p.tolerance = node.number("tolerance", p.tolerance);
     if (p.tolerance < 0 || p.tolerance >= 1)
         node.error_at("tolerance", "must be in [0, 1), got " + node.json()["tolerance"].dump());
@@ -197,7 +209,7 @@ LayerDesc parse_layer(JsonNode node, const std::string& dir, const std::string& 
     l.name = node.string("name", "");
     if (l.name.empty()) node.error("missing key 'name'");
     if (auto sel = node.get("select")) l.select = parse_select(*sel, dir, file);
-    if (auto cl = node.require("cluster")) l.cluster = parse_cluster(*cl);
+    if (auto cl = node.require("cluster")) l.cluster = parse_cluster(*cl, l.radius_px_where);
     if (auto brushes = node.require("brushes"))
         for (auto& [name, b] : brushes->members()) l.brushes.push_back(parse_brush(name, b, dir));
     if (auto sh = node.require("shader")) l.shader = parse_shader(*sh, dir);
@@ -240,8 +252,32 @@ SceneDesc load_scene(const std::string& path, const std::vector<std::string>& ov
         scene.render = parse_render(*render, scene.dir, fs::path(path).stem().string(), scene.input.type);
     root.finish();
     doc.throw_if_errors();
+    for (LayerDesc& layer : scene.layers) {
+        if (layer.radius_px_where.empty()) continue;
+        if (!scene.render)
+            throw Error(layer.radius_px_where,
+                        "a radius in pixels needs the scene's render camera (a 'render' section "
+                        "with 'camera' and 'resolution')");
+        layer.cluster.screen = screen_camera(*scene.render, scene.frames.start, scene.frames.end);
+    }
     scene.warnings = doc.warnings();
     return scene;
+}
+
+core::ScreenCamera screen_camera(const RenderDesc& render, int first, int last) {
+    const render::CameraAnimation animation(render.camera);
+    core::ScreenCamera cam;
+    cam.image_height = render.height;
+    cam.first_frame = first;
+    for (int f = first; f <= std::max(first, last); ++f) {
+        const render::CameraDesc c = animation.at(double(f));
+        core::ScreenCamera::Pose pose;
+        pose.position = glm::dvec3(c.position);
+        pose.forward = glm::normalize(glm::dvec3(c.look_at) - glm::dvec3(c.position));
+        pose.fov_degrees = double(c.fov_degrees);
+        cam.poses.push_back(pose);
+    }
+    return cam;
 }
 
 }  // namespace mstamp::scenes

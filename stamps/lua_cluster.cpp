@@ -65,7 +65,9 @@ enum Field {
     kMovingCenter,
     kSteadyRadius,
     kNeighbours,
-    kNeighboursIn
+    kNeighboursIn,
+    kScreenRadius,
+    kDepth
 };
 
 const std::pair<const char*, Field> kFields[] = {{"id", kId},
@@ -100,7 +102,9 @@ const std::pair<const char*, Field> kFields[] = {{"id", kId},
                                                  {"moving_center", kMovingCenter},
                                                  {"steady_radius", kSteadyRadius},
                                                  {"neighbours", kNeighbours},
-                                                 {"neighbours_in", kNeighboursIn}};
+                                                 {"neighbours_in", kNeighboursIn},
+                                                 {"screen_radius", kScreenRadius},
+                                                 {"depth", kDepth}};
 
 Vec3 to_vec(const glm::vec3& v) { return {double(v.x), double(v.y), double(v.z)}; }
 
@@ -194,6 +198,15 @@ int cluster_index(lua_State* L) {
         case kFps: lua_pushnumber(L, c->index->tracks().fps); return 1;
         case kCenter: push_vec3(L, to_vec(t.at(frame).center)); return 1;
         case kRadius: lua_pushnumber(L, double(t.at(frame).radius)); return 1;
+        case kScreenRadius:
+        case kDepth:
+            // Known when the radius was given in pixels of the render camera (radius_px).
+            if (!c->index->tracks().params.screen) {
+                lua_pushnil(L);
+                return 1;
+            }
+            lua_pushnumber(L, double(field == kDepth ? t.at(frame).depth : t.at(frame).screen_radius));
+            return 1;
         case kVelocity: push_vec3(L, to_vec(t.at(frame).velocity)); return 1;
         case kSpeed: {
             const glm::vec3& v = t.at(frame).velocity;

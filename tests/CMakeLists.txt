@@ -28,6 +28,7 @@ add_executable(core_tests
     core/temporal_selection_test.cpp
     core/coherence_test.cpp
     core/velocity_clustering_test.cpp
+    core/screen_radius_test.cpp
     core/track_stats_test.cpp
 )
 target_link_libraries(core_tests PRIVATE mstamp_core mstamp_warnings GTest::gtest_main OpenVDB::openvdb)

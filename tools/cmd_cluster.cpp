@@ -21,7 +21,8 @@ const char* const kClusterHelp =
     "usage: mstamp cluster SCENE [--frames A-B] [--layer NAME] [--set POINTER=VALUE]... --out "
     "tracks.json\n"
     "                      [--labels DIR]\n"
-    "       mstamp cluster --input PATTERN --radius R --tolerance T --max-velocity V\n"
+    "       mstamp cluster --input PATTERN (--radius R | --radius-px R --camera SCENE.json)\n"
+    "                      --tolerance T --max-velocity V\n"
     "                      [--velocity points|cluster] [--min-points N] [--grace N]\n"
     "                      [--max-velocity-spread S]\n"
     "                      [--select RULE [--select-exit RULE] [--hold N]]\n"
@@ -39,7 +40,10 @@ const char* const kClusterHelp =
     "for N frames after --select last held (hysteresis on noisy data). --grace N lets a cluster\n"
     "keep its id through a dip of up to N frames (below the minimum radius or point count, or\n"
     "without points; such samples are marked \"grace\") and a cluster born where one ended in\n"
-    "the last N frames take its id back (default 0: off). --max-velocity-spread S keeps every\n"
+    "the last N frames take its id back (default 0: off). --radius-px R --camera SCENE.json\n"
+    "gives the radius (and its bounds) in pixels of SCENE.json's render camera (its animation\n"
+    "and render.resolution's height): a cluster's world radius follows its depth, and samples\n"
+    "record `depth` and `screen_radius`. --max-velocity-spread S keeps every\n"
     "member's velocity within S units/s of its cluster's mean velocity (two streams crossing\n"
     "give separate clusters; needs velocities, stored or derivable). --fps sets the frame rate\n"
     "(default 24).\n\n"
@@ -91,7 +95,19 @@ int cluster_input(Args& args) {
         if (!v) args.fail("missing --" + name);
         return *v;
     };
-    job.params.radius = required_number("radius");
+    // The radius in scene units, or in pixels of a scene's render camera.
+    const std::optional<double> radius_px = args.number("radius-px");
+    const std::optional<std::string> camera = args.get("camera");
+    if (radius_px) {
+        if (args.get("radius")) args.fail("give either --radius or --radius-px, not both");
+        if (!camera)
+            args.fail("--radius-px needs --camera SCENE.json (the scene whose render camera and "
+                      "resolution give the pixels)");
+        job.params.radius = *radius_px;
+    } else {
+        if (camera) args.fail("--camera needs --radius-px (the radius in pixels)");
+        job.params.radius = required_number("radius");
+    }
     job.params.tolerance = required_number("tolerance");
     job.params.max_velocity = required_number("max-velocity");
     const std::string mode = args.get("velocity").value_or("points");
@@ -129,6 +145,12 @@ int cluster_input(Args& args) {
         options.last = range->second;
     }
     core::Sequence seq = core::Sequence::open(input, options);
+    if (camera) {
+        const scenes::SceneDesc scene = scenes::load_scene(*camera);
+        if (!scene.render)
+            throw Error(*camera, "--camera: the scene has no 'render' section (camera and resolution)");
+        job.params.screen = scenes::screen_camera(*scene.render, seq.first_frame(), seq.last_frame());
+    }
     core::ClusterSummary summary;
     const core::Tracks tracks = core::cluster_sequence(seq, job, &summary);
     core::write_tracks(out, tracks);

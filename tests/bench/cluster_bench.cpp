@@ -109,8 +109,32 @@ void dump_result(const char* name, const core::Tracks& tracks, uint64_t label_ha
 // binds on most clusters of the radius used.
 constexpr double kBenchSpread = 0.3;
 
+/// A still camera at the river's upstream end looking down its length from above (fov 40°,
+/// 270 pixels high): depths from about 4 to the river's length plus 4, so a radius in pixels
+/// gives world radii growing fivefold or more along it.
+core::ScreenCamera river_camera(const River& river) {
+    core::ScreenCamera cam;
+    cam.image_height = 270;
+    cam.first_frame = 1;
+    core::ScreenCamera::Pose p;
+    p.position = glm::dvec3(-4.0, 0.5 * river.width, river.depth + 2.0);
+    const glm::dvec3 target(river.length, 0.5 * river.width, 0.0);
+    p.forward = glm::normalize(target - p.position);
+    p.fov_degrees = 40.0;
+    cam.poses.push_back(p);
+    return cam;
+}
+
+/// The radius in pixels of the *Pixels benchmarks: the river's world radius at about
+/// mid-length (depth 4 + length/2).
+double river_radius_px(const River& river) {
+    const core::ScreenCamera cam = river_camera(river);
+    const glm::dvec3 mid(0.5 * river.length, 0.5 * river.width, 0.5 * river.depth);
+    return river.radius / cam.world_per_pixel(mid, 1);
+}
+
 void run_river(benchmark::State& state, const River& river, const char* name,
-               std::optional<double> spread = std::nullopt) {
+               std::optional<double> spread = std::nullopt, bool pixels = false) {
     const double fps = 24;
     core::ClusterParams params;
     params.radius = river.radius;
@@ -118,6 +142,10 @@ void run_river(benchmark::State& state, const River& river, const char* name,
     params.max_velocity = 3.0 * river.flow_per_frame * fps;
     params.velocity = core::VelocityMode::Points;
     params.max_velocity_spread = spread;
+    if (pixels) {
+        params.screen = river_camera(river);
+        params.radius = river_radius_px(river);
+    }
     core::Frame frame;
     core::FeatureTable features;
     size_t clusters = 0, births = 0, splits = 0, merges = 0, unclustered = 0, alive = 0;
@@ -190,6 +218,13 @@ void BM_ClusterWaterFishSpread(benchmark::State& state) {
 }
 void BM_ClusterButterflyShirtSpread(benchmark::State& state) {
     run_river(state, kButterflyShirt, "butterfly_shirt_spread", kBenchSpread);
+}
+// And with a radius in pixels of a camera looking down the river.
+void BM_ClusterWaterFishPixels(benchmark::State& state) {
+    run_river(state, kWaterFish, "water_fish_pixels", std::nullopt, true);
+}
+void BM_ClusterButterflyShirtPixels(benchmark::State& state) {
+    run_river(state, kButterflyShirt, "butterfly_shirt_pixels", std::nullopt, true);
 }
 
 // The first frame alone: spatial clustering of every point.
@@ -293,6 +328,11 @@ BENCHMARK(BM_ClusterWaterFish)->UseManualTime()->Unit(benchmark::kSecond)->Itera
 BENCHMARK(BM_ClusterButterflyShirt)->UseManualTime()->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK(BM_ClusterWaterFishSpread)->UseManualTime()->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK(BM_ClusterButterflyShirtSpread)
+    ->UseManualTime()
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1);
+BENCHMARK(BM_ClusterWaterFishPixels)->UseManualTime()->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_ClusterButterflyShirtPixels)
     ->UseManualTime()
     ->Unit(benchmark::kSecond)
     ->Iterations(1);

@@ -184,6 +184,57 @@ TEST(ClusterCli, VelocitySpreadBoundIsRecordedAndNeedsVelocities) {
               0);
 }
 
+TEST(ClusterCli, RadiusInPixelsOfASceneCamera) {
+    test::ScratchDir dir;
+    const std::string input = write_blobs(dir);
+    const std::string camera = std::string(MSTAMP_SOURCE_DIR) + "/scenes/shots/collide.json";
+    const test::CliResult r = test::mstamp_cli(
+        "cluster --input " + input + " --radius-px 40 --camera '" + camera +
+        "' --tolerance 0.3 --max-velocity 5 --out " + (dir / "tracks.json"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    const core::Tracks tracks = core::read_tracks(dir / "tracks.json");
+    ASSERT_TRUE(tracks.params.screen.has_value());
+    EXPECT_EQ(tracks.params.screen->image_height, 270);  // collide's render.resolution
+    EXPECT_EQ(tracks.params.radius, 40.0);  // pixels: the blobs (radius 0.6 at depth 4.65) are 45
+    ASSERT_EQ(tracks.clusters.size(), 2u);
+    for (const core::ClusterTrack& t : tracks.clusters)
+        for (const core::ClusterSample& s : t.samples) {
+            EXPECT_GE(s.screen_radius, 40.0f * 0.7f * 0.99999f);
+            EXPECT_LE(s.screen_radius, 40.0f * 1.3f * 1.00001f);
+            EXPECT_GT(s.depth, 4.0f);  // the camera stands 4.4 in front of the blobs' plane
+        }
+
+    const std::string base = "cluster --input " + input + " --tolerance 0.3 --max-velocity 5";
+    const std::string out = " --out " + (dir / "bad.json");
+    test::write_text(dir / "norender.json",
+                     R"({"format": "mstamp.scene/1", "frames": {"start": 1, "end": 8},
+        "input": {"type": "particles", "path": "blobs.####.ply"},
+        "layers": [{"name": "a", "cluster": {"radius": 0.7, "max_velocity": 5},
+                    "brushes": {"fish": {"path": ")" +
+                         std::string(MSTAMP_SOURCE_DIR) + R"(/scenes/brushes/fish.glb"}},
+                    "shader": {"path": ")" +
+                         std::string(MSTAMP_SOURCE_DIR) + R"(/scenes/shaders/fish.lua"}}]})");
+    struct Case {
+        std::string params, message;
+    };
+    for (const Case& c : std::vector<Case>{
+             {" --radius-px 30", "--radius-px needs --camera SCENE.json"},
+             {" --radius 1 --radius-px 30 --camera '" + camera + "'",
+              "give either --radius or --radius-px, not both"},
+             {" --radius 1 --camera '" + camera + "'", "--camera needs --radius-px"},
+             {" --radius-px -2 --camera '" + camera + "'", "radius must be > 0, got -2"},
+             {" --radius-px 30 --camera '" + (dir / "none.json") + "'", "none.json"},
+             {" --radius-px 30 --camera '" + (dir / "norender.json") + "'",
+              "norender.json: --camera: the scene has no 'render' section"},
+         }) {
+        const test::CliResult bad = test::mstamp_cli(base + c.params + out);
+        EXPECT_EQ(bad.code, 2) << c.params << ": " << bad.output;
+        EXPECT_NE(bad.output.find(c.message), std::string::npos) << bad.output;
+        EXPECT_EQ(std::count(bad.output.begin(), bad.output.end(), '\n'), 1) << bad.output;
+    }
+    EXPECT_FALSE(std::filesystem::exists(dir / "bad.json"));
+}
+
 /// One blob whose attribute `w` flickers around 0.5 (0.6 on odd frames, 0.4 on even ones).
 std::string write_flickering_blob(const test::ScratchDir& dir) {
     for (int f = 1; f <= 12; ++f) {

@@ -1,6 +1,8 @@
 // Bad scene files: every error listed at once with file and JSON pointer, exit code 2 and
 // nothing rendered; warnings (unused shader parameter, unused material) leave the exit code 0.
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -125,6 +127,11 @@ TEST(SceneErrors, HeldSelectionsAndGraceAreChecked) {
                 R"(, "grace": 2.5)") +
             "," + layer("d", R"({"feature": "P.y", "gt": 0.06})", R"(, "max_velocity_spread": -0.5)") +
             "," + layer("e", R"({"feature": "P.y", "gt": 0.06})", R"(, "max_velocity_spread": "fast")") +
+            "," + layer("f", R"({"feature": "P.y", "gt": 0.06})", R"(, "radius_px": 12)") +
+            "," +
+            R"({"name": "g", "cluster": {"radius_px": -3, "max_velocity": 3},
+                 "brushes": {"butterfly": {"path": ")" + kScenes + R"(brushes/butterfly.glb"}},
+                 "shader": {"path": ")" + kScenes + R"(shaders/butterfly.lua"}})" +
             "]}");
     const test::CliResult r =
         test::mstamp_cli("cluster " + (dir / "held.json") + " --out " + (dir / "t.json"));
@@ -140,7 +147,10 @@ TEST(SceneErrors, HeldSelectionsAndGraceAreChecked) {
               "held.json:/layers/2/select/exit: a score selection exits by its 'exit_threshold'"),
           std::string("held.json:/layers/2/cluster/grace: must be an integer"),
           std::string("held.json:/layers/3/cluster/max_velocity_spread: must be > 0 units/s, got -0.5"),
-          std::string("held.json:/layers/4/cluster/max_velocity_spread: must be a number")})
+          std::string("held.json:/layers/4/cluster/max_velocity_spread: must be a number"),
+          std::string("held.json:/layers/5/cluster/radius_px: give either 'radius' (scene units) or "
+                      "'radius_px' (pixels), not both"),
+          std::string("held.json:/layers/6/cluster/radius_px: must be > 0, got -3")})
         EXPECT_EQ(count_of(r.output, e), 1u) << e << "\n" << r.output;
     EXPECT_FALSE(fs::exists(dir / "t.json"));
 
@@ -166,6 +176,37 @@ TEST(SceneErrors, HeldSelectionsAndGraceAreChecked) {
     EXPECT_EQ(ok.code, 0) << ok.output;
     EXPECT_TRUE(fs::exists(dir / "t.a.json"));
     EXPECT_TRUE(fs::exists(dir / "t.b.json"));
+
+    // A radius in pixels needs the render camera: this scene has no render section.
+    const std::string px_layer = R"({"name": "a", "select": {"feature": "P.y", "gt": 0.06},
+        "cluster": {"radius_px": 12, "tolerance": 0.3, "max_velocity": 3},
+        "brushes": {"butterfly": {"path": ")" + kScenes + R"(brushes/butterfly.glb"}},
+        "shader": {"path": ")" + kScenes + R"(shaders/butterfly.lua"}})";
+    test::write_text(dir / "px.json", R"({"format": "mstamp.scene/1", "frames": {"start": 1, "end": 12},
+        "input": {"type": "mesh", "path": ")" + kScenes + R"(demo/wave.####.ply"},
+        "layers": [)" + px_layer + "]}");
+    const test::CliResult px =
+        test::mstamp_cli("cluster " + (dir / "px.json") + " --out " + (dir / "px_tracks.json"));
+    EXPECT_EQ(px.code, 2) << px.output;
+    EXPECT_EQ(count_of(px.output, "px.json:/layers/0/cluster/radius_px: a radius in pixels needs "
+                                  "the scene's render camera"),
+              1u)
+        << px.output;
+    EXPECT_FALSE(fs::exists(dir / "px_tracks.json"));
+    // With one it clusters, radii in pixels of that camera.
+    test::write_text(dir / "px_render.json",
+                     scene_text(R"({"start": 1, "end": 12})",
+                                R"("cluster": {"radius_px": 12, "tolerance": 0.3, "max_velocity": 3},
+        "brushes": {"butterfly": {"path": ")" + kScenes + R"(brushes/butterfly.glb"}},
+        "shader": {"path": ")" + kScenes + R"(shaders/butterfly.lua"})",
+                                R"("resolution": [96, 54])"));
+    const test::CliResult ok_px =
+        test::mstamp_cli("cluster " + (dir / "px_render.json") + " --out " + (dir / "px_tracks.json"));
+    EXPECT_EQ(ok_px.code, 0) << ok_px.output;
+    std::ifstream in(dir / "px_tracks.json");
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_NE(text.find("\"camera\": {\"image_height\": 54"), std::string::npos);
+    EXPECT_NE(text.find("\"screen_radius\": "), std::string::npos);
 }
 
 TEST(SceneErrors, AShaderNamingABrushTheLayerLacksStopsBeforeAnyFrame) {

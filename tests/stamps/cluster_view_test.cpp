@@ -87,6 +87,36 @@ TEST(ClusterView, HeadTailFunctionsAndEventCounters) {
     EXPECT_FALSE(has(r, 2, 28));
 }
 
+TEST(ClusterView, ScreenRadiusAndDepthWithAPixelRadius) {
+    const std::string shader =
+        "function shade(c, s)\n"
+        "  s.brush = 'spring'\n"
+        "  s.params = {px = c.screen_radius or -1, depth = c.depth or -1,\n"
+        "              parent_px = c.split_from and c.split_from.screen_radius or -2}\n"
+        "end\n";
+    // World radius: both fields are nil.
+    auto plain = run(shader);
+    EXPECT_EQ(at(plain, 1, 8, "px"), -1);
+    EXPECT_EQ(at(plain, 1, 8, "depth"), -1);
+    // Radius in pixels: each sample's values, on views of other clusters too.
+    core::Tracks tracks = three_clusters();
+    core::ScreenCamera cam;
+    cam.image_height = 54;
+    cam.poses.push_back({});
+    tracks.params.screen = cam;
+    for (core::ClusterTrack& t : tracks.clusters)
+        for (core::ClusterSample& s : t.samples) {
+            s.depth = 2.0f + float(s.frame);
+            s.screen_radius = 10.0f * float(t.id + 1);
+        }
+    auto r = run(shader, tracks);
+    EXPECT_EQ(at(r, 1, 8, "px"), 20);
+    EXPECT_EQ(at(r, 1, 8, "depth"), 10);
+    EXPECT_EQ(at(r, 2, 14, "parent_px"), 20);
+    EXPECT_EQ(at(r, 0, 5, "depth"), 7);
+    EXPECT_EQ(at(r, 0, 5, "px"), 10);
+}
+
 TEST(ClusterView, AtSplitMergeAndFeatures) {
     auto r = run(
         "function shade(c, s)\n"
