@@ -340,13 +340,19 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame,
         return filtered ? filtered_choice(grid, x, rmax2, &tried[j], fits(j))
                         : next_choice(grid, x, rmax2, tried[j]);
     };
+    // The nearest centre of all, when it fits, is also the nearest that fits: the vectorised
+    // search settles most points and the filtered one runs only for the others.
+    auto first_proposal = [&](size_t j) {
+        const glm::vec3& x = frame.positions[sel[j]];
+        const Choice nearest = first_choice(grid, x, rmax2);
+        if (!filtered || nearest.cluster == UINT32_MAX || fits(j)(nearest)) return nearest;
+        return filtered_choice(grid, x, rmax2, nullptr, fits(j));
+    };
     m_sums.begin(frame, sel, n_live, columns);
     tbb::parallel_for(size_t(0), m_sums.blocks(), [&](size_t b) {
         m_sums.clear_block(b);
         for (size_t j = m_sums.block_begin(b); j != m_sums.block_end(b); ++j) {
-            const glm::vec3& x = frame.positions[sel[j]];
-            tried[j] = filtered ? filtered_choice(grid, x, rmax2, nullptr, fits(j))
-                                : first_choice(grid, x, rmax2);
+            tried[j] = first_proposal(j);
             first[j] = tried[j].cluster;
             if (first[j] != UINT32_MAX) m_sums.add(b, j, first[j]);
         }
