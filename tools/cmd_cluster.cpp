@@ -1,4 +1,5 @@
 // mstamp cluster: space-time clustering of a sequence (or of a scene's layers) into tracks.
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -20,8 +21,10 @@ const char* const kClusterHelp =
     "usage: mstamp cluster SCENE [--frames A-B] [--layer NAME] [--set POINTER=VALUE]... --out "
     "tracks.json\n"
     "                      [--labels DIR]\n"
-    "       mstamp cluster --input PATTERN --radius R --tolerance T --max-velocity V\n"
+    "       mstamp cluster --input PATTERN (--radius R | --radius-px R --camera SCENE.json)\n"
+    "                      --tolerance T --max-velocity V\n"
     "                      [--velocity points|cluster] [--min-points N] [--grace N]\n"
+    "                      [--max-velocity-spread S]\n"
     "                      [--select RULE [--select-exit RULE] [--hold N]]\n"
     "                      [--frames A-B] [--fps F] --out tracks.json [--labels DIR]\n\n"
     "Clusters the selected points of an animation into clusters of radius R(1-T)..R(1+T) that\n"
@@ -37,8 +40,13 @@ const char* const kClusterHelp =
     "for N frames after --select last held (hysteresis on noisy data). --grace N lets a cluster\n"
     "keep its id through a dip of up to N frames (below the minimum radius or point count, or\n"
     "without points; such samples are marked \"grace\") and a cluster born where one ended in\n"
-    "the last N frames take its id back (default 0: off). --fps sets the frame rate (default "
-    "24).\n\n"
+    "the last N frames take its id back (default 0: off). --radius-px R --camera SCENE.json\n"
+    "gives the radius (and its bounds) in pixels of SCENE.json's render camera (its animation\n"
+    "and render.resolution's height): a cluster's world radius follows its depth, and samples\n"
+    "record `depth` and `screen_radius`. --max-velocity-spread S keeps every\n"
+    "member's velocity within S units/s of its cluster's mean velocity (two streams crossing\n"
+    "give separate clusters; needs velocities, stored or derivable). --fps sets the frame rate\n"
+    "(default 24).\n\n"
     "--labels DIR writes DIR/labels.NNNN.ply per frame: every input point in input order with\n"
     "its position and an int `cluster` property (its cluster id or -1). Each sample records\n"
     "the mean speed, age, curvature (meshes) and every attribute of its points.\n";
@@ -87,7 +95,19 @@ int cluster_input(Args& args) {
         if (!v) args.fail("missing --" + name);
         return *v;
     };
-    job.params.radius = required_number("radius");
+    // The radius in scene units, or in pixels of a scene's render camera.
+    const std::optional<double> radius_px = args.number("radius-px");
+    const std::optional<std::string> camera = args.get("camera");
+    if (radius_px) {
+        if (args.get("radius")) args.fail("give either --radius or --radius-px, not both");
+        if (!camera)
+            args.fail("--radius-px needs --camera SCENE.json (the scene whose render camera and "
+                      "resolution give the pixels)");
+        job.params.radius = *radius_px;
+    } else {
+        if (camera) args.fail("--camera needs --radius-px (the radius in pixels)");
+        job.params.radius = required_number("radius");
+    }
     job.params.tolerance = required_number("tolerance");
     job.params.max_velocity = required_number("max-velocity");
     const std::string mode = args.get("velocity").value_or("points");
@@ -97,6 +117,11 @@ int cluster_input(Args& args) {
     job.params.min_points = args.integer("min-points", 1);
     job.params.grace = args.integer("grace", 0);
     if (job.params.grace < 0) args.fail("--grace must be >= 0 frames");
+    if (const std::optional<double> spread = args.number("max-velocity-spread")) {
+        if (!(std::isfinite(*spread) && *spread > 0.0))
+            args.fail("--max-velocity-spread must be > 0 units/s");
+        job.params.max_velocity_spread = *spread;
+    }
     if (auto rule = args.get("select")) job.rule = core::parse_rule(*rule, "--select");
     if (auto rule = args.get("select-exit")) {
         if (!job.rule) args.fail("--select-exit needs --select (the rule a point enters by)");
@@ -120,6 +145,12 @@ int cluster_input(Args& args) {
         options.last = range->second;
     }
     core::Sequence seq = core::Sequence::open(input, options);
+    if (camera) {
+        const scenes::SceneDesc scene = scenes::load_scene(*camera);
+        if (!scene.render)
+            throw Error(*camera, "--camera: the scene has no 'render' section (camera and resolution)");
+        job.params.screen = scenes::screen_camera(*scene.render, seq.first_frame(), seq.last_frame());
+    }
     core::ClusterSummary summary;
     const core::Tracks tracks = core::cluster_sequence(seq, job, &summary);
     core::write_tracks(out, tracks);

@@ -55,6 +55,28 @@ inline constexpr size_t kSpatialTilePoints = 32768;
 /// clusters are ordered by region (regions by their smallest index), a tiled region's by tile
 /// in bisection order (lower half first), and by emission order inside a region or tile; the
 /// second pass's clusters come after all of these, in the same order among themselves.
+///
+/// With `params.max_velocity_spread` S, `velocities` (one per position, units/s) must be given
+/// and every returned cluster also has a velocity spread (largest distance from its mean
+/// velocity to a member's velocity) of at most S: two clusters merge only when both the radius
+/// and the spread bound hold. The merge order then ranks a pair by the larger of its two
+/// bounds as fractions of their limits, max(R/rmax, Sv/S) (R and Sv the bounding-sphere radii
+/// of the merged positions and velocities; the key is kept in distance units as
+/// max(R, Sv·rmax/S)), so a pair that is close in space but far apart in velocity comes late;
+/// the decision uses the exact radius and spread. Without the bound, velocities are not read
+/// and the result is the spatial-only one above, byte for byte.
+///
+/// With `params.screen` (a camera) the radius and its bounds are in pixels at `frame`: a
+/// cluster's world radius must lie within [rmin, rmax]·world_per_pixel(its centre), the key
+/// is the merged bounding-sphere radius over world_per_pixel at the merged centre, and
+/// regions and neighbours reach as far as rmax at the largest depth of their points.
+PointClusters cluster_spatially(const std::vector<glm::vec3>& positions,
+                                const std::vector<glm::vec3>& velocities,
+                                const std::vector<uint32_t>& indices, const ClusterParams& params,
+                                size_t tile_points = kSpatialTilePoints, int frame = 0);
+
+/// cluster_spatially without velocities: `params` must hold neither a velocity spread bound
+/// nor a camera.
 PointClusters cluster_spatially(const std::vector<glm::vec3>& positions,
                                 const std::vector<uint32_t>& indices, const ClusterParams& params,
                                 size_t tile_points = kSpatialTilePoints);

@@ -62,6 +62,9 @@ public:
     /// The frame as stored, read afresh and not cached: for one pass over the frames (which
     /// may run on another thread than the one that uses the sequence otherwise).
     Frame read_raw(int frame) const;
+    /// Whether frame() gives real velocities for `frame`: stored, or derivable from a
+    /// neighbouring frame whose points correspond (by id, or by index at equal counts).
+    bool has_velocities(int frame);
 
 private:
     /// Caches `f` as frame `frame`, dropping frames more than two away.

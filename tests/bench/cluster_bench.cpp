@@ -21,6 +21,7 @@
 #include <ctime>
 #include <glm/geometric.hpp>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -58,13 +59,48 @@ void dump_result(const char* name, const core::Tracks& tracks, uint64_t label_ha
     }
 }
 
-void run_river(benchmark::State& state, const River& river, const char* name) {
+// The velocity spread bound of the *Spread benchmarks (units/s): the river's flow varies from
+// 0.86 to 2.0 units/s across its width (and the wobble adds about as much), so this bound
+// binds on most clusters of the radius used.
+constexpr double kBenchSpread = 0.3;
+
+/// A still camera at the river's upstream end looking down its length from above (fov 40°,
+/// 270 pixels high): depths from about 4 to the river's length plus 4, so a radius in pixels
+/// gives world radii growing fivefold or more along it.
+core::ScreenCamera river_camera(const River& river) {
+    core::ScreenCamera cam;
+    cam.image_height = 270;
+    cam.first_frame = 1;
+    core::ScreenCamera::Pose p;
+    p.position = glm::dvec3(-4.0, 0.5 * river.width, river.depth + 2.0);
+    const glm::dvec3 target(river.length, 0.5 * river.width, 0.0);
+    p.forward = glm::normalize(target - p.position);
+    p.fov_degrees = 40.0;
+    cam.poses.push_back(p);
+    return cam;
+}
+
+/// The radius in pixels of the *Pixels benchmarks: the river's world radius at about
+/// mid-length (depth 4 + length/2).
+double river_radius_px(const River& river) {
+    const core::ScreenCamera cam = river_camera(river);
+    const glm::dvec3 mid(0.5 * river.length, 0.5 * river.width, 0.5 * river.depth);
+    return river.radius / cam.world_per_pixel(mid, 1);
+}
+
+void run_river(benchmark::State& state, const River& river, const char* name,
+               std::optional<double> spread = std::nullopt, bool pixels = false) {
     const double fps = 24;
     core::ClusterParams params;
     params.radius = river.radius;
     params.tolerance = 0.3;
     params.max_velocity = 3.0 * river.flow_per_frame * fps;
     params.velocity = core::VelocityMode::Points;
+    params.max_velocity_spread = spread;
+    if (pixels) {
+        params.screen = river_camera(river);
+        params.radius = river_radius_px(river);
+    }
     core::Frame frame;
     core::FeatureTable features;
     size_t clusters = 0, births = 0, splits = 0, merges = 0, unclustered = 0, alive = 0;
@@ -131,22 +167,39 @@ void BM_ClusterWaterFish(benchmark::State& state) { run_river(state, kWaterFish,
 void BM_ClusterButterflyShirt(benchmark::State& state) {
     run_river(state, kButterflyShirt, "butterfly_shirt");
 }
+// The same runs with the velocity spread bound: its cost (and the clusters it makes).
+void BM_ClusterWaterFishSpread(benchmark::State& state) {
+    run_river(state, kWaterFish, "water_fish_spread", kBenchSpread);
+}
+void BM_ClusterButterflyShirtSpread(benchmark::State& state) {
+    run_river(state, kButterflyShirt, "butterfly_shirt_spread", kBenchSpread);
+}
+// And with a radius in pixels of a camera looking down the river.
+void BM_ClusterWaterFishPixels(benchmark::State& state) {
+    run_river(state, kWaterFish, "water_fish_pixels", std::nullopt, true);
+}
+void BM_ClusterButterflyShirtPixels(benchmark::State& state) {
+    run_river(state, kButterflyShirt, "butterfly_shirt_pixels", std::nullopt, true);
+}
 
 // The first frame alone: spatial clustering of every point.
 // `tile_points` as in cluster_spatially (SIZE_MAX: one greedy order over the whole region).
 void spatial_first_frame(benchmark::State& state, const River& river,
-                         size_t tile_points = core::kSpatialTilePoints) {
+                         size_t tile_points = core::kSpatialTilePoints,
+                         std::optional<double> spread = std::nullopt) {
     core::Frame frame;
     core::FeatureTable features;
     river.frame(1, 24, frame, features);
     core::ClusterParams params;
     params.radius = river.radius;
+    params.max_velocity_spread = spread;
     std::vector<uint32_t> all(frame.size());
     for (size_t i = 0; i < all.size(); ++i) all[i] = uint32_t(i);
     core::PointClusters result;
     const double c0 = process_cpu_seconds();
     for (auto _ : state)
-        result = core::cluster_spatially(frame.positions, all, params, tile_points);
+        result = core::cluster_spatially(frame.positions, frame.velocities, all, params,
+                                         tile_points);
     state.counters["cpu_per_iter_s"] =
         (process_cpu_seconds() - c0) / double(std::max<int64_t>(1, state.iterations()));
     // Quality: clusters, points left out, mean radius recomputed from the members.
@@ -215,10 +268,29 @@ void BM_SpatialButterflyShirtFrameUntiled(benchmark::State& state) {
 
 BENCHMARK(BM_SpatialWaterFishFrame)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SpatialButterflyShirtFrame)->Unit(benchmark::kMillisecond);
+void BM_SpatialWaterFishFrameSpread(benchmark::State& state) {
+    spatial_first_frame(state, kWaterFish, core::kSpatialTilePoints, kBenchSpread);
+}
+void BM_SpatialButterflyShirtFrameSpread(benchmark::State& state) {
+    spatial_first_frame(state, kButterflyShirt, core::kSpatialTilePoints, kBenchSpread);
+}
+
 BENCHMARK(BM_SpatialWaterFishFrameUntiled)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SpatialWaterFishFrameSpread)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SpatialButterflyShirtFrameSpread)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SpatialButterflyShirtFrameUntiled)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ClusterWaterFish)->UseManualTime()->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK(BM_ClusterButterflyShirt)->UseManualTime()->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_ClusterWaterFishSpread)->UseManualTime()->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_ClusterButterflyShirtSpread)
+    ->UseManualTime()
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1);
+BENCHMARK(BM_ClusterWaterFishPixels)->UseManualTime()->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_ClusterButterflyShirtPixels)
+    ->UseManualTime()
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1);
 
 }  // namespace
 
