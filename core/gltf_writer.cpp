@@ -3,11 +3,14 @@
 #include <tiny_gltf.h>
 
 #include <cstring>
+#include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/gltf_asset.h"
+#include "core/gltf_scene_writer.h"
 
 namespace mstamp::core {
 
@@ -18,7 +21,10 @@ namespace tg = tinygltf;
 /// Builds the tinygltf model, appending every array to one binary buffer.
 class ModelBuilder {
   public:
-    explicit ModelBuilder(const GltfAsset& asset) : a(asset) {
+    /// With `extras`, node and scene extras are written and identical sampler inputs and inverse
+    /// bind matrices share one accessor (what an exported shot of many instances needs).
+    explicit ModelBuilder(const GltfAsset& asset, const GltfWriteExtras* extras = nullptr)
+        : a(asset), x(extras) {
         m.asset.version = "2.0";
         m.asset.generator = "mstamp";
         m.buffers.emplace_back();
@@ -81,6 +87,18 @@ class ModelBuilder {
         return int(m.accessors.size() - 1);
     }
 
+    /// add_floats, but an array with the same bytes as an earlier shared one reuses its accessor.
+    int add_shared_floats(const float* data, size_t count, int nc, int type, bool bounds) {
+        if (!x) return add_floats(data, count, nc, type, 0, bounds);
+        std::string bytes(reinterpret_cast<const char*>(data), count * size_t(nc) * sizeof(float));
+        bytes += char(type);
+        auto it = m_shared.find(bytes);
+        if (it != m_shared.end()) return it->second;
+        const int accessor = add_floats(data, count, nc, type, 0, bounds);
+        m_shared.emplace(std::move(bytes), accessor);
+        return accessor;
+    }
+
     int add_joints(const std::vector<glm::u16vec4>& joints) {
         tg::Accessor acc;
         acc.bufferView = add_view(joints.data(), joints.size() * sizeof(glm::u16vec4),
@@ -100,7 +118,9 @@ class ModelBuilder {
     }
 
     const GltfAsset& a;
+    const GltfWriteExtras* x;
     tg::Model m;
+    std::map<std::string, int> m_shared;
 };
 
 void append_png(void* context, void* data, int size) {
@@ -112,6 +132,32 @@ void append_png(void* context, void* data, int size) {
 tg::Value vec3_value(const glm::vec3& v) {
     return tg::Value(
         tg::Value::Array{tg::Value(double(v.x)), tg::Value(double(v.y)), tg::Value(double(v.z))});
+}
+
+/// A tinygltf value from nlohmann JSON (numbers, strings, booleans, arrays, objects).
+tg::Value to_value(const nlohmann::json& j) {
+    if (j.is_object()) {
+        tg::Value::Object o;
+        for (auto it = j.begin(); it != j.end(); ++it) o[it.key()] = to_value(it.value());
+        return tg::Value(o);
+    }
+    if (j.is_array()) {
+        tg::Value::Array a;
+        for (const nlohmann::json& e : j) a.push_back(to_value(e));
+        return tg::Value(a);
+    }
+    if (j.is_boolean()) return tg::Value(j.get<bool>());
+    if (j.is_number_integer()) return tg::Value(j.get<int>());
+    if (j.is_number()) return tg::Value(j.get<double>());
+    if (j.is_string()) return tg::Value(j.get<std::string>());
+    return tg::Value();
+}
+
+/// Extras given as JSON text; a malformed text is a programmer error of the caller.
+tg::Value json_value(const std::string& text) {
+    const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+    MSTAMP_CHECK(!j.is_discarded() && j.is_object());
+    return to_value(j);
 }
 
 tg::Model ModelBuilder::build() {
@@ -133,6 +179,11 @@ tg::Model ModelBuilder::build() {
         node.weights.assign(n.weights.begin(), n.weights.end());
         m.nodes.push_back(node);
     }
+    if (x)
+        for (const auto& [index, json] : x->node_extras_json) {
+            MSTAMP_CHECK(index >= 0 && size_t(index) < m.nodes.size());
+            m.nodes[size_t(index)].extras = json_value(json);
+        }
     for (const GltfMesh& gm : a.meshes) {
         tg::Mesh mesh;
         mesh.name = gm.name;
@@ -190,8 +241,8 @@ tg::Model ModelBuilder::build() {
         skin.joints = s.joints;
         skin.skeleton = s.skeleton;
         skin.inverseBindMatrices =
-            add_floats(reinterpret_cast<const float*>(s.inverse_bind_matrices.data()),
-                       s.inverse_bind_matrices.size(), 16, TINYGLTF_TYPE_MAT4, 0, false);
+            add_shared_floats(reinterpret_cast<const float*>(s.inverse_bind_matrices.data()),
+                              s.inverse_bind_matrices.size(), 16, TINYGLTF_TYPE_MAT4, false);
         m.skins.push_back(skin);
     }
     for (const GltfAnimation& ga : a.animations) {
@@ -202,7 +253,8 @@ tg::Model ModelBuilder::build() {
             as.interpolation = s.interpolation == GltfInterpolation::Linear ? "LINEAR"
                                : s.interpolation == GltfInterpolation::Step ? "STEP"
                                                                             : "CUBICSPLINE";
-            as.input = add_floats(s.times.data(), s.times.size(), 1, TINYGLTF_TYPE_SCALAR, 0, true);
+            as.input =
+                add_shared_floats(s.times.data(), s.times.size(), 1, TINYGLTF_TYPE_SCALAR, true);
             const int type = s.components == 3   ? TINYGLTF_TYPE_VEC3
                              : s.components == 4 ? TINYGLTF_TYPE_VEC4
                                                  : TINYGLTF_TYPE_SCALAR;
@@ -270,6 +322,10 @@ tg::Model ModelBuilder::build() {
     if (a.forward) extras["forward"] = vec3_value(*a.forward);
     if (a.up) extras["up"] = vec3_value(*a.up);
     if (a.pivot) extras["pivot"] = vec3_value(*a.pivot);
+    if (x && !x->scene_extras_json.empty()) {
+        const tg::Value given = json_value(x->scene_extras_json);
+        for (const std::string& key : given.Keys()) extras[key] = given.Get(key);
+    }
     if (!extras.empty()) scene.extras = tg::Value(extras);
     m.scenes.push_back(scene);
     m.defaultScene = 0;
@@ -285,6 +341,17 @@ std::string encode_glb(const GltfAsset& asset) {
     tg::TinyGLTF writer;
     std::ostringstream out;
     if (!writer.WriteGltfSceneToStream(&model, out, false, true))
+        throw Error(asset.path, "tinygltf could not encode the asset");
+    return out.str();
+}
+
+std::string encode_gltf(const GltfAsset& asset, const GltfWriteExtras& extras, bool binary) {
+    validate(asset);
+    tg::Model model = ModelBuilder(asset, &extras).build();
+    tg::TinyGLTF writer;
+    std::ostringstream out;
+    // A .gltf keeps its one buffer inline as a data URI, so the file stands alone.
+    if (!writer.WriteGltfSceneToStream(&model, out, !binary, binary))
         throw Error(asset.path, "tinygltf could not encode the asset");
     return out.str();
 }

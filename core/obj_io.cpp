@@ -4,6 +4,7 @@
 #include <array>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <glm/geometric.hpp>
 #include <string_view>
 
@@ -233,5 +234,43 @@ Frame parse_obj(const std::string& text, const std::string& where) {
 }
 
 Frame read_obj(const std::string& path) { return parse_obj(read_file(path), path); }
+
+std::string encode_obj(const Mesh& m, const std::string& title) {
+    std::string s = "# " + title + "\n";
+    char line[160];
+    for (const glm::vec3& p : m.positions) {
+        std::snprintf(line, sizeof line, "v %.9g %.9g %.9g\n", double(p.x), double(p.y),
+                      double(p.z));
+        s += line;
+    }
+    for (const glm::vec2& t : m.uvs) {
+        std::snprintf(line, sizeof line, "vt %.9g %.9g\n", double(t.x),
+                      double(1.0f - t.y));  // OBJ's v points up
+        s += line;
+    }
+    for (const glm::vec3& n : m.normals) {
+        std::snprintf(line, sizeof line, "vn %.9g %.9g %.9g\n", double(n.x), double(n.y),
+                      double(n.z));
+        s += line;
+    }
+    const bool has_uv = !m.uvs.empty(), has_n = !m.normals.empty();
+    for (const glm::uvec3& t : m.triangles) {
+        s += "f";
+        for (int k = 0; k < 3; ++k) {
+            const unsigned i = t[k] + 1;
+            if (has_uv && has_n)
+                std::snprintf(line, sizeof line, " %u/%u/%u", i, i, i);
+            else if (has_n)
+                std::snprintf(line, sizeof line, " %u//%u", i, i);
+            else if (has_uv)
+                std::snprintf(line, sizeof line, " %u/%u", i, i);
+            else
+                std::snprintf(line, sizeof line, " %u", i);
+            s += line;
+        }
+        s += "\n";
+    }
+    return s;
+}
 
 }  // namespace mstamp::core

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "core/frame.h"
+#include "core/mesh.h"
 
 namespace mstamp::core {
 
@@ -18,5 +19,9 @@ Frame read_obj(const std::string& path);
 
 /// Parses OBJ text already in memory; `where` names it in errors.
 Frame parse_obj(const std::string& text, const std::string& where);
+
+/// OBJ text of `mesh` (`v`, `vt` with v flipped to OBJ's upward axis, `vn`, `f` with 1-based
+/// indices), headed by the comment `# title`.
+std::string encode_obj(const Mesh& mesh, const std::string& title);
 
 }  // namespace mstamp::core

@@ -4,6 +4,7 @@ add_library(mstamp_scenes
     render_loader.cpp
     scene_loader.cpp
     shot.cpp
+    stamp_export.cpp
 )
 target_include_directories(mstamp_scenes PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mstamp_scenes

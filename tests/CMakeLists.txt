@@ -75,6 +75,7 @@ add_executable(cli_tests
     cli/render_cli_test.cpp
     cli/report_cli_test.cpp
     cli/report_html_test.cpp
+    cli/export_cli_test.cpp
     cli/shot_golden_test.cpp
     cli/turntable_cli_test.cpp
     cli/scene_doc_test.cpp

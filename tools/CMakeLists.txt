@@ -6,6 +6,7 @@ add_executable(mstamp
     cmd_cluster.cpp
     brush_models.cpp
     cmd_diff.cpp
+    cmd_export.cpp
     cmd_farm.cpp
     cmd_info.cpp
     cmd_make_brushes.cpp

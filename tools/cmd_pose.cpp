@@ -7,6 +7,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/frame.h"
+#include "core/obj_io.h"
 #include "core/ply_io.h"
 #include "stamps/brush.h"
 #include "tools/commands.h"
@@ -61,44 +62,6 @@ std::map<std::string, double> parse_params(Args& args) {
     return out;
 }
 
-std::string encode_obj(const core::Mesh& m, const std::string& title) {
-    std::string s = "# " + title + "\n";
-    char line[160];
-    for (const glm::vec3& p : m.positions) {
-        std::snprintf(line, sizeof line, "v %.9g %.9g %.9g\n", double(p.x), double(p.y),
-                      double(p.z));
-        s += line;
-    }
-    for (const glm::vec2& t : m.uvs) {
-        std::snprintf(line, sizeof line, "vt %.9g %.9g\n", double(t.x),
-                      double(1.0f - t.y));  // OBJ's v points up
-        s += line;
-    }
-    for (const glm::vec3& n : m.normals) {
-        std::snprintf(line, sizeof line, "vn %.9g %.9g %.9g\n", double(n.x), double(n.y),
-                      double(n.z));
-        s += line;
-    }
-    const bool has_uv = !m.uvs.empty(), has_n = !m.normals.empty();
-    for (const glm::uvec3& t : m.triangles) {
-        s += "f";
-        for (int k = 0; k < 3; ++k) {
-            const unsigned i = t[k] + 1;
-            if (has_uv && has_n)
-                std::snprintf(line, sizeof line, " %u/%u/%u", i, i, i);
-            else if (has_n)
-                std::snprintf(line, sizeof line, " %u//%u", i, i);
-            else if (has_uv)
-                std::snprintf(line, sizeof line, " %u/%u", i, i);
-            else
-                std::snprintf(line, sizeof line, " %u", i);
-            s += line;
-        }
-        s += "\n";
-    }
-    return s;
-}
-
 }  // namespace
 
 int run_pose(Args& args) {
@@ -136,7 +99,7 @@ int run_pose(Args& args) {
         core::write_ply(out, f);
     } else {
         const std::string text =
-            encode_obj(mesh, "mstamp pose " + brush->name() + " " + clip + " " + time_text);
+            core::encode_obj(mesh, "mstamp pose " + brush->name() + " " + clip + " " + time_text);
         core::write_file_atomically(out, [&](std::ostream& os) { os << text; });
     }
     std::printf("%s %s at %.6g s (clip time %.6g s): %zu vertices, %zu triangles -> %s\n",

@@ -54,25 +54,6 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-/// Every layer clustered over the scene's whole range, or read from `tracks_path`.
-std::vector<core::Tracks> layer_tracks(const scenes::SceneDesc& scene, const std::optional<std::string>& tracks_path) {
-    std::vector<core::Tracks> tracks;
-    const scenes::FrameRange all = scenes::frame_range(scene, std::nullopt);
-    for (size_t i = 0; i < scene.layers.size(); ++i) {
-        if (tracks_path) {
-            tracks.push_back(core::read_tracks(scenes::layer_tracks_path(*tracks_path, scene, i)));
-            continue;
-        }
-        ensure_scene_input(scene, all);
-        core::Sequence input = scenes::open_input(scene, all);
-        core::ClusterSummary summary;
-        tracks.push_back(scenes::cluster_layer(scene.layers[i], input, "", &summary));
-        std::fprintf(stderr, "layer %s: %zu clusters over %d frames\n", scene.layers[i].name.c_str(),
-                     tracks.back().clusters.size(), all.second - all.first + 1);
-    }
-    return tracks;
-}
-
 /// The content hash prepared.json records, to notice a scene edited after `prepare`.
 std::string scene_digest(const std::string& text, const std::vector<std::string>& overrides) {
     // FNV-1a 64 over the file and its overrides: a change detector, not a security measure.
@@ -109,22 +90,6 @@ stamps::StampSet read_prepared(const std::string& cache, const scenes::SceneDesc
                                      "; run `mstamp prepare` again");
     *path = (fs::path(cache) / record.value("stamps", "stamps.json")).string();
     return stamps::read_stamps(*path);
-}
-
-/// Layer → brush → clips of `scene`: what the stamps a render reads from a file must name.
-stamps::KnownBrushes known_brushes(
-    const scenes::SceneDesc& scene,
-    const std::vector<std::unique_ptr<scenes::LayerBrushes>>& brushes) {
-    stamps::KnownBrushes known;
-    for (size_t l = 0; l < scene.layers.size(); ++l) {
-        auto& layer = known[scene.layers[l].name];
-        for (size_t b = 0; b < scene.layers[l].brushes.size(); ++b) {
-            auto& clips = layer[scene.layers[l].brushes[b].name];
-            for (const stamps::ClipInfo& c : brushes[l]->brushes[b]->clips())
-                clips.push_back(c.name);
-        }
-    }
-    return known;
 }
 
 void print_frame_line(const scenes::FrameReport& r, int index, int count) {

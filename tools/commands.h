@@ -41,6 +41,9 @@ extern const char* const kTurntableHelp;
 int run_report(Args& args);
 extern const char* const kReportHelp;
 
+int run_export(Args& args);
+extern const char* const kExportHelp;
+
 int run_farm(Args& args);
 extern const char* const kFarmHelp;
 

@@ -7,6 +7,7 @@
 #include "core/error.h"
 #include "core/frame_pattern.h"
 #include "core/progress.h"
+#include "core/tracks_io.h"
 #include "tools/sim/sim_config.h"
 #include "tools/sim/simulation.h"
 
@@ -48,6 +49,39 @@ void ensure_scene_input(const scenes::SceneDesc& scene, const scenes::FrameRange
     } catch (const Error& e) {
         rethrow_with_context(e, scene.input.where + "/simulate");
     }
+}
+
+std::vector<core::Tracks> layer_tracks(const scenes::SceneDesc& scene, const std::optional<std::string>& tracks_path) {
+    std::vector<core::Tracks> tracks;
+    const scenes::FrameRange all = scenes::frame_range(scene, std::nullopt);
+    for (size_t i = 0; i < scene.layers.size(); ++i) {
+        if (tracks_path) {
+            tracks.push_back(core::read_tracks(scenes::layer_tracks_path(*tracks_path, scene, i)));
+            continue;
+        }
+        ensure_scene_input(scene, all);
+        core::Sequence input = scenes::open_input(scene, all);
+        core::ClusterSummary summary;
+        tracks.push_back(scenes::cluster_layer(scene.layers[i], input, "", &summary));
+        std::fprintf(stderr, "layer %s: %zu clusters over %d frames\n", scene.layers[i].name.c_str(),
+                     tracks.back().clusters.size(), all.second - all.first + 1);
+    }
+    return tracks;
+}
+
+stamps::KnownBrushes known_brushes(
+    const scenes::SceneDesc& scene,
+    const std::vector<std::unique_ptr<scenes::LayerBrushes>>& brushes) {
+    stamps::KnownBrushes known;
+    for (size_t l = 0; l < scene.layers.size(); ++l) {
+        auto& layer = known[scene.layers[l].name];
+        for (size_t b = 0; b < scene.layers[l].brushes.size(); ++b) {
+            auto& clips = layer[scene.layers[l].brushes[b].name];
+            for (const stamps::ClipInfo& c : brushes[l]->brushes[b]->clips())
+                clips.push_back(c.name);
+        }
+    }
+    return known;
 }
 
 }  // namespace mstamp::tools

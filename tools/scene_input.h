@@ -2,11 +2,15 @@
 // (running its `input.simulate` block into the cache when needed).
 #pragma once
 
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "core/tracks.h"
 #include "scenes/pipeline.h"
 #include "scenes/scene_desc.h"
+#include "stamps/stamps_io.h"
 
 namespace mstamp::tools {
 
@@ -21,5 +25,15 @@ scenes::SceneDesc load_scene_with_warnings(const std::string& path,
 /// A cache whose frames are all present is reused as it is, even if the config changed
 /// since: delete the folder to simulate again.
 void ensure_scene_input(const scenes::SceneDesc& scene, const scenes::FrameRange& range);
+
+/// Every layer of `scene` clustered over the scene's whole range (a line per layer on stderr),
+/// or read from `tracks_path` (tracks.LAYER.json for several layers).
+std::vector<core::Tracks> layer_tracks(const scenes::SceneDesc& scene,
+                                       const std::optional<std::string>& tracks_path);
+
+/// Layer → brush → clips of `scene`: what stamps read from a file must name.
+stamps::KnownBrushes known_brushes(
+    const scenes::SceneDesc& scene,
+    const std::vector<std::unique_ptr<scenes::LayerBrushes>>& brushes);
 
 }  // namespace mstamp::tools

@@ -11,6 +11,7 @@ packages=(
     embree-tools  # pathtracer, the reference of tests/bench/render_vs_embree.sh
     slurm-wlm slurm-client munge  # the private single-node Slurm of tools/slurm_local.sh and the farm test
     chromium  # headless, for the HTML report's browser test (tests/cli/report_html_test.cpp)
+    blender python3-numpy  # Blender 3.4's own glTF importer (needs numpy), for tests/cli/export_cli_test.cpp
     clang-14 libclang-rt-14-dev   # the libFuzzer + ASan/UBSan build of .ci/run (libclang_rt.fuzzer)
 )
 
