@@ -21,6 +21,7 @@
 
 #include "core/atomic_file.h"
 #include "core/frame.h"
+#include "core/gltf_asset.h"
 #include "core/ply_io.h"
 #include "tests/cli_util.h"
 #include "tests/test_util.h"
@@ -46,15 +47,63 @@ test::CliResult shell(const std::string& cmd) {
 
 std::string blender() { return fs::exists("/usr/bin/blender") ? "/usr/bin/blender" : ""; }
 
-// Three layers over the demo wave, one brush kind each: node TRS clips (butterfly), a skin
-// (fish) and a procedural brush (spring). Brush index = layer index.
-const char* const kLayers[] = {"butterflies", "fish", "springs"};
+// Four layers over the demo wave, one brush kind each: node TRS clips (butterfly), a skin
+// (fish), a procedural brush (spring) and morph targets (blob, made here). Brush index = layer
+// index.
+const char* const kLayers[] = {"butterflies", "fish", "springs", "blobs"};
+
+/// A brush whose only animation is a morph weight: a square that bulges into a tent and back.
+void write_blob_brush(const std::string& path) {
+    core::GltfAsset a;
+    core::GltfPrimitive p;
+    p.positions = {{-1, 0, -1}, {1, 0, -1}, {1, 0, 1}, {-1, 0, 1}, {0, 0, 0}};
+    p.triangles = {{0, 4, 1}, {1, 4, 2}, {2, 4, 3}, {3, 4, 0}};
+    core::GltfMorphTarget bulge;
+    bulge.positions = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}, {0, 0, 0}, {0, 1.5f, 0}};
+    p.targets.push_back(bulge);
+    core::GltfMesh mesh;
+    mesh.name = "blob";
+    mesh.primitives.push_back(p);
+    mesh.weights = {0.0f};
+    mesh.target_names = {"bulge"};
+    a.meshes.push_back(mesh);
+    core::GltfNode node;
+    node.name = "blob";
+    node.mesh = 0;
+    a.nodes.push_back(node);
+    core::GltfAnimation pulse;
+    pulse.name = "pulse";
+    core::GltfSampler s;
+    s.times = {0.0f, 0.25f, 0.5f};
+    s.values = {0.0f, 1.0f, 0.0f};
+    s.components = 1;
+    pulse.samplers.push_back(s);
+    pulse.channels.push_back({0, 0, core::GltfPath::Weights});
+    pulse.duration = 0.5f;
+    a.animations.push_back(pulse);
+    a.roots = {0};
+    core::finalize_hierarchy(a);
+    core::write_glb(path, a);
+}
 constexpr int kFirst = 3, kLast = 8;
 
 /// The scene in `dir`, with the shipped demo input, brushes and shaders linked beside it.
 std::string write_scene(const test::ScratchDir& dir) {
     for (const char* folder : {"demo", "brushes", "shaders"})
         fs::create_directory_symlink(kScenes + folder, dir / folder);
+    write_blob_brush(dir / "blob.glb");
+    // Pulsing, turning, fading in and tinted: what glTF carries is checked, the rest warned about.
+    test::write_text(dir / "blob.lua", R"(
+function shade(cluster, stamp)
+  stamp.brush = "blob"
+  stamp.position = cluster.center
+  stamp.scale = 0.05
+  stamp:orient(vec3(math.cos(cluster.frame), 0, math.sin(cluster.frame)), vec3(0, 1, 0))
+  stamp:play("pulse", {loop = true, start = cluster.birth})
+  stamp.opacity = math.min(1, 0.25 * cluster.age + 0.25)
+  stamp.tint = vec3(1, 0.5, 0.5)
+end
+)");
     const std::string scene = dir / "shot.json";
     test::write_text(scene, R"({
   "format": "mstamp.scene/1",
@@ -72,7 +121,11 @@ std::string write_scene(const test::ScratchDir& dir) {
     {"name": "springs", "select": {"feature": "P.y", "gt": 0.0},
      "cluster": {"radius": 0.35, "tolerance": 0.3, "max_velocity": 3.0, "velocity": "points"},
      "brushes": {"spring": {"procedural": "spring"}},
-     "shader": {"path": "shaders/spring.lua"}}
+     "shader": {"path": "shaders/spring.lua"}},
+    {"name": "blobs", "select": {"feature": "P.y", "gt": 0.06},
+     "cluster": {"radius": 0.3, "tolerance": 0.3, "max_velocity": 3.0, "velocity": "cluster"},
+     "brushes": {"blob": {"path": "blob.glb"}},
+     "shader": {"path": "blob.lua"}}
   ]
 })");
     return scene;
@@ -147,6 +200,18 @@ TEST(Export, GlbPlaysBackInBlenderWithThePlyGeometry) {
     test::CliResult r =
         test::mstamp_cli("export " + scene + " --out " + (dir / "shot.glb") + range);
     ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("warning: " + (dir / "shot.glb") +
+                            ": glTF has no per-instance opacity or tint: "),
+              std::string::npos)
+        << r.output;
+    // The .gltf form holds the same scene.
+    r = test::mstamp_cli("export " + scene + " --out " + (dir / "shot.gltf") + range);
+    ASSERT_EQ(r.code, 0) << r.output;
+    const core::GltfAsset glb = core::load_gltf(dir / "shot.glb"),
+                          gltf = core::load_gltf(dir / "shot.gltf");
+    EXPECT_EQ(gltf.nodes.size(), glb.nodes.size());
+    ASSERT_EQ(gltf.animations.size(), 1u);
+    EXPECT_EQ(gltf.animations[0].channels.size(), glb.animations[0].channels.size());
     r = test::mstamp_cli("export " + scene + " --out " + (dir / "ply/shot.####.ply") + range);
     ASSERT_EQ(r.code, 0) << r.output;
     const FramePoints reference = read_ply_sequence(dir / "ply", kFirst, kLast);
@@ -236,7 +301,8 @@ TEST(Export, BadRequestsExitTwoNamingThePlaceAndWriteNothing) {
         {"--out " + (dir / "shot.ply"),
          "one file per frame; name it with a frame field (shot.####.ply)"},
         {"--out " + (dir / "shot.glb") + " --layer birds",
-         "--layer birds: " + scene + " has no such layer (layers: butterflies, fish, springs)"},
+         "--layer birds: " + scene +
+             " has no such layer (layers: butterflies, fish, springs, blobs)"},
         {"--out " + (dir / "shot.glb") + " --frames 5-40",
          "--frames 5-40 is outside the scene's frames 1-12"},
         {"--out " + (dir / "afile/shot.glb"),
