@@ -8,6 +8,7 @@ add_library(mstamp_render
     contact_sheet.cpp
     cryptomatte.cpp
     dielectric_bsdf.cpp
+    display.cpp
     distribution.cpp
     embree_device.cpp
     embree_scene.cpp
@@ -18,6 +19,7 @@ add_library(mstamp_render
     integrator.cpp
     material.cpp
     motion.cpp
+    ocio_display.cpp
     prototype.cpp
     prototype_cache.cpp
     renderer.cpp
@@ -32,4 +34,4 @@ add_library(mstamp_render
 target_include_directories(mstamp_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mstamp_render
     PUBLIC mstamp_core mstamp_stamps glm::glm
-    PRIVATE mstamp_warnings embree TBB::tbb PkgConfig::OIIO OpenVDB::openvdb)
+    PRIVATE mstamp_warnings embree TBB::tbb PkgConfig::OIIO PkgConfig::OCIO OpenVDB::openvdb)

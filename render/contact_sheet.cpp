@@ -4,9 +4,11 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <memory>
 #include <regex>
 
 #include "core/error.h"
+#include "render/display.h"
 #include "render/image_io.h"
 
 namespace mstamp::render {
@@ -101,6 +103,13 @@ void draw_label(Image& sheet, int x0, int y0, int thumb_w, int thumb_h, int numb
     }
 }
 
+/// The sheet after its view: values are display code values already.
+class DisplayEncoded final : public DisplayTransform {
+public:
+    void apply(float*, size_t) const override {}
+    std::string name() const override { return "display-encoded"; }
+};
+
 }  // namespace
 
 void write_contact_sheet(const std::vector<std::string>& exr_paths,
@@ -137,7 +146,6 @@ void write_contact_sheet(const std::vector<std::string>& exr_paths,
     sheet.height = sp + rows * (cell_h + sp);
     sheet.channels = {"R", "G", "B"};
     sheet.pixels.assign(size_t(sheet.width) * size_t(sheet.height) * 3, 0.0f);
-    const int label_scale = std::max(1, cell_w / 96);
     for (int i = 0; i < n; ++i) {
         const Thumbnail& t = thumbs[size_t(i)];
         const int x0 = sp + (i % columns) * (cell_w + sp);
@@ -145,10 +153,18 @@ void write_contact_sheet(const std::vector<std::string>& exr_paths,
         for (int y = 0; y < t.height; ++y)
             std::copy_n(&t.rgb[size_t(y) * size_t(t.width) * 3], size_t(t.width) * 3,
                         &sheet.pixels[(size_t(y0 + y) * size_t(sheet.width) + size_t(x0)) * 3]);
-        if (options.label_frames)
-            draw_label(sheet, x0, y0, t.width, t.height, frame_numbers[size_t(i)], label_scale);
     }
-    write_png_srgb(png_path, sheet);
+    // Through the view, then the labels in display values (black boxes, white digits).
+    const std::unique_ptr<DisplayTransform> builtin = options.display ? nullptr : builtin_display();
+    (options.display ? *options.display : *builtin).apply(sheet.pixels.data(), sheet.pixels.size() / 3);
+    const int label_scale = std::max(1, cell_w / 96);
+    if (options.label_frames)
+        for (int i = 0; i < n; ++i) {
+            const Thumbnail& t = thumbs[size_t(i)];
+            draw_label(sheet, sp + (i % columns) * (cell_w + sp), sp + (i / columns) * (cell_h + sp), t.width,
+                       t.height, frame_numbers[size_t(i)], label_scale);
+        }
+    write_png(png_path, sheet, DisplayEncoded{});
 }
 
 std::string contact_sheet_path(const std::string& output_pattern) {

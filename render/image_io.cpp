@@ -13,6 +13,7 @@
 #include <memory>
 
 #include "core/error.h"
+#include "render/display.h"
 
 namespace mstamp::render {
 
@@ -150,6 +151,33 @@ void write_with_oiio(const std::string& path, const OIIO::ImageSpec& spec, OIIO:
 
 }  // namespace
 
+void write_png(const std::string& path, const Image& image, const DisplayTransform& view) {
+    const int r = image.channel("R"), g = image.channel("G"), b = image.channel("B"), a = image.channel("A");
+    if (r < 0 || g < 0 || b < 0) throw Error(path, "a PNG preview needs R, G and B channels");
+    const int n = a >= 0 ? 4 : 3;
+    const size_t pixels = size_t(image.width) * size_t(image.height);
+    std::vector<float> rgb(pixels * 3);
+    for (size_t i = 0; i < pixels; ++i)
+        for (int c = 0; c < 3; ++c) {
+            const float v = image.pixels[i * image.channels.size() + size_t(c == 0 ? r : c == 1 ? g : b)];
+            rgb[3 * i + size_t(c)] = std::isfinite(v) ? v : 0.0f;
+        }
+    view.apply(rgb.data(), pixels);
+    std::vector<unsigned char> bytes(pixels * size_t(n));
+    for (size_t i = 0; i < pixels; ++i) {
+        for (int c = 0; c < 3; ++c)
+            bytes[i * size_t(n) + size_t(c)] =
+                static_cast<unsigned char>(std::lround(std::clamp(rgb[3 * i + size_t(c)], 0.0f, 1.0f) * 255.0f));
+        if (n == 4) {
+            const float v = image.pixels[i * image.channels.size() + size_t(a)];
+            bytes[i * 4 + 3] = static_cast<unsigned char>(std::lround(std::isfinite(v) ? std::clamp(v, 0.0f, 1.0f) * 255.0f : 0.0f));
+        }
+    }
+    OIIO::ImageSpec spec(image.width, image.height, n, OIIO::TypeDesc::UINT8);
+    if (n == 4) spec.alpha_channel = 3;
+    write_with_oiio(path, spec, OIIO::TypeDesc::UINT8, bytes.data());
+}
+
 void write_exr(const std::string& path, const Image& image) {
     OIIO::ImageSpec spec(image.width, image.height, image.channel_count(), OIIO::TypeDesc::FLOAT);
     spec.channelnames = image.channels;
@@ -164,6 +192,9 @@ void write_exr(const std::string& path, const Image& image) {
     // OpenImageIO stamps the current time (capDate) unless DateTime is given: an empty one keeps
     // the file a function of the image alone, so reruns and farm renders are byte-identical.
     spec.attribute("DateTime", "");
+    // The renderer works in linear Rec.709 / sRGB primaries, D65 white (red, green, blue, white xy).
+    static const float kRec709[8] = {0.64f, 0.33f, 0.30f, 0.60f, 0.15f, 0.06f, 0.3127f, 0.3290f};
+    spec.attribute("chromaticities", OIIO::TypeDesc(OIIO::TypeDesc::FLOAT, 8), kRec709);
     for (const auto& [key, value] : image.metadata) spec.attribute(key, value);
     write_with_oiio(path, spec, OIIO::TypeDesc::FLOAT, image.pixels.data());
 }

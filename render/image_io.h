@@ -7,6 +7,8 @@
 
 namespace mstamp::render {
 
+class DisplayTransform;
+
 /// A float image with named, interleaved channels and string metadata.
 struct Image {
     int width = 0;
@@ -33,7 +35,8 @@ constexpr size_t kMaxImageValues = size_t(1) << 30;
 /// before its pixels are allocated.
 Image read_image(const std::string& path);
 
-/// Writes an OpenEXR file, ZIP compressed: channels R, G, B, A as half, all others as float,
+/// Writes an OpenEXR file, ZIP compressed, scene-linear with Rec.709/sRGB primaries and a D65
+/// white point in its `chromaticities` attribute: channels R, G, B, A as half, all others as float,
 /// `image.metadata` as string attributes. No time stamp (unless the metadata has DateTime): the
 /// same image gives the same bytes. Written to a temporary beside `path` and renamed.
 void write_exr(const std::string& path, const Image& image);
@@ -41,6 +44,11 @@ void write_exr(const std::string& path, const Image& image);
 /// Writes an 8-bit sRGB PNG of the R, G, B (and A when present) channels, clamped to [0, 1].
 /// Written to a temporary beside `path` and renamed.
 void write_png_srgb(const std::string& path, const Image& image);
+
+/// Writes an 8-bit PNG of the R, G, B channels through `view` (scene-linear → display; the
+/// built-in view or an OpenColorIO display/view), A when present clamped to [0, 1]. Written to a
+/// temporary beside `path` and renamed.
+void write_png(const std::string& path, const Image& image, const DisplayTransform& view);
 
 /// The linear → sRGB transfer function.
 float linear_to_srgb(float x);

@@ -8,6 +8,7 @@
 
 #include "render/base_geometry.h"
 #include "render/camera.h"
+#include "render/display.h"
 #include "render/scene_desc.h"
 
 namespace mstamp::scenes {
@@ -57,6 +58,8 @@ struct RenderDesc {
     render::MaterialDesc stamp_material;
     AovSet aovs;
     MotionBlurDesc motion_blur;
+    /// The view of 8-bit outputs (the contact sheet): `color` {config, display, view}.
+    render::DisplayDesc display;
     std::string output;  ///< absolute frame pattern of the EXR files
     std::string where;   ///< "scene.json:/render"
 };

@@ -505,6 +505,21 @@ RenderDesc parse_render(JsonNode node, const std::string& dir, const std::string
     }
     if (auto aovs = node.get("aovs")) r.aovs = parse_aovs(*aovs);
     if (auto mb = node.get("motion_blur")) r.motion_blur = parse_motion_blur(*mb);
+    if (auto color = node.get("color")) {
+        if (color->expect_object()) {
+            r.display.where = color->where();
+            if (auto c = color->string("config")) r.display.config = *c == "$OCIO" ? *c : resolve_path(dir, *c);
+            if (auto d = color->string("display")) r.display.display = *d;
+            if (auto v = color->string("view")) r.display.view = *v;
+            color->finish();
+            // A config that cannot be used is an error of the scene, found before any frame.
+            try {
+                render::make_display(r.display);
+            } catch (const Error& e) {
+                color->error_at("config", e.message());
+            }
+        }
+    }
     if (auto out = node.string("output")) {
         r.output = resolve_path(dir, *out);
         if (fs::path(r.output).extension() != ".exr") node.error_at("output", "must name .exr files, got " + *out);

@@ -76,6 +76,7 @@ add_executable(cli_tests
     cli/report_cli_test.cpp
     cli/report_html_test.cpp
     cli/export_cli_test.cpp
+    cli/color_cli_test.cpp
     cli/shot_golden_test.cpp
     cli/turntable_cli_test.cpp
     cli/scene_doc_test.cpp
@@ -110,6 +111,7 @@ add_executable(render_tests
     render/bsdf_test.cpp
     render/contact_sheet_test.cpp
     render/cryptomatte_test.cpp
+    render/display_test.cpp
     render/furnace_test.cpp
     render/motion_blur_test.cpp
     render/golden_test.cpp

@@ -1,9 +1,11 @@
 // mstamp diff: compares two images by FLIP, RMSE or PSNR; exit 1 when over the threshold.
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <sstream>
 
 #include "core/error.h"
+#include "render/display.h"
 #include "render/image_diff.h"
 #include "render/image_io.h"
 #include "tools/commands.h"
@@ -12,13 +14,14 @@ namespace mstamp::tools {
 
 const char* const kDiffHelp =
     "usage: mstamp diff A.exr B.exr [--metric flip|rmse|psnr] [--max X] [--channels C,C,...]\n"
-    "                   [--ppd PIXELS_PER_DEGREE] [--heatmap OUT.png]\n\n"
+    "                   [--ppd PIXELS_PER_DEGREE] [--heatmap OUT.png [--ocio CONFIG|$OCIO] [--display D] [--view V]]\n\n"
     "Compares image B against reference A over the chosen channels (default R,G,B).\n"
     "  flip  mean LDR-FLIP error (Andersson et al. 2020) of the linear RGB values clamped to\n"
     "        [0,1]; needs exactly three channels; 0 is identical, 1 is maximally different\n"
     "  rmse  root mean square difference over all chosen values\n"
     "  psnr  peak signal-to-noise ratio in dB (peak 1); --max is then a minimum\n"
-    "--heatmap writes the per-pixel error (FLIP, or the RMSE over channels) as an sRGB PNG.\n"
+    "--heatmap writes the per-pixel error (FLIP, or the RMSE over channels) as a PNG, through the\n"
+    "OpenColorIO display/view of --ocio (a config file, or $OCIO) or else the built-in view.\n"
     "Exit codes: 0 within --max (or no --max), 1 over --max, 2 bad input.\n";
 
 namespace {
@@ -42,7 +45,13 @@ int run_diff(Args& args) {
     const std::vector<std::string> channels = split(args.get("channels").value_or("R,G,B"));
     const double ppd = args.number("ppd", 67.0);
     const std::optional<std::string> heatmap = args.get("heatmap");
+    render::DisplayDesc display_desc;
+    display_desc.where = "mstamp diff --ocio/--display/--view";
+    display_desc.config = args.get("ocio").value_or("");
+    display_desc.display = args.get("display").value_or("");
+    display_desc.view = args.get("view").value_or("");
     args.finish(2);
+    const std::unique_ptr<render::DisplayTransform> view = render::make_display(display_desc);
     if (metric != "flip" && metric != "rmse" && metric != "psnr")
         args.fail("--metric must be flip, rmse or psnr, got '" + metric + "'");
     if (channels.empty()) args.fail("--channels names no channel");
@@ -74,7 +83,7 @@ int run_diff(Args& args) {
             per_pixel[p] = float(std::min(1.0, render::rmse(pa, pb)));
         }
     }
-    if (heatmap) render::write_png_srgb(*heatmap, render::error_heatmap(per_pixel, a.width, a.height));
+    if (heatmap) render::write_png(*heatmap, render::error_heatmap(per_pixel, a.width, a.height), *view);
 
     const bool is_over = max && (metric == "psnr" ? value < *max : value > *max);
     std::printf("%s %.6g%s\n", metric.c_str(), value,

@@ -8,10 +8,12 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "render/contact_sheet.h"
+#include "render/display.h"
 #include "scenes/render_limits.h"
 #include "scenes/scene_desc.h"
 #include "tools/commands.h"
@@ -362,7 +364,13 @@ int farm_finish(Args& args) {
         numbers.push_back(f);
     }
     const std::string sheet = render::contact_sheet_path(r.output_pattern);
-    render::write_contact_sheet(paths, numbers, sheet);
+    // Through the scene's colour view (render.color), as `mstamp render` makes its sheet.
+    const scenes::SceneDesc scene = load_scene_with_warnings(r.scene);
+    const std::unique_ptr<render::DisplayTransform> view =
+        render::make_display(scene.render ? scene.render->display : render::DisplayDesc{});
+    render::ContactSheetOptions options;
+    options.display = view.get();
+    render::write_contact_sheet(paths, numbers, sheet, options);
     std::printf("%s: all %d frames %d-%d complete; contact sheet %s\n", r.out_dir.c_str(), total,
                 r.first, r.last, sheet.c_str());
     return 0;

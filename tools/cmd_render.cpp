@@ -13,6 +13,7 @@
 #include "core/progress.h"
 #include "core/tracks_io.h"
 #include "render/contact_sheet.h"
+#include "render/display.h"
 #include "scenes/frame_stats.h"
 #include "scenes/pipeline.h"
 #include "scenes/render_limits.h"
@@ -26,7 +27,8 @@ namespace mstamp::tools {
 
 const char* const kRenderHelp =
     "usage: mstamp render SCENE [--frames A-B] [--spp N] [--resolution WxH] [--out DIR] [--resume]\n"
-    "                    [--from CACHE | --stamps stamps.json | --tracks tracks.json] [--set POINTER=VALUE]...\n\n"
+    "                    [--from CACHE | --stamps stamps.json | --tracks tracks.json] [--set POINTER=VALUE]...\n"
+    "                    [--ocio CONFIG|$OCIO] [--display NAME] [--view NAME]\n\n"
     "Clusters and shades every layer over the scene's whole frame range (so any frame renders\n"
     "the same alone as in the whole shot), then renders the frames of --frames (default: all)\n"
     "with the scene's render section, writing one EXR per frame to its output pattern (or into\n"
@@ -36,7 +38,11 @@ const char* const kRenderHelp =
     "tracks files of `mstamp cluster` (tracks.LAYER.json for several layers). A summary gives\n"
     "per-frame assembly, surfacing and render times and how many brush poses were built,\n"
     "reused and evicted. --set replaces a value of the scene file by JSON pointer before it is\n"
-    "checked (--set /render/samples=4 --set /input/simulate/scale=0.25); it may be repeated.\n";
+    "checked (--set /render/samples=4 --set /input/simulate/scale=0.25); it may be repeated.\n"
+    "The EXRs are scene-linear (Rec.709 primaries, D65, in their chromaticities). The contact sheet\n"
+    "goes through the scene's render.color view, or --ocio CONFIG (a file, or $OCIO) with --display\n"
+    "and --view (default: the config's); without a config, the built-in view (sRGB with a\n"
+    "highlight shoulder above 0.6 linear).\n";
 
 const char* const kPrepareHelp =
     "usage: mstamp prepare SCENE --out CACHE [--set POINTER=VALUE]...\n\n"
@@ -126,7 +132,8 @@ void print_summary(const std::vector<scenes::FrameReport>& reports, int skipped,
 
 /// Once every frame of the scene's range is on disk, a contact sheet of them beside the
 /// frames (`shot.contact.png`). A sheet that cannot be made is a warning: the frames are fine.
-void write_sheet_when_complete(const scenes::SceneDesc& scene, const std::string& out_dir) {
+void write_sheet_when_complete(const scenes::SceneDesc& scene, const std::string& out_dir,
+                               const render::DisplayTransform& view) {
     std::vector<std::string> paths;
     std::vector<int> frames;
     for (int f = scene.frames.start; f <= scene.frames.end; ++f) {
@@ -139,7 +146,9 @@ void write_sheet_when_complete(const scenes::SceneDesc& scene, const std::string
     const std::string sheet = render::contact_sheet_path(
         out_dir.empty() ? pattern : (fs::path(out_dir) / fs::path(pattern).filename()).string());
     try {
-        render::write_contact_sheet(paths, frames, sheet);
+        render::ContactSheetOptions options;
+        options.display = &view;
+        render::write_contact_sheet(paths, frames, sheet, options);
         std::printf("contact sheet: %s\n", sheet.c_str());
     } catch (const Error& e) {
         std::fprintf(stderr, "warning: no contact sheet: %s\n", e.what());
@@ -160,6 +169,7 @@ int run_render(Args& args) {
     const std::optional<std::string> stamps_path = args.get("stamps");
     const std::optional<std::string> tracks_path = args.get("tracks");
     const std::vector<std::string> overrides = args.all("set");
+    const std::optional<std::string> ocio = args.get("ocio"), display = args.get("display"), view = args.get("view");
     args.finish(1);
     if (int(from.has_value()) + int(stamps_path.has_value()) + int(tracks_path.has_value()) > 1)
         args.fail("give at most one of --from, --stamps and --tracks");
@@ -174,6 +184,14 @@ int run_render(Args& args) {
                   std::to_string(scene.frames.start) + "-" + std::to_string(scene.frames.end));
     const scenes::FrameRange range = scenes::frame_range(scene, range_arg);
     options.show_progress = core::Progress::is_terminal();
+    render::DisplayDesc display_desc = scene.render->display;
+    if (ocio || display || view) {
+        display_desc.where = "mstamp render --ocio/--display/--view";
+        if (ocio) display_desc.config = *ocio;
+        if (display) display_desc.display = *display;
+        if (view) display_desc.view = *view;
+    }
+    const std::unique_ptr<render::DisplayTransform> sheet_view = render::make_display(display_desc);
 
     // Which frames need rendering; a complete shot needs no clustering at all.
     std::vector<int> pending;
@@ -221,7 +239,7 @@ int run_render(Args& args) {
         }
     }
     print_summary(reports, skipped, seconds_since(start));
-    write_sheet_when_complete(scene, options.out_dir);
+    write_sheet_when_complete(scene, options.out_dir, *sheet_view);
     return 0;
 }
 

@@ -6,6 +6,7 @@ packages=(
     cmake g++ make pkg-config
     libembree-dev libopenimageio-dev openimageio-tools libopenexr-dev
     libtinygltf-dev libstb-dev libglm-dev libflann-dev libtbb-dev liblua5.4-dev
+    libopencolorio-dev  # the OpenColorIO view of 8-bit outputs (render/ocio_display.cpp)
     nlohmann-json3-dev libopenvdb-dev libboost-iostreams-dev
     libgtest-dev libgmock-dev libbenchmark-dev
     embree-tools  # pathtracer, the reference of tests/bench/render_vs_embree.sh

@@ -1,4 +1,5 @@
-// Contact sheets: thumbnails are box-filtered linear RGB encoded as sRGB, tiled in order, labelled.
+// Contact sheets: thumbnails are box-filtered linear RGB through the built-in view (or a given
+// one), tiled in order, labelled.
 #include "render/contact_sheet.h"
 
 #include <gtest/gtest.h>
@@ -29,9 +30,11 @@ std::string write_frame(const test::ScratchDir& dir, const std::string& name, in
     return path;
 }
 
-/// The 8-bit sRGB code of a linear value, from the sRGB definition (IEC 61966-2-1).
+/// The 8-bit code the built-in view gives a linear value, from its definition (render/display.h):
+/// the sRGB curve (IEC 61966-2-1) of x up to 0.6, of 0.6 + 0.4·(x − 0.6)/((x − 0.6) + 0.4) above.
 int srgb8(double linear) {
-    linear = std::clamp(linear, 0.0, 1.0);
+    linear = std::max(linear, 0.0);
+    if (linear > 0.6) linear = 0.6 + 0.4 * (linear - 0.6) / ((linear - 0.6) + 0.4);
     const double e =
         linear <= 0.0031308 ? 12.92 * linear : 1.055 * std::pow(linear, 1 / 2.4) - 0.055;
     return int(std::lround(e * 255));
@@ -91,8 +94,10 @@ TEST(ContactSheet, FractionalRatioWeightsPixelsByOverlap) {
     ASSERT_EQ(sheet.height, 1);
     EXPECT_EQ(code(sheet, 0, 0, 0), srgb8((0.0 + 0.5 * 0.75) / 1.5));
     EXPECT_EQ(code(sheet, 1, 0, 0), srgb8((0.5 * 0.75 + 0.25) / 1.5));
-    EXPECT_EQ(code(sheet, 0, 0, 1), 255);
-    EXPECT_EQ(code(sheet, 1, 0, 2), 255);  // over-range values clamp to white
+    EXPECT_EQ(code(sheet, 0, 0, 1), srgb8(1.0));  // 231: display white is left for highlights
+    EXPECT_EQ(code(sheet, 1, 0, 2), srgb8(4.0));  // over-range values roll off below white
+    EXPECT_LT(code(sheet, 0, 0, 1), code(sheet, 1, 0, 2));
+    EXPECT_LT(code(sheet, 1, 0, 2), 255);
 }
 
 TEST(ContactSheet, FramesTileInOrderAndAreLabelled) {
