@@ -34,12 +34,19 @@ std::string add_image(const core::GltfAsset& asset, int image, bool is_srgb, con
     for (size_t i = 0; i < texels.size(); ++i) {
         glm::vec4 t;
         for (int c = 0; c < 4; ++c) t[c] = float(img.rgba[4 * i + size_t(c)]) / 255.0f;
-        if (is_srgb)
-            for (int c = 0; c < 3; ++c) t[c] = srgb_to_linear(t[c]);
         if (opaque) t.w = 1;
         // MASK compares the final alpha (factor × texel) with the cutoff.
         if (cutoff >= 0) t.w = alpha_of->base_color.w * t.w >= cutoff ? 1.0f : 0.0f;
         texels[i] = t;
+    }
+    if (is_srgb) {
+        // Colour images decode as the cache says (glTF specifies sRGB; a config may say more).
+        std::vector<float> rgb(texels.size() * 3);
+        for (size_t i = 0; i < texels.size(); ++i)
+            for (int c = 0; c < 3; ++c) rgb[3 * i + size_t(c)] = texels[i][c];
+        textures.decoder().decode(rgb.data(), texels.size());
+        for (size_t i = 0; i < texels.size(); ++i)
+            for (int c = 0; c < 3; ++c) texels[i][c] = rgb[3 * i + size_t(c)];
     }
     textures.add(path, is_srgb, std::make_unique<Texture>(img.width, img.height, std::move(texels)));
     return path;

@@ -105,7 +105,7 @@ void draw_label(Image& sheet, int x0, int y0, int thumb_w, int thumb_h, int numb
 
 /// The sheet after its view: values are display code values already.
 class DisplayEncoded final : public DisplayTransform {
-public:
+  public:
     void apply(float*, size_t) const override {}
     std::string name() const override { return "display-encoded"; }
 };
@@ -156,13 +156,15 @@ void write_contact_sheet(const std::vector<std::string>& exr_paths,
     }
     // Through the view, then the labels in display values (black boxes, white digits).
     const std::unique_ptr<DisplayTransform> builtin = options.display ? nullptr : builtin_display();
-    (options.display ? *options.display : *builtin).apply(sheet.pixels.data(), sheet.pixels.size() / 3);
+    (options.display ? *options.display : *builtin)
+        .apply(sheet.pixels.data(), sheet.pixels.size() / 3);
     const int label_scale = std::max(1, cell_w / 96);
     if (options.label_frames)
         for (int i = 0; i < n; ++i) {
             const Thumbnail& t = thumbs[size_t(i)];
-            draw_label(sheet, sp + (i % columns) * (cell_w + sp), sp + (i / columns) * (cell_h + sp), t.width,
-                       t.height, frame_numbers[size_t(i)], label_scale);
+            draw_label(sheet, sp + (i % columns) * (cell_w + sp),
+                       sp + (i / columns) * (cell_h + sp), t.width, t.height,
+                       frame_numbers[size_t(i)], label_scale);
         }
     write_png(png_path, sheet, DisplayEncoded{});
 }

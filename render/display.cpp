@@ -21,7 +21,22 @@ class BuiltinDisplay final : public DisplayTransform {
     }
 };
 
+class SrgbDecoder final : public TextureDecoder {
+  public:
+    void decode(float* rgb, size_t count) const override {
+        for (size_t i = 0; i < 3 * count; ++i) rgb[i] = srgb_to_linear(rgb[i]);
+    }
+};
+
 }  // namespace
+
+std::shared_ptr<const TextureDecoder> make_texture_decoder(const DisplayDesc& desc) {
+    if (desc.texture_space.empty()) return std::make_shared<SrgbDecoder>();
+    if (desc.config.empty())
+        throw Error(desc.where,
+                    "a texture colour space needs an OpenColorIO config (a path, or $OCIO)");
+    return make_ocio_texture_decoder(desc);
+}
 
 float builtin_view(float x) {
     if (!(x > 0.0f)) return 0.0f;  // negative and NaN

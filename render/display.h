@@ -16,6 +16,9 @@ struct DisplayDesc {
     std::string display;  ///< empty: the config's default display
     std::string view;     ///< empty: the display's default view
     std::string where;  ///< where it was given ("scene.json:/render/color", "--ocio"), for messages
+    /// The config's colour space of 8-bit colour textures (base colour, emission); empty: sRGB by
+    /// its formula (what glTF specifies for base colour textures).
+    std::string texture_space;
 };
 
 /// A view transform from scene-linear Rec.709 RGB to display-encoded values. Immutable after
@@ -28,6 +31,22 @@ class DisplayTransform {
     /// "built-in (sRGB, shoulder above 0.6)" or "OCIO config.ocio: sRGB / Film".
     virtual std::string name() const = 0;
 };
+
+/// Decodes 8-bit colour texture values to scene-linear RGB. Immutable, so thread safe.
+class TextureDecoder {
+  public:
+    virtual ~TextureDecoder() = default;
+    /// Maps `count` interleaved RGB triples (values in [0, 1]) in place to scene-linear.
+    virtual void decode(float* rgb, size_t count) const = 0;
+};
+
+/// The sRGB decoding when `desc.texture_space` is empty, else the OpenColorIO conversion from that
+/// colour space of `desc.config` to its scene_linear role. Throws mstamp::Error at `desc.where`
+/// for a config that cannot be read or an unknown colour space (listing the known ones).
+std::shared_ptr<const TextureDecoder> make_texture_decoder(const DisplayDesc& desc);
+
+/// make_texture_decoder for a texture space of an OpenColorIO config (render/ocio_display.cpp).
+std::shared_ptr<const TextureDecoder> make_ocio_texture_decoder(const DisplayDesc& desc);
 
 /// Linear values at or below this are encoded exactly as the plain sRGB curve does.
 constexpr float kBuiltinKnee = 0.6f;

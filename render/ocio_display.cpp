@@ -39,26 +39,68 @@ class OcioDisplay final : public DisplayTransform {
     std::string m_name;
 };
 
+class OcioTextureDecoder final : public TextureDecoder {
+  public:
+    explicit OcioTextureDecoder(OCIO::ConstCPUProcessorRcPtr cpu) : m_cpu(std::move(cpu)) {}
+    void decode(float* rgb, size_t count) const override {
+        constexpr size_t kRow = 4096;
+        for (size_t first = 0; first < count; first += kRow) {
+            OCIO::PackedImageDesc image(rgb + 3 * first, long(std::min(kRow, count - first)), 1, 3);
+            m_cpu->apply(image);
+        }
+    }
+
+  private:
+    OCIO::ConstCPUProcessorRcPtr m_cpu;
+};
+
+/// The config `desc` names ($OCIO resolved).
+OCIO::ConstConfigRcPtr open_config(const DisplayDesc& desc, std::string* path);
+
 std::string list_of(int count, const std::function<const char*(int)>& name) {
     std::string out;
     for (int i = 0; i < count; ++i) out += (i ? ", " : "") + std::string(name(i));
     return out.empty() ? "(none)" : out;
 }
 
-}  // namespace
-
-std::unique_ptr<DisplayTransform> make_ocio_display(const DisplayDesc& desc) {
-    std::string path = desc.config;
-    if (path == "$OCIO") {
+OCIO::ConstConfigRcPtr open_config(const DisplayDesc& desc, std::string* path) {
+    *path = desc.config;
+    if (*path == "$OCIO") {
         const char* env = std::getenv("OCIO");
         if (!env || !*env)
             throw Error(desc.where,
                         "the config is $OCIO, but the OCIO environment variable is not set");
-        path = env;
+        *path = env;
     }
+    OCIO::ConstConfigRcPtr config = OCIO::Config::CreateFromFile(path->c_str());
+    config->validate();
+    return config;
+}
+
+}  // namespace
+
+std::shared_ptr<const TextureDecoder> make_ocio_texture_decoder(const DisplayDesc& desc) {
+    std::string path = desc.config;
     try {
-        OCIO::ConstConfigRcPtr config = OCIO::Config::CreateFromFile(path.c_str());
-        config->validate();
+        OCIO::ConstConfigRcPtr config = open_config(desc, &path);
+        if (!config->getColorSpace(desc.texture_space.c_str()))
+            throw Error(desc.where,
+                        path + ": no colour space '" + desc.texture_space +
+                            "'; colour spaces: " + list_of(config->getNumColorSpaces(), [&](int i) {
+                                return config->getColorSpaceNameByIndex(i);
+                            }));
+        OCIO::ConstProcessorRcPtr processor =
+            config->getProcessor(desc.texture_space.c_str(), OCIO::ROLE_SCENE_LINEAR);
+        return std::make_shared<OcioTextureDecoder>(processor->getDefaultCPUProcessor());
+    } catch (const OCIO::Exception& e) {
+        throw Error(desc.where, path + ": " + e.what());
+    }
+}
+
+std::unique_ptr<DisplayTransform> make_ocio_display(const DisplayDesc& desc) {
+    std::string path = desc.config;
+    try {
+        OCIO::ConstConfigRcPtr config = open_config(desc, &path);
         std::string display = desc.display.empty() ? config->getDefaultDisplay() : desc.display;
         bool known = false;
         for (int i = 0; i < config->getNumDisplays(); ++i)

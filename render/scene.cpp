@@ -17,7 +17,8 @@ std::string named(const std::string& kind, size_t i, const std::string& name) {
 
 }  // namespace
 
-Scene::Scene(SceneDesc desc, std::vector<std::shared_ptr<const Prototype>> shared) : m_desc(std::move(desc)) {
+Scene::Scene(SceneDesc desc, std::vector<std::shared_ptr<const Prototype>> shared)
+    : m_desc(std::move(desc)), m_textures(m_desc.texture_decoder) {
     const RenderSettings& rs = m_desc.settings;
     if (rs.width <= 0 || rs.height <= 0)
         throw Error("render/resolution", "must be positive, got " + std::to_string(rs.width) + "x" +

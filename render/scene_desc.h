@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -11,6 +12,7 @@
 #include <glm/vec3.hpp>
 
 #include "render/camera.h"
+#include "render/display.h"
 
 namespace mstamp::render {
 
@@ -127,6 +129,8 @@ struct RenderSettings {
 struct SceneDesc {
     CameraDesc camera;
     std::vector<MaterialDesc> materials;
+    /// How the materials' 8-bit colour textures decode to linear (nullptr: the sRGB formula).
+    std::shared_ptr<const TextureDecoder> texture_decoder;
     std::vector<MeshDesc> meshes;
     std::vector<SphereSetDesc> spheres;
     std::vector<PrototypeDesc> prototypes;

@@ -31,8 +31,8 @@ bool is_finite_matrix(const glm::mat4& m) {
 }  // namespace
 
 ShotAssembler::ShotAssembler(std::vector<const stamps::Brush*> brushes, SetDesc set, const MaterialDesc& fallback,
-                             size_t budget_bytes)
-    : m_brushes(std::move(brushes)), m_cache(budget_bytes) {
+                             size_t budget_bytes, std::shared_ptr<const TextureDecoder> texture_decoder)
+    : m_brushes(std::move(brushes)), m_textures(std::move(texture_decoder)), m_cache(budget_bytes) {
     for (size_t b = 0; b < m_brushes.size(); ++b) {
         MSTAMP_CHECK(m_brushes[b] != nullptr);
         BrushRecord rec;

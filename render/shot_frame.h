@@ -50,9 +50,10 @@ class ShotAssembler {
 public:
     /// `brushes` (not owned) must outlive the assembler; their materials are mapped once
     /// (brush_materials) with `fallback` for parts without one. `budget_bytes` bounds the
-    /// prototypes kept across frames.
+    /// prototypes kept across frames; `texture_decoder` decodes colour textures (nullptr: sRGB).
     ShotAssembler(std::vector<const stamps::Brush*> brushes, SetDesc set, const MaterialDesc& fallback,
-                  size_t budget_bytes = size_t(512) << 20);
+                  size_t budget_bytes = size_t(512) << 20,
+                  std::shared_ptr<const TextureDecoder> texture_decoder = nullptr);
     ~ShotAssembler();
 
     /// The index of the brush named `name`, or -1.

@@ -8,7 +8,7 @@
 
 namespace mstamp::render {
 
-Texture::Texture(const std::string& path, bool is_srgb) {
+Texture::Texture(const std::string& path, bool is_srgb, const TextureDecoder* decoder) {
     const Image image = read_image(path);
     m_width = image.width;
     m_height = image.height;
@@ -21,11 +21,22 @@ Texture::Texture(const std::string& path, bool is_srgb) {
             for (int c = 0; c < std::min(n, 4); ++c) t[c] = image.at(x, y, c);
             if (n == 1) t = glm::vec4(t.x, t.x, t.x, 1);
             if (n == 2) t = glm::vec4(t.x, t.x, t.x, t.y);
-            if (decode)
+            if (decode && !decoder)
                 for (int c = 0; c < 3; ++c) t[c] = srgb_to_linear(t[c]);
             m_texels[size_t(y) * size_t(m_width) + size_t(x)] = t;
         }
+    if (decode && decoder) {
+        std::vector<float> rgb(m_texels.size() * 3);
+        for (size_t i = 0; i < m_texels.size(); ++i)
+            for (int c = 0; c < 3; ++c) rgb[3 * i + size_t(c)] = m_texels[i][c];
+        decoder->decode(rgb.data(), m_texels.size());
+        for (size_t i = 0; i < m_texels.size(); ++i)
+            for (int c = 0; c < 3; ++c) m_texels[i][c] = rgb[3 * i + size_t(c)];
+    }
 }
+
+TextureCache::TextureCache(std::shared_ptr<const TextureDecoder> decoder)
+    : m_decoder(decoder ? std::move(decoder) : make_texture_decoder({})) {}
 
 Texture::Texture(int width, int height, std::vector<glm::vec4> texels)
     : m_width(width), m_height(height), m_texels(std::move(texels)) {
@@ -60,7 +71,7 @@ const Texture* TextureCache::get(const std::string& path, bool is_srgb, const st
     auto it = m_textures.find(key);
     if (it != m_textures.end()) return it->second.get();
     try {
-        auto texture = std::make_unique<Texture>(path, is_srgb);
+        auto texture = std::make_unique<Texture>(path, is_srgb, m_decoder.get());
         return m_textures.emplace(key, std::move(texture)).first->second.get();
     } catch (const Error& e) {
         rethrow_with_context(e, where);

@@ -8,16 +8,19 @@
 
 #include <glm/vec4.hpp>
 
+#include "render/display.h"
 #include "render/math.h"
 
 namespace mstamp::render {
 
 /// An RGBA float texture in linear colour, repeated outside [0,1]². v = 0 is the top row
-/// (glTF convention). Integer files read as sRGB when `is_srgb` is set; float files are linear.
+/// (glTF convention). Integer files are colour-encoded when `is_srgb` is set (decoded by the
+/// texture decoder, sRGB by default); float files are linear.
 class Texture {
 public:
-    /// Throws mstamp::Error naming `path` when the file is missing or unreadable.
-    Texture(const std::string& path, bool is_srgb);
+    /// Throws mstamp::Error naming `path` when the file is missing or unreadable. `decoder`
+    /// (nullptr: sRGB) decodes the RGB of an integer file read with `is_srgb`.
+    Texture(const std::string& path, bool is_srgb, const TextureDecoder* decoder = nullptr);
     /// A texture from linear RGBA pixels (row-major, top row first).
     Texture(int width, int height, std::vector<glm::vec4> texels);
 
@@ -35,6 +38,11 @@ private:
 /// Textures loaded once per (path, colour space) and shared by materials.
 class TextureCache {
 public:
+    /// Colour textures decode through `decoder` (nullptr: the sRGB formula).
+    explicit TextureCache(std::shared_ptr<const TextureDecoder> decoder = nullptr);
+    /// How colour-encoded texels become scene-linear (never null).
+    const TextureDecoder& decoder() const { return *m_decoder; }
+
     /// The texture for `path`; `where` locates the reference in error messages.
     const Texture* get(const std::string& path, bool is_srgb, const std::string& where);
     /// Stores a texture made in memory under `path` (an invented name such as
@@ -42,6 +50,7 @@ public:
     const Texture* add(const std::string& path, bool is_srgb, std::unique_ptr<Texture> texture);
 
 private:
+    std::shared_ptr<const TextureDecoder> m_decoder;
     std::unordered_map<std::string, std::unique_ptr<Texture>> m_textures;
 };
 

@@ -511,10 +511,12 @@ RenderDesc parse_render(JsonNode node, const std::string& dir, const std::string
             if (auto c = color->string("config")) r.display.config = *c == "$OCIO" ? *c : resolve_path(dir, *c);
             if (auto d = color->string("display")) r.display.display = *d;
             if (auto v = color->string("view")) r.display.view = *v;
+            if (auto t = color->string("texture_space")) r.display.texture_space = *t;
             color->finish();
             // A config that cannot be used is an error of the scene, found before any frame.
             try {
                 render::make_display(r.display);
+                render::make_texture_decoder(r.display);
             } catch (const Error& e) {
                 color->error_at("config", e.message());
             }

@@ -223,7 +223,9 @@ ShotRenderer::ShotRenderer(const SceneDesc& scene, const std::vector<std::unique
     if (m_options.samples) m_render.samples = *m_options.samples;
     if (m_options.resolution) std::tie(m_render.width, m_render.height) = *m_options.resolution;
     m_brushes = collect_brushes(scene, brushes);
-    m_assembler = std::make_unique<render::ShotAssembler>(m_brushes.brushes, m_render.set, m_render.stamp_material);
+    m_texture_decoder = render::make_texture_decoder(m_render.display);
+    m_assembler = std::make_unique<render::ShotAssembler>(m_brushes.brushes, m_render.set, m_render.stamp_material,
+                                                          size_t(512) << 20, m_texture_decoder);
 }
 
 ShotRenderer::~ShotRenderer() = default;
@@ -248,6 +250,7 @@ render::Image ShotRenderer::render_frame(int frame, core::Sequence& input, Frame
     const bool cryptomatte = rd.aovs.crypto_stamp || rd.aovs.crypto_brush;
     desc.settings.cryptomatte = cryptomatte;
     desc.materials.push_back(rd.base_material);
+    desc.texture_decoder = m_texture_decoder;
 
     // Base animation.
     const auto surfacing_start = std::chrono::steady_clock::now();

@@ -91,6 +91,7 @@ private:
     ShotOptions m_options;
     RenderDesc m_render;
     ShotBrushes m_brushes;
+    std::shared_ptr<const render::TextureDecoder> m_texture_decoder;
     std::unique_ptr<render::ShotAssembler> m_assembler;
 };
 

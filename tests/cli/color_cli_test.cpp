@@ -76,6 +76,15 @@ TEST(ColorCli, AnUnusableConfigExitsTwoNamingThePlaceBeforeAnyFrame) {
     EXPECT_NE(r.output.find("display 'monitor' has no view 'film'; views: sqrt"), std::string::npos)
         << r.output;
 
+    const std::string textures =
+        write_scene(dir, R"("color": {"config": "sqrt.ocio", "texture_space": "nope"},)");
+    r = test::mstamp_cli("render " + textures);
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("/render/color/config: " + config +
+                            ": no colour space 'nope'; colour spaces: linear, sqrt_encoded"),
+              std::string::npos)
+        << r.output;
+
     const std::string plain = write_scene(dir, "");
     r = test::mstamp_cli("render " + plain + " --ocio " + (dir / "nope.ocio"));
     EXPECT_EQ(r.code, 2) << r.output;

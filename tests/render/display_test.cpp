@@ -12,6 +12,7 @@
 #include "core/error.h"
 #include "render/contact_sheet.h"
 #include "render/image_io.h"
+#include "render/texture.h"
 #include "tests/test_util.h"
 
 namespace mstamp::render {
@@ -76,11 +77,22 @@ Image flat(std::initializer_list<float> rgb_values) {
     return image;
 }
 
+DisplayDesc desc_of(const std::string& config, const std::string& display, const std::string& view,
+                    const std::string& where, const std::string& texture_space = "") {
+    DisplayDesc d;
+    d.config = config;
+    d.display = display;
+    d.view = view;
+    d.where = where;
+    d.texture_space = texture_space;
+    return d;
+}
+
 int code(const Image& png, int x, int c) { return int(std::lround(png.at(x, 0, c) * 255)); }
 
 TEST(OcioDisplay, PngCodesAreTheViewOfTheConfig) {
     test::ScratchDir dir;
-    DisplayDesc desc{write_config(dir), "monitor", "sqrt", "test"};
+    DisplayDesc desc = desc_of(write_config(dir), "monitor", "sqrt", "test");
     const std::unique_ptr<DisplayTransform> view = make_display(desc);
     write_png(dir / "a.png", flat({0.25f, 0.64f, 0.0f, 1.0f, 0.01f, 2.0f}), *view);
     const Image png = read_image(dir / "a.png");
@@ -92,7 +104,8 @@ TEST(OcioDisplay, PngCodesAreTheViewOfTheConfig) {
     EXPECT_EQ(code(png, 1, 2), 255);  // over-range clamps after the view
 
     // The config's defaults: the first display and its first view.
-    const std::unique_ptr<DisplayTransform> defaults = make_display({desc.config, "", "", "test"});
+    const std::unique_ptr<DisplayTransform> defaults =
+        make_display(desc_of(desc.config, "", "", "test"));
     EXPECT_NE(defaults->name().find("monitor / sqrt"), std::string::npos) << defaults->name();
     // The contact sheet goes through the same view.
     Image frame = flat({0.25f, 0.25f, 0.25f});
@@ -118,22 +131,49 @@ TEST(OcioDisplay, BadConfigDisplayOrViewNameThePlace) {
         }
         return std::string("no error");
     };
-    EXPECT_NE(message({dir / "missing.ocio", "", "", "scene.json:/render/color"})
+    EXPECT_NE(message(desc_of(dir / "missing.ocio", "", "", "scene.json:/render/color"))
                   .find("scene.json:/render/color: " + (dir / "missing.ocio")),
               std::string::npos);
-    EXPECT_NE(message({config, "tv", "", "here"}).find("no display 'tv'; displays: monitor"),
+    EXPECT_NE(message(desc_of(config, "tv", "", "here")).find("no display 'tv'; displays: monitor"),
               std::string::npos);
+    EXPECT_NE(message(desc_of(config, "monitor", "film", "here"))
+                  .find("has no view 'film'; views: sqrt, raw"),
+              std::string::npos);
+    EXPECT_NE(message(desc_of("", "monitor", "", "here")).find("needs an OpenColorIO config"),
+              std::string::npos);
+    ::unsetenv("OCIO");
     EXPECT_NE(
-        message({config, "monitor", "film", "here"}).find("has no view 'film'; views: sqrt, raw"),
+        message(desc_of("$OCIO", "", "", "here")).find("the OCIO environment variable is not set"),
         std::string::npos);
-    EXPECT_NE(message({"", "monitor", "", "here"}).find("needs an OpenColorIO config"),
-              std::string::npos);
-    ::unsetenv("OCIO");
-    EXPECT_NE(message({"$OCIO", "", "", "here"}).find("the OCIO environment variable is not set"),
-              std::string::npos);
     ::setenv("OCIO", config.c_str(), 1);
-    EXPECT_NO_THROW(make_display({"$OCIO", "", "", "here"}));
+    EXPECT_NO_THROW(make_display(desc_of("$OCIO", "", "", "here")));
     ::unsetenv("OCIO");
+}
+
+TEST(OcioTextures, ColourTexturesDecodeFromTheConfigsTextureSpace) {
+    test::ScratchDir dir;
+    const std::string config = write_config(dir);
+    // An 8-bit texture: codes 128 and 51 (0.2). From sqrt_encoded to linear squares them.
+    Image image = flat({128 / 255.0f, 51 / 255.0f, 0.0f});
+    write_png(dir / "t.png", image, *make_display(desc_of(config, "monitor", "raw", "test")));
+    TextureCache ocio(make_texture_decoder(desc_of(config, "", "", "test", "sqrt_encoded")));
+    const Texture* t = ocio.get(dir / "t.png", true, "test");
+    EXPECT_NEAR(t->texels()[0].x, std::pow(128 / 255.0, 2), 1e-5);
+    EXPECT_NEAR(t->texels()[0].y, 0.04, 1e-5);
+    // A linear (data) texture is not decoded; the default cache decodes sRGB by its formula.
+    EXPECT_NEAR(ocio.get(dir / "t.png", false, "test")->texels()[0].x, 128 / 255.0, 1e-6);
+    TextureCache plain;
+    EXPECT_NEAR(plain.get(dir / "t.png", true, "test")->texels()[0].x, srgb_to_linear(128 / 255.0f),
+                1e-6);
+    try {
+        make_texture_decoder(desc_of(config, "", "", "scene.json:/render/color", "ACEScg"));
+        ADD_FAILURE() << "an unknown colour space was accepted";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find(
+                      "no colour space 'ACEScg'; colour spaces: linear, sqrt_encoded"),
+                  std::string::npos)
+            << e.what();
+    }
 }
 
 TEST(ExrOutput, StaysLinearAndNamesItsChromaticities) {
