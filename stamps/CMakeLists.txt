@@ -1,5 +1,6 @@
 add_library(mstamp_stamps
     brush.cpp
+    deform.cpp
     gltf_brush.cpp
     leaf_brush.cpp
     pose_cache.cpp

@@ -17,12 +17,60 @@ namespace mstamp::stamps {
 
 namespace {
 std::atomic<uint64_t> g_next_brush_id{1};
-}
+constexpr double kPi = 3.14159265358979323846;
+
+/// The deformers every brush takes, in Deformation's order, with their quantisation steps:
+/// nearly equal values share one pose (and one BLAS).
+const ParamInfo kDeformers[5] = {
+    {"stretch", 1.0, 0.1, 10.0, 1.0 / 64.0},
+    {"taper", 0.0, -1.0, 4.0, 1.0 / 64.0},
+    {"twist", 0.0, -4 * kPi, 4 * kPi, 1.0 / 32.0},
+    {"bend", 0.0, -2 * kPi, 2 * kPi, 1.0 / 32.0},
+    {"bend_axis", 0.0, -kPi, kPi, kPi / 32.0},
+};
+}  // namespace
 
 Brush::Brush(std::string name, std::vector<ParamInfo> params)
     : m_name(std::move(name)), m_id(g_next_brush_id.fetch_add(1)), m_params(std::move(params)) {
+    for (size_t d = 0; d < std::size(kDeformers); ++d) {
+        auto own = std::find_if(m_params.begin(), m_params.end(),
+                                [&](const ParamInfo& p) { return p.name == kDeformers[d].name; });
+        if (own == m_params.end()) {
+            m_applied[d] = int(m_params.size());
+            m_params.push_back(kDeformers[d]);
+        }
+    }
+    for (size_t i = 0; i < m_params.size(); ++i) {
+        if (m_params[i].name == "bend") m_bend = int(i);
+        if (m_params[i].name == "bend_axis") m_bend_axis = int(i);
+    }
     MSTAMP_CHECK(m_params.size() <= kMaxBrushParams);
     for (const ParamInfo& p : m_params) MSTAMP_CHECK(p.step > 0.0 && p.min <= p.max);
+}
+
+core::Mesh Brush::pose(const PoseKey& key) const {
+    core::Mesh mesh = pose_shape(key);
+    const Deformation d = deformation(key);
+    if (!d.is_identity()) deform(mesh, deform_frame(), d);
+    return mesh;
+}
+
+Deformation Brush::deformation(const PoseKey& key) const {
+    Deformation d;
+    double* fields[5] = {&d.stretch, &d.taper, &d.twist, &d.bend, &d.bend_axis};
+    for (size_t i = 0; i < 5; ++i)
+        if (m_applied[i] >= 0) *fields[i] = key_param(key, size_t(m_applied[i]));
+    return d;
+}
+
+DeformFrame Brush::deform_frame() const {
+    DeformFrame f;
+    f.forward = m_frame.forward;
+    f.up = m_frame.up;
+    f.pivot = m_frame.pivot;
+    f.s0 = m_frame.forward_min;
+    f.s1 = m_frame.forward_max;
+    return f;
 }
 
 int Brush::clip_index(const std::string& clip) const {
@@ -57,9 +105,20 @@ PoseKey Brush::key(int clip, double time_seconds, const core::Playback& playback
         const ParamInfo& p = m_params[i];
         double v = i < values.size() ? values[i] : p.default_value;
         if (!std::isfinite(v)) v = p.default_value;
+        if (int(i) == m_bend_axis) {
+            // An angle: wrapped a full turn into [-π, π), the half turn itself kept at -π.
+            const long turn = std::lround(2 * kPi / p.step);
+            long q = std::lround(v / p.step) % turn;
+            if (q < 0) q += turn;
+            if (q >= (turn + 1) / 2) q -= turn;
+            k.params[i] = int32_t(q);
+            continue;
+        }
         v = std::clamp(v, p.min, p.max);
         k.params[i] = int32_t(std::lround(v / p.step));
     }
+    // Without a bend its plane does not matter: one key for every axis.
+    if (m_bend >= 0 && m_bend_axis >= 0 && k.params[size_t(m_bend)] == 0) k.params[size_t(m_bend_axis)] = 0;
     return k;
 }
 
@@ -89,6 +148,12 @@ std::vector<double> Brush::param_values(const std::map<std::string, double>& nam
 
 void Brush::fit_frame(const core::Mesh& rest) {
     const core::Bounds b = core::bounds_of(rest.positions);
+    m_frame.forward_min = m_frame.forward_max = 0.0;
+    for (size_t i = 0; i < rest.positions.size(); ++i) {
+        const double s = double(glm::dot(rest.positions[i], m_frame.forward));
+        m_frame.forward_min = i ? std::min(m_frame.forward_min, s) : s;
+        m_frame.forward_max = i ? std::max(m_frame.forward_max, s) : s;
+    }
     m_frame.center = b.is_empty ? glm::vec3(0.0f) : 0.5f * (b.min + b.max);
     float r2 = 0.0f;
     for (const glm::vec3& p : rest.positions) {

@@ -11,6 +11,7 @@
 
 #include "core/gltf_pose.h"
 #include "core/mesh.h"
+#include "stamps/deform.h"
 
 namespace mstamp::stamps {
 
@@ -24,6 +25,8 @@ struct BrushFrame {
     glm::vec3 forward{0.0f, 0.0f, 1.0f};  ///< unit; glTF's +Z unless the asset says otherwise
     glm::vec3 up{0.0f, 1.0f, 0.0f};       ///< unit, orthogonal to forward
     glm::vec3 pivot{0.0f};                ///< the point that follows the stamp's position
+    double forward_min = 0.0;  ///< the rest pose's extent along forward: min of position · forward
+    double forward_max = 0.0;  ///< ... and its max (the deformers' [s0, s1])
 };
 
 /// A named clip and its length.
@@ -32,7 +35,8 @@ struct ClipInfo {
     double duration_seconds = 0.0;
 };
 
-/// A procedural parameter: its default, its valid range and its quantisation step.
+/// A procedural parameter: its default, its valid range and its quantisation step. Values
+/// outside the range are clamped; `bend_axis` instead wraps a full turn.
 struct ParamInfo {
     std::string name;
     double default_value = 0.0;
@@ -67,7 +71,9 @@ class Brush {
 
     /// The clips (empty for a purely procedural brush).
     virtual std::vector<ClipInfo> clips() const { return {}; }
-    /// The procedural parameters, in key order (empty for an asset brush).
+    /// The parameters, in key order: the brush's own (spring: coils, stretch, bend, twist,
+    /// taper, bend_axis; petal/leaf: curl), then those of the deformers stretch, taper, twist,
+    /// bend, bend_axis (stamps/deform.h) that it does not build itself. Every brush has all five.
     const std::vector<ParamInfo>& params() const { return m_params; }
     /// The index of clip `name`; throws mstamp::Error "fish.glb: animation 'swimm' not found;
     /// clips: swim, turn" when there is none.
@@ -79,23 +85,35 @@ class Brush {
 
     /// The key for clip `clip` (-1: none) at `time_seconds` under `playback`, with parameter
     /// values in `params()` order (missing trailing values take their defaults; values are
-    /// clamped to their range).
+    /// clamped to their range, bend_axis wrapped into [-π, π) and set to 0 without a bend, so
+    /// that every pose has one key).
     PoseKey key(int clip, double time_seconds, const core::Playback& playback = {},
                 const std::vector<double>& param_values = {}) const;
     /// Parameter values in key order from a name → value map; throws mstamp::Error naming the
     /// brush and the unknown parameter.
     std::vector<double> param_values(const std::map<std::string, double>& named) const;
 
-    /// The posed mesh for `key`, in the brush's space: a pure function of the key.
-    virtual core::Mesh pose(const PoseKey& key) const = 0;
+    /// The posed mesh for `key`, in the brush's space: a pure function of the key. The
+    /// brush's own shape (pose_shape), then the deformers it does not build itself; at their
+    /// defaults the mesh is pose_shape's bit for bit.
+    core::Mesh pose(const PoseKey& key) const;
+    /// The deformation pose() applies after pose_shape() for `key` (identity when none).
+    Deformation deformation(const PoseKey& key) const;
+    /// The brush frame as the deformers use it (forward, up, pivot, rest extent).
+    DeformFrame deform_frame() const;
 
     /// The clip time (seconds) and parameter values a key stands for.
     double key_time(const PoseKey& key) const { return double(key.time_step) / m_pose_rate; }
     double key_param(const PoseKey& key, size_t i) const;
 
   protected:
+    /// `params`: the brush's own parameters; the deformer parameters it does not name are
+    /// appended and applied by pose().
     explicit Brush(std::string name, std::vector<ParamInfo> params = {});
-    /// Sets the frame's centre and radius from the rest mesh (axes and pivot are kept).
+    /// The mesh for `key` before the appended deformers: a pure function of the key.
+    virtual core::Mesh pose_shape(const PoseKey& key) const = 0;
+    /// Sets the frame's centre, radius and extent along forward from the rest mesh (axes and
+    /// pivot are kept, so set them first).
     void fit_frame(const core::Mesh& rest);
     /// Duration of clip `clip` in seconds (0 when there is none); used by key().
     virtual double clip_duration(int clip) const;
@@ -107,6 +125,10 @@ class Brush {
     uint64_t m_id;
     double m_pose_rate = 48.0;
     std::vector<ParamInfo> m_params;
+    /// Index in m_params of each deformer pose() applies (stretch, taper, twist, bend,
+    /// bend_axis), -1 where the brush builds it itself.
+    std::array<int, 5> m_applied{-1, -1, -1, -1, -1};
+    int m_bend = -1, m_bend_axis = -1;  ///< indices of bend and bend_axis, own or appended
 };
 
 /// Opens a brush by name or path: "spring", "petal", "leaf", or a .gltf/.glb file.

@@ -15,7 +15,6 @@ GltfBrush::GltfBrush(const std::string& path)
 GltfBrush::GltfBrush(std::shared_ptr<const core::GltfAsset> asset, const std::string& name)
     : Brush(name), m_poser(std::move(asset)) {
     const core::GltfAsset& a = m_poser.asset();
-    fit_frame(m_poser.rest());
     auto unit = [&](const glm::vec3& v, const char* what) {
         const float len = glm::length(v);
         if (!(len > 0.0f))
@@ -27,6 +26,7 @@ GltfBrush::GltfBrush(std::shared_ptr<const core::GltfAsset> asset, const std::st
     if (std::abs(glm::dot(m_frame.forward, m_frame.up)) > 1e-3f)
         throw Error(a.path, "scene extras: forward and up must be orthogonal");
     if (a.pivot) m_frame.pivot = *a.pivot;
+    fit_frame(m_poser.rest());  // after the axes: the deformers' extent is along forward
 }
 
 std::vector<ClipInfo> GltfBrush::clips() const {
@@ -41,7 +41,7 @@ double GltfBrush::clip_duration(int clip) const {
     return clip >= 0 && clip < int(anims.size()) ? double(anims[clip].duration) : 0.0;
 }
 
-core::Mesh GltfBrush::pose(const PoseKey& key) const {
+core::Mesh GltfBrush::pose_shape(const PoseKey& key) const {
     if (key.clip >= int(asset().animations.size()))
         throw Error(name(), "clip " + std::to_string(key.clip) + " is out of range");
     return m_poser.pose(key.clip,

@@ -20,7 +20,7 @@ class GltfBrush final : public Brush {
     GltfBrush(std::shared_ptr<const core::GltfAsset> asset, const std::string& name);
 
     std::vector<ClipInfo> clips() const override;
-    core::Mesh pose(const PoseKey& key) const override;
+    core::Mesh pose_shape(const PoseKey& key) const override;
 
     const core::GltfAsset& asset() const { return m_poser.asset(); }
     const core::GltfPoser& poser() const { return m_poser; }

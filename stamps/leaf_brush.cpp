@@ -26,7 +26,7 @@ LeafBrush::LeafBrush(Shape shape)
     fit_frame(pose(key(-1, 0.0)));
 }
 
-core::Mesh LeafBrush::pose(const PoseKey& k) const { return build(m_shape, key_param(k, 0)); }
+core::Mesh LeafBrush::pose_shape(const PoseKey& k) const { return build(m_shape, key_param(k, 0)); }
 
 core::Mesh LeafBrush::build(Shape shape, double curl) {
     const float k = float(curl) / kLength;  // curvature of the rolled midline

@@ -12,7 +12,7 @@ class LeafBrush final : public Brush {
   public:
     enum class Shape { Petal, Leaf };
     explicit LeafBrush(Shape shape);
-    core::Mesh pose(const PoseKey& key) const override;
+    core::Mesh pose_shape(const PoseKey& key) const override;
 
     /// The mesh for an explicit curl (unquantised).
     static core::Mesh build(Shape shape, double curl);

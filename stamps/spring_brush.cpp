@@ -19,18 +19,22 @@ std::vector<ParamInfo> spring_params() {
     return {{"coils", 5.0, 1.0, 40.0, 0.25},
             {"stretch", 1.0, 0.1, 4.0, 1.0 / 64.0},
             {"bend", 0.0, -kPi, kPi, 1.0 / 64.0},
-            {"twist", 0.0, -4 * kPi, 4 * kPi, 1.0 / 64.0}};
+            {"twist", 0.0, -4 * kPi, 4 * kPi, 1.0 / 64.0},
+            {"taper", 0.0, -1.0, 4.0, 1.0 / 64.0},
+            {"bend_axis", 0.0, -kPi, kPi, kPi / 32.0}};
 }
 
 }  // namespace
 
 SpringBrush::SpringBrush() : Brush("spring", spring_params()) { fit_frame(pose(key(-1, 0.0))); }
 
-core::Mesh SpringBrush::pose(const PoseKey& k) const {
-    return build(key_param(k, 0), key_param(k, 1), key_param(k, 2), key_param(k, 3));
+core::Mesh SpringBrush::pose_shape(const PoseKey& k) const {
+    return build(key_param(k, 0), key_param(k, 1), key_param(k, 2), key_param(k, 3), key_param(k, 4),
+                 key_param(k, 5));
 }
 
-core::Mesh SpringBrush::build(double coils, double stretch, double bend, double twist) {
+core::Mesh SpringBrush::build(double coils, double stretch, double bend, double twist, double taper,
+                              double bend_axis) {
     const float height = kHeight * float(stretch);
     const float beta = float(bend);
     // The axis: an arc of length `height` turning by `beta` in the XY plane, base at (0,-0.8,0).
@@ -46,12 +50,16 @@ core::Mesh SpringBrush::build(double coils, double stretch, double bend, double 
         return p + glm::vec3(0.0f, -0.5f * kHeight, 0.0f);
     };
     const float turns = float(2 * kPi * coils + twist);
+    // The bend's plane is turned by bend_axis about +Y at the end; the helix phase is advanced
+    // by as much, so that the wire itself does not turn with it.
+    const float axis_angle = float(bend_axis);
+    const float widen = float(taper);
     auto helix = [&](float s, glm::vec3& radial) {
         glm::vec3 t, side;
         const glm::vec3 a = axis(s, t, side);
-        const float th = turns * s;
+        const float th = turns * s + axis_angle;
         radial = std::cos(th) * side + std::sin(th) * glm::vec3(0.0f, 0.0f, 1.0f);
-        return a + kCoilRadius * radial;
+        return a + kCoilRadius * (1.0f + widen * s) * radial;
     };
     const int rings = std::max(2, int(std::ceil(coils * kRingsPerCoil)) + 1);
     core::Mesh m;
@@ -103,6 +111,13 @@ core::Mesh SpringBrush::build(double coils, double stretch, double bend, double 
         }
     }
     m.parts.push_back({0, uint32_t(m.triangles.size()), -1});
+    if (axis_angle != 0.0f) {
+        // Right-handed about +Y: +X goes to (cos a, 0, -sin a).
+        const float c = std::cos(axis_angle), s = std::sin(axis_angle);
+        auto turn = [&](glm::vec3& v) { v = {c * v.x + s * v.z, v.y, -s * v.x + c * v.z}; };
+        for (glm::vec3& p : m.positions) turn(p);
+        for (glm::vec3& n : m.normals) turn(n);
+    }
     return m;
 }
 

@@ -37,6 +37,7 @@ gtest_discover_tests(core_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DI
 # Unit tests of the stamps library (brushes, pose cache, motion shaders, sandbox, stamp engine).
 add_executable(stamps_tests
     stamps/brush_test.cpp
+    stamps/deform_test.cpp
     stamps/pose_cache_test.cpp
     stamps/cluster_view_test.cpp
     stamps/lua_score_test.cpp

@@ -36,7 +36,7 @@ TEST(Cryptomatte, IdsAreNormalFloatsOfTheHashBits) {
 class CardBrush final : public stamps::Brush {
 public:
     explicit CardBrush(const std::string& name) : Brush(name) {}
-    core::Mesh pose(const stamps::PoseKey&) const override {
+    core::Mesh pose_shape(const stamps::PoseKey&) const override {
         core::Mesh m;
         m.positions = {{-0.4f, -0.4f, 0}, {0.4f, -0.4f, 0}, {0.4f, 0.4f, 0}, {-0.4f, 0.4f, 0}};
         m.triangles = {{0, 1, 2}, {0, 2, 3}};

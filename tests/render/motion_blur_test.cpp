@@ -16,7 +16,7 @@ namespace {
 class SquareBrush final : public stamps::Brush {
 public:
     SquareBrush() : Brush("square") {}
-    core::Mesh pose(const stamps::PoseKey&) const override {
+    core::Mesh pose_shape(const stamps::PoseKey&) const override {
         core::Mesh m;
         m.positions = {{-0.25f, -0.25f, 0}, {0.25f, -0.25f, 0}, {0.25f, 0.25f, 0}, {-0.25f, 0.25f, 0}};
         m.triangles = {{0, 1, 2}, {0, 2, 3}};

@@ -21,7 +21,7 @@ namespace {
 class CardBrush final : public stamps::Brush {
 public:
     CardBrush() : Brush("card", {stamps::ParamInfo{"size", 1.0, 0.25, 2.0, 0.25}}) {}
-    core::Mesh pose(const stamps::PoseKey& key) const override {
+    core::Mesh pose_shape(const stamps::PoseKey& key) const override {
         const float h = 0.5f * float(key_param(key, 0));
         core::Mesh m;
         m.positions = {{-h, -h, 0}, {h, -h, 0}, {h, h, 0}, {-h, h, 0}};
@@ -251,8 +251,8 @@ TEST(ShotFrame, BadStampsAreErrorsNamingTheStamp) {
     p.opacity = 1.5f;
     EXPECT_NE(message(p).find("opacity must be in [0, 1]"), std::string::npos);
     p = card(0, 1, 7, 0);
-    p.params = {1.0, 2.0};
-    EXPECT_NE(message(p).find("2 params for brush card"), std::string::npos);
+    p.params = std::vector<double>(7, 1.0);  // size and the five deformers: six
+    EXPECT_NE(message(p).find("7 params for brush card, which has 6"), std::string::npos);
     EXPECT_EQ(shot.brush_index("card"), 0);
     EXPECT_EQ(shot.brush_index("fish"), -1);
 }

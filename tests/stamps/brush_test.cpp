@@ -128,7 +128,7 @@ TEST(ShippedBrushes, TruncatedCopiesFailCleanly) {
 
 TEST(Spring, GeometryFollowsItsParameters) {
     const SpringBrush spring;
-    ASSERT_EQ(spring.params().size(), 4u);
+    ASSERT_EQ(spring.params().size(), 6u);
     // Rest (5 coils, stretch 1, no bend): the wire stays within 0.3 ± 0.045 of the Y axis and
     // spans y ∈ [−0.8, 0.8] up to the wire radius.
     const core::Mesh rest = spring.pose(spring.key(-1, 0.0));
@@ -154,7 +154,7 @@ TEST(Spring, GeometryFollowsItsParameters) {
         [&] {
             spring.param_values({{"coil", 3}});
         },
-        {"spring: unknown parameter 'coil'; parameters: coils, stretch, bend, twist"});
+        {"spring: unknown parameter 'coil'; parameters: coils, stretch, bend, twist, taper, bend_axis"});
     test::expect_error([&] { spring.clip_index("bounce"); },
                        {"spring: animation 'bounce' not found; clips: (none)"});
 }
