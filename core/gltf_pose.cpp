@@ -3,7 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <glm/common.hpp>
 #include <glm/geometric.hpp>
+#include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "core/error.h"
@@ -220,6 +222,12 @@ GltfNodePose GltfPoser::node_pose(int animation, double time_seconds) const {
             }
         }
     }
+    update_world(p);
+    return p;
+}
+
+void GltfPoser::update_world(GltfNodePose& p) const {
+    const GltfAsset& a = *m_asset;
     for (int i : a.order) {
         const GltfNode& node = a.nodes[i];
         glm::mat4 local;
@@ -234,6 +242,19 @@ GltfNodePose GltfPoser::node_pose(int animation, double time_seconds) const {
         }
         p.world[i] = node.parent >= 0 ? p.world[node.parent] * local : local;
     }
+}
+
+GltfNodePose GltfPoser::blend(const GltfNodePose& from, const GltfNodePose& to, float w) const {
+    MSTAMP_CHECK(from.translation.size() == to.translation.size());
+    GltfNodePose p = to;
+    for (size_t i = 0; i < p.translation.size(); ++i) {
+        p.translation[i] = glm::mix(from.translation[i], to.translation[i], w);
+        p.scale[i] = glm::mix(from.scale[i], to.scale[i], w);
+        p.rotation[i] = glm::normalize(glm::slerp(from.rotation[i], to.rotation[i], w));
+        for (size_t k = 0; k < p.weights[i].size() && k < from.weights[i].size(); ++k)
+            p.weights[i][k] = from.weights[i][k] + w * (to.weights[i][k] - from.weights[i][k]);
+    }
+    update_world(p);
     return p;
 }
 
@@ -251,8 +272,17 @@ Mesh GltfPoser::pose(const std::string& clip, double time_seconds, const Playbac
 }
 
 void GltfPoser::pose_into(int animation, double time_seconds, Mesh& out) const {
+    pose_into(node_pose(animation, time_seconds), out);
+}
+
+Mesh GltfPoser::pose(const GltfNodePose& np) const {
+    Mesh out;
+    pose_into(np, out);
+    return out;
+}
+
+void GltfPoser::pose_into(const GltfNodePose& np, Mesh& out) const {
     const GltfAsset& a = *m_asset;
-    const GltfNodePose np = node_pose(animation, time_seconds);
     out.positions.resize(m_vertex_count);
     out.normals.resize(m_vertex_count);
     if (m_has_tangents)

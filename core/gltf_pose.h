@@ -63,6 +63,14 @@ class GltfPoser {
 
     /// The node transforms and weights with animation `animation` (-1: none) at clip time `t`.
     GltfNodePose node_pose(int animation, double time_seconds) const;
+    /// `from` and `to` mixed per node: translation and scale linearly, rotation by slerp,
+    /// morph weights linearly; w = 0 gives `from`, 1 gives `to`. World transforms recomputed.
+    GltfNodePose blend(const GltfNodePose& from, const GltfNodePose& to, float w) const;
+    /// Recomputes `pose.world` from its local transforms.
+    void update_world(GltfNodePose& pose) const;
+    /// The mesh of a node pose (its weights as they stand), in asset space.
+    Mesh pose(const GltfNodePose& pose) const;
+    void pose_into(const GltfNodePose& pose, Mesh& out) const;
 
   private:
     /// A mesh instance of the default scene: a node with a mesh, its vertex range in the output.

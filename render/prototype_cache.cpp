@@ -17,6 +17,11 @@ size_t PrototypeKeyHash::operator()(const PrototypeKey& k) const {
     uint64_t h = mix(k.brush, uint64_t(uint32_t(k.pose.clip)));
     h = mix(h, uint64_t(k.pose.time_step));
     for (int32_t p : k.pose.params) h = mix(h, uint64_t(uint32_t(p)));
+    h = mix(h, uint64_t(uint32_t(k.pose.blend_clip)));
+    h = mix(h, uint64_t(k.pose.blend_time_step));
+    h = mix(h, uint64_t(uint32_t(k.pose.blend_weight)));
+    for (size_t i = 0; i < k.pose.morph_target.size(); ++i)
+        h = mix(h, uint64_t(uint32_t(k.pose.morph_target[i])) << 32 | uint32_t(k.pose.morph_weight[i]));
     return size_t(h);
 }
 

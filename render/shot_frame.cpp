@@ -112,7 +112,33 @@ std::unique_ptr<Scene> ShotAssembler::assemble(SceneDesc frame, std::span<const 
         if (!std::isfinite(s.tint.x) || !std::isfinite(s.tint.y) || !std::isfinite(s.tint.z) ||
             std::min(s.tint.x, std::min(s.tint.y, s.tint.z)) < 0)
             throw Error(at, "tint must be finite and >= 0");
-        const PrototypeKey key{brush.id(), brush.key(s.clip, s.clip_time_seconds, clamped, s.params)};
+        if (s.blend_clip < -1 || s.blend_clip >= clip_count)
+            throw Error(at, "blend clip " + std::to_string(s.blend_clip) + " does not exist in brush " + brush.name());
+        if (!std::isfinite(s.blend_clip_time_seconds) || !std::isfinite(s.blend_weight))
+            throw Error(at, "blend clip time or weight is not finite");
+        if (s.morphs.size() > stamps::kMaxMorphOverrides)
+            throw Error(at, std::to_string(s.morphs.size()) + " morph weights; a stamp takes at most " +
+                                std::to_string(stamps::kMaxMorphOverrides));
+        const size_t morph_targets = brush.morph_targets().size();
+        for (size_t m = 0; m < s.morphs.size(); ++m) {
+            if (s.morphs[m].first < 0 || size_t(s.morphs[m].first) >= morph_targets)
+                throw Error(at, "morph target " + std::to_string(s.morphs[m].first) + " does not exist in brush " +
+                                    brush.name());
+            if (!std::isfinite(s.morphs[m].second)) throw Error(at, "a morph weight is not finite");
+            for (size_t o = 0; o < m; ++o)
+                if (s.morphs[o].first == s.morphs[m].first)
+                    throw Error(at, "morph target " + std::to_string(s.morphs[m].first) + " is set twice");
+        }
+        stamps::PoseRequest request;
+        request.clip = s.clip;
+        request.time_seconds = s.clip_time_seconds;
+        request.playback = clamped;
+        request.params = s.params;
+        request.blend_clip = s.blend_clip;
+        request.blend_time_seconds = s.blend_clip_time_seconds;
+        request.blend_weight = s.blend_weight;
+        request.morphs = s.morphs;
+        const PrototypeKey key{brush.id(), brush.key(request)};
         auto [it, is_new] = slot_of.emplace(key, int(slots.size()));
         if (is_new) slots.push_back(Slot{key, s.brush, m_cache.find(key)});
         stamp_slot[i] = it->second;

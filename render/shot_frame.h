@@ -24,6 +24,10 @@ struct StampPlacement {
     int clip = -1;                 ///< clip index of the brush, -1 for its rest pose
     double clip_time_seconds = 0;  ///< seconds into the clip (clamped to it)
     std::vector<double> params;    ///< procedural parameters in Brush::params() order (missing: defaults)
+    int blend_clip = -1;           ///< a clip cross-faded from (-1: none), at blend_clip_time_seconds
+    double blend_clip_time_seconds = 0;
+    double blend_weight = 1;       ///< the weight of `clip`; blend_clip has 1 − it
+    std::vector<std::pair<int, double>> morphs;  ///< (morph target index, weight) overrides
     glm::mat4 transform{1.0f};     ///< brush space → world (at shutter open with motion blur)
     bool has_motion_blur = false;  ///< when set, `transform_close` holds at shutter close
     glm::mat4 transform_close{1.0f};

@@ -174,18 +174,34 @@ std::vector<render::StampPlacement> place_stamps(const stamps::StampSet& set, in
         const stamps::Brush& brush = *brushes.brushes[size_t(bit->second)];
         render::StampPlacement p;
         p.brush = bit->second;
-        if (s.clip != 0) {
-            auto [cit, new_clip] = clip_of.emplace(std::pair{p.brush, s.clip}, -1);
+        auto clip_index = [&](stamps::NameId clip) {
+            auto [cit, new_clip] = clip_of.emplace(std::pair{p.brush, clip}, -1);
             if (new_clip) {
                 try {
-                    cit->second = brush.clip_index(set.name(s.clip));
+                    cit->second = brush.clip_index(set.name(clip));
                 } catch (const Error& e) {
                     rethrow_with_context(e, at);
                 }
             }
-            p.clip = cit->second;
-        }
+            return cit->second;
+        };
+        if (s.clip != 0) p.clip = clip_index(s.clip);
         p.clip_time_seconds = s.clip_time;
+        if (s.blend_clip != 0) {
+            p.blend_clip = clip_index(s.blend_clip);
+            p.blend_clip_time_seconds = s.blend_clip_time;
+            p.blend_weight = s.blend_weight;
+        }
+        if (s.morph_count > stamps::kMaxMorphOverrides)
+            throw Error(at, std::to_string(s.morph_count) + " morph weights; a stamp takes at most " +
+                                std::to_string(stamps::kMaxMorphOverrides));
+        for (const stamps::StampParam& m : set.morphs_of(s)) {
+            try {
+                p.morphs.emplace_back(brush.morph_index(set.name(m.name)), m.value);
+            } catch (const Error& e) {
+                rethrow_with_context(e, at);
+            }
+        }
         if (s.params_count > 0) {
             named.clear();
             for (const stamps::StampParam& param : set.params_of(s)) named[set.name(param.name)] = param.value;

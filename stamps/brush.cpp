@@ -94,11 +94,63 @@ double Brush::clip_duration(int) const { return 0.0; }
 
 PoseKey Brush::key(int clip, double time_seconds, const core::Playback& playback,
                    const std::vector<double>& values) const {
+    PoseRequest r;
+    r.clip = clip;
+    r.time_seconds = time_seconds;
+    r.playback = playback;
+    r.params = values;
+    return key(r);
+}
+
+int Brush::morph_index(const std::string& target) const {
+    const std::vector<std::string> names = morph_targets();
+    for (size_t i = 0; i < names.size(); ++i)
+        if (!names[i].empty() && names[i] == target) return int(i);
+    if (target.size() > 1 && target[0] == '#' && target.size() < 10 &&
+        target.find_first_not_of("0123456789", 1) == std::string::npos) {
+        const unsigned long i = std::stoul(target.substr(1));
+        if (i < names.size()) return int(i);
+    }
+    std::string list;
+    for (size_t i = 0; i < names.size(); ++i) list += (i ? ", " : "") + (names[i].empty() ? "#" + std::to_string(i) : names[i]);
+    throw Error(m_name, "no morph target '" + target + "'; targets: " + (list.empty() ? "(none)" : list));
+}
+
+double Brush::key_blend_weight(const PoseKey& key) const { return double(key.blend_weight) / kBlendSteps; }
+double Brush::key_morph_weight(const PoseKey& key, size_t i) const {
+    MSTAMP_CHECK(i < key.morph_weight.size());
+    return double(key.morph_weight[i]) / kMorphSteps;
+}
+
+PoseKey Brush::key(const PoseRequest& r) const {
+    const std::vector<double>& values = r.params;
+    const int clip = r.clip;
     PoseKey k;
     k.clip = clip;
-    if (clip >= 0) {
-        const double t = core::clip_time(time_seconds, clip_duration(clip), playback);
-        k.time_step = std::llround(t * m_pose_rate);
+    auto time_step = [&](int c, double t) {
+        return c < 0 ? int64_t(0) : int64_t(std::llround(core::clip_time(t, clip_duration(c), r.playback) * m_pose_rate));
+    };
+    k.time_step = time_step(clip, r.time_seconds);
+    if (r.blend_clip >= 0 && clip >= 0) {
+        // Weight of `clip` in steps of 1/32: all of it is no blend; none of it is the other pose.
+        const long w = std::lround(std::clamp(std::isfinite(r.blend_weight) ? r.blend_weight : 1.0, 0.0, 1.0) * kBlendSteps);
+        if (w == 0) {
+            k.clip = r.blend_clip;
+            k.time_step = time_step(r.blend_clip, r.blend_time_seconds);
+        } else if (w < long(kBlendSteps)) {
+            k.blend_clip = r.blend_clip;
+            k.blend_time_step = time_step(r.blend_clip, r.blend_time_seconds);
+            k.blend_weight = int32_t(w);
+        }
+    }
+    MSTAMP_CHECK(r.morphs.size() <= kMaxMorphOverrides);
+    std::vector<std::pair<int, double>> morphs = r.morphs;
+    std::sort(morphs.begin(), morphs.end());
+    for (size_t i = 0; i < morphs.size(); ++i) {
+        MSTAMP_CHECK(morphs[i].first >= 0 && (i == 0 || morphs[i].first != morphs[i - 1].first));
+        k.morph_target[i] = morphs[i].first;
+        const double w = std::isfinite(morphs[i].second) ? std::clamp(morphs[i].second, -4.0, 4.0) : 0.0;
+        k.morph_weight[i] = int32_t(std::lround(w * kMorphSteps));
     }
     MSTAMP_CHECK(values.size() <= m_params.size());
     for (size_t i = 0; i < m_params.size(); ++i) {

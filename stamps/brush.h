@@ -17,6 +17,11 @@ namespace mstamp::stamps {
 
 /// The most procedural parameters a brush may have (the size of a pose key).
 constexpr size_t kMaxBrushParams = 6;
+/// The most morph weights one pose may set.
+constexpr size_t kMaxMorphOverrides = 4;
+/// Quantisation of a blend weight and of morph weights (steps per unit).
+constexpr double kBlendSteps = 32.0;
+constexpr double kMorphSteps = 64.0;
 
 /// Where a brush sits in its own space: what shaders need to place and scale it.
 struct BrushFrame {
@@ -50,10 +55,27 @@ struct PoseKey {
     int32_t clip = -1;      ///< clip index, -1 for none (rest pose, or a procedural brush)
     int64_t time_step = 0;  ///< clip time × the brush's pose rate, rounded
     std::array<int32_t, kMaxBrushParams> params{};  ///< parameter value / step, rounded
+    int32_t blend_clip = -1;      ///< the clip blended from, -1 for none
+    int64_t blend_time_step = 0;  ///< its time, quantised like time_step
+    int32_t blend_weight = 0;     ///< the weight of `clip` × kBlendSteps, in (0, kBlendSteps)
+    /// Morph weight overrides: target indices ascending (-1 ends the list), weights ×
+    /// kMorphSteps.
+    std::array<int32_t, kMaxMorphOverrides> morph_target{-1, -1, -1, -1};
+    std::array<int32_t, kMaxMorphOverrides> morph_weight{};
 
-    bool operator==(const PoseKey& o) const {
-        return clip == o.clip && time_step == o.time_step && params == o.params;
-    }
+    bool operator==(const PoseKey& o) const = default;
+};
+
+/// Everything a pose key is made from (Brush::key).
+struct PoseRequest {
+    int clip = -1;              ///< clip index, -1 for none
+    double time_seconds = 0.0;  ///< mapped into the clip by `playback`
+    core::Playback playback{};
+    std::vector<double> params{};  ///< in params() order; missing trailing values: defaults
+    int blend_clip = -1;            ///< a clip to cross-fade from, -1 for none
+    double blend_time_seconds = 0.0;
+    double blend_weight = 1.0;      ///< the weight of `clip` (clamped to [0, 1])
+    std::vector<std::pair<int, double>> morphs{};  ///< (target index, weight), at most kMaxMorphOverrides
 };
 
 /// A motion brush. Implementations are immutable after construction, so a brush can be
@@ -89,6 +111,17 @@ class Brush {
     /// that every pose has one key).
     PoseKey key(int clip, double time_seconds, const core::Playback& playback = {},
                 const std::vector<double>& param_values = {}) const;
+    /// The key of `request`: times and parameters as above; a blend weight of `clip` rounds
+    /// to steps of 1/32 (a weight of 1 is no blend, 0 the other clip's pose alone); morph
+    /// weights (clamped to [-4, 4]) to steps of 1/64, sorted by target.
+    PoseKey key(const PoseRequest& request) const;
+    /// Morph targets by index ("" for an unnamed one); empty for a brush without any.
+    virtual std::vector<std::string> morph_targets() const { return {}; }
+    /// The index of morph target `target`: a name, or "#INDEX"; throws mstamp::Error listing
+    /// the targets.
+    int morph_index(const std::string& target) const;
+    double key_blend_weight(const PoseKey& key) const;
+    double key_morph_weight(const PoseKey& key, size_t i) const;
     /// Parameter values in key order from a name → value map; throws mstamp::Error naming the
     /// brush and the unknown parameter.
     std::vector<double> param_values(const std::map<std::string, double>& named) const;

@@ -55,6 +55,9 @@ BrushInfo brush_info(const Brush& brush, const std::string& name) {
     info.forward = brush.frame().forward;
     info.up = brush.frame().up;
     info.clips = brush.clips();
+    info.param_names.emplace();
+    for (const ParamInfo& p : brush.params()) info.param_names->push_back(p.name);
+    info.morph_targets = brush.morph_targets();
     return info;
 }
 

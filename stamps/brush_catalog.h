@@ -2,6 +2,7 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -20,6 +21,10 @@ struct BrushInfo {
     glm::vec3 forward{0.0f, 0.0f, 1.0f};   ///< model-space forward (glTF: +Z)
     glm::vec3 up{0.0f, 1.0f, 0.0f};        ///< model-space up (glTF: +Y)
     std::vector<ClipInfo> clips;
+    /// The names stamp.params takes (Brush::params()); unset: not checked (a catalog made by
+    /// hand, as in tests).
+    std::optional<std::vector<std::string>> param_names{};
+    std::vector<std::string> morph_targets{};  ///< by index; "" for an unnamed target
 
     /// The clip with this name, or nullptr.
     const ClipInfo* clip(std::string_view clip_name) const;

@@ -20,6 +20,9 @@ class GltfBrush final : public Brush {
     GltfBrush(std::shared_ptr<const core::GltfAsset> asset, const std::string& name);
 
     std::vector<ClipInfo> clips() const override;
+    /// Target k: the name the first mesh with a k-th target gives it (glTF mesh extras
+    /// `targetNames`), over every mesh of the asset.
+    std::vector<std::string> morph_targets() const override;
     core::Mesh pose_shape(const PoseKey& key) const override;
 
     const core::GltfAsset& asset() const { return m_poser.asset(); }

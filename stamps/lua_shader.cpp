@@ -239,6 +239,7 @@ void ShaderRuntime::shade_cluster(size_t cluster_index, int stamp_id, const Laye
                                   ClusterStamps* out) {
     out->stamps = {};
     out->params.clear();
+    out->morphs.clear();
     State& s = *m_state;
     LuaSandbox& sb = s.sandbox;
     lua_State* L = sb.state();
@@ -298,7 +299,7 @@ void ShaderRuntime::shade_cluster(size_t cluster_index, int stamp_id, const Laye
     StampRecord* records = arena->reserve(last >= first ? size_t(last - first + 1) : 0);
     size_t used = 0;
     lua::begin_stamp(L, &s.slot, track);
-    std::vector<std::pair<std::string, double>> params;
+    std::vector<std::pair<std::string, double>> params, morphs;
     std::string message;
     for (int frame = first; frame <= last; ++frame) {
         lua::begin_frame(L, &s.slot, frame);
@@ -315,7 +316,8 @@ void ShaderRuntime::shade_cluster(size_t cluster_index, int stamp_id, const Laye
                            "shade() left stamp.brush unset (set stamp.visible = false to skip a frame)"};
                 throw fail(", frame " + std::to_string(frame));
             }
-            if (!lua::collect_params(L, &s.slot, &params, &message)) {
+            if (!lua::collect_params(L, &s.slot, &params, &message) ||
+                !lua::collect_morph(L, &s.slot, &morphs, &message)) {
                 failure = {m_layer.shader.path + ":" + std::to_string(s.shade_line), message};
                 throw fail(", frame " + std::to_string(frame));
             }
@@ -326,6 +328,11 @@ void ShaderRuntime::shade_cluster(size_t cluster_index, int stamp_id, const Laye
             inst.brush = names.brushes.at(d.brush);
             inst.clip = d.clip ? names.clips.at(d.clip) : 0;
             inst.clip_time = d.clip_time;
+            if (d.blend_clip) {
+                inst.blend_clip = names.clips.at(d.blend_clip);
+                inst.blend_clip_time = d.blend_clip_time;
+                inst.blend_weight = float(d.blend_weight);
+            }
             inst.position = to_glm(d.position);
             inst.orientation = glm::quat(float(d.orientation.w), float(d.orientation.x), float(d.orientation.y),
                                          float(d.orientation.z));
@@ -335,6 +342,9 @@ void ShaderRuntime::shade_cluster(size_t cluster_index, int stamp_id, const Laye
             inst.params_begin = uint32_t(out->params.size());
             inst.params_count = uint32_t(params.size());
             for (auto& p : params) out->params.push_back(std::move(p));
+            inst.morph_begin = uint32_t(out->morphs.size());
+            inst.morph_count = uint32_t(morphs.size());
+            for (auto& m : morphs) out->morphs.push_back(std::move(m));
             new (records + used++) StampRecord(frame, inst);
         }
         lua::end_frame(&s.slot);

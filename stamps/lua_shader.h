@@ -81,6 +81,7 @@ private:
 struct ClusterStamps {
     std::span<const StampRecord> stamps;
     std::vector<std::pair<std::string, double>> params;
+    std::vector<std::pair<std::string, double>> morphs;  ///< indexed by morph_begin/morph_count
 };
 
 /// A layer's shader in one Lua state (one per worker thread). Not thread-safe; each cluster's

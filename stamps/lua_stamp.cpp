@@ -24,14 +24,14 @@ const char kStampMeta = 0;
 
 enum Field {
     kBrush = 1, kClip, kClipTime, kPosition, kOrientation, kForward, kUp, kScale, kOpacity, kTint,
-    kVisible, kParams, kState, kPlay, kHold, kOrient
+    kVisible, kParams, kState, kPlay, kHold, kOrient, kMorph
 };
 
 const std::pair<const char*, Field> kFields[] = {
     {"brush", kBrush}, {"clip", kClip}, {"clip_time", kClipTime}, {"position", kPosition},
     {"orientation", kOrientation}, {"forward", kForward}, {"up", kUp}, {"scale", kScale},
     {"opacity", kOpacity}, {"tint", kTint}, {"visible", kVisible}, {"params", kParams},
-    {"state", kState}, {"play", kPlay}, {"hold", kHold}, {"orient", kOrient}};
+    {"state", kState}, {"play", kPlay}, {"hold", kHold}, {"orient", kOrient}, {"morph", kMorph}};
 
 StampSlot* slot_of(lua_State* L, int index) {
     if (tag_of(L, index) != uint32_t(Tag::Stamp))
@@ -57,11 +57,139 @@ Quat orientation_for(StampSlot* s, const Vec3& forward, const Vec3& up) {
     return quat_multiply(world, s->brush_basis_inverse);
 }
 
+// Pushes "a, b, c" from `names` (a Lua buffer: nothing to leak when an error follows).
+void push_joined(lua_State* L, const std::vector<std::string>& names) {
+    luaL_Buffer b;
+    luaL_buffinit(L, &b);
+    for (size_t i = 0; i < names.size(); ++i) {
+        if (i) luaL_addstring(&b, ", ");
+        luaL_addstring(&b, names[i].empty() ? "(unnamed)" : names[i].c_str());
+    }
+    if (names.empty()) luaL_addstring(&b, "none");
+    luaL_pushresult(&b);
+}
+
+// Raises at the calling line unless `value` is a finite number.
+double check_entry_number(lua_State* L, int value, const char* table, const char* key) {
+    int ok = 0;
+    const double v = lua_type(L, value) == LUA_TNUMBER ? lua_tonumberx(L, value, &ok) : 0.0;
+    if (!ok) raise_script_error(L, "stamp.%s.%s must be a number, got %s", table, key, type_name(L, value));
+    if (!std::isfinite(v)) raise_script_error(L, "stamp.%s.%s must be finite, got %f", table, key, v);
+    return v;
+}
+
+// Checks one entry of stamp.params: a parameter name of the stamp's brush, a finite number.
+void check_param_entry(lua_State* L, const StampSlot* s, int key, int value) {
+    if (lua_type(L, key) != LUA_TSTRING)
+        raise_script_error(L, "stamp.params keys must be strings, got %s", type_name(L, key));
+    const char* name = lua_tostring(L, key);
+    check_entry_number(L, value, "params", name);
+    const BrushInfo* b = s->draft.brush;
+    if (!b || !b->param_names) return;  // checked once the brush is set (or never: a bare catalog)
+    for (const std::string& known : *b->param_names)
+        if (known == name) return;
+    push_joined(L, *b->param_names);
+    raise_script_error(L, "brush '%s' has no parameter '%s' (it has: %s)", b->name.c_str(), name, lua_tostring(L, -1));
+}
+
+// Checks one entry of stamp.morph: a morph target of the brush by name, or by index from 0.
+void check_morph_entry(lua_State* L, const StampSlot* s, int key, int value) {
+    const BrushInfo* b = s->draft.brush;
+    if (!b) raise_script_error(L, "stamp.morph: set stamp.brush first");
+    if (lua_isinteger(L, key)) {
+        const lua_Integer k = lua_tointeger(L, key);
+        if (k < 0 || k >= lua_Integer(b->morph_targets.size()))
+            raise_script_error(L, "brush '%s' has no morph target %d (it has %d)", b->name.c_str(), int(k),
+                               int(b->morph_targets.size()));
+        check_entry_number(L, value, "morph", lua_pushfstring(L, "[%d]", int(k)));
+        lua_pop(L, 1);
+        return;
+    }
+    if (lua_type(L, key) != LUA_TSTRING)
+        raise_script_error(L, "stamp.morph keys must be target names or indices from 0, got %s", type_name(L, key));
+    const char* name = lua_tostring(L, key);
+    check_entry_number(L, value, "morph", name);
+    for (const std::string& known : b->morph_targets)
+        if (!known.empty() && known == name) return;
+    push_joined(L, b->morph_targets);
+    raise_script_error(L, "brush '%s' has no morph target '%s' (it has: %s)", b->name.c_str(), name, lua_tostring(L, -1));
+}
+
+// __newindex of the tables `stamp.params` and `stamp.morph` hand out: each new entry is
+// checked at the line that writes it. Upvalues: the slot, and 0 (params) or 1 (morph).
+int checked_newindex(lua_State* L) {
+    const auto* s = static_cast<const StampSlot*>(lua_touserdata(L, lua_upvalueindex(1)));
+    if (!lua_isnil(L, 3)) {
+        if (lua_tointeger(L, lua_upvalueindex(2)) == 0) check_param_entry(L, s, 2, 3);
+        else check_morph_entry(L, s, 2, 3);
+    }
+    lua_rawset(L, 1);
+    return 0;
+}
+
+// Checks every entry of the table at `index` (an assignment to stamp.params or stamp.morph).
+void check_table(lua_State* L, const StampSlot* s, int index, bool is_morph) {
+    lua_pushnil(L);
+    while (lua_next(L, index)) {
+        if (is_morph) check_morph_entry(L, s, -2, -1);
+        else check_param_entry(L, s, -2, -1);
+        lua_pop(L, 1);
+    }
+}
+
+// Pushes the table behind `*ref` (a new, checked one when there is none).
+void push_checked_table(lua_State* L, StampSlot* s, int* ref, bool is_morph) {
+    if (*ref != LUA_NOREF) {
+        lua_rawgeti(L, LUA_REGISTRYINDEX, *ref);
+        return;
+    }
+    lua_newtable(L);
+    lua_createtable(L, 0, 1);
+    lua_pushlightuserdata(L, s);
+    lua_pushinteger(L, is_morph ? 1 : 0);
+    lua_pushcclosure(L, checked_newindex, 2);
+    lua_setfield(L, -2, "__newindex");
+    lua_setmetatable(L, -2);
+    lua_pushvalue(L, -1);
+    *ref = luaL_ref(L, LUA_REGISTRYINDEX);
+}
+
 int field_of(lua_State* L, int key_index) {
     lua_pushvalue(L, key_index);
     const int field = lua_rawget(L, lua_upvalueindex(1)) == LUA_TNUMBER ? int(lua_tointeger(L, -1)) : 0;
     lua_pop(L, 1);
     return field;
+}
+
+// Cross-fades from what the stamp showed on the previous frame when play() changes clip
+// with `blend_seconds` > 0: the previous frame's clip (the one that dominated it, when it was
+// itself blending) at its time then, held, weighted 1 − w; w rises linearly from 0 on the
+// frame of the change to 1 `blend_seconds` later. A brush change, or no blend, is a cut.
+void blend_into(StampSlot* s, double blend_seconds) {
+    StampDraft& d = s->draft;
+    const bool same_brush = s->has_previous && s->previous_brush == d.brush;
+    if (!(blend_seconds > 0) || !same_brush || !s->previous_clip) {
+        s->blend_from = nullptr;
+        return;
+    }
+    if (s->previous_clip != d.clip) {
+        const bool old_dominates = s->previous_blend_clip && s->previous_blend_weight < 0.5;
+        s->blend_from = old_dominates ? s->previous_blend_clip : s->previous_clip;
+        s->blend_from_time = old_dominates ? s->previous_blend_clip_time : s->previous_clip_time;
+        s->blend_start_frame = s->frame;
+    }
+    if (!s->blend_from || s->blend_from == d.clip) {
+        s->blend_from = nullptr;
+        return;
+    }
+    const double w = double(s->frame - s->blend_start_frame) / s->fps / blend_seconds;
+    if (w >= 1.0) {
+        s->blend_from = nullptr;
+        return;
+    }
+    d.blend_clip = s->blend_from;
+    d.blend_clip_time = s->blend_from_time;
+    d.blend_weight = std::max(0.0, w);
 }
 
 int stamp_play(lua_State* L) {
@@ -84,6 +212,7 @@ int stamp_play(lua_State* L) {
     }
     Playback playback;
     playback.start_frame = s->track->birth;
+    double blend_seconds = 0.0;
     int modes = 0;
     if (!lua_isnoneornil(L, 3)) {
         if (!lua_istable(L, 3))
@@ -106,9 +235,12 @@ int stamp_play(lua_State* L) {
                 playback.offset_seconds = check_finite_number(L, -1, "stamp:play option offset");
             } else if (!std::strcmp(key, "start")) {
                 playback.start_frame = check_finite_number(L, -1, "stamp:play option start");
+            } else if (!std::strcmp(key, "blend")) {
+                blend_seconds = check_finite_number(L, -1, "stamp:play option blend");
+                if (blend_seconds < 0) return raise_script_error(L, "stamp:play: blend must be >= 0 seconds");
             } else {
-                return raise_script_error(L, "stamp:play: unknown option '%s' (loop, once, pingpong, speed, offset, start)",
-                                          key);
+                return raise_script_error(
+                    L, "stamp:play: unknown option '%s' (loop, once, pingpong, speed, offset, start, blend)", key);
             }
             lua_pop(L, 1);
         }
@@ -116,6 +248,7 @@ int stamp_play(lua_State* L) {
     if (modes > 1) return raise_script_error(L, "stamp:play: choose one of loop, once, pingpong");
     s->draft.clip = clip;
     s->draft.clip_time = clip_time_at(playback, s->frame, s->fps, clip->duration_seconds);
+    blend_into(s, blend_seconds);
     return 0;
 }
 
@@ -160,15 +293,8 @@ int stamp_index(lua_State* L) {
         case kOpacity: lua_pushnumber(L, d.opacity); return 1;
         case kTint: push_vec3(L, d.tint); return 1;
         case kVisible: lua_pushboolean(L, d.visible); return 1;
-        case kParams:
-            if (s->params_ref == LUA_NOREF) {
-                lua_newtable(L);
-                lua_pushvalue(L, -1);
-                s->params_ref = luaL_ref(L, LUA_REGISTRYINDEX);
-            } else {
-                lua_rawgeti(L, LUA_REGISTRYINDEX, s->params_ref);
-            }
-            return 1;
+        case kParams: push_checked_table(L, s, &s->params_ref, false); return 1;
+        case kMorph: push_checked_table(L, s, &s->morph_ref, true); return 1;
         case kState: lua_rawgeti(L, LUA_REGISTRYINDEX, s->state_ref); return 1;
         case kPlay: lua_pushcfunction(L, stamp_play); return 1;
         case kHold: lua_pushcfunction(L, stamp_hold); return 1;
@@ -258,16 +384,26 @@ int stamp_newindex(lua_State* L) {
             d.visible = lua_toboolean(L, 3);
             return 0;
         case kParams:
+        case kMorph: {
+            const bool is_morph = field_of(L, 2) == kMorph;
             if (!lua_istable(L, 3))
-                return raise_script_error(L, "stamp.params must be a table, got %s", type_name(L, 3));
-            if (s->params_ref != LUA_NOREF) luaL_unref(L, LUA_REGISTRYINDEX, s->params_ref);
+                return raise_script_error(L, "stamp.%s must be a table, got %s", is_morph ? "morph" : "params",
+                                          type_name(L, 3));
+            check_table(L, s, 3, is_morph);
+            int* ref = is_morph ? &s->morph_ref : &s->params_ref;
+            if (*ref != LUA_NOREF) luaL_unref(L, LUA_REGISTRYINDEX, *ref);
             lua_pushvalue(L, 3);
-            s->params_ref = luaL_ref(L, LUA_REGISTRYINDEX);
+            *ref = luaL_ref(L, LUA_REGISTRYINDEX);
             return 0;
+        }
         case kClip:
             return raise_script_error(L, "stamp.clip is set by stamp:play(clip, options)");
-        case kClipTime:
-            return raise_script_error(L, "stamp.clip_time is set by stamp:play(clip, options)");
+        case kClipTime: {
+            const double t = check_finite_number(L, 3, "stamp.clip_time");
+            if (!d.clip) return raise_script_error(L, "stamp.clip_time: play a clip first (stamp:play(clip))");
+            d.clip_time = t;
+            return 0;
+        }
         case kState:
             return raise_script_error(L, "stamp.state cannot be replaced; set its fields instead");
         case kPlay:
@@ -277,7 +413,7 @@ int stamp_newindex(lua_State* L) {
     }
     const char* key = lua_tostring(L, 2);
     return raise_script_error(L, "stamp has no field '%s' (brush, position, orientation, forward, up, scale, "
-                                 "opacity, tint, visible, params, state)", key ? key : type_name(L, 2));
+                                 "opacity, tint, visible, params, morph, clip_time, state)", key ? key : type_name(L, 2));
 }
 
 int stamp_tostring(lua_State* L) {
@@ -326,6 +462,7 @@ void begin_stamp(lua_State* L, StampSlot* slot, const core::ClusterTrack& track)
     end_stamp(L, slot);
     slot->track = &track;
     slot->has_previous = false;
+    slot->blend_from = nullptr;
     lua_newtable(L);
     slot->state_ref = luaL_ref(L, LUA_REGISTRYINDEX);
 }
@@ -336,43 +473,91 @@ void begin_frame(lua_State* L, StampSlot* slot, int frame) {
     d = StampDraft{};
     const glm::vec3& c = slot->track->at(frame).center;
     d.position = {double(c.x), double(c.y), double(c.z)};
-    if (slot->params_ref != LUA_NOREF) {
-        luaL_unref(L, LUA_REGISTRYINDEX, slot->params_ref);
-        slot->params_ref = LUA_NOREF;
-    }
+    for (int* ref : {&slot->params_ref, &slot->morph_ref})
+        if (*ref != LUA_NOREF) {
+            luaL_unref(L, LUA_REGISTRYINDEX, *ref);
+            *ref = LUA_NOREF;
+        }
 }
 
-bool collect_params(lua_State* L, StampSlot* slot, std::vector<std::pair<std::string, double>>* params,
-                    std::string* error) {
-    params->clear();
-    if (slot->params_ref == LUA_NOREF) return true;
-    lua_rawgeti(L, LUA_REGISTRYINDEX, slot->params_ref);
+namespace {
+// Reads the table behind `ref` into `out` (sorted by key), checking what an assignment after
+// the checked writes may have slipped in; false with `error` set.
+bool collect_table(lua_State* L, const StampSlot* slot, int ref, bool is_morph,
+                   std::vector<std::pair<std::string, double>>* out, std::string* error) {
+    out->clear();
+    if (ref == LUA_NOREF) return true;
+    const char* table = is_morph ? "stamp.morph" : "stamp.params";
+    lua_rawgeti(L, LUA_REGISTRYINDEX, ref);
     const int t = lua_gettop(L);
     lua_pushnil(L);
     while (lua_next(L, t)) {
-        if (lua_type(L, -2) != LUA_TSTRING) {
-            *error = std::string("stamp.params keys must be strings, got ") + type_name(L, -2);
+        std::string key;
+        if (is_morph && lua_isinteger(L, -2)) {
+            const lua_Integer k = lua_tointeger(L, -2);
+            if (k < 0 || !slot->draft.brush || k >= lua_Integer(slot->draft.brush->morph_targets.size())) {
+                *error = std::string(table) + ": no morph target " + std::to_string(k);
+                lua_settop(L, t - 1);
+                return false;
+            }
+            key = "#" + std::to_string(k);
+        } else if (lua_type(L, -2) == LUA_TSTRING) {
+            key = lua_tostring(L, -2);
+        } else {
+            *error = std::string(table) + " keys must be strings, got " + type_name(L, -2);
             lua_settop(L, t - 1);
             return false;
         }
-        const std::string key = lua_tostring(L, -2);
         int ok = 0;
         const double v = lua_type(L, -1) == LUA_TNUMBER ? lua_tonumberx(L, -1, &ok) : 0.0;
         if (!ok || !std::isfinite(v)) {
-            *error = "stamp.params." + key + " must be a finite number, got " +
+            *error = std::string(table) + "." + key + " must be a finite number, got " +
                      (ok ? std::string("a non-finite number") : std::string(type_name(L, -1)));
             lua_settop(L, t - 1);
             return false;
         }
-        params->emplace_back(key, v);
+        const BrushInfo* b = slot->draft.brush;
+        const std::vector<std::string>* known = nullptr;
+        if (b && !is_morph && b->param_names) known = &*b->param_names;
+        if (b && is_morph && key[0] != '#') known = &b->morph_targets;
+        if (known && std::find(known->begin(), known->end(), key) == known->end()) {
+            *error = "brush '" + b->name + "' has no " + (is_morph ? "morph target '" : "parameter '") + key + "'";
+            lua_settop(L, t - 1);
+            return false;
+        }
+        out->emplace_back(std::move(key), v);
         lua_pop(L, 1);
     }
     lua_settop(L, t - 1);
-    std::sort(params->begin(), params->end());
+    if (is_morph && out->size() > kMaxMorphOverrides) {
+        *error = "stamp.morph sets " + std::to_string(out->size()) + " targets; a stamp takes at most " +
+                 std::to_string(kMaxMorphOverrides);
+        return false;
+    }
+    std::sort(out->begin(), out->end());
     return true;
+}
+}  // namespace
+
+bool collect_params(lua_State* L, StampSlot* slot, std::vector<std::pair<std::string, double>>* params,
+                    std::string* error) {
+    return collect_table(L, slot, slot->params_ref, false, params, error);
+}
+
+bool collect_morph(lua_State* L, StampSlot* slot, std::vector<std::pair<std::string, double>>* morph,
+                   std::string* error) {
+    return collect_table(L, slot, slot->morph_ref, true, morph, error);
 }
 
 void end_frame(StampSlot* slot) {
+    const StampDraft& d = slot->draft;
+    if (!d.clip) slot->blend_from = nullptr;
+    slot->previous_brush = d.brush;
+    slot->previous_clip = d.clip;
+    slot->previous_clip_time = d.clip_time;
+    slot->previous_blend_clip = d.blend_clip;
+    slot->previous_blend_clip_time = d.blend_clip_time;
+    slot->previous_blend_weight = d.blend_weight;
     slot->has_previous = true;
     slot->previous_position = slot->draft.position;
     slot->previous_orientation = slot->draft.orientation;
@@ -382,8 +567,10 @@ void end_frame(StampSlot* slot) {
 void end_stamp(lua_State* L, StampSlot* slot) {
     if (slot->state_ref != LUA_NOREF) luaL_unref(L, LUA_REGISTRYINDEX, slot->state_ref);
     if (slot->params_ref != LUA_NOREF) luaL_unref(L, LUA_REGISTRYINDEX, slot->params_ref);
+    if (slot->morph_ref != LUA_NOREF) luaL_unref(L, LUA_REGISTRYINDEX, slot->morph_ref);
     slot->state_ref = LUA_NOREF;
     slot->params_ref = LUA_NOREF;
+    slot->morph_ref = LUA_NOREF;
 }
 
 }  // namespace mstamp::stamps::lua

@@ -28,6 +28,9 @@ struct StampDraft {
     double opacity = 1.0;
     Vec3 tint{1, 1, 1};
     bool visible = true;
+    const ClipInfo* blend_clip = nullptr;  ///< blending from this clip (held at blend_clip_time)
+    double blend_clip_time = 0.0;
+    double blend_weight = 1.0;             ///< the weight of `clip`
 };
 
 /// The C++ side of the stamp userdata: the draft, the previous frame's transform (for
@@ -48,6 +51,17 @@ struct StampSlot {
     Vec3 previous_scale{1, 1, 1};
     int state_ref = -2;   ///< registry ref of the per-stamp state table (LUA_NOREF when none)
     int params_ref = -2;  ///< registry ref of this frame's params table (LUA_NOREF when none)
+    int morph_ref = -2;   ///< registry ref of this frame's morph table (LUA_NOREF when none)
+    // What the previous frame showed, for play()'s blend, and the blend under way.
+    const BrushInfo* previous_brush = nullptr;
+    const ClipInfo* previous_clip = nullptr;
+    double previous_clip_time = 0.0;
+    const ClipInfo* previous_blend_clip = nullptr;
+    double previous_blend_clip_time = 0.0;
+    double previous_blend_weight = 1.0;
+    const ClipInfo* blend_from = nullptr;  ///< the clip blended from, nullptr when not blending
+    double blend_from_time = 0.0;
+    int blend_start_frame = 0;
 };
 
 /// Pushes "a, b, c": the catalog's brush names, for messages. No C++ object outlives the
@@ -69,6 +83,10 @@ void begin_frame(lua_State* L, StampSlot* slot, int frame);
 /// set when a key is not a string or a value not a finite number.
 bool collect_params(lua_State* L, StampSlot* slot, std::vector<std::pair<std::string, double>>* params,
                     std::string* error);
+/// Reads this frame's morph table into `morph` (sorted; index keys as "#INDEX"); false with
+/// `error` set for a bad key or value, or more than kMaxMorphOverrides targets.
+bool collect_morph(lua_State* L, StampSlot* slot, std::vector<std::pair<std::string, double>>* morph,
+                   std::string* error);
 /// Keeps the draft's transform for the next frame's hold().
 void end_frame(StampSlot* slot);
 /// Releases the state table.

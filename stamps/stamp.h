@@ -39,6 +39,13 @@ struct StampInstance {
     glm::vec3 tint{1.0f};
     uint32_t params_begin = 0;  ///< first of this stamp's params in StampSet::params
     uint32_t params_count = 0;
+    /// A cross-fade from another clip of the brush (stamp:play's `blend`): 0 for none; else
+    /// that clip at `blend_clip_time` seconds weighs 1 − blend_weight and `clip` blend_weight.
+    NameId blend_clip = 0;
+    double blend_clip_time = 0.0;
+    float blend_weight = 1.0f;
+    uint32_t morph_begin = 0;  ///< first of this stamp's morph weights in StampSet::morphs
+    uint32_t morph_count = 0;  ///< (names: target names, or "#INDEX")
 
     bool operator==(const StampInstance&) const = default;
 };
@@ -62,6 +69,7 @@ struct StampSet {
     std::vector<StampFrame> frames;
     std::vector<StampInstance> stamps;
     std::vector<StampParam> params;
+    std::vector<StampParam> morphs;  ///< morph weights, like params (each stamp's sorted by name)
 
     const std::string& name(NameId id) const { return names.at(id); }
     /// The id of `name`, added to the table when new.
@@ -74,6 +82,9 @@ struct StampSet {
     std::span<const StampInstance> stamps_of(const StampFrame& f) const { return {stamps.data() + f.first, f.count}; }
     std::span<const StampParam> params_of(const StampInstance& s) const {
         return {params.data() + s.params_begin, s.params_count};
+    }
+    std::span<const StampParam> morphs_of(const StampInstance& s) const {
+        return {morphs.data() + s.morph_begin, s.morph_count};
     }
     /// Total number of stamp instances over all frames.
     size_t instance_count() const { return stamps.size(); }

@@ -152,31 +152,40 @@ StampSet evaluate_stamps(const std::vector<ShaderLayer>& layers, StampRunStats* 
 
     // Param names, interned in order of first use (cluster order, then frame order).
     std::map<std::string, NameId, std::less<>> param_ids;
-    for (const ClusterStamps& c : clusters)
+    for (const ClusterStamps& c : clusters) {
         for (const auto& [name, value] : c.params)
             if (!param_ids.count(name)) param_ids.emplace(name, set.intern(name));
+        for (const auto& [name, value] : c.morphs)
+            if (!param_ids.count(name)) param_ids.emplace(name, set.intern(name));
+    }
 
-    std::vector<size_t> counts(size_t(hi - lo + 1), 0), param_counts(counts.size(), 0);
+    std::vector<size_t> counts(size_t(hi - lo + 1), 0), param_counts(counts.size(), 0),
+        morph_counts(counts.size(), 0);
     for (const ClusterStamps& c : clusters)
         for (const auto& [frame, s] : c.stamps) {
             ++counts[size_t(frame - lo)];
             param_counts[size_t(frame - lo)] += s.params_count;
+            morph_counts[size_t(frame - lo)] += s.morph_count;
         }
     set.frames.resize(counts.size());
-    std::vector<size_t> param_first(counts.size(), 0);
-    size_t total = 0, total_params = 0;
+    std::vector<size_t> param_first(counts.size(), 0), morph_first(counts.size(), 0);
+    size_t total = 0, total_params = 0, total_morphs = 0;
     for (size_t i = 0; i < counts.size(); ++i) {
         set.frames[i] = {lo + int(i), uint32_t(total), uint32_t(counts[i])};
         param_first[i] = total_params;
+        morph_first[i] = total_morphs;
         total += counts[i];
         total_params += param_counts[i];
+        total_morphs += morph_counts[i];
     }
-    MSTAMP_CHECK(total <= std::numeric_limits<uint32_t>::max() && total_params <= std::numeric_limits<uint32_t>::max());
+    MSTAMP_CHECK(total <= std::numeric_limits<uint32_t>::max() && total_params <= std::numeric_limits<uint32_t>::max() &&
+                 total_morphs <= std::numeric_limits<uint32_t>::max());
     sized_for_bulk_fill(&set.stamps, total);
     sized_for_bulk_fill(&set.params, total_params);
+    sized_for_bulk_fill(&set.morphs, total_morphs);
     tbb::parallel_for(size_t(0), set.frames.size(), [&](size_t i) {
         const StampFrame& frame = set.frames[i];
-        size_t out = frame.first, out_param = param_first[i];
+        size_t out = frame.first, out_param = param_first[i], out_morph = morph_first[i];
         for (const ClusterStamps& c : clusters) {
             if (c.stamps.empty() || c.stamps.front().first > frame.frame || c.stamps.back().first < frame.frame) continue;
             // Frames are increasing within a cluster; an invisible frame leaves a gap.
@@ -194,6 +203,12 @@ StampSet evaluate_stamps(const std::vector<ShaderLayer>& layers, StampRunStats* 
                 set.params[out_param++] = {param_ids.find(name)->second, value};
             }
             s.params_begin = uint32_t(begin);
+            const size_t morph_begin = out_morph;
+            for (uint32_t m = 0; m < s.morph_count; ++m) {
+                const auto& [name, value] = c.morphs[s.morph_begin + m];
+                set.morphs[out_morph++] = {param_ids.find(name)->second, value};
+            }
+            s.morph_begin = uint32_t(morph_begin);
             set.stamps[out++] = s;
         }
     });

@@ -176,6 +176,29 @@ StampInstance read_stamp(const Json& j, const std::string& where, const std::str
     vector_of(r.required("tint"), &s.tint.x, 3, where, sp + "/tint");
     for (int i = 0; i < 3; ++i)
         if (!(s.tint[i] >= 0)) fail(where, sp + "/tint/" + std::to_string(i), "must be >= 0");
+    // Extensions of mstamp.stamps/1, absent when unused: morph weights and a clip blend.
+    if (const Json* morph = r.optional("morph")) {
+        if (!morph->is_object()) fail(where, sp + "/morph", "must be an object");
+        named.clear();
+        for (auto it = morph->begin(); it != morph->end(); ++it) {
+            const std::string mp = sp + "/morph/" + core::json_pointer_token(it.key());
+            if (it.key().empty()) fail(where, mp, "a morph target needs a name (or #INDEX)");
+            named.emplace_back(it.key(), number(it.value(), where, mp));
+        }
+        std::sort(named.begin(), named.end());
+        s.morph_begin = uint32_t(set.morphs.size());
+        s.morph_count = uint32_t(named.size());
+        for (const auto& [name, value] : named) set.morphs.push_back({set.intern(name), value});
+    }
+    if (const Json* blend = r.optional("blend")) {
+        const std::string bp = sp + "/blend";
+        ObjectReader b(*blend, where, bp);
+        s.blend_clip = set.intern(string(b.required("clip"), where, bp + "/clip", false));
+        s.blend_clip_time = number(b.required("clip_time"), where, bp + "/clip_time");
+        s.blend_weight = float(number(b.required("weight"), where, bp + "/weight"));
+        if (!(s.blend_weight >= 0 && s.blend_weight < 1)) fail(where, bp + "/weight", "must be in [0, 1)");
+        b.finish();
+    }
     r.finish();
     return s;
 }
@@ -229,6 +252,26 @@ std::string encode_stamps(const StampSet& set) {
             }
             out += "}, \"tint\": ";
             put_vec(out, &s.tint.x, 3);
+            if (s.morph_count) {
+                out += ", \"morph\": {";
+                const std::span<const StampParam> morphs = set.morphs_of(s);
+                for (size_t mi = 0; mi < morphs.size(); ++mi) {
+                    if (mi) out += ", ";
+                    put_string(out, set.name(morphs[mi].name));
+                    out += ": ";
+                    put_number(out, morphs[mi].value);
+                }
+                out += '}';
+            }
+            if (s.blend_clip) {
+                out += ", \"blend\": {\"clip\": ";
+                put_string(out, set.name(s.blend_clip));
+                out += ", \"clip_time\": ";
+                put_number(out, s.blend_clip_time);
+                out += ", \"weight\": ";
+                put_number(out, s.blend_weight);
+                out += '}';
+            }
             out += '}';
         }
         out += stamps.empty() ? "]}" : "\n  ]}";
@@ -321,6 +364,52 @@ void check_stamp_names(const StampSet& set, const KnownBrushes& known, const std
                 fail(where, sp + "/clip",
                      "brush '" + set.name(s.brush) + "' has no clip '" + set.name(s.clip) +
                          "' (its clips: " + list(clips) + ")");
+            if (s.blend_clip != 0 &&
+                std::find(clips.begin(), clips.end(), set.name(s.blend_clip)) == clips.end())
+                fail(where, sp + "/blend/clip",
+                     "brush '" + set.name(s.brush) + "' has no clip '" + set.name(s.blend_clip) +
+                         "' (its clips: " + list(clips) + ")");
+        }
+    }
+}
+
+void check_stamp_shapes(const StampSet& set, const KnownShapes& known, const std::string& where) {
+    for (size_t fi = 0; fi < set.frames.size(); ++fi) {
+        const std::span<const StampInstance> stamps = set.stamps_of(set.frames[fi]);
+        for (size_t si = 0; si < stamps.size(); ++si) {
+            const StampInstance& s = stamps[si];
+            auto layer = known.find(set.name(s.layer));
+            if (layer == known.end()) continue;  // check_stamp_names reports it
+            auto brush = layer->second.find(set.name(s.brush));
+            if (brush == layer->second.end()) continue;
+            const std::string sp = "/frames/" + std::to_string(fi) + "/stamps/" + std::to_string(si);
+            auto list = [](const std::vector<std::string>& names) {
+                std::string out;
+                for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+                return out.empty() ? std::string("none") : out;
+            };
+            const BrushShapeNames& b = brush->second;
+            for (const StampParam& p : set.params_of(s)) {
+                const std::string& name = set.name(p.name);
+                if (std::find(b.params.begin(), b.params.end(), name) == b.params.end())
+                    fail(where, sp + "/params/" + core::json_pointer_token(name),
+                         "brush '" + set.name(s.brush) + "' has no parameter '" + name + "' (its parameters: " +
+                             list(b.params) + ")");
+            }
+            for (const StampParam& m : set.morphs_of(s)) {
+                const std::string& name = set.name(m.name);
+                bool found = std::find(b.morph_targets.begin(), b.morph_targets.end(), name) != b.morph_targets.end();
+                if (!found && name.size() > 1 && name[0] == '#') {
+                    const std::string digits = name.substr(1);
+                    found = digits.find_first_not_of("0123456789") == std::string::npos && digits.size() < 9 &&
+                            std::stoul(digits) < b.morph_targets.size();
+                }
+                if (!found)
+                    fail(where, sp + "/morph/" + core::json_pointer_token(name),
+                         "brush '" + set.name(s.brush) + "' has no morph target '" + name + "' (its targets: " +
+                             list(b.morph_targets) + ", or #INDEX below " + std::to_string(b.morph_targets.size()) +
+                             ")");
+            }
         }
     }
 }

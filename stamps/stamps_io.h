@@ -27,6 +27,20 @@ using KnownBrushes = std::map<std::string, std::map<std::string, std::vector<std
 /// (unless empty) one of that brush's clips; throws mstamp::Error at "where: /frames/F/stamps/S/…".
 void check_stamp_names(const StampSet& set, const KnownBrushes& known, const std::string& where);
 
+/// The parameter names a brush takes and its morph targets by index ("" for an unnamed one).
+struct BrushShapeNames {
+    std::vector<std::string> params;
+    std::vector<std::string> morph_targets;
+};
+/// Layer → brush → its shape names.
+using KnownShapes = std::map<std::string, std::map<std::string, BrushShapeNames>>;
+
+/// Checks that every stamp's params name parameters of its brush and its morph weights targets
+/// of it (by name, or "#INDEX" below the target count); throws mstamp::Error at
+/// "where: /frames/F/stamps/S/params/NAME". Stamps of layers or brushes `known` lacks are
+/// left to check_stamp_names.
+void check_stamp_shapes(const StampSet& set, const KnownShapes& known, const std::string& where);
+
 /// Writes `set` to `path` atomically (never a truncated file).
 void write_stamps(const std::string& path, const StampSet& set);
 /// Reads a stamps file; errors name the file.

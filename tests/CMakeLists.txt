@@ -38,6 +38,7 @@ gtest_discover_tests(core_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DI
 add_executable(stamps_tests
     stamps/brush_test.cpp
     stamps/deform_test.cpp
+    stamps/blend_test.cpp
     stamps/pose_cache_test.cpp
     stamps/cluster_view_test.cpp
     stamps/lua_score_test.cpp

@@ -20,8 +20,9 @@ const char* const kPoseHelp =
     "rest pose, or a procedural brush) at TIME seconds, quantised to the pose rate (default\n"
     "48 per second) as the pose cache does, and writes the mesh in the brush's space.\n"
     "--mode hold freezes the clip at --hold SECONDS whatever TIME is.\n"
-    "--params sets procedural parameters (spring: coils, stretch, bend, twist; petal/leaf: "
-    "curl).\n";
+    "--params sets parameters: on every brush the deformers stretch, taper, twist, bend and\n"
+    "bend_axis (scenes/shaders/README.md gives the formulas), quantised as the pose cache does;\n"
+    "spring also coils, petal/leaf also curl. An unknown name lists the brush's parameters.\n";
 
 namespace {
 

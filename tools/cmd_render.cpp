@@ -127,6 +127,23 @@ stamps::KnownBrushes known_brushes(
     return known;
 }
 
+/// Layer → brush → parameter and morph target names of `scene`: what a stamps file's params
+/// and morph weights must name.
+stamps::KnownShapes known_shapes(const scenes::SceneDesc& scene,
+                                 const std::vector<std::unique_ptr<scenes::LayerBrushes>>& brushes) {
+    stamps::KnownShapes known;
+    for (size_t l = 0; l < scene.layers.size(); ++l) {
+        auto& layer = known[scene.layers[l].name];
+        for (size_t b = 0; b < scene.layers[l].brushes.size(); ++b) {
+            stamps::BrushShapeNames& names = layer[scene.layers[l].brushes[b].name];
+            const stamps::Brush& brush = *brushes[l]->brushes[b];
+            for (const stamps::ParamInfo& p : brush.params()) names.params.push_back(p.name);
+            names.morph_targets = brush.morph_targets();
+        }
+    }
+    return known;
+}
+
 void print_frame_line(const scenes::FrameReport& r, int index, int count) {
     const size_t poses = r.prototypes.built + r.prototypes.reused;
     std::fprintf(stderr,
@@ -231,6 +248,7 @@ int run_render(Args& args) {
             std::string path = stamps_path.value_or("");
             set = from ? read_prepared(*from, scene, &path) : stamps::read_stamps(path);
             stamps::check_stamp_names(set, known_brushes(scene, brushes), path);
+            stamps::check_stamp_shapes(set, known_shapes(scene, brushes), path);
         } else {
             std::vector<std::string> warnings;
             set = scenes::shade_layers(scene, layer_tracks(scene, tracks_path), brushes, &warnings);

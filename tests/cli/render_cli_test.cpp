@@ -324,6 +324,14 @@ TEST(RenderCli, BadStampsAndTracksFilesFailBeforeAnyFrameNamingFileAndPointer) {
          at + "clip: brush 'butterfly' has no clip 'dance'"},
         {broken([](auto& s) { s["layer"] = "bees"; }),
          at + "layer: no layer 'bees' in the scene (its layers: butterflies)"},
+        {broken([](auto& s) { s["params"]["wobble"] = 1; }),
+         at + "params/wobble: brush 'butterfly' has no parameter 'wobble' (its parameters: stretch, taper, twist, "
+              "bend, bend_axis)"},
+        {broken([](auto& s) { s["params"]["bend"] = "far"; }), at + "params/bend: must be a number"},
+        {broken([](auto& s) { s["morph"] = {{"smile", 1}}; }),
+         at + "morph/smile: brush 'butterfly' has no morph target 'smile'"},
+        {broken([](auto& s) { s["blend"] = {{"clip", "dance"}, {"clip_time", 0}, {"weight", 0.5}}; }),
+         at + "blend/clip: brush 'butterfly' has no clip 'dance'"},
         {[&] {
              nlohmann::json j = good;
              j["frames"][two]["stamps"][1]["id"] = j["frames"][two]["stamps"][0]["id"];

@@ -166,6 +166,49 @@ TEST(ShaderErrors, MissingShadeAndBadTail) {
             {"shaders/bad.lua:1: cluster has no field 'nope' (layer fish, cluster 0)"});
 }
 
+// The shipped brushes' parameter and morph target names, as brush_info gives them.
+void run_bad_shape(const std::string& text, std::initializer_list<std::string> fragments) {
+    stamps::InMemoryBrushCatalog brushes;
+    stamps::BrushInfo fish{"fish", 0.25, {0, 0, 1}, {0, 1, 0}, {{"swim", 1.0}, {"turn", 1.0}}};
+    fish.param_names = std::vector<std::string>{"stretch", "taper", "twist", "bend", "bend_axis"};
+    fish.morph_targets = {"smile", ""};
+    brushes.add(fish);
+    const core::Tracks tracks = five_clusters();
+    const stamps::ShaderLayer layer{"fish", {"shaders/bad.lua", text}, &tracks, &brushes, {}};
+    test::expect_error([&] { stamps::evaluate_stamps({layer}); }, fragments);
+}
+
+TEST(ShaderErrors, UnknownParameterIsAnErrorAtTheLineThatSetsIt) {
+    run_bad_shape(kHead + "  local b = 0.5\n  stamp.params = {bend = b, wiggle = 1}\nend\n",
+                  {"shaders/bad.lua:5: brush 'fish' has no parameter 'wiggle' (it has: stretch, taper, twist, bend, "
+                   "bend_axis) (layer fish, cluster 3, frame 7)"});
+    run_bad_shape(kHead + "  stamp.params.bend = 0.2\n  stamp.params.coils = 3\nend\n",
+                  {"shaders/bad.lua:5: brush 'fish' has no parameter 'coils'", "(layer fish, cluster 3, frame 7)"});
+}
+
+TEST(ShaderErrors, NonFiniteParameterIsAnErrorAtTheLineThatSetsIt) {
+    run_bad_shape(kHead + "  stamp.params = {bend = 0/0}\nend\n",
+                  {"shaders/bad.lua:4: stamp.params.bend must be finite", "(layer fish, cluster 3, frame 7)"});
+    run_bad_shape(kHead + "\n  stamp.params.twist = math.huge\nend\n",
+                  {"shaders/bad.lua:5: stamp.params.twist must be finite"});
+    run_bad_shape(kHead + "  stamp.params = {bend = 'lots'}\nend\n",
+                  {"shaders/bad.lua:4: stamp.params.bend must be a number, got string"});
+    // Slipped in past the checked write (into a table assigned earlier): at shade()'s line.
+    run_bad_shape(kHead + "  local p = {}\n  stamp.params = p\n  p.bend = 0/0\nend\n",
+                  {"shaders/bad.lua:1: stamp.params.bend must be a finite number"});
+}
+
+TEST(ShaderErrors, MorphAndClipTimeMistakes) {
+    run_bad_shape(kHead + "  stamp.morph = {frown = 1}\nend\n",
+                  {"shaders/bad.lua:4: brush 'fish' has no morph target 'frown' (it has: smile, (unnamed))"});
+    run_bad_shape(kHead + "  stamp.morph = {[2] = 1}\nend\n", {"shaders/bad.lua:4: brush 'fish' has no morph target 2 (it has 2)"});
+    run_bad_shape(kHead + "  stamp.morph.smile = 0/0\nend\n", {"shaders/bad.lua:4: stamp.morph.smile must be finite"});
+    run_bad_shape(kHead + "  stamp.clip_time = 0.5\nend\n", {"shaders/bad.lua:4: stamp.clip_time: play a clip first"});
+    run_bad_shape(kHead + "  stamp:play('swim')\n  stamp.clip_time = 'late'\nend\n",
+                  {"shaders/bad.lua:5: stamp.clip_time must be"});
+    run_bad_shape(kHead + "  stamp:play('swim', {blend = -1})\nend\n", {"shaders/bad.lua:4: stamp:play: blend must be >= 0"});
+}
+
 TEST(ShaderRuntime, GlobalsDoNotLeakBetweenClusters) {
     // Each cluster runs the chunk in a fresh environment: the counter starts over.
     const stamps::InMemoryBrushCatalog brushes = test::test_brushes();

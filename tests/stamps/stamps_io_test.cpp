@@ -151,6 +151,51 @@ TEST(StampsIo, NamesAreCheckedAgainstTheKnownBrushesAndClips) {
         {"s.json: /frames/0/stamps/0/clip: brush 'fish' has no clip 'swim' (its clips: turn)"});
 }
 
+TEST(StampsIo, MorphAndBlendExtendTheFormatAndRoundTrip) {
+    stamps::StampSet set = sample_set();
+    // Stamp 0 of frame 1 blends from "turn" and sets a morph weight; the others do not.
+    set.stamps[0].blend_clip = set.intern("turn");
+    set.stamps[0].blend_clip_time = 0.5;
+    set.stamps[0].blend_weight = 0.25f;
+    set.morphs = {{set.intern("#1"), 0.5}, {set.intern("smile"), 1.0}};
+    set.stamps[0].morph_count = 2;
+    set.stamps[1].morph_begin = set.stamps[2].morph_begin = 2;
+    const std::string text = stamps::encode_stamps(set);
+    EXPECT_NE(text.find("\"tint\": [1, 0.5, 0.25], \"morph\": {\"#1\": 0.5, \"smile\": 1}, \"blend\": {\"clip\": "
+                        "\"turn\", \"clip_time\": 0.5, \"weight\": 0.25}}"),
+              std::string::npos)
+        << text;
+    EXPECT_EQ(stamps::encode_stamps(stamps::parse_stamps(text, "s.json")), text);  // (names interned in read order)
+    // Without them the bytes are those of a file written before the extension.
+    EXPECT_EQ(stamps::encode_stamps(sample_set()).find("morph"), std::string::npos);
+    auto bad = [&](const std::string& from, const std::string& to, std::initializer_list<std::string> want) {
+        std::string t = text;
+        t.replace(t.find(from), from.size(), to);
+        test::expect_error([&] { stamps::parse_stamps(t, "s.json"); }, want);
+    };
+    bad("\"weight\": 0.25", "\"weight\": 1.5", {"s.json: /frames/0/stamps/0/blend/weight: must be in [0, 1)"});
+    bad("\"smile\": 1", "\"smile\": \"big\"", {"s.json: /frames/0/stamps/0/morph/smile: must be a number"});
+    bad("\"clip\": \"turn\"", "\"clip\": \"\"", {"s.json: /frames/0/stamps/0/blend/clip: must not be empty"});
+    bad("\"weight\": 0.25", "\"weight\": 0.25, \"ease\": 1", {"s.json: /frames/0/stamps/0/blend/ease: unknown key"});
+}
+
+TEST(StampsIo, ParamsAndMorphsAreCheckedAgainstTheBrushes) {
+    stamps::StampSet set = sample_set();
+    const stamps::BrushShapeNames fish{{"stretch", "taper", "twist", "bend", "bend_axis"}, {"smile", ""}};
+    stamps::KnownShapes known = {{"fish", {{"fish", fish}}}, {"say \"hi\"", {{"fish", fish}}}};
+    EXPECT_NO_THROW(stamps::check_stamp_shapes(set, known, "s.json"));
+    known["fish"]["fish"].params = {"coils"};
+    test::expect_error([&] { stamps::check_stamp_shapes(set, known, "s.json"); },
+                       {"s.json: /frames/0/stamps/0/params/bend: brush 'fish' has no parameter 'bend' (its "
+                        "parameters: coils)"});
+    known["fish"]["fish"] = fish;
+    set.morphs = {{set.intern("#1"), 0.5}, {set.intern("#2"), 1.0}};
+    set.stamps[0].morph_count = 2;
+    set.stamps[1].morph_begin = set.stamps[2].morph_begin = 2;
+    test::expect_error([&] { stamps::check_stamp_shapes(set, known, "s.json"); },
+                       {"s.json: /frames/0/stamps/0/morph/#2: brush 'fish' has no morph target '#2'"});
+}
+
 TEST(ClipPlayback, LoopOncePingPong) {
     using stamps::Playback;
     using stamps::PlayMode;
