@@ -22,10 +22,10 @@ constexpr double kPi = 3.14159265358979323846;
 /// The deformers every brush takes, in Deformation's order, with their quantisation steps:
 /// nearly equal values share one pose (and one BLAS).
 const ParamInfo kDeformers[5] = {
-    {"stretch", 1.0, 0.1, 10.0, 1.0 / 64.0},
+    {"stretch", 1.0, 0.1, 10.0, 1.0 / 16.0},
     {"taper", 0.0, -1.0, 4.0, 1.0 / 64.0},
     {"twist", 0.0, -4 * kPi, 4 * kPi, 1.0 / 32.0},
-    {"bend", 0.0, -2 * kPi, 2 * kPi, 1.0 / 32.0},
+    {"bend", 0.0, -2 * kPi, 2 * kPi, 1.0 / 8.0},
     {"bend_axis", 0.0, -kPi, kPi, kPi / 32.0},
 };
 }  // namespace

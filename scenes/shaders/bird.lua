@@ -2,7 +2,8 @@
 -- heading along the velocity. Nothing pops: a bird grows in over the frames before its
 -- cluster is born and shrinks away after it ends (into the receiver when it merges); a
 -- bird born from a split starts on its parent and fades in as it flies apart.
--- Brush clips used: flap, glide.
+-- Birds stretch along their flight with speed (deformer `stretch`, volume kept).
+-- Brush clips used: flap, glide; param stretch.
 
 local BRUSH = "bird"
 local RADIUS = brush_radius(BRUSH)
@@ -10,6 +11,8 @@ local WORLD_UP = vec3(0, 1, 0)
 local HYSTERESIS = 0.05     -- vertical speed (units/s) needed to switch between flap and glide
 local GROW, SHRINK = 4, 6   -- frames of growing in before birth and shrinking after death
 local SPLIT_FRAMES = 6      -- frames a split child takes to leave its parent
+local STRETCH_PER_SPEED = 0.1   -- extra length (fraction) per body radius per second of speed
+local MAX_STRETCH = 1.4
 
 head = GROW
 tail = SHRINK
@@ -51,4 +54,5 @@ function shade(cluster, stamp)
   else
     stamp:play("glide", {loop = true})
   end
+  stamp.params = {stretch = clamp(1 + STRETCH_PER_SPEED * cluster.speed / math.max(size, 1e-6), 1, MAX_STRETCH)}
 end

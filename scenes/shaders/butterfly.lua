@@ -13,6 +13,7 @@ local WORLD_UP = vec3(0, 1, 0)
 local FADE = 6                                 -- frames of fading in and out
 local DROP = 3.0                               -- landing height, in butterfly radii
 local TAU = 2 * math.pi
+local BLEND = 0.2                               -- seconds of cross-fade from idle into take-off
 local SIZE = params.size or 1                  -- butterfly radius over cluster radius
 
 head = SPAWN
@@ -53,7 +54,8 @@ function shade(cluster, stamp)
       return
     end
     stamp:hold()                                         -- keep the last transform
-    stamp:play("takeoff", {start = cluster.fade_start})  -- once, from the first frame it leaves
+    -- Once, from the first frame it leaves, cross-fading from the idle pose it was in.
+    stamp:play("takeoff", {start = cluster.fade_start, blend = BLEND})
     stamp.opacity = smoothstep(0, FADE, left + 1)
   end
 end

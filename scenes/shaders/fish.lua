@@ -4,7 +4,9 @@
 -- is born (swimming in along its path) and shrinks away after it ends; a fish born from a
 -- split starts on its parent, with its heading and size, fades in and swims apart; a fish
 -- whose cluster merges swims into the receiver as it shrinks.
--- Brush clip used: swim.
+-- The body bends into its turns: the heading's turn rate times the swim rate sets a bend
+-- (deformer `bend`) in the horizontal plane of the fish (`bend_axis` π/2).
+-- Brush clip used: swim; params bend, bend_axis.
 
 local BRUSH = "fish"
 local RADIUS = brush_radius(BRUSH)
@@ -27,6 +29,9 @@ local SCHOOLING = params.schooling ~= false
 local KEEP_OUT = 0.6             -- largest push, in the fish's radii
 local ALIGNMENT = 0.35           -- weight of the neighbours' mean heading
 local RAMP = 4                   -- frames a pair's push and shrink take to build up or ease off
+local BEND_PER_TURN = 0.3        -- body bend (radians) per rad/s of turning per unit of swim rate
+local MAX_BEND = 0.8             -- largest body bend (radians)
+local SIDEWAYS = math.pi / 2     -- bend_axis: the brush's up turned a quarter turn, forward × up
 local WORLD_UP = vec3(0, 1, 0)
 local FORWARD = vec3(1, 0, 0)
 -- One options table, updated in place each frame (this file runs afresh for every
@@ -122,12 +127,15 @@ function shade(cluster, stamp)
   if target and along then target = normalize(target + along * ALIGNMENT) end
   if parent and apart < 1 and parent.speed > 1e-6 then target = normalize(parent.velocity) end
   local heading = state.heading
+  local previous = heading
   if not heading then
     heading = target or FORWARD                       -- first frame: face the motion
   elseif target then
     heading = turn(heading, target)
   end
   state.heading = heading
+  -- Turn rate about world up (rad/s, positive: turning left seen from above).
+  local turn_rate = previous and clamp(dot(cross(previous, heading), WORLD_UP), -1, 1) * fps or 0
 
   -- Where it is: on its path (continued before birth and after death), on its parent
   -- after a split, into the receiver after a merge.
@@ -156,4 +164,11 @@ function shade(cluster, stamp)
   state.phase = phase
   SWIM.offset = phase
   stamp:play("swim", SWIM)
+
+  -- Bend into the turn (the inside of a left turn is −(heading × up), the bend direction's
+  -- opposite), eased over a couple of frames so the body does not snap.
+  local bend = clamp(-BEND_PER_TURN * turn_rate * rate, -MAX_BEND, MAX_BEND)
+  bend = lerp(state.bend or 0, bend, 0.5)
+  state.bend = bend
+  stamp.params = {bend = bend, bend_axis = SIDEWAYS}
 end

@@ -51,6 +51,20 @@ TEST(BrushCli, PoseWritesPlyAndObj) {
     const std::string held = core::read_file(dir / "h.obj"),
                       direct = core::read_file(dir / "h2.obj");
     EXPECT_EQ(held.substr(held.find('\n')), direct.substr(direct.find('\n')));  // all but the title
+    // Deformers on a glTF brush: a bent fish is another mesh of the same size; bend 0 is the
+    // undeformed pose.
+    r = test::mstamp_cli("pose " + kBrushes + "fish.glb swim 0.5 --params bend=0.6,twist=0.3 --out " +
+                         (dir / "b.obj"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    const std::string bent = core::read_file(dir / "b.obj");
+    EXPECT_NE(bent.substr(bent.find('\n')), direct.substr(direct.find('\n')));
+    EXPECT_EQ(std::count(bent.begin(), bent.end(), '\n'), std::count(direct.begin(), direct.end(), '\n'));
+    r = test::mstamp_cli("pose " + kBrushes + "fish.glb swim 0.5 --params bend=0,stretch=1 --out " + (dir / "z.obj"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    const std::string zero = core::read_file(dir / "z.obj");
+    EXPECT_EQ(zero.substr(zero.find('\n')), direct.substr(direct.find('\n')));
+    r = test::mstamp_cli("pose petal - 0 --params curl=0.5,taper=-0.5,bend_axis=1 --out " + (dir / "l.obj"));
+    ASSERT_EQ(r.code, 0) << r.output;
 }
 
 TEST(BrushCli, PoseBadInputExitsTwo) {
@@ -67,6 +81,9 @@ TEST(BrushCli, PoseBadInputExitsTwo) {
     r = test::mstamp_cli("pose leaf - 0 --params curly=1 --out " + (dir / "p.obj"));
     EXPECT_EQ(r.code, 2);
     EXPECT_NE(r.output.find("leaf: unknown parameter 'curly'"), std::string::npos) << r.output;
+    r = test::mstamp_cli("pose " + kBrushes + "fish.glb swim 0 --params coils=3 --out " + (dir / "p.obj"));
+    EXPECT_EQ(r.code, 2);
+    EXPECT_EQ(r.output, "fish.glb: unknown parameter 'coils'; parameters: stretch, taper, twist, bend, bend_axis\n");
     const std::string cut = core::read_file(kBrushes + "bird.glb").substr(0, 5000);
     test::write_text(dir / "cut.glb", cut);
     r = test::mstamp_cli("pose " + (dir / "cut.glb") + " flap 0 --out " + (dir / "p.obj"));

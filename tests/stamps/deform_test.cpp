@@ -219,7 +219,12 @@ TEST(BrushDeformers, GltfMidClipEqualsTheDeformedUndeformedPose) {
     const std::vector<double> values = fish.param_values({{"bend", 0.6}, {"twist", 0.3}, {"taper", -0.2}});
     const PoseKey key = fish.key(swim, 0.37, {}, values);
     const core::Mesh got = fish.pose(key);
-    // The same clip time, undeformed, then deformed by the key's (quantised) values.
+    // The same clip time, undeformed, then deformed by the key's (quantised) values: the same
+    // mesh, bit for bit.
+    const Deformation d = fish.deformation(key);
+    EXPECT_NEAR(d.bend, 0.6, 1.0 / 16);  // bend quantised to 1/8 rad
+    EXPECT_NEAR(d.twist, 0.3, 1.0 / 64);
+    EXPECT_NEAR(d.taper, -0.2, 1.0 / 128);
     core::Mesh want = fish.poser().pose(swim, fish.key_time(key));
     const BrushFrame& bf = fish.frame();
     DeformFrame f;
@@ -228,13 +233,8 @@ TEST(BrushDeformers, GltfMidClipEqualsTheDeformedUndeformedPose) {
     f.pivot = bf.pivot;
     f.s0 = bf.forward_min;
     f.s1 = bf.forward_max;
-    deform(want, f, Deformation{.taper = -0.2, .twist = 0.3, .bend = 0.6});
-    ASSERT_EQ(got.positions.size(), want.positions.size());
-    float most = 0.0f;
-    for (size_t i = 0; i < got.positions.size(); ++i)
-        most = std::max(most, glm::length(got.positions[i] - want.positions[i]));
-    // Quantisation: bend and twist to 1/32 rad, taper to 1/64, over a body of radius 1.
-    EXPECT_LT(most, 0.05f);
+    deform(want, f, d);
+    EXPECT_TRUE(same_bits(got, want));
     const core::Mesh undeformed = fish.poser().pose(swim, fish.key_time(key));
     float moved = 0.0f;
     for (size_t i = 0; i < got.positions.size(); ++i)
@@ -267,8 +267,8 @@ TEST(BrushDeformers, EveryBrushTakesTheDeformerNames) {
 TEST(BrushDeformers, NearlyEqualParametersShareOneKey) {
     const GltfBrush fish(kBrushes + "fish.glb");
     const PoseKey a = fish.key(0, 0.2, {}, fish.param_values({{"bend", 0.500}}));
-    const PoseKey b = fish.key(0, 0.2, {}, fish.param_values({{"bend", 0.505}}));
-    const PoseKey c = fish.key(0, 0.2, {}, fish.param_values({{"bend", 0.600}}));
+    const PoseKey b = fish.key(0, 0.2, {}, fish.param_values({{"bend", 0.53}}));
+    const PoseKey c = fish.key(0, 0.2, {}, fish.param_values({{"bend", 0.650}}));
     EXPECT_TRUE(a == b);
     EXPECT_FALSE(a == c);
     // Without a bend its axis does not matter; an axis wraps a full turn.

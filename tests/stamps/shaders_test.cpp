@@ -128,6 +128,12 @@ TEST(ButterflyShader, TakesOffWhenItsClusterStartsFadingNotWhenItDies) {
         EXPECT_EQ(name(set, find(set, f, 3)->clip), "takeoff") << f;
         EXPECT_NEAR(find(set, f, 3)->clip_time, double(f - 55) / 24.0, 1e-12);
     }
+    // The take-off cross-fades from the idle pose of frame 54 over 0.2 s.
+    EXPECT_EQ(name(set, find(set, 55, 3)->blend_clip), "idle");
+    EXPECT_DOUBLE_EQ(find(set, 55, 3)->blend_clip_time, find(set, 54, 3)->clip_time);
+    EXPECT_EQ(find(set, 55, 3)->blend_weight, 0.0f);
+    EXPECT_FLOAT_EQ(find(set, 57, 3)->blend_weight, float(2.0 / 24.0 / 0.2));
+    EXPECT_EQ(find(set, 60, 3)->blend_clip, 0u);
     EXPECT_EQ(find(set, 73, 3), nullptr);  // flown away
 }
 
@@ -320,15 +326,81 @@ TEST(SpringShader, StretchBendTwistFromClusterMotion) {
     const StampInstance* s = find(set, 13, 0);
     ASSERT_NE(s, nullptr);
     const auto params = set.params_of(*s);
-    ASSERT_EQ(params.size(), 3u);
+    ASSERT_EQ(params.size(), 4u);
     EXPECT_EQ(name(set, params[0].name), "bend");
     EXPECT_NEAR(params[0].value, 2.0 * 0.2, 1e-6);            // curvature × radius
-    EXPECT_EQ(name(set, params[1].name), "stretch");
-    EXPECT_NEAR(params[1].value, 1.0 + 0.1 / 0.2 * 0.5, 1e-6);  // speed / radius × 0.5
-    EXPECT_EQ(name(set, params[2].name), "twist");
-    EXPECT_NEAR(params[2].value, 12.0 / 24.0 * 1.5, 1e-9);     // age in seconds × 1.5
+    EXPECT_EQ(name(set, params[1].name), "bend_axis");
+    EXPECT_EQ(params[1].value, 0.0);                          // a straight path: no curvature normal
+    EXPECT_EQ(name(set, params[2].name), "stretch");
+    EXPECT_NEAR(params[2].value, 1.0 + 0.1 / 0.2 * 0.5, 1e-6);  // speed / radius × 0.5
+    EXPECT_EQ(name(set, params[3].name), "twist");
+    EXPECT_NEAR(params[3].value, 12.0 / 24.0 * 1.5, 1e-9);     // age in seconds × 1.5
     expect_near(up_of(*s), glm::vec3(0, 1, 0), 1e-5f);         // axis along the motion
-    EXPECT_LT(set.params_of(*find(set, 5, 0))[2].value, params[2].value);
+    EXPECT_LT(set.params_of(*find(set, 5, 0))[3].value, params[3].value);
+}
+
+double param(const StampSet& set, const StampInstance& s, const std::string& key) {
+    for (const stamps::StampParam& p : set.params_of(s))
+        if (set.name(p.name) == key) return p.value;
+    ADD_FAILURE() << "no param " << key;
+    return 0.0;
+}
+
+TEST(SpringShader, BendsTowardsItsPathsCurvatureNormal) {
+    // A circle of radius 2 in the XZ plane, a quarter turn per second: the curvature normal
+    // points to the centre. The spring bends towards +X turned by bend_axis about its axis
+    // (+Y, right-handed): that direction, in the world, must be the normal.
+    const stamps::InMemoryBrushCatalog brushes = test::test_brushes();
+    core::Tracks tracks = test::make_tracks(1, 30);
+    const float w = float(M_PI / 2), radius = 2.0f;
+    core::ClusterTrack t = test::make_track(
+        0, 1, 30, 0.2f,
+        [=](int f) { return radius * glm::vec3(std::cos(w * float(f) / 24.0f), 0, std::sin(w * float(f) / 24.0f)); },
+        [=](int f) { return radius * w * glm::vec3(-std::sin(w * float(f) / 24.0f), 0, std::cos(w * float(f) / 24.0f)); });
+    for (core::ClusterSample& s : t.samples) s.trajectory_curvature = 1.0f / radius;
+    tracks.clusters.push_back(t);
+    const StampSet set = run(test::shipped_shader("spring.lua"), tracks, brushes);
+    for (int f = 3; f <= 28; ++f) {
+        const StampInstance& s = *find(set, f, 0);
+        const float a = float(param(set, s, "bend_axis"));
+        const glm::vec3 bend_dir = glm::rotate(s.orientation, glm::vec3(std::cos(a), 0, -std::sin(a)));
+        const float th = w * float(f) / 24.0f;
+        EXPECT_GT(glm::dot(bend_dir, glm::vec3(-std::cos(th), 0, -std::sin(th))), 0.99f) << f;
+        EXPECT_GT(param(set, s, "bend"), 0.05) << f;
+    }
+}
+
+TEST(FishShader, BendsIntoItsTurns) {
+    // Along +X, then a turn towards +Z from frame 20: the inside of the turn is +Z, which is
+    // heading × up, the direction bend_axis π/2 bends towards, so the bend is positive.
+    const stamps::InMemoryBrushCatalog brushes = test::test_brushes();
+    core::Tracks tracks = test::make_tracks(1, 80);
+    auto velocity = [](int f) { return f < 20 ? glm::vec3(1, 0, 0) : glm::vec3(0, 0, 1); };
+    tracks.clusters.push_back(test::make_track(
+        0, 1, 80, 0.05f, [](int f) { return glm::vec3(float(f) / 24.0f, 0, 0); }, velocity));
+    const StampSet set = run(test::shipped_shader("fish.lua"), tracks, brushes, "test", {{"schooling", false}});
+    for (int f = 1; f < 20; ++f) EXPECT_EQ(param(set, *find(set, f, 0), "bend"), 0.0) << f;
+    for (int f = 21; f <= 32; ++f) {
+        EXPECT_GT(param(set, *find(set, f, 0), "bend"), 0.3) << f;
+        EXPECT_LE(param(set, *find(set, f, 0), "bend"), 0.8) << f;
+        EXPECT_NEAR(param(set, *find(set, f, 0), "bend_axis"), M_PI / 2, 1e-12);
+    }
+    EXPECT_LT(param(set, *find(set, 45, 0), "bend"), 0.01);  // straight again: eased back
+}
+
+TEST(BirdShader, StretchesWithSpeed) {
+    const stamps::InMemoryBrushCatalog brushes = test::test_brushes();
+    core::Tracks tracks = test::make_tracks(1, 40);
+    tracks.clusters.push_back(test::make_track(
+        0, 1, 40, 0.1f, [](int f) { return glm::vec3(float(f), 0, 0); },
+        [](int f) { return f <= 20 ? glm::vec3(0.2f, 0.1f, 0) : glm::vec3(0.4f, -0.1f, 0); }));
+    const StampSet set = run(test::shipped_shader("bird.lua"), tracks, brushes);
+    // 1 + 0.1 × speed / radius (radius 0.1), at most 1.4.
+    EXPECT_NEAR(param(set, *find(set, 10, 0), "stretch"), 1.0 + 0.1 * std::sqrt(0.05) / 0.1, 1e-6);
+    EXPECT_NEAR(param(set, *find(set, 30, 0), "stretch"), 1.4, 1e-12);
+    // A cut between clips (birds do not blend).
+    EXPECT_EQ(name(set, find(set, 21, 0)->clip), "glide");
+    EXPECT_EQ(find(set, 21, 0)->blend_clip, 0u);
 }
 
 core::Tracks many_tracks(int clusters, int frames) {
