@@ -1,4 +1,4 @@
-// Brush speed: posing the shipped (skinned) fish, and pose-cache hits.
+// Brush speed: posing the shipped (skinned) fish, with and without deformers, and pose-cache hits.
 #include <benchmark/benchmark.h>
 
 #include "core/gltf_pose.h"
@@ -37,6 +37,21 @@ void BM_PoseFishBrush(benchmark::State& state) {
     }
 }
 BENCHMARK(BM_PoseFishBrush);
+
+// The same with all four deformers on (stretch, taper, twist, bend): their cost on a miss.
+void BM_PoseFishBrushDeformed(benchmark::State& state) {
+    const mstamp::stamps::GltfBrush fish(kFish);
+    const std::vector<double> values =
+        fish.param_values({{"stretch", 1.2}, {"taper", -0.2}, {"twist", 0.3}, {"bend", 0.6}});
+    double t = 0;
+    for (auto _ : state) {
+        mstamp::core::Mesh m = fish.pose(fish.key(0, t, {}, values));
+        benchmark::DoNotOptimize(m.positions.data());
+        t += 0.013;
+        if (t > 1.0) t -= 1.0;
+    }
+}
+BENCHMARK(BM_PoseFishBrushDeformed);
 
 // A cache hit: key building excluded, lookup plus LRU touch plus shared_ptr copy included.
 void BM_PoseCacheHit(benchmark::State& state) {
