@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "core/gltf_asset.h"
+#include "core/io/gltf_asset.h"
 #include "stamps/gltf_brush.h"
 #include "stamps/stamp_engine.h"
 #include "tests/core/gltf_test_assets.h"
