@@ -242,17 +242,40 @@ class GltfBuilder {
         m_out->extras.node_extras_json[index] = extras.dump();
 
         std::vector<int> children;
-        if (const auto* gltf = dynamic_cast<const stamps::GltfBrush*>(&brush))
+        const auto* gltf = dynamic_cast<const stamps::GltfBrush*>(&brush);
+        if (gltf && !reshapes(t, brush)) {
             children = add_gltf_brush(t, *gltf, name);
-        else
+        } else {
+            // A glTF brush that a shader bends, stretches, blends or re-weights cannot be
+            // a skinned copy of the asset: its poses are baked like a procedural brush's,
+            // with the asset's materials.
+            if (gltf) {
+                copy_brush_assets(t.brush, gltf->asset());
+                ++m_out->reshaped_stamps;
+            }
             children = add_baked_poses(t, brush, name);
+        }
         m_out->asset.nodes[size_t(index)].children = children;
         return index;
+    }
+
+    /// Whether any frame of `t` poses its brush with deformers, a clip blend or morph weight
+    /// overrides: what a skin and its baked clip cannot express.
+    bool reshapes(const Track& t, const stamps::Brush& brush) const {
+        for (size_t k = 0; k < m_times.size(); ++k) {
+            if (!t.is_visible(k)) continue;
+            const stamps::PoseKey key = render_key(brush, t.placements[k]);
+            if (key.blend_clip >= 0 || key.morph_target[0] >= 0) return true;
+            for (int32_t v : key.params)
+                if (v != 0) return true;
+        }
+        return false;
     }
 
     /// The first mesh, material and image index of glTF brush `b` in the output (copied once).
     struct BrushCopy {
         int meshes = 0;
+        int materials = 0;
         bool is_copied = false;
     };
 
@@ -262,6 +285,7 @@ class GltfBuilder {
         core::GltfAsset& o = m_out->asset;
         const int materials = int(o.materials.size()), images = int(o.images.size());
         c.meshes = int(o.meshes.size());
+        c.materials = materials;
         c.is_copied = true;
         for (core::GltfImage image : a.images) o.images.push_back(std::move(image));
         for (core::GltfMaterial m : a.materials) {
@@ -412,8 +436,11 @@ class GltfBuilder {
         // materials of its own (the render section's stamp material draws it).
         std::vector<core::MeshPart> parts = mesh.parts;
         if (parts.empty()) parts.push_back({0, uint32_t(mesh.triangles.size()), -1});
+        const auto copy = m_copies.find(b);
         for (const core::MeshPart& part : parts) {
             core::GltfPrimitive p;
+            if (part.material >= 0 && copy != m_copies.end() && copy->second.is_copied)
+                p.material = part.material + copy->second.materials;
             std::map<uint32_t, uint32_t> local;
             for (uint32_t tri = part.first_triangle;
                  tri < part.first_triangle + part.triangle_count; ++tri) {

@@ -41,7 +41,10 @@ struct GltfExport {
     core::GltfAsset asset;
     core::GltfWriteExtras extras;
     size_t stamp_nodes = 0;        ///< one per (layer, stamp id, brush)
-    size_t procedural_meshes = 0;  ///< distinct baked poses of procedural brushes
+    size_t procedural_meshes = 0;  ///< distinct baked poses (procedural brushes, reshaped glTF)
+    /// Stamps of glTF brushes baked pose by pose instead of skinned, because a shader deformed
+    /// (bend, twist, stretch, taper), blended or re-weighted (morph) them on some frame.
+    size_t reshaped_stamps = 0;
     /// One line listing what was not carried (partial opacity, tint), empty when nothing was lost.
     std::string warning;
 };

@@ -188,10 +188,11 @@ int run_export(Args& args) {
             out, [&](std::ostream& o) { o.write(bytes.data(), std::streamsize(bytes.size())); });
         std::printf(
             "%s: %zu stamp node(s) over frames %d-%d (%zu nodes, %zu meshes of which %zu baked "
-            "procedural "
-            "poses, %zu skins), %zu bytes\n",
+            "poses, %zu skins; %zu glTF-brush stamp(s) deformed, blended or re-weighted, baked "
+            "pose by pose), %zu bytes\n",
             out.c_str(), e.stamp_nodes, range.first, range.second, e.asset.nodes.size(),
-            e.asset.meshes.size(), e.procedural_meshes, e.asset.skins.size(), bytes.size());
+            e.asset.meshes.size(), e.procedural_meshes, e.asset.skins.size(), e.reshaped_stamps,
+            bytes.size());
         return 0;
     }
     write_sequence(out, format, range,
