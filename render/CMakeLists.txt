@@ -34,4 +34,11 @@ add_library(mstamp_render
 target_include_directories(mstamp_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mstamp_render
     PUBLIC mstamp_core mstamp_stamps glm::glm
-    PRIVATE mstamp_warnings embree TBB::tbb PkgConfig::OIIO PkgConfig::OCIO OpenVDB::openvdb)
+    PRIVATE mstamp_warnings embree TBB::tbb PkgConfig::OCIO OpenVDB::openvdb ${CMAKE_DL_LIBS})
+
+# OpenImageIO as a module beside libmstamp_render.so, loaded on the first image read or write
+# (render/image_backend.h): its ~260 libraries would otherwise load with every command.
+add_library(mstamp_oiio MODULE oiio_image_io.cpp)
+target_include_directories(mstamp_oiio PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(mstamp_oiio PRIVATE mstamp_core mstamp_warnings glm::glm PkgConfig::OIIO)
+add_dependencies(mstamp_render mstamp_oiio)

@@ -1,8 +1,7 @@
 // OpenImageIO-backed image reading and EXR/PNG writing.
 #include "render/image_io.h"
 
-#include <OpenImageIO/imageio.h>
-#include <unistd.h>
+#include <dlfcn.h>
 
 #include <algorithm>
 #include <atomic>
@@ -14,6 +13,7 @@
 
 #include "core/error.h"
 #include "render/display.h"
+#include "render/image_backend.h"
 
 namespace mstamp::render {
 
@@ -33,6 +33,27 @@ float linear_to_srgb(float x) {
 float srgb_to_linear(float x) {
     return x <= 0.04045f ? x / 12.92f : std::pow((x + 0.055f) / 1.055f, 2.4f);
 }
+
+namespace {
+
+/// The OpenImageIO module, loaded on first use from beside this library (libmstamp_render.so).
+const ImageBackend& backend() {
+    static const ImageBackend* const loaded = [] {
+        Dl_info self{};
+        if (!dladdr(reinterpret_cast<const void*>(&srgb_to_linear), &self) || !self.dli_fname)
+            throw Error("image I/O", "cannot find the folder of libmstamp_render");
+        const fs::path module = fs::path(self.dli_fname).parent_path() / "libmstamp_oiio.so";
+        void* handle = dlopen(module.c_str(), RTLD_NOW | RTLD_LOCAL);
+        if (!handle) throw Error(module.string(), std::string("cannot load the image module: ") + dlerror());
+        using Entry = const ImageBackend* (*)();
+        const auto entry = reinterpret_cast<Entry>(dlsym(handle, "mstamp_image_backend"));
+        if (!entry) throw Error(module.string(), "no mstamp_image_backend in the image module");
+        return entry();
+    }();
+    return *loaded;
+}
+
+}  // namespace
 
 namespace {
 
@@ -88,68 +109,8 @@ Image read_image(const std::string& path) {
     std::error_code ec;
     if (!fs::exists(path, ec)) throw Error(path, "no such file");
     check_exr_header(path);
-    // The reader of the file's extension when there is one (no probing of every format).
-    std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::create(path);
-    if (in) {
-        OIIO::ImageSpec opened;
-        if (!in->open(path, opened)) throw Error(path, "cannot read image: " + in->geterror());
-    } else {
-        in = OIIO::ImageInput::open(path);
-    }
-    if (!in) throw Error(path, "cannot read image: " + OIIO::geterror());
-    const OIIO::ImageSpec& spec = in->spec();
-    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
-        throw Error(path, "image has no pixels");
-    if (double(spec.width) * double(spec.height) * double(spec.nchannels) > double(kMaxImageValues))
-        throw Error(path, "image is " + std::to_string(spec.width) + "x" +
-                              std::to_string(spec.height) + " with " +
-                              std::to_string(spec.nchannels) + " channels, more than " +
-                              std::to_string(kMaxImageValues) + " values");
-    Image image;
-    image.width = spec.width;
-    image.height = spec.height;
-    image.channels = spec.channelnames;
-    image.is_float_source = spec.format.is_floating_point();
-    image.pixels.resize(size_t(spec.width) * size_t(spec.height) * size_t(spec.nchannels));
-    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, image.pixels.data()))
-        throw Error(path, "cannot read pixels: " + in->geterror());
-    for (const OIIO::ParamValue& p : spec.extra_attribs)
-        image.metadata.emplace_back(p.name().string(), p.get_string());
-    in->close();
-    return image;
+    return backend().read(path);
 }
-
-namespace {
-
-// The temporary name keeps the extension so OpenImageIO picks the same format.
-fs::path temporary_beside(const fs::path& path) {
-    static std::atomic<unsigned> counter{0};
-    return path.parent_path() / ("." + path.stem().string() + ".tmp" + std::to_string(::getpid()) + "_" +
-                                 std::to_string(counter++) + path.extension().string());
-}
-
-void write_with_oiio(const std::string& path, const OIIO::ImageSpec& spec, OIIO::TypeDesc format,
-                     const void* data) {
-    const fs::path final_path(path);
-    const fs::path tmp = temporary_beside(final_path);
-    auto out = OIIO::ImageOutput::create(final_path.string());
-    if (!out) throw Error(path, "no image writer for this extension: " + OIIO::geterror());
-    bool ok = out->open(tmp.string(), spec) && out->write_image(format, data) && out->close();
-    if (!ok) {
-        const std::string message = out->geterror();
-        std::error_code ec;
-        fs::remove(tmp, ec);
-        throw Error(path, "cannot write image: " + message);
-    }
-    std::error_code ec;
-    fs::rename(tmp, final_path, ec);
-    if (ec) {
-        fs::remove(tmp, ec);
-        throw Error(path, "cannot rename the temporary file: " + ec.message());
-    }
-}
-
-}  // namespace
 
 void write_png(const std::string& path, const Image& image, const DisplayTransform& view) {
     const int r = image.channel("R"), g = image.channel("G"), b = image.channel("B"), a = image.channel("A");
@@ -173,28 +134,10 @@ void write_png(const std::string& path, const Image& image, const DisplayTransfo
             bytes[i * 4 + 3] = static_cast<unsigned char>(std::lround(std::isfinite(v) ? std::clamp(v, 0.0f, 1.0f) * 255.0f : 0.0f));
         }
     }
-    OIIO::ImageSpec spec(image.width, image.height, n, OIIO::TypeDesc::UINT8);
-    if (n == 4) spec.alpha_channel = 3;
-    write_with_oiio(path, spec, OIIO::TypeDesc::UINT8, bytes.data());
+    backend().write_8bit(path, image.width, image.height, n, bytes.data());
 }
 
-void write_exr(const std::string& path, const Image& image) {
-    OIIO::ImageSpec spec(image.width, image.height, image.channel_count(), OIIO::TypeDesc::FLOAT);
-    spec.channelnames = image.channels;
-    // Every channel float, beauty included: half tops out at 65504 (a visible sun disk is
-    // brighter) and would write Inf.
-    spec.alpha_channel = image.channel("A");
-    spec.z_channel = image.channel("Z");
-    spec.attribute("compression", "zip");
-    // OpenImageIO stamps the current time (capDate) unless DateTime is given: an empty one keeps
-    // the file a function of the image alone, so reruns and farm renders are byte-identical.
-    spec.attribute("DateTime", "");
-    // The renderer works in linear Rec.709 / sRGB primaries, D65 white (red, green, blue, white xy).
-    static const float kRec709[8] = {0.64f, 0.33f, 0.30f, 0.60f, 0.15f, 0.06f, 0.3127f, 0.3290f};
-    spec.attribute("chromaticities", OIIO::TypeDesc(OIIO::TypeDesc::FLOAT, 8), kRec709);
-    for (const auto& [key, value] : image.metadata) spec.attribute(key, value);
-    write_with_oiio(path, spec, OIIO::TypeDesc::FLOAT, image.pixels.data());
-}
+void write_exr(const std::string& path, const Image& image) { backend().write_exr(path, image); }
 
 void write_png_srgb(const std::string& path, const Image& image) {
     const int r = image.channel("R"), g = image.channel("G"), b = image.channel("B"), a = image.channel("A");
@@ -212,9 +155,7 @@ void write_png_srgb(const std::string& path, const Image& image) {
                 px[c] = static_cast<unsigned char>(std::lround(v * 255.0f));
             }
         }
-    OIIO::ImageSpec spec(image.width, image.height, n, OIIO::TypeDesc::UINT8);
-    if (n == 4) spec.alpha_channel = 3;
-    write_with_oiio(path, spec, OIIO::TypeDesc::UINT8, bytes.data());
+    backend().write_8bit(path, image.width, image.height, n, bytes.data());
 }
 
 }  // namespace mstamp::render
