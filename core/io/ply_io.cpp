@@ -372,6 +372,11 @@ void read_vertices(BodyReader& body, const Element& e, Frame& frame, const std::
     if (has_n) frame.normals.resize(n);
     if (iid >= 0) frame.ids.resize(n);
     for (Attribute& a : frame.attributes) a.values.resize(n);
+    // No rows: nothing to copy (and no column pointers into empty vectors to offset).
+    if (n == 0) {
+        if (e.count > 0) throw_truncated(where, e, 0);
+        return;
+    }
 
     if (body.is_binary()) {
         const bool swap = body.is_big_endian() == (std::endian::native == std::endian::little);

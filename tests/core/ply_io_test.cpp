@@ -274,6 +274,19 @@ TEST_P(PlyBinary, NonFinitePositionIsRejected) {
     test::expect_error([&] { parse_ply(bytes, "n.ply"); }, {"n.ply", "point 1 has a non-finite position"});
 }
 
+// Found by the ply fuzzer: a binary vertex element of 0 rows offset pointers into empty vectors.
+TEST_P(PlyBinary, NoVerticesIsAnEmptyFrame) {
+    const std::string head = std::string("ply\nformat ") +
+                             (GetParam() ? "binary_big_endian" : "binary_little_endian") +
+                             " 1.0\nelement vertex 0\nproperty float x\nproperty float y\n"
+                             "property float z\nproperty float vx\nproperty float vy\nproperty float vz\n"
+                             "property int id\nproperty float temperature\nend_header\n";
+    const Frame f = parse_ply(head, "empty.ply");
+    EXPECT_EQ(f.size(), 0u);
+    test::expect_error([&] { parse_ply(std::string(head).replace(head.find("vertex 0"), 8, "vertex 2"), "short.ply"); },
+                       {"short.ply", "header declares 2 vertices"});
+}
+
 INSTANTIATE_TEST_SUITE_P(ByteOrders, PlyBinary, ::testing::Values(false, true));
 
 TEST(Ply, NonFiniteFaceCountOrIndexIsAnError) {
