@@ -15,6 +15,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
+/// The largest ratio of pixel bytes to file bytes a real image reaches (deflate's limit is
+/// about 1032:1; RLE, PIZ, B44 and DWA compress less).
+constexpr double kMaxCompression = 2048.0;
+
 Image read_any(const std::string& path) {
     // The reader of the file's extension when there is one (no probing of every format).
     std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::create(path);
@@ -33,6 +37,18 @@ Image read_any(const std::string& path) {
                               std::to_string(spec.height) + " with " +
                               std::to_string(spec.nchannels) + " channels, more than " +
                               std::to_string(kMaxImageValues) + " values");
+    // No image format compresses pixels by much more than deflate's ~1000:1: a header whose
+    // pixels the file could not hold is corrupt, refused before any reader allocates them
+    // (OpenImageIO's scanline reader sizes its buffers from the header).
+    std::error_code ec;
+    const double file_bytes = double(fs::file_size(path, ec));
+    const double pixel_bytes = double(spec.image_bytes());
+    if (!ec && pixel_bytes > kMaxCompression * file_bytes + 65536.0)
+        throw Error(path, "header claims " + std::to_string(spec.width) + "x" +
+                              std::to_string(spec.height) + " pixels with " +
+                              std::to_string(spec.nchannels) + " channels (" +
+                              std::to_string(uint64_t(pixel_bytes)) + " bytes), more than the file's " +
+                              std::to_string(uint64_t(file_bytes)) + " bytes can hold");
     Image image;
     image.width = spec.width;
     image.height = spec.height;

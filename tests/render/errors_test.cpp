@@ -4,6 +4,7 @@
 #include <xmmintrin.h>
 
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <limits>
@@ -70,6 +71,38 @@ TEST(BadInput, ExrHeaderClaimingMoreThanTheFileIsRefusedBeforeOpenExrReadsIt) {
         [&] { read_image(dir / "bad.exr"); },
         {dir / "bad.exr", "corrupt OpenEXR header: an attribute of 2147483647 bytes"});
     EXPECT_EQ(read_image(dir / "ok.exr").width, 2);  // the check passes a good file
+}
+
+TEST(BadInput, ExrWhosePixelsTheFileCannotHoldIsRefused) {
+    // Found by the exr_diff fuzzer: a data window widened to 16,777,219 x 2 in a 3x2 file made
+    // OpenImageIO's scanline reader allocate tens of gigabytes.
+    test::ScratchDir dir;
+    Image image;
+    image.width = 3;
+    image.height = 2;
+    image.channels = {"R", "G", "B"};
+    image.pixels.assign(18, 0.5f);
+    write_exr(dir / "small.exr", image);
+    std::string bytes;
+    {
+        std::ifstream in(dir / "small.exr", std::ios::binary);
+        bytes.assign(std::istreambuf_iterator<char>(in), {});
+    }
+    // dataWindow: name, "box2i", size 16, then xmin ymin xmax ymax (little-endian int32).
+    const size_t at = bytes.find("dataWindow");
+    ASSERT_NE(at, std::string::npos);
+    const size_t xmax = at + std::string("dataWindow").size() + 1 + std::string("box2i").size() + 1 + 4 + 8;
+    const int32_t wide = 16777218;
+    std::memcpy(&bytes[xmax], &wide, 4);
+    {
+        std::ofstream out(dir / "wide.exr", std::ios::binary);
+        out << bytes;
+    }
+    // Compressed, OpenEXR refuses it itself; uncompressed (the fuzzer's input) it is ours.
+    test::expect_error([&] { read_image(dir / "wide.exr"); }, {"wide.exr"});
+    const std::string none = std::string(MSTAMP_SOURCE_DIR) + "/tests/fuzz/corpus/exr_diff/crash-data-window-beyond-file.exr";
+    test::expect_error([&] { read_image(none); },
+                       {"crash-data-window-beyond-file.exr", "16777219x2 pixels", "more than the file's 750 bytes"});
 }
 
 TEST(BadInput, ResolutionAndSamples) {
