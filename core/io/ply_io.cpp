@@ -1,6 +1,7 @@
 // PLY parsing and encoding. The whole file is read into memory and decoded in one pass.
 #include "core/io/ply_io.h"
 
+#include <algorithm>
 #include <bit>
 #include <charconv>
 #include <cmath>
@@ -85,7 +86,7 @@ Header parse_header(std::string_view bytes, const std::string& where) {
         if (end == std::string_view::npos) end = bytes.size();
         line.assign(bytes.substr(pos, end - pos));
         if (!line.empty() && line.back() == '\r') line.pop_back();
-        pos = end + 1;
+        pos = std::min(end + 1, bytes.size());  // a last line without '\n' ends at the end
         ++line_no;
         return true;
     };
@@ -96,7 +97,11 @@ Header parse_header(std::string_view bytes, const std::string& where) {
         const std::vector<std::string> w = split_words(line);
         const std::string at = "header line " + std::to_string(line_no);
         if (w.empty() || w[0] == "comment" || w[0] == "obj_info") continue;
-        if (w[0] == "end_header") break;
+        if (w[0] == "end_header") {
+            // Anything after it on its line would be taken for header text, not body.
+            if (w.size() != 1) throw Error(where, at + ": end_header must be alone on its line");
+            break;
+        }
         if (w[0] == "format") {
             if (w.size() < 2) throw Error(where, at + ": format line without a format");
             if (w[1] == "ascii") h.format = PlyFormat::Ascii;

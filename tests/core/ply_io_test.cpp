@@ -274,6 +274,18 @@ TEST_P(PlyBinary, NonFinitePositionIsRejected) {
     test::expect_error([&] { parse_ply(bytes, "n.ply"); }, {"n.ply", "point 1 has a non-finite position"});
 }
 
+// Found by the ply fuzzer: 'end_header' ended by a vertical tab took the binary body for the
+// rest of its line, and a last line without a newline put the body past the end of the file.
+TEST(Ply, EndHeaderAloneOnItsLineAndBodyInsideTheFile) {
+    const std::string head =
+        "ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+        "property float z\n";
+    test::expect_error([&] { parse_ply(head + "end_header\x0b" + std::string(12, '\0'), "t.ply"); },
+                       {"t.ply", "header line 7", "end_header must be alone on its line"});
+    test::expect_error([&] { parse_ply(head + "end_header", "t.ply"); },
+                       {"t.ply", "header declares 1 vertices, file ends after 0"});
+}
+
 // Found by the ply fuzzer: a binary vertex element of 0 rows offset pointers into empty vectors.
 TEST_P(PlyBinary, NoVerticesIsAnEmptyFrame) {
     const std::string head = std::string("ply\nformat ") +
