@@ -27,6 +27,10 @@ constexpr size_t kMaxAccessorCount = size_t(1) << 26;
 /// Decodes every image to 8-bit RGBA, whatever its stored channel count or depth.
 bool decode_image(tg::Image* image, const int index, std::string* err, std::string*, int, int,
                   const unsigned char* bytes, int size, void*) {
+    // tinygltf hands an image in a buffer view over without checking the view against its
+    // buffer (a corrupt file made it read freed memory, found by the gltf fuzzer): such images
+    // are decoded after loading, from the checked view (decode_buffer_view_images).
+    if (image->bufferView >= 0) return true;
     int w = 0, h = 0, comp = 0;
     unsigned char* data = stbi_load_from_memory(bytes, size, &w, &h, &comp, 4);
     if (!data) {
@@ -43,6 +47,33 @@ bool decode_image(tg::Image* image, const int index, std::string* err, std::stri
     image->image.assign(data, data + size_t(w) * size_t(h) * 4);
     stbi_image_free(data);
     return true;
+}
+
+// Decodes the images decode_image left for later, each from its buffer view once the view is
+// known to lie inside its buffer.
+void decode_buffer_view_images(tg::Model& model, const std::string& path) {
+    for (size_t i = 0; i < model.images.size(); ++i) {
+        tg::Image& image = model.images[i];
+        if (image.bufferView < 0) continue;
+        const std::string what = "image " + std::to_string(i);
+        if (size_t(image.bufferView) >= model.bufferViews.size())
+            throw Error(path, what + ": bufferView " + std::to_string(image.bufferView) + " does not exist");
+        const tg::BufferView& view = model.bufferViews[size_t(image.bufferView)];
+        if (view.buffer < 0 || size_t(view.buffer) >= model.buffers.size())
+            throw Error(path, what + ": buffer " + std::to_string(view.buffer) + " does not exist");
+        const std::vector<unsigned char>& data = model.buffers[size_t(view.buffer)].data;
+        if (view.byteOffset > data.size() || view.byteLength > data.size() - view.byteOffset ||
+            view.byteLength > size_t(std::numeric_limits<int>::max()))
+            throw Error(path, what + ": bufferView " + std::to_string(image.bufferView) +
+                                  " lies outside its buffer of " + std::to_string(data.size()) + " bytes");
+        std::string err;
+        const int buffer_view = image.bufferView;
+        image.bufferView = -1;  // decode_image decodes it now
+        if (!decode_image(&image, int(i), &err, nullptr, 0, 0, data.data() + view.byteOffset,
+                          int(view.byteLength), nullptr))
+            throw Error(path, "cannot parse glTF: " + err.substr(0, err.size() - 1));
+        image.bufferView = buffer_view;
+    }
 }
 
 int component_count(int type) {
@@ -603,6 +634,7 @@ GltfAsset parse_gltf(const std::string& bytes, const std::string& path) {
     if (!ok || !err.empty())
         throw Error(
             path, "cannot parse glTF: " + (err.empty() ? std::string("unknown error") : trim(err)));
+    decode_buffer_view_images(model, path);
     return Converter(model, path).convert();
 }
 

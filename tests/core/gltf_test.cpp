@@ -360,6 +360,15 @@ TEST(Gltf, BadInputNamesFileAndObject) {
         "\"componentType\":5126,\"count\":3,\"type\":\"VEC3\"}],\"nodes\":[{\"mesh\":0}],"
         "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0}}]}]}";
     test::expect_error([&] { parse_gltf(missing_buffer, "nobuf.gltf"); }, {"nobuf.gltf", "buffer"});
+    // An image in a buffer view that reaches past its buffer (tinygltf does not check it: the
+    // gltf fuzzer made it read freed memory); decoded by us after the view is checked.
+    const std::string image_view =
+        "{\"asset\":{\"version\":\"2.0\"},\"buffers\":[{\"byteLength\":36,\"uri\":\"data:"
+        "application/octet-stream;base64," +
+        GltfJson::base64(std::string(36, '\0')) +
+        "\"}],\"bufferViews\":[{\"buffer\":0,\"byteOffset\":30,\"byteLength\":4000}],"
+        "\"images\":[{\"bufferView\":0,\"mimeType\":\"image/png\"}]}";
+    test::expect_error([&] { parse_gltf(image_view, "img.gltf"); }, {"img.gltf", "image 0"});
     // An external buffer file that is not there.
     test::ScratchDir dir;
     const std::string external =
