@@ -83,6 +83,7 @@ add_executable(cli_tests
     cli/export_cli_test.cpp
     cli/color_cli_test.cpp
     cli/shot_golden_test.cpp
+    cli/pose_reuse_test.cpp
     cli/turntable_cli_test.cpp
     cli/scene_doc_test.cpp
     cli/scene_errors_test.cpp

@@ -315,35 +315,63 @@ TEST(BirdShader, FlapsWhileRisingGlidesWhileFalling) {
     expect_near(forward_of(*find(set, 30, 0)), glm::normalize(glm::vec3(1, -0.5f, 0)), 1e-5f);
 }
 
-TEST(SpringShader, StretchBendTwistFromClusterMotion) {
+double param(const StampSet& set, const StampInstance& s, const std::string& key) {
+    for (const stamps::StampParam& p : set.params_of(s))
+        if (set.name(p.name) == key) return p.value;
+    ADD_FAILURE() << "no param " << key;
+    return 0.0;
+}
+
+TEST(SpringShader, StretchBendAndRevolutionFromClusterMotion) {
+    // Speed 20 radii per second, half-way from no stretch (4) to full (36): stretch 2 + 0.5,
+    // held on the palette's 3/16 steps (2.4375); bend = curvature × radius × 0.5 = 0.2 → 0.1875.
     const stamps::InMemoryBrushCatalog brushes = test::test_brushes();
     core::Tracks tracks = test::make_tracks(1, 30);
     core::ClusterTrack t = test::make_track(
-        0, 1, 30, 0.2f, [](int) { return glm::vec3(0); }, [](int) { return glm::vec3(0, 0.1f, 0); });
+        0, 1, 30, 0.2f, [](int f) { return glm::vec3(0, 4.0f * float(f) / 24.0f, 0); },
+        [](int) { return glm::vec3(0, 4.0f, 0); });
     for (core::ClusterSample& s : t.samples) s.trajectory_curvature = 2.0f;
     tracks.clusters.push_back(t);
     const StampSet set = run(test::shipped_shader("spring.lua"), tracks, brushes);
     const StampInstance* s = find(set, 13, 0);
     ASSERT_NE(s, nullptr);
     const auto params = set.params_of(*s);
-    ASSERT_EQ(params.size(), 4u);
-    EXPECT_EQ(name(set, params[0].name), "bend");
-    EXPECT_NEAR(params[0].value, 2.0 * 0.2, 1e-6);            // curvature × radius
-    EXPECT_EQ(name(set, params[1].name), "bend_axis");
-    EXPECT_EQ(params[1].value, 0.0);                          // a straight path: no curvature normal
-    EXPECT_EQ(name(set, params[2].name), "stretch");
-    EXPECT_NEAR(params[2].value, 1.0 + 0.1 / 0.2 * 0.5, 1e-6);  // speed / radius × 0.5
-    EXPECT_EQ(name(set, params[3].name), "twist");
-    EXPECT_NEAR(params[3].value, 12.0 / 24.0 * 1.5, 1e-9);     // age in seconds × 1.5
-    expect_near(up_of(*s), glm::vec3(0, 1, 0), 1e-5f);         // axis along the motion
-    EXPECT_LT(set.params_of(*find(set, 5, 0))[3].value, params[3].value);
+    ASSERT_EQ(params.size(), 3u);
+    EXPECT_DOUBLE_EQ(param(set, *s, "stretch"), 13 * 3.0 / 16.0);
+    EXPECT_DOUBLE_EQ(param(set, *s, "bend"), 3.0 / 16.0);
+    expect_near(up_of(*s), glm::vec3(0, 1, 0), 1e-5f);  // axis along the motion
+    // The revolution: age in seconds × 1.5 rad/s in steps of π/4 (12 frames: 0.75 rad → π/4),
+    // the orientation's turn about the axis, with bend_axis turning the bend back by as much.
+    EXPECT_NEAR(param(set, *s, "bend_axis"), -M_PI / 4, 1e-12);
+    for (int f = 1; f <= 30; ++f) {
+        const StampInstance& g = *find(set, f, 0);
+        const double rev = std::floor((f - 1) / 24.0 * 1.5 / (M_PI / 4) + 0.5) * (M_PI / 4);
+        const double a = param(set, g, "bend_axis");
+        EXPECT_NEAR(std::remainder(a + rev, 2 * M_PI), 0.0, 1e-9) << f;
+        // Every shape is one of the palette's: a handful of posed meshes for the whole layer.
+        EXPECT_DOUBLE_EQ(std::fmod(param(set, g, "stretch") * 16.0, 3.0), 0.0) << f;
+    }
 }
 
-double param(const StampSet& set, const StampInstance& s, const std::string& key) {
-    for (const stamps::StampParam& p : set.params_of(s))
-        if (set.name(p.name) == key) return p.value;
-    ADD_FAILURE() << "no param " << key;
-    return 0.0;
+TEST(SpringShader, ShapeHoldsItsStepAgainstJitter) {
+    // A speed that wobbles across a palette boundary every frame (stretch 2.53 ± 0.04, about
+    // the boundary between the steps 2.4375 and 2.625): the stretch stays on one step.
+    const stamps::InMemoryBrushCatalog brushes = test::test_brushes();
+    core::Tracks tracks = test::make_tracks(1, 40);
+    auto speed = [](int f) { return 0.2f * (4.0f + 32.0f * (0.53f + (f % 2 ? 0.04f : -0.04f))); };
+    tracks.clusters.push_back(test::make_track(
+        0, 1, 40, 0.2f, [](int f) { return glm::vec3(0, float(f), 0); },
+        [=](int f) { return glm::vec3(0, speed(f), 0); }));
+    const StampSet set = run(test::shipped_shader("spring.lua"), tracks, brushes);
+    const double first = param(set, *find(set, 1, 0), "stretch");
+    for (int f = 2; f <= 40; ++f) EXPECT_EQ(param(set, *find(set, f, 0), "stretch"), first) << f;
+    // A real change of speed moves it, a step at a time.
+    tracks.clusters[0] = test::make_track(
+        0, 1, 40, 0.2f, [](int f) { return glm::vec3(0, float(f), 0); },
+        [](int f) { return glm::vec3(0, f < 20 ? 1.6f : 6.0f, 0); });
+    const StampSet moved = run(test::shipped_shader("spring.lua"), tracks, brushes);
+    EXPECT_DOUBLE_EQ(param(moved, *find(moved, 10, 0), "stretch"), 11 * 3.0 / 16.0);  // 8 radii/s: 2.125
+    EXPECT_DOUBLE_EQ(param(moved, *find(moved, 30, 0), "stretch"), 15 * 3.0 / 16.0);  // 30 radii/s: 2.8125
 }
 
 TEST(SpringShader, BendsTowardsItsPathsCurvatureNormal) {
@@ -354,7 +382,7 @@ TEST(SpringShader, BendsTowardsItsPathsCurvatureNormal) {
     core::Tracks tracks = test::make_tracks(1, 30);
     const float w = float(M_PI / 2), radius = 2.0f;
     core::ClusterTrack t = test::make_track(
-        0, 1, 30, 0.2f,
+        0, 1, 30, 0.8f,
         [=](int f) { return radius * glm::vec3(std::cos(w * float(f) / 24.0f), 0, std::sin(w * float(f) / 24.0f)); },
         [=](int f) { return radius * w * glm::vec3(-std::sin(w * float(f) / 24.0f), 0, std::cos(w * float(f) / 24.0f)); });
     for (core::ClusterSample& s : t.samples) s.trajectory_curvature = 1.0f / radius;
@@ -366,7 +394,7 @@ TEST(SpringShader, BendsTowardsItsPathsCurvatureNormal) {
         const glm::vec3 bend_dir = glm::rotate(s.orientation, glm::vec3(std::cos(a), 0, -std::sin(a)));
         const float th = w * float(f) / 24.0f;
         EXPECT_GT(glm::dot(bend_dir, glm::vec3(-std::cos(th), 0, -std::sin(th))), 0.99f) << f;
-        EXPECT_GT(param(set, s, "bend"), 0.05) << f;
+        EXPECT_DOUBLE_EQ(param(set, s, "bend"), 3.0 / 16.0) << f;  // 0.5 × 0.8 × 0.5 = 0.2
     }
 }
 
