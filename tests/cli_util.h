@@ -13,11 +13,10 @@ struct CliResult {
     std::string output;  ///< stdout and stderr together
 };
 
-/// Runs `mstamp ARGS` through the shell (MSTAMP_BINARY is defined by the test target).
-inline CliResult mstamp_cli(const std::string& args) {
-    const std::string cmd = std::string(MSTAMP_BINARY) + " " + args + " 2>&1";
+/// Runs a shell command; its exit code and combined output.
+inline CliResult shell(const std::string& cmd) {
     CliResult r;
-    FILE* pipe = ::popen(cmd.c_str(), "r");
+    FILE* pipe = ::popen((cmd + " 2>&1").c_str(), "r");
     if (!pipe) return r;
     char buf[4096];
     size_t n;
@@ -26,5 +25,8 @@ inline CliResult mstamp_cli(const std::string& args) {
     r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     return r;
 }
+
+/// Runs `mstamp ARGS` through the shell (MSTAMP_BINARY is defined by the test target).
+inline CliResult mstamp_cli(const std::string& args) { return shell(std::string(MSTAMP_BINARY) + " " + args); }
 
 }  // namespace mstamp::test

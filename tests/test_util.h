@@ -37,6 +37,30 @@ inline void write_text(const std::string& path, const std::string& text) {
     out << text;
 }
 
+/// Writes an OpenColorIO config to `path`: display `monitor` with the view `sqrt` (display value
+/// = linear^0.5, colour space sqrt_encoded) and, with `raw_view`, a second view `raw` (linear).
+inline std::string write_sqrt_ocio_config(const std::string& path, bool raw_view) {
+    write_text(path, std::string(R"(ocio_profile_version: 2
+roles:
+  default: linear
+  scene_linear: linear
+file_rules:
+  - !<Rule> {name: Default, colorspace: default}
+displays:
+  monitor:
+    - !<View> {name: sqrt, colorspace: sqrt_encoded}
+)") + (raw_view ? "    - !<View> {name: raw, colorspace: linear}\n" : "") +
+                         "active_displays: [monitor]\nactive_views: [" + (raw_view ? "sqrt, raw" : "sqrt") + R"(]
+colorspaces:
+  - !<ColorSpace>
+    name: linear
+  - !<ColorSpace>
+    name: sqrt_encoded
+    from_scene_reference: !<ExponentTransform> {value: [2, 2, 2, 1], direction: inverse}
+)");
+    return path;
+}
+
 /// Runs `fn` expecting mstamp::Error whose what() contains every given fragment.
 template <typename Fn>
 void expect_error(Fn&& fn, std::initializer_list<std::string> fragments) {

@@ -12,6 +12,7 @@
 
 #include "core/features.h"
 #include "core/frame.h"
+#include "tests/hash01.h"
 
 namespace mstamp::bench {
 
@@ -22,15 +23,7 @@ struct River {
     double radius;                // cluster radius giving about the paper's cluster count
     double flow_per_frame;        // x advance per frame
 
-    static double unit(uint64_t a, uint64_t b) {
-        uint64_t x = a * 0x9E3779B97F4A7C15ull ^ (b + 0x632BE59BD9B4E019ull);
-        x ^= x >> 31;
-        x *= 0xBF58476D1CE4E5B9ull;
-        x ^= x >> 27;
-        x *= 0x94D049BB133111EBull;
-        x ^= x >> 33;
-        return double(x >> 11) * (1.0 / 9007199254740992.0);
-    }
+    static double unit(uint64_t a, uint64_t b) { return test::hash01(a, b); }
 
     /// Frame f: every point's position and velocity (units/s at `fps`).
     void frame(int f, double fps, core::Frame& out, core::FeatureTable& features) const {

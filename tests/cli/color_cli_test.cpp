@@ -20,26 +20,7 @@ const std::string kScenes = std::string(MSTAMP_SOURCE_DIR) + "/scenes/";
 
 /// A config whose one view encodes display = linear^0.5.
 std::string write_config(const test::ScratchDir& dir) {
-    const std::string path = dir / "sqrt.ocio";
-    test::write_text(path, R"(ocio_profile_version: 2
-roles:
-  default: linear
-  scene_linear: linear
-file_rules:
-  - !<Rule> {name: Default, colorspace: default}
-displays:
-  monitor:
-    - !<View> {name: sqrt, colorspace: sqrt_encoded}
-active_displays: [monitor]
-active_views: [sqrt]
-colorspaces:
-  - !<ColorSpace>
-    name: linear
-  - !<ColorSpace>
-    name: sqrt_encoded
-    from_scene_reference: !<ExponentTransform> {value: [2, 2, 2, 1], direction: inverse}
-)");
-    return path;
+    return test::write_sqrt_ocio_config(dir / "sqrt.ocio", false);
 }
 
 std::string write_scene(const test::ScratchDir& dir, const std::string& color) {

@@ -33,18 +33,6 @@ namespace fs = std::filesystem;
 
 const std::string kScenes = std::string(MSTAMP_SOURCE_DIR) + "/scenes/";
 
-test::CliResult shell(const std::string& cmd) {
-    test::CliResult r;
-    FILE* pipe = ::popen((cmd + " 2>&1").c_str(), "r");
-    if (!pipe) return r;
-    std::array<char, 4096> buf;
-    size_t n;
-    while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.output.append(buf.data(), n);
-    const int status = ::pclose(pipe);
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    return r;
-}
-
 std::string blender() { return fs::exists("/usr/bin/blender") ? "/usr/bin/blender" : ""; }
 
 // Four layers over the demo wave, one brush kind each: node TRS clips (butterfly), a skin
@@ -230,7 +218,7 @@ TEST(Export, GlbPlaysBackInBlenderWithThePlyGeometry) {
     const float tolerance = 1e-4f * size;
 
     const std::string positions = dir / "blender.jsonl";
-    r = shell("timeout 300 " + blender() + " -b --factory-startup --python " + MSTAMP_SOURCE_DIR +
+    r = test::shell("timeout 300 " + blender() + " -b --factory-startup --python " + MSTAMP_SOURCE_DIR +
               "/tests/cli/blender_positions.py -- " + (dir / "shot.glb") + " " + positions +
               " 24 " + std::to_string(kLast - kFirst + 1));
     ASSERT_EQ(r.code, 0) << r.output;

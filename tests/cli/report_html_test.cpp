@@ -20,19 +20,6 @@ namespace fs = std::filesystem;
 
 const std::string kScenes = std::string(MSTAMP_SOURCE_DIR) + "/scenes/";
 
-/// Runs a shell command and returns its exit code and combined output.
-test::CliResult shell(const std::string& cmd) {
-    test::CliResult r;
-    FILE* pipe = ::popen((cmd + " 2>&1").c_str(), "r");
-    if (!pipe) return r;
-    std::array<char, 4096> buf;
-    size_t n;
-    while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.output.append(buf.data(), n);
-    const int status = ::pclose(pipe);
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    return r;
-}
-
 std::string chromium() {
     for (const char* p : {"/usr/bin/chromium", "/usr/bin/chromium-browser"})
         if (fs::exists(p)) return p;
@@ -43,7 +30,7 @@ std::string chromium() {
 /// network services), with console messages logged to stderr. `what` is e.g. "--dump-dom".
 test::CliResult browse(const test::ScratchDir& dir, const std::string& what,
                        const std::string& file) {
-    return shell("timeout 120 " + chromium() +
+    return test::shell("timeout 120 " + chromium() +
                  " --headless --no-sandbox --disable-gpu --disable-quic --no-first-run"
                  " --disable-background-networking --disable-component-update --disable-sync"
                  " --enable-logging=stderr --v=0 --hide-scrollbars --window-size=1000,3200 "

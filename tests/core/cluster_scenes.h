@@ -11,19 +11,9 @@
 #include "core/frame.h"
 #include "core/cluster/tracking.h"
 #include "core/tracks.h"
+#include "tests/hash01.h"
 
 namespace mstamp::test {
-
-/// A reproducible uniform number in [0, 1) from two integers (no library distribution).
-inline double hash01(uint64_t a, uint64_t b) {
-    uint64_t x = a * 0x9E3779B97F4A7C15ull ^ (b + 0x632BE59BD9B4E019ull);
-    x ^= x >> 31;
-    x *= 0xBF58476D1CE4E5B9ull;
-    x ^= x >> 27;
-    x *= 0x94D049BB133111EBull;
-    x ^= x >> 33;
-    return double(x >> 11) * (1.0 / 9007199254740992.0);
-}
 
 /// `n` offsets uniformly inside a ball of radius `r` (rejection sampling), fixed by `seed`.
 inline std::vector<glm::vec3> ball_offsets(int n, double r, uint64_t seed) {

@@ -101,4 +101,38 @@ class GltfJson {
     std::vector<std::string> m_accessors;
 };
 
+// A unit cube [0,1]³ with targets "up" (+1 in y on the top face) and "wide" (+0.5 in x on the
+// x = 1 face); default weights (0.5, 0); animation "grow" takes both weights 0 → 1 over 2 s.
+inline std::string morph_cube(const std::string& node_weights = "") {
+    GltfJson g;
+    std::vector<float> p, up, wide;
+    for (int i = 0; i < 8; ++i) {
+        const float x = float(i & 1), y = float((i >> 1) & 1), z = float((i >> 2) & 1);
+        p.insert(p.end(), {x, y, z});
+        up.insert(up.end(), {0, y, 0});
+        wide.insert(wide.end(), {0.5f * x, 0, 0});
+    }
+    const int pos = g.floats(p, "VEC3", 3, true);
+    const int t0 = g.floats(up, "VEC3", 3, true);
+    const int t1 = g.floats(wide, "VEC3", 3, true);
+    const int idx = g.ushorts({0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4,
+                               2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4, 6, 1, 3, 5, 3, 7, 5},
+                              "SCALAR", 1);
+    const int times = g.floats({0, 2}, "SCALAR", 1, true);
+    const int w = g.floats({0, 0, 1, 1}, "SCALAR", 1);
+    return g.document(
+        "\"scenes\":[{\"nodes\":[0]}],\"nodes\":[{\"mesh\":0" + node_weights +
+        "}],"
+        "\"meshes\":[{\"name\":\"cube\",\"weights\":[0.5,0],\"extras\":{\"targetNames\":[\"up\","
+        "\"wide\"]},"
+        "\"primitives\":[{\"attributes\":{\"POSITION\":" +
+        std::to_string(pos) + "},\"indices\":" + std::to_string(idx) +
+        ",\"targets\":[{\"POSITION\":" + std::to_string(t0) +
+        "},{\"POSITION\":" + std::to_string(t1) +
+        "}]}]}],"
+        "\"animations\":[{\"name\":\"grow\",\"samplers\":[{\"input\":" +
+        std::to_string(times) + ",\"output\":" + std::to_string(w) +
+        "}],\"channels\":[{\"sampler\":0,\"target\":{\"node\":0,\"path\":\"weights\"}}]}]");
+}
+
 }  // namespace mstamp::test

@@ -45,27 +45,7 @@ TEST(BuiltinView, IsSrgbUpToTheKneeThenRollsOffBelowWhite) {
 
 /// A config with one display and two views: `sqrt` (display value = linear^0.5) and `raw`.
 std::string write_config(const test::ScratchDir& dir) {
-    const std::string path = dir / "test.ocio";
-    test::write_text(path, R"(ocio_profile_version: 2
-roles:
-  default: linear
-  scene_linear: linear
-file_rules:
-  - !<Rule> {name: Default, colorspace: default}
-displays:
-  monitor:
-    - !<View> {name: sqrt, colorspace: sqrt_encoded}
-    - !<View> {name: raw, colorspace: linear}
-active_displays: [monitor]
-active_views: [sqrt, raw]
-colorspaces:
-  - !<ColorSpace>
-    name: linear
-  - !<ColorSpace>
-    name: sqrt_encoded
-    from_scene_reference: !<ExponentTransform> {value: [2, 2, 2, 1], direction: inverse}
-)");
-    return path;
+    return test::write_sqrt_ocio_config(dir / "test.ocio", true);
 }
 
 Image flat(std::initializer_list<float> rgb_values) {
