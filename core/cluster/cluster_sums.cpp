@@ -66,22 +66,8 @@ void ClusterSums::finish(std::span<const uint32_t> labels, bool with_velocity_sp
         m_center[c] = m_count[c] > 0 ? dvec3(t[1], t[2], t[3]) * (1.0 / t[0]) : dvec3(0.0);
     });
 
-    // Radii need the centres: a second streamed pass, maxima per block.
-    m_block_r2.resize(m_blocks * clusters);
-    tbb::parallel_for(size_t(0), m_blocks, [&](size_t b) {
-        double* r2 = m_block_r2.data() + b * clusters;
-        std::fill(r2, r2 + clusters, 0.0);
-        for (size_t j = block_begin(b); j < block_end(b); ++j) {
-            const uint32_t c = labels[j];
-            if (c == UINT32_MAX) continue;
-            const dvec3 d = dvec3(m_frame->positions[m_points[j]]) - m_center[c];
-            r2[c] = std::max(r2[c], glm::dot(d, d));
-        }
-    });
-    m_radius2.assign(clusters, 0.0);
-    for (size_t b = 0; b < m_blocks; ++b)
-        for (size_t c = 0; c < clusters; ++c)
-            m_radius2[c] = std::max(m_radius2[c], m_block_r2[b * clusters + c]);
+    // Radii need the centres: a second streamed pass.
+    max_distance2(m_frame->positions, labels, m_center, m_radius2);
     if (!with_velocity_spread) return;
 
     // Velocity spreads likewise, around the mean velocities.
@@ -90,21 +76,26 @@ void ClusterSums::finish(std::span<const uint32_t> labels, bool with_velocity_sp
         const double* t = m_total.data() + c * stride;
         if (m_count[c] > 0) mean_velocity[c] = dvec3(t[4], t[5], t[6]) * (1.0 / t[0]);
     }
-    m_block_s2.resize(m_blocks * clusters);
+    max_distance2(m_frame->velocities, labels, mean_velocity, m_spread2);
+}
+
+void ClusterSums::max_distance2(const std::vector<glm::vec3>& values, std::span<const uint32_t> labels,
+                                const std::vector<dvec3>& mean, std::vector<double>& out) {
+    const size_t clusters = m_clusters;
+    m_block_max.resize(m_blocks * clusters);
     tbb::parallel_for(size_t(0), m_blocks, [&](size_t b) {
-        double* s2 = m_block_s2.data() + b * clusters;
-        std::fill(s2, s2 + clusters, 0.0);
+        double* d2 = m_block_max.data() + b * clusters;
+        std::fill(d2, d2 + clusters, 0.0);
         for (size_t j = block_begin(b); j < block_end(b); ++j) {
             const uint32_t c = labels[j];
             if (c == UINT32_MAX) continue;
-            const dvec3 d = dvec3(m_frame->velocities[m_points[j]]) - mean_velocity[c];
-            s2[c] = std::max(s2[c], glm::dot(d, d));
+            const dvec3 d = dvec3(values[m_points[j]]) - mean[c];
+            d2[c] = std::max(d2[c], glm::dot(d, d));
         }
     });
-    m_spread2.assign(clusters, 0.0);
+    out.assign(clusters, 0.0);
     for (size_t b = 0; b < m_blocks; ++b)
-        for (size_t c = 0; c < clusters; ++c)
-            m_spread2[c] = std::max(m_spread2[c], m_block_s2[b * clusters + c]);
+        for (size_t c = 0; c < clusters; ++c) out[c] = std::max(out[c], m_block_max[b * clusters + c]);
 }
 
 void ClusterSums::compute(const Frame& frame, std::span<const uint32_t> points,

@@ -83,6 +83,11 @@ class ClusterSums {
   private:
     static constexpr size_t kNormalAt = 7;  // count, P, V come first
 
+    /// Per cluster, the largest squared distance of its points' `values` from `mean[c]`:
+    /// maxima per block in parallel, then across the blocks in order.
+    void max_distance2(const std::vector<glm::vec3>& values, std::span<const uint32_t> labels,
+                       const std::vector<glm::dvec3>& mean, std::vector<double>& out);
+
     const Frame* m_frame = nullptr;
     std::span<const uint32_t> m_points;
     const std::vector<const float*>* m_columns = nullptr;
@@ -100,8 +105,7 @@ class ClusterSums {
     std::vector<double> m_total;    // per cluster: the sums over every block
     std::vector<double> m_partial;  // per block and cluster: count, P, V, (N), features
     double* m_acc = nullptr;        // m_partial's first cache-line boundary
-    std::vector<double> m_block_r2;
-    std::vector<double> m_block_s2;
+    std::vector<double> m_block_max;  // per block and cluster: max_distance2's partial maxima
 };
 
 }  // namespace mstamp::core

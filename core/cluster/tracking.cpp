@@ -636,9 +636,9 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame,
     }
 
     // 5. Events against the previous and the current frame.
-    if (frame.frame != m_first_frame) detect_splits(born, frame.frame);
+    if (frame.frame != m_first_frame) detect_splits(born);
     m_live.swap(live);
-    detect_merges(ended, frame.frame);
+    detect_merges(ended);
     return labels;
 }
 
@@ -720,44 +720,35 @@ void SpaceTimeClustering::revive(ClusterTrack& track, ClusterSample newborn) {
     track.merge_into.reset();
 }
 
-void SpaceTimeClustering::detect_splits(const std::vector<int>& born, int frame) {
-    // m_live still holds the clusters of the previous frame.
-    const double step = m_params.max_velocity / m_fps;
-    for (int id : born) {
-        const ClusterSample& s = m_tracks[size_t(id)].samples.front();
-        const dvec3 back = dvec3(s.center) - dvec3(s.velocity) / m_fps;
-        int best = -1;
-        double best_d = step;
-        for (const Live& l : m_live) {
-            const double d = glm::length(l.center - back);
-            if (d < best_d || (d == best_d && (best < 0 || l.id < best))) {
-                best = l.id;
-                best_d = d;
-            }
+int SpaceTimeClustering::nearest_live_within_a_step(const dvec3& p) const {
+    int best = -1;
+    double best_d = m_params.max_velocity / m_fps;
+    for (const Live& l : m_live) {
+        const double d = glm::length(l.center - p);
+        if (d < best_d || (d == best_d && (best < 0 || l.id < best))) {
+            best = l.id;
+            best_d = d;
         }
-        if (best >= 0) m_tracks[size_t(id)].split_from = best;
     }
-    (void)frame;
+    return best;
 }
 
-void SpaceTimeClustering::detect_merges(const std::vector<int>& ended, int frame) {
-    // m_live now holds the clusters of `frame`; the ended ones died at frame - 1.
-    const double step = m_params.max_velocity / m_fps;
+void SpaceTimeClustering::detect_splits(const std::vector<int>& born) {
+    // m_live still holds the clusters of the previous frame.
+    for (int id : born) {
+        const ClusterSample& s = m_tracks[size_t(id)].samples.front();
+        const int from = nearest_live_within_a_step(dvec3(s.center) - dvec3(s.velocity) / m_fps);
+        if (from >= 0) m_tracks[size_t(id)].split_from = from;
+    }
+}
+
+void SpaceTimeClustering::detect_merges(const std::vector<int>& ended) {
+    // m_live now holds the clusters of this frame; the ended ones died at the frame before.
     for (int id : ended) {
         const ClusterSample& s = m_tracks[size_t(id)].samples.back();
-        const dvec3 ahead = dvec3(s.center) + dvec3(s.velocity) / m_fps;
-        int best = -1;
-        double best_d = step;
-        for (const Live& l : m_live) {
-            const double d = glm::length(l.center - ahead);
-            if (d < best_d || (d == best_d && (best < 0 || l.id < best))) {
-                best = l.id;
-                best_d = d;
-            }
-        }
-        if (best >= 0) m_tracks[size_t(id)].merge_into = best;
+        const int into = nearest_live_within_a_step(dvec3(s.center) + dvec3(s.velocity) / m_fps);
+        if (into >= 0) m_tracks[size_t(id)].merge_into = into;
     }
-    (void)frame;
 }
 
 Tracks SpaceTimeClustering::finish() {

@@ -98,8 +98,11 @@ class SpaceTimeClustering {
     /// its death and the newborn's frame (centre, radius, velocity, normal and features
     /// interpolated), its merge is forgotten.
     void revive(ClusterTrack& track, ClusterSample newborn);
-    void detect_splits(const std::vector<int>& born, int frame);
-    void detect_merges(const std::vector<int>& ended, int frame);
+    void detect_splits(const std::vector<int>& born);
+    void detect_merges(const std::vector<int>& ended);
+    /// The id of the live cluster whose centre is nearest `p`, closer than max_velocity / fps
+    /// (ties to the lower id); -1 when there is none.
+    int nearest_live_within_a_step(const glm::dvec3& p) const;
 
     ClusterParams m_params;
     double m_fps;
