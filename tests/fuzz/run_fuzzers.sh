@@ -2,8 +2,11 @@
 # Runs every libFuzzer target of a fuzz build (cmake -DMSTAMP_FUZZ=ON with clang) for a bounded
 # time each: first over its committed corpus (tests/fuzz/corpus/<target>/: valid seeds and the
 # regression input of every crash found so far), then mutating from it. Fails on any crash,
-# leak, undefined behaviour, timeout or out-of-memory, printing the input that caused it (hex).
-# New inputs go to a scratch folder; the committed corpus is only read. The mutation seed is
+# leak, undefined behaviour, timeout or out-of-memory. The input that caused it is kept in
+# FUZZ_ARTIFACTS (default FUZZ_BUILD_DIR/fuzz-artifacts/<target>/) and printed whole, base64,
+# between "-----BEGIN <name>-----" and "-----END <name>-----" lines, so that it can be recovered
+# from a CI log alone: cut those lines out and `base64 -d` them (the first 256 bytes also as
+# hex, for reading). New inputs go to a scratch folder; the committed corpus is only read. The mutation seed is
 # fixed (FUZZ_SEED, default 1) so that CI explores the same inputs each run and a finding
 # reproduces; FUZZ_SEED=0 lets libFuzzer pick one (to explore further by hand).
 #
@@ -18,6 +21,7 @@ targets=("$@")
 [ ${#targets[@]} -gt 0 ] || targets=(ply obj gltf scene tracks stamps selection exr_diff)
 
 work=$(mktemp -d /tmp/mstamp_fuzz.XXXXXX)
+kept=${FUZZ_ARTIFACTS:-$build/fuzz-artifacts}
 trap 'rm -rf "$work"' EXIT
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=0}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
@@ -43,10 +47,16 @@ for t in "${targets[@]}"; do
     else
         echo "fuzz $t: FAILED after $((SECONDS - start)) s"
         grep -E "ERROR|SUMMARY|runtime error|Test unit written|uncaught|deadly signal|#[0-9]+ 0x" "$work/$t/log" | head -40
+        mkdir -p "$kept/$t"
         for a in "$work/$t"/artifacts/*; do
             [ -e "$a" ] || continue
-            echo "input $(basename "$a") ($(stat -c %s "$a") bytes), hex:"
-            head -c 4096 "$a" | od -An -tx1 | head -64
+            name=$(basename "$a")
+            cp "$a" "$kept/$t/$name"
+            echo "input $name ($(stat -c %s "$a") bytes), kept as $kept/$t/$name; first 256 bytes in hex:"
+            head -c 256 "$a" | od -An -tx1
+            echo "-----BEGIN $name-----"
+            base64 -w 76 "$a"
+            echo "-----END $name-----"
         done
         failed+=("$t")
     fi
