@@ -32,6 +32,7 @@ struct Film {
     std::vector<float> stamp_id;
     std::vector<float> cluster_id;
     std::vector<float> brush_id;  ///< brush index of the nearest hit (-1 for none)
+    std::vector<float> spp;       ///< samples the pixel took (all `samples` unless adaptive)
     /// With RenderSettings::cryptomatte: kCryptomatteRanks entries per pixel, by decreasing
     /// coverage (ties by increasing id), for stamp ids and brush ids; empty otherwise.
     std::vector<IdCoverage> stamp_coverage;
@@ -43,15 +44,18 @@ struct Film {
 
 /// What a render did: counts and time.
 struct RenderStats {
-    uint64_t paths = 0;
+    uint64_t paths = 0;        ///< samples taken over the film (camera paths)
+    int passes = 0;            ///< adaptive sampling passes (1 without it)
     uint64_t rays = 0;
     uint64_t nan_samples = 0;  ///< samples whose radiance was NaN/Inf; they were left off the film
     double seconds = 0;
 };
 
-/// The film as EXR channels R G B A, albedo.R/G/B, N.X/Y/Z, Z, stamp_id, cluster_id, brush, with
-/// metadata (renderer, version, samples, seed, frame, seconds, NaN samples).
-Image film_to_image(const Film& film, const RenderStats& stats, int samples, uint32_t seed, int frame);
+/// The film as EXR channels R G B A, albedo.R/G/B, N.X/Y/Z, Z, stamp_id, cluster_id, brush and,
+/// with `spp_channel`, spp; with metadata (renderer, version, samples, seed, frame, seconds, NaN
+/// samples, and with adaptive sampling its noise target and mean samples per pixel).
+Image film_to_image(const Film& film, const RenderStats& stats, int samples, uint32_t seed, int frame,
+                    float noise_target = 0, bool spp_channel = false);
 
 /// The beauty channels only (R G B A).
 Image beauty_image(const Film& film);

@@ -1,6 +1,8 @@
 // Scene validation and assembly, and surface reconstruction at ray hits.
 #include "render/scene.h"
 
+#include <cmath>
+
 #include <glm/gtc/matrix_inverse.hpp>
 #include <glm/mat4x4.hpp>
 
@@ -28,6 +30,9 @@ Scene::Scene(SceneDesc desc, std::vector<std::shared_ptr<const Prototype>> share
     if (rs.rr_depth < 1) throw Error("render/rr_depth", "must be >= 1");
     if (rs.tile_size < 1) throw Error("render/tile_size", "must be >= 1");
     if (!(rs.clamp >= 0)) throw Error("render/clamp", "must be >= 0 (0 is off)");
+    if (!(rs.noise_target >= 0) || !std::isfinite(rs.noise_target))
+        throw Error("render/noise_target", "must be a finite number >= 0 (0 is off)");
+    if (rs.min_samples < 0) throw Error("render/min_samples", "must be >= 0 (0 is the default)");
     m_camera = std::make_unique<Camera>(m_desc.camera, rs.width, rs.height, "camera");
 
     for (size_t i = 0; i < m_desc.materials.size(); ++i) {

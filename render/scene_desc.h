@@ -114,7 +114,12 @@ struct EnvironmentDesc {
 struct RenderSettings {
     int width = 64;
     int height = 64;
-    int samples = 16;
+    int samples = 16;           ///< samples per pixel; with noise_target, the most a pixel takes
+    /// Adaptive sampling (0: off, every pixel takes `samples`): a pixel stops taking samples
+    /// once its estimated relative error (renderer.h) is at most this, in passes that double
+    /// its count from min_samples up to `samples`.
+    float noise_target = 0;
+    int min_samples = 0;        ///< with noise_target: the first pass (0: max(8, samples / 16))
     uint32_t seed = 1;
     int max_depth = 8;          ///< maximum number of surface scattering events on a path
     int rr_depth = 3;           ///< Russian roulette from this depth on

@@ -23,6 +23,7 @@ struct AovSet {
     bool brush = true;         ///< brush (index into the shot's brushes)
     bool crypto_stamp = false; ///< Cryptomatte layer CryptoStamp (one name per stamp)
     bool crypto_brush = false; ///< Cryptomatte layer CryptoBrush (one name per brush)
+    bool spp = false;          ///< spp: samples each pixel took (adaptive sampling)
 
     /// The names `aovs` accepts, in channel order.
     static const std::vector<std::string>& names();
@@ -41,6 +42,8 @@ struct RenderDesc {
     int width = 960;
     int height = 540;
     int samples = 64;
+    float noise_target = 0;  ///< adaptive sampling's relative error target (0: off)
+    int min_samples = 0;     ///< adaptive sampling's first pass (0: max(8, samples / 16))
     uint32_t seed = 1;
     int max_depth = 8;
     float clamp = 0;

@@ -27,7 +27,7 @@ using render::MaterialDesc;
 using render::MeshDesc;
 
 const std::vector<std::string> kAovNames = {"albedo", "N", "Z", "stamp_id", "cluster_id", "brush",
-                                            "crypto_stamp", "crypto_brush"};
+                                            "crypto_stamp", "crypto_brush", "spp"};
 
 bool is_finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
@@ -399,7 +399,7 @@ void parse_base(JsonNode node, MaterialTable& materials, RenderDesc& r) {
 AovSet parse_aovs(JsonNode node) {
     AovSet a{false, false, false, false, false, false, false, false};
     bool* flags[] = {&a.albedo, &a.normal, &a.depth, &a.stamp_id, &a.cluster_id, &a.brush, &a.crypto_stamp,
-                     &a.crypto_brush};
+                     &a.crypto_brush, &a.spp};
     for (JsonNode e : node.elements()) {
         const std::string name = e.as_string();
         auto it = std::find(kAovNames.begin(), kAovNames.end(), name);
@@ -458,6 +458,10 @@ RenderDesc parse_render(JsonNode node, const std::string& dir, const std::string
     r.samples = node.integer("samples", r.samples);
     if (r.samples < 1 || r.samples > kMaxSamples)
         node.error_at("samples", "must be in [1, " + std::to_string(kMaxSamples) + "]");
+    r.noise_target = float(positive(node, "noise_target", 0.0, true));
+    r.min_samples = node.integer("min_samples", 0);
+    if (r.min_samples < 0 || r.min_samples > r.samples)
+        node.error_at("min_samples", "must be in [0, samples] (0 is max(8, samples / 16))");
     const int seed = node.integer("seed", int(r.seed));
     if (seed < 0) node.error_at("seed", "must be >= 0");
     r.seed = uint32_t(std::max(seed, 0));

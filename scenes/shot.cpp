@@ -104,6 +104,7 @@ bool aov_wanted(const AovSet& a, const std::string& channel) {
     if (channel == "stamp_id") return a.stamp_id;
     if (channel == "cluster_id") return a.cluster_id;
     if (channel == "brush") return a.brush;
+    if (channel == "spp") return a.spp;
     return true;
 }
 
@@ -237,6 +238,8 @@ ShotRenderer::ShotRenderer(const SceneDesc& scene, const std::vector<std::unique
     if (!scene.render) throw Error(scene.path, "the scene has no 'render' section");
     m_render = *scene.render;
     if (m_options.samples) m_render.samples = *m_options.samples;
+    if (m_options.noise_target) m_render.noise_target = *m_options.noise_target;
+    if (m_render.min_samples > m_render.samples) m_render.min_samples = m_render.samples;
     if (m_options.resolution) std::tie(m_render.width, m_render.height) = *m_options.resolution;
     m_brushes = collect_brushes(scene, brushes);
     m_texture_decoder = render::make_texture_decoder(m_render.display);
@@ -258,6 +261,8 @@ render::Image ShotRenderer::render_frame(int frame, core::Sequence& input, Frame
     desc.settings.width = rd.width;
     desc.settings.height = rd.height;
     desc.settings.samples = rd.samples;
+    desc.settings.noise_target = rd.noise_target;
+    desc.settings.min_samples = rd.min_samples;
     desc.settings.seed = rd.seed;
     desc.settings.max_depth = rd.max_depth;
     desc.settings.clamp = rd.clamp;
@@ -305,7 +310,7 @@ render::Image ShotRenderer::render_frame(int frame, core::Sequence& input, Frame
     render::Film film = render::render(*scene, &stats);
     r.render_seconds = stats.seconds;
 
-    render::Image image = render::film_to_image(film, stats, rd.samples, rd.seed, frame);
+    render::Image image = render::film_to_image(film, stats, rd.samples, rd.seed, frame, rd.noise_target, rd.aovs.spp);
     // Frames are byte-identical from run to run (and between a farm and a workstation): the
     // render time goes to the summary, not into the file.
     std::erase_if(image.metadata, [](const auto& kv) { return kv.first == "mstamp:seconds"; });

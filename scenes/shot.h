@@ -24,6 +24,7 @@ namespace mstamp::scenes {
 /// Command-line overrides of the scene's render settings.
 struct ShotOptions {
     std::optional<int> samples;
+    std::optional<float> noise_target;  ///< --noise-target
     std::optional<std::pair<int, int>> resolution;
     std::string out_dir;  ///< replaces the folder of the output pattern when not empty
     bool show_progress = false;

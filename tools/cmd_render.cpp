@@ -1,6 +1,7 @@
 // mstamp render / mstamp prepare: a scene's stamps (clustered and shaded, or read back), then
 // its frames rendered to an EXR sequence.
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -26,8 +27,9 @@
 namespace mstamp::tools {
 
 const char* const kRenderHelp =
-    "usage: mstamp render SCENE [--frames A-B] [--spp N] [--resolution WxH] [--out DIR] [--resume]\n"
-    "                    [--from CACHE | --stamps stamps.json | --tracks tracks.json] [--set POINTER=VALUE]...\n"
+    "usage: mstamp render SCENE [--frames A-B] [--spp N] [--noise-target E] [--resolution WxH] [--out DIR]\n"
+    "                    [--resume] [--from CACHE | --stamps stamps.json | --tracks tracks.json]\n"
+    "                    [--set POINTER=VALUE]...\n"
     "                    [--ocio CONFIG|$OCIO] [--display NAME] [--view NAME]\n\n"
     "Clusters and shades every layer over the scene's whole frame range (so any frame renders\n"
     "the same alone as in the whole shot), then renders the frames of --frames (default: all)\n"
@@ -39,6 +41,9 @@ const char* const kRenderHelp =
     "per-frame assembly, surfacing and render times and how many brush poses were built,\n"
     "reused and evicted. --set replaces a value of the scene file by JSON pointer before it is\n"
     "checked (--set /render/samples=4 --set /input/simulate/scale=0.25); it may be repeated.\n"
+    "--noise-target E (render.noise_target) samples adaptively: each pixel stops once its\n"
+    "estimated relative error is at most E (0.02 is 2%), from render.min_samples up to the\n"
+    "samples of --spp or the scene; the spp AOV shows where samples went.\n"
     "The EXRs are scene-linear (Rec.709 primaries, D65, in their chromaticities). The contact sheet\n"
     "goes through the scene's render.color view, or --ocio CONFIG (a file, or $OCIO) with --display\n"
     "and --view (default: the config's); without a config, the built-in view (sRGB with a\n"
@@ -179,6 +184,10 @@ int run_render(Args& args) {
     const auto range_arg = args.frame_range("frames");
     scenes::ShotOptions options;
     if (args.get("spp")) options.samples = args.integer_in("spp", 1, 1, scenes::kMaxSamples);
+    if (const std::optional<double> target = args.number("noise-target")) {
+        if (!std::isfinite(*target) || *target < 0) args.fail("--noise-target must be a number >= 0 (0 is off)");
+        options.noise_target = float(*target);
+    }
     options.resolution = args.resolution("resolution");
     options.out_dir = args.get("out").value_or("");
     const bool resume = args.flag("resume");

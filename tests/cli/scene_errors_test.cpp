@@ -270,5 +270,35 @@ TEST(SceneErrors, UnreadShaderParamAndUnusedMaterialWarnButSucceed) {
     EXPECT_EQ(count_of(r.output, material), 1u) << r.output;
 }
 
+TEST(SceneErrors, AdaptiveSamplingSettingsAreChecked) {
+    test::ScratchDir dir;
+    const std::string layer = R"("cluster": {"radius": 0.2, "tolerance": 0.3, "max_velocity": 3},
+        "brushes": {"spring": {"procedural": "spring"}}, "shader": {"path": ")" + kScenes + R"(shaders/spring.lua"})";
+    test::write_text(dir / "a.json", scene_text("{\"start\": 1, \"end\": 2}", layer,
+                                                R"("samples": 16, "noise_target": -0.1, "min_samples": 32)"));
+    test::CliResult r = test::mstamp_cli("render " + (dir / "a.json") + " --out " + (dir / "frames"));
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_EQ(count_of(r.output, "a.json:/render/noise_target: must be >= 0, got -0.1"), 1u) << r.output;
+    EXPECT_EQ(count_of(r.output, "a.json:/render/min_samples: must be in [0, samples]"), 1u) << r.output;
+    EXPECT_FALSE(std::filesystem::exists(dir / "frames")) << r.output;
+
+    test::write_text(dir / "b.json", scene_text("{\"start\": 1, \"end\": 1}", layer, R"("samples": 16)"));
+    for (const char* bad : {"-1", "nan", "fast"}) {
+        r = test::mstamp_cli("render " + (dir / "b.json") + " --noise-target " + bad + " --out " + (dir / "frames"));
+        EXPECT_EQ(r.code, 2) << bad << ": " << r.output;
+        EXPECT_NE(r.output.find("mstamp render"), std::string::npos) << r.output;
+        EXPECT_NE(r.output.find("noise-target"), std::string::npos) << r.output;
+        EXPECT_FALSE(std::filesystem::exists(dir / "frames")) << r.output;
+    }
+    // A good one renders, with the spp channel when asked for.
+    test::write_text(dir / "c.json", scene_text("{\"start\": 1, \"end\": 1}", layer,
+                                                R"("samples": 16, "resolution": [16, 9], "aovs": ["spp"])"));
+    r = test::mstamp_cli("render " + (dir / "c.json") + " --noise-target 0.1 --out " + (dir / "frames"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    r = test::mstamp_cli("info " + (dir / "frames/c.0001.exr"));
+    EXPECT_NE(r.output.find("spp"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("mstamp:noise_target"), std::string::npos) << r.output;
+}
+
 }  // namespace
 }  // namespace mstamp
