@@ -2,6 +2,13 @@
 // Butterfly-Shirt-sized track set (2,578 clusters alive over 215 frames = 554,270 calls),
 // the whole engine run (Lua calls and sorting the stamps into frames). Wall-clock time;
 // the CPU column is the process's CPU time over all threads.
+//
+// BM_FishShaderCalls/THREADS/SCHOOLING: THREADS worker threads (0: all cores), SCHOOLING 0
+// runs fish.lua with params.schooling = false (the figure of the goal of 3 M calls/s on 2
+// threads), 1 with its default schooling over cluster:neighbours. These synthetic clusters
+// are packed tight (about 35 neighbours within a schooling query, each queried again for its
+// own neighbours), so schooling costs two orders of magnitude more per call; that variant
+// shades 12 frames only (2,578 x 12 calls) to stay short.
 #include <cmath>
 #include <memory>
 
@@ -22,19 +29,19 @@ constexpr int kFrames = 215;
 
 // Clusters swirling on circles at different heights and phases, every fifth one split from
 // its neighbour, so fish turn, change speed and follow parents as in a real shot.
-core::Tracks synthetic_tracks() {
+core::Tracks synthetic_tracks(int frames = kFrames) {
     core::Tracks tracks;
     tracks.fps = 24;
     tracks.first_frame = 1;
-    tracks.last_frame = kFrames;
+    tracks.last_frame = frames;
     for (int c = 0; c < kClusters; ++c) {
         core::ClusterTrack t;
         t.id = c;
         t.birth = 1;
-        t.death = kFrames;
+        t.death = frames;
         if (c % 5 == 4) t.split_from = c - 1;
         const float phase = float(c) * 0.61f, r = 1.0f + float(c % 17) * 0.1f, w = 0.05f + float(c % 7) * 0.01f;
-        for (int f = 1; f <= kFrames; ++f) {
+        for (int f = 1; f <= frames; ++f) {
             core::ClusterSample s;
             s.frame = f;
             const float a = phase + w * float(f);
@@ -63,22 +70,29 @@ size_t run_layer(benchmark::State& state, const stamps::ShaderLayer& layer) {
     return calls;
 }
 
-// Argument: worker threads (0: all cores).
+// Arguments: worker threads (0: all cores), schooling (0: params.schooling = false, 1: on).
 void BM_FishShaderCalls(benchmark::State& state) {
     std::unique_ptr<tbb::global_control> threads;
     if (state.range(0) > 0)
         threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                         size_t(state.range(0)));
-    const core::Tracks tracks = synthetic_tracks();
+    const bool schooling = state.range(1) != 0;
+    const core::Tracks tracks = synthetic_tracks(schooling ? 12 : kFrames);
     stamps::InMemoryBrushCatalog brushes;
     brushes.add({"fish", 0.25, {0, 0, 1}, {0, 1, 0}, {{"swim", 1.0}}});
     const std::string path = std::string(MSTAMP_SOURCE_DIR) + "/scenes/shaders/fish.lua";
-    const stamps::ShaderLayer layer{"fish", {path, core::read_file(path)}, &tracks, &brushes, {}};
+    const stamps::ShaderLayer layer{"fish", {path, core::read_file(path)}, &tracks, &brushes, {},
+                                    {{"schooling", schooling}}};
     const size_t calls = run_layer(state, layer);
     state.counters["calls_per_s"] = benchmark::Counter(double(calls), benchmark::Counter::kIsRate);
     state.counters["calls_per_run"] = double(calls) / double(state.iterations());
 }
-BENCHMARK(BM_FishShaderCalls)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_FishShaderCalls)
+    ->ArgNames({"threads", "schooling"})
+    ->ArgsProduct({{1, 2}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 // Cost of reading scene parameters: ten reads per shade() call through `params` (Arg 0: the
 // proxy that records which names are read) or through a table whose metatable __index is the
