@@ -39,6 +39,8 @@ struct ShaderRuntime::State {
     int shade_line = 0;
     /// Per scene parameter (ShaderLayer::params order): whether the script has read it.
     std::vector<bool> params_read;
+    /// The frame's stamp.params and stamp.morph, as collected (kept to reuse their memory).
+    std::vector<std::pair<std::string, double>> frame_params, frame_morphs;
 };
 
 namespace {
@@ -173,6 +175,14 @@ void push_params(lua_State* L, State& s, const ShaderLayer& layer) {
     lua_setmetatable(L, proxy);
 }
 
+// The position of `name` in `names`, appended when new (a cluster uses a few names).
+uint32_t name_position(std::vector<std::string>* names, const std::string& name) {
+    for (size_t i = 0; i < names->size(); ++i)
+        if ((*names)[i] == name) return uint32_t(i);
+    names->push_back(name);
+    return uint32_t(names->size() - 1);
+}
+
 glm::vec3 to_glm(const lua::Vec3& v) { return {float(v.x), float(v.y), float(v.z)}; }
 
 // Restores the stack to the error handler alone, however shade_cluster leaves.
@@ -240,6 +250,8 @@ void ShaderRuntime::shade_cluster(size_t cluster_index, int stamp_id, const Laye
     out->stamps = {};
     out->params.clear();
     out->morphs.clear();
+    out->param_names.clear();
+    out->morph_names.clear();
     State& s = *m_state;
     LuaSandbox& sb = s.sandbox;
     lua_State* L = sb.state();
@@ -299,7 +311,9 @@ void ShaderRuntime::shade_cluster(size_t cluster_index, int stamp_id, const Laye
     StampRecord* records = arena->reserve(last >= first ? size_t(last - first + 1) : 0);
     size_t used = 0;
     lua::begin_stamp(L, &s.slot, track);
-    std::vector<std::pair<std::string, double>> params, morphs;
+    // This frame's params and morph weights (reused: their keys keep their buffers).
+    std::vector<std::pair<std::string, double>>& params = s.frame_params;
+    std::vector<std::pair<std::string, double>>& morphs = s.frame_morphs;
     std::string message;
     for (int frame = first; frame <= last; ++frame) {
         lua::begin_frame(L, &s.slot, frame);
@@ -341,10 +355,12 @@ void ShaderRuntime::shade_cluster(size_t cluster_index, int stamp_id, const Laye
             inst.tint = to_glm(d.tint);
             inst.params_begin = uint32_t(out->params.size());
             inst.params_count = uint32_t(params.size());
-            for (auto& p : params) out->params.push_back(std::move(p));
+            if (out->params.empty() && !params.empty())
+                out->params.reserve(size_t(last - frame + 1) * params.size());
+            for (const auto& [key, value] : params) out->params.emplace_back(name_position(&out->param_names, key), value);
             inst.morph_begin = uint32_t(out->morphs.size());
             inst.morph_count = uint32_t(morphs.size());
-            for (auto& m : morphs) out->morphs.push_back(std::move(m));
+            for (const auto& [key, value] : morphs) out->morphs.emplace_back(name_position(&out->morph_names, key), value);
             new (records + used++) StampRecord(frame, inst);
         }
         lua::end_frame(&s.slot);

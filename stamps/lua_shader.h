@@ -77,11 +77,15 @@ private:
 };
 
 /// One cluster's stamps in frame order (in a StampArena), before they are sorted into
-/// frames. A stamp's params_begin/params_count index `params` here.
+/// frames. A stamp's params_begin/params_count index `params` here, its morph_begin/
+/// morph_count `morphs`; each entry names its key by position in `param_names` (or
+/// `morph_names`), which list the cluster's keys in order of first use.
 struct ClusterStamps {
     std::span<const StampRecord> stamps;
-    std::vector<std::pair<std::string, double>> params;
-    std::vector<std::pair<std::string, double>> morphs;  ///< indexed by morph_begin/morph_count
+    std::vector<std::pair<uint32_t, double>> params;
+    std::vector<std::pair<uint32_t, double>> morphs;
+    std::vector<std::string> param_names;
+    std::vector<std::string> morph_names;
 };
 
 /// A layer's shader in one Lua state (one per worker thread). Not thread-safe; each cluster's

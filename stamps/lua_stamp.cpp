@@ -485,14 +485,19 @@ namespace {
 // the checked writes may have slipped in; false with `error` set.
 bool collect_table(lua_State* L, const StampSlot* slot, int ref, bool is_morph,
                    std::vector<std::pair<std::string, double>>* out, std::string* error) {
-    out->clear();
-    if (ref == LUA_NOREF) return true;
+    if (ref == LUA_NOREF) {
+        out->clear();
+        return true;
+    }
     const char* table = is_morph ? "stamp.morph" : "stamp.params";
     lua_rawgeti(L, LUA_REGISTRYINDEX, ref);
     const int t = lua_gettop(L);
+    // Entries are written over the vector's old ones, so their keys keep their buffers.
+    size_t n = 0;
     lua_pushnil(L);
     while (lua_next(L, t)) {
-        std::string key;
+        if (n == out->size()) out->emplace_back();
+        std::string& key = (*out)[n].first;
         if (is_morph && lua_isinteger(L, -2)) {
             const lua_Integer k = lua_tointeger(L, -2);
             if (k < 0 || !slot->draft.brush || k >= lua_Integer(slot->draft.brush->morph_targets.size())) {
@@ -502,7 +507,9 @@ bool collect_table(lua_State* L, const StampSlot* slot, int ref, bool is_morph,
             }
             key = "#" + std::to_string(k);
         } else if (lua_type(L, -2) == LUA_TSTRING) {
-            key = lua_tostring(L, -2);
+            size_t len = 0;
+            const char* k = lua_tolstring(L, -2, &len);
+            key.assign(k, len);
         } else {
             *error = std::string(table) + " keys must be strings, got " + type_name(L, -2);
             lua_settop(L, t - 1);
@@ -525,10 +532,11 @@ bool collect_table(lua_State* L, const StampSlot* slot, int ref, bool is_morph,
             lua_settop(L, t - 1);
             return false;
         }
-        out->emplace_back(std::move(key), v);
+        (*out)[n++].second = v;
         lua_pop(L, 1);
     }
     lua_settop(L, t - 1);
+    out->resize(n);
     if (is_morph && out->size() > kMaxMorphOverrides) {
         *error = "stamp.morph sets " + std::to_string(out->size()) + " targets; a stamp takes at most " +
                  std::to_string(kMaxMorphOverrides);

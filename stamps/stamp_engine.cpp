@@ -7,7 +7,6 @@
 #include <atomic>
 #include <cmath>
 #include <limits>
-#include <map>
 #include <optional>
 
 #include <sys/mman.h>
@@ -150,13 +149,12 @@ StampSet evaluate_stamps(const std::vector<ShaderLayer>& layers, StampRunStats* 
         }
     if (lo > hi) return set;
 
-    // Param names, interned in order of first use (cluster order, then frame order).
-    std::map<std::string, NameId, std::less<>> param_ids;
-    for (const ClusterStamps& c : clusters) {
-        for (const auto& [name, value] : c.params)
-            if (!param_ids.count(name)) param_ids.emplace(name, set.intern(name));
-        for (const auto& [name, value] : c.morphs)
-            if (!param_ids.count(name)) param_ids.emplace(name, set.intern(name));
+    // Param names, interned in order of first use (cluster order, then frame order; a
+    // cluster's params before its morph targets); per cluster, its names' ids.
+    std::vector<std::vector<NameId>> param_ids(clusters.size()), morph_ids(clusters.size());
+    for (size_t i = 0; i < clusters.size(); ++i) {
+        for (const std::string& name : clusters[i].param_names) param_ids[i].push_back(set.intern(name));
+        for (const std::string& name : clusters[i].morph_names) morph_ids[i].push_back(set.intern(name));
     }
 
     std::vector<size_t> counts(size_t(hi - lo + 1), 0), param_counts(counts.size(), 0),
@@ -186,7 +184,8 @@ StampSet evaluate_stamps(const std::vector<ShaderLayer>& layers, StampRunStats* 
     tbb::parallel_for(size_t(0), set.frames.size(), [&](size_t i) {
         const StampFrame& frame = set.frames[i];
         size_t out = frame.first, out_param = param_first[i], out_morph = morph_first[i];
-        for (const ClusterStamps& c : clusters) {
+        for (size_t ci = 0; ci < clusters.size(); ++ci) {
+            const ClusterStamps& c = clusters[ci];
             if (c.stamps.empty() || c.stamps.front().first > frame.frame || c.stamps.back().first < frame.frame) continue;
             // Frames are increasing within a cluster; an invisible frame leaves a gap.
             const size_t guess = size_t(frame.frame - c.stamps.front().first);
@@ -200,13 +199,13 @@ StampSet evaluate_stamps(const std::vector<ShaderLayer>& layers, StampRunStats* 
             const size_t begin = out_param;
             for (uint32_t p = 0; p < s.params_count; ++p) {
                 const auto& [name, value] = c.params[s.params_begin + p];
-                set.params[out_param++] = {param_ids.find(name)->second, value};
+                set.params[out_param++] = {param_ids[ci][name], value};
             }
             s.params_begin = uint32_t(begin);
             const size_t morph_begin = out_morph;
             for (uint32_t m = 0; m < s.morph_count; ++m) {
                 const auto& [name, value] = c.morphs[s.morph_begin + m];
-                set.morphs[out_morph++] = {param_ids.find(name)->second, value};
+                set.morphs[out_morph++] = {morph_ids[ci][name], value};
             }
             s.morph_begin = uint32_t(morph_begin);
             set.stamps[out++] = s;
