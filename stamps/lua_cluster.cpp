@@ -29,8 +29,6 @@ struct FeaturesUd {
     const core::ClusterSample* sample;
 };
 
-const char kClusterMeta = 0;
-const char kFeaturesMeta = 0;
 
 enum Field {
     kId = 1,
@@ -70,7 +68,7 @@ enum Field {
     kDepth
 };
 
-const std::pair<const char*, Field> kFields[] = {{"id", kId},
+const std::pair<const char*, int> kFields[] = {{"id", kId},
                                                  {"frame", kFrame},
                                                  {"alive", kAlive},
                                                  {"age", kAge},
@@ -181,9 +179,7 @@ int cluster_neighbours_in(lua_State* L) {
 
 int cluster_index(lua_State* L) {
     const ClusterUd* c = static_cast<const ClusterUd*>(lua_touserdata(L, 1));
-    lua_pushvalue(L, 2);
-    const int field = lua_rawget(L, lua_upvalueindex(1)) == LUA_TNUMBER ? int(lua_tointeger(L, -1)) : 0;
-    lua_pop(L, 1);
+    const int field = find_field(L, lua_upvalueindex(1), 2);
     const core::ClusterTrack& t = *c->track;
     const int frame = c->frame;
     switch (Field(field)) {
@@ -223,7 +219,7 @@ int cluster_index(lua_State* L) {
             f->tag = uint32_t(Tag::Features);
             f->index = c->index;
             f->sample = &t.at(frame);
-            lua_rawgetp(L, LUA_REGISTRYINDEX, &kFeaturesMeta);
+            LuaSandbox::push_cached(L, kFeaturesMetaSlot);
             lua_setmetatable(L, -2);
             return 1;
         }
@@ -490,11 +486,7 @@ const core::ClusterTrack* TrackIndex::find(int id) const {
 void register_cluster(LuaSandbox& sandbox) {
     lua_State* L = sandbox.state();
     lua_newtable(L);
-    lua_createtable(L, 0, int(std::size(kFields)));
-    for (const auto& [name, field] : kFields) {
-        lua_pushinteger(L, field);
-        lua_setfield(L, -2, name);
-    }
+    push_field_table(L, kFields, std::size(kFields));
     lua_pushcclosure(L, cluster_index, 1);
     lua_setfield(L, -2, "__index");
     lua_pushcfunction(L, cluster_newindex);
@@ -505,7 +497,7 @@ void register_cluster(LuaSandbox& sandbox) {
     lua_setfield(L, -2, "__eq");
     lua_pushboolean(L, 0);
     lua_setfield(L, -2, "__metatable");
-    lua_rawsetp(L, LUA_REGISTRYINDEX, &kClusterMeta);
+    LuaSandbox::set_cached(L, kClusterMetaSlot);
 
     lua_newtable(L);
     lua_pushcfunction(L, features_index);
@@ -514,7 +506,7 @@ void register_cluster(LuaSandbox& sandbox) {
     lua_setfield(L, -2, "__newindex");
     lua_pushboolean(L, 0);
     lua_setfield(L, -2, "__metatable");
-    lua_rawsetp(L, LUA_REGISTRYINDEX, &kFeaturesMeta);
+    LuaSandbox::set_cached(L, kFeaturesMetaSlot);
 
     const std::pair<const char*, lua_CFunction> helpers[] = {
         {"presence", l_presence}, {"separation", l_separation}, {"merging", l_merging}};
@@ -530,7 +522,7 @@ void push_cluster(lua_State* L, const TrackIndex& index, const core::ClusterTrac
     c->index = &index;
     c->track = &track;
     c->frame = frame;
-    lua_rawgetp(L, LUA_REGISTRYINDEX, &kClusterMeta);
+    LuaSandbox::push_cached(L, kClusterMetaSlot);
     lua_setmetatable(L, -2);
 }
 

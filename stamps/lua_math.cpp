@@ -3,9 +3,11 @@
 
 #include <cmath>
 #include <cstring>
+#include <new>
 
 #include <lua.hpp>
 
+#include "core/error.h"
 #include "stamps/lua_sandbox.h"
 #include "stamps/noise.h"
 
@@ -22,9 +24,6 @@ struct QuatUd {
     Quat q;
 };
 
-// Registry keys (their addresses) of the two metatables.
-const char kVec3Meta = 0;
-const char kQuatMeta = 0;
 
 Vec3 add(const Vec3& a, const Vec3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
 Vec3 sub(const Vec3& a, const Vec3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
@@ -349,15 +348,36 @@ int l_noise(lua_State* L) {
     return 1;
 }
 
-void make_metatable(lua_State* L, const void* key, const luaL_Reg* fns) {
+void make_metatable(lua_State* L, int slot, const luaL_Reg* fns) {
     lua_newtable(L);
     luaL_setfuncs(L, fns, 0);
     lua_pushboolean(L, 0);
     lua_setfield(L, -2, "__metatable");
-    lua_rawsetp(L, LUA_REGISTRYINDEX, key);
+    LuaSandbox::set_cached(L, slot);
 }
 
 }  // namespace
+
+void push_field_table(lua_State* L, const std::pair<const char*, int>* names, size_t count) {
+    MSTAMP_CHECK(count < FieldTable::kSlots / 2);
+    auto* table = new (lua_newuserdatauv(L, sizeof(FieldTable), 1)) FieldTable;
+    lua_createtable(L, int(count), 0);  // the anchored names
+    for (size_t n = 0; n < count; ++n) {
+        const char* key = lua_pushstring(L, names[n].first);
+        MSTAMP_CHECK(std::strlen(key) <= 40 && names[n].second > 0);  // short strings are interned
+        lua_rawseti(L, -2, lua_Integer(n + 1));
+        size_t i = FieldTable::slot_of(key);
+        while (table->keys[i]) i = (i + 1) % FieldTable::kSlots;
+        table->keys[i] = key;
+        table->fields[i] = names[n].second;
+    }
+    lua_setiuservalue(L, -2, 1);
+}
+
+int find_field(lua_State* L, int table_index, int key_index) {
+    if (lua_type(L, key_index) != LUA_TSTRING) return 0;
+    return static_cast<const FieldTable*>(lua_touserdata(L, table_index))->find(lua_tostring(L, key_index));
+}
 
 uint32_t tag_of(lua_State* L, int index) {
     if (lua_type(L, index) != LUA_TUSERDATA) return 0;
@@ -381,7 +401,7 @@ void push_vec3(lua_State* L, const Vec3& v) {
     auto* ud = static_cast<VecUd*>(lua_newuserdatauv(L, sizeof(VecUd), 0));
     ud->tag = uint32_t(Tag::Vec3);
     ud->v = v;
-    lua_rawgetp(L, LUA_REGISTRYINDEX, &kVec3Meta);
+    LuaSandbox::push_cached(L, kVec3MetaSlot);
     lua_setmetatable(L, -2);
 }
 
@@ -389,7 +409,7 @@ void push_quat(lua_State* L, const Quat& q) {
     auto* ud = static_cast<QuatUd*>(lua_newuserdatauv(L, sizeof(QuatUd), 0));
     ud->tag = uint32_t(Tag::Quat);
     ud->q = q;
-    lua_rawgetp(L, LUA_REGISTRYINDEX, &kQuatMeta);
+    LuaSandbox::push_cached(L, kQuatMetaSlot);
     lua_setmetatable(L, -2);
 }
 
@@ -480,11 +500,11 @@ void register_math(LuaSandbox& sandbox) {
                                         {"__sub", vec_sub},     {"__mul", vec_mul},           {"__div", vec_div},
                                         {"__unm", vec_unm},     {"__eq", vec_eq},             {"__tostring", vec_tostring},
                                         {nullptr, nullptr}};
-    make_metatable(L, &kVec3Meta, vec_meta);
+    make_metatable(L, kVec3MetaSlot, vec_meta);
     static const luaL_Reg quat_meta[] = {{"__index", quat_index}, {"__newindex", quat_newindex},
                                          {"__mul", quat_mul},     {"__eq", quat_eq},
                                          {"__tostring", quat_tostring}, {nullptr, nullptr}};
-    make_metatable(L, &kQuatMeta, quat_meta);
+    make_metatable(L, kQuatMetaSlot, quat_meta);
 
     static const luaL_Reg globals[] = {{"vec3", l_vec3},         {"dot", l_dot},           {"cross", l_cross},
                                        {"length", l_length},     {"distance", l_distance}, {"normalize", l_normalize},

@@ -1,7 +1,9 @@
 // Internal to stamps/lua_*.cpp: the shader math values (vec3, quat) and helper functions.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <utility>
 
 struct lua_State;
 
@@ -15,12 +17,44 @@ namespace lua {
 /// userdata of their own, so the tag alone identifies a value's type cheaply.
 enum class Tag : uint32_t { Vec3 = 0x56454333, Quat, Cluster, Stamp, Features, Point, PointGroup };
 
+/// The LuaSandbox::push_cached slots of the runtime's metatables.
+enum CachedSlot : int { kVec3MetaSlot = 0, kQuatMetaSlot, kClusterMetaSlot, kFeaturesMetaSlot, kStampMetaSlot };
+
 struct Vec3 {
     double x = 0, y = 0, z = 0;
 };
 struct Quat {
     double w = 1, x = 0, y = 0, z = 0;
 };
+
+/// The field names of a userdata type, found by address: Lua keeps one copy of each short
+/// string (every field name is one, at most 40 bytes) per state, so a key is a field name
+/// exactly when lua_tostring gives the address of the copy anchored here. A lookup costs a
+/// hash of that address instead of a table lookup through the Lua API.
+struct FieldTable {
+    static constexpr size_t kSlots = 128;
+    const char* keys[kSlots] = {};
+    int fields[kSlots] = {};
+
+    static size_t slot_of(const char* key) {
+        return size_t((uintptr_t(key) >> 3) * 0x9E3779B97F4A7C15ull >> 57);  // top 7 bits
+    }
+    /// The field of the string at `key`, or 0 when it names none.
+    int find(const char* key) const {
+        for (size_t i = slot_of(key);; i = (i + 1) % kSlots) {
+            if (keys[i] == key) return fields[i];
+            if (!keys[i]) return 0;
+        }
+    }
+};
+
+/// Pushes a new FieldTable userdata of `names` (name, field > 0), whose user value anchors the
+/// name strings so their addresses stay valid.
+void push_field_table(lua_State* L, const std::pair<const char*, int>* names, size_t count);
+
+/// The field named by the string at stack `key_index` in the FieldTable at `table_index`
+/// (e.g. lua_upvalueindex(1)), or 0 (any other key, or not a string).
+int find_field(lua_State* L, int table_index, int key_index);
 
 /// The tag of the userdata at `index`, or 0 for anything else.
 uint32_t tag_of(lua_State* L, int index);

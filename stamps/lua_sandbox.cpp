@@ -23,6 +23,8 @@ struct LuaSandbox::Impl {
     // Where the script was when an allocation was refused (no Lua message carries it).
     char refused_source[LUA_IDSIZE] = {0};
     int refused_line = 0;
+    int cached[LuaSandbox::kCachedSlots] = {LUA_NOREF, LUA_NOREF, LUA_NOREF, LUA_NOREF,
+                                            LUA_NOREF, LUA_NOREF, LUA_NOREF, LUA_NOREF};
 };
 
 namespace {
@@ -277,6 +279,15 @@ LuaSandbox::~LuaSandbox() {
 }
 
 size_t LuaSandbox::memory_used() const { return m_impl->used; }
+
+void LuaSandbox::set_cached(lua_State* L, int slot) {
+    MSTAMP_CHECK(slot >= 0 && slot < kCachedSlots);
+    Impl* impl = impl_of(L);
+    if (impl->cached[slot] != LUA_NOREF) luaL_unref(L, LUA_REGISTRYINDEX, impl->cached[slot]);
+    impl->cached[slot] = luaL_ref(L, LUA_REGISTRYINDEX);
+}
+
+void LuaSandbox::push_cached(lua_State* L, int slot) { lua_rawgeti(L, LUA_REGISTRYINDEX, impl_of(L)->cached[slot]); }
 
 void LuaSandbox::set_library_value(const char* name) {
     lua_rawgeti(m_state, LUA_REGISTRYINDEX, m_library_ref);

@@ -71,6 +71,15 @@ public:
     /// leaves nothing and fills `failure` with the script's file and line.
     bool call(int nargs, int nresults, LuaFailure* failure);
 
+    /// Values the runtime fetches on nearly every call (the vec3 metatable, ...), by slot
+    /// (0 .. kCachedSlots-1): kept in the registry under an integer reference that the
+    /// state's extra space leads to, which is cheaper to read than a registry key.
+    static constexpr int kCachedSlots = 8;
+    /// Pops the value on top of the stack into `slot`.
+    static void set_cached(lua_State* L, int slot);
+    /// Pushes the value of `slot`.
+    static void push_cached(lua_State* L, int slot);
+
     struct Impl;  ///< allocator and hook bookkeeping, shared with the C callbacks
 
 private:

@@ -20,18 +20,23 @@ struct StampUd {
     StampSlot* slot;
 };
 
-const char kStampMeta = 0;
 
 enum Field {
     kBrush = 1, kClip, kClipTime, kPosition, kOrientation, kForward, kUp, kScale, kOpacity, kTint,
     kVisible, kParams, kState, kPlay, kHold, kOrient, kMorph
 };
 
-const std::pair<const char*, Field> kFields[] = {
+const std::pair<const char*, int> kFields[] = {
     {"brush", kBrush}, {"clip", kClip}, {"clip_time", kClipTime}, {"position", kPosition},
     {"orientation", kOrientation}, {"forward", kForward}, {"up", kUp}, {"scale", kScale},
     {"opacity", kOpacity}, {"tint", kTint}, {"visible", kVisible}, {"params", kParams},
     {"state", kState}, {"play", kPlay}, {"hold", kHold}, {"orient", kOrient}, {"morph", kMorph}};
+
+// stamp:play's options.
+enum Option { kLoop = 1, kOnce, kPingPong, kSpeed, kOffset, kStart, kBlend };
+const std::pair<const char*, int> kOptions[] = {{"loop", kLoop},   {"once", kOnce},   {"pingpong", kPingPong},
+                                                {"speed", kSpeed}, {"offset", kOffset}, {"start", kStart},
+                                                {"blend", kBlend}};
 
 StampSlot* slot_of(lua_State* L, int index) {
     if (tag_of(L, index) != uint32_t(Tag::Stamp))
@@ -154,12 +159,9 @@ void push_checked_table(lua_State* L, StampSlot* s, int* ref, bool is_morph) {
     *ref = luaL_ref(L, LUA_REGISTRYINDEX);
 }
 
-int field_of(lua_State* L, int key_index) {
-    lua_pushvalue(L, key_index);
-    const int field = lua_rawget(L, lua_upvalueindex(1)) == LUA_TNUMBER ? int(lua_tointeger(L, -1)) : 0;
-    lua_pop(L, 1);
-    return field;
-}
+// The field named by the key at `key_index`, in __index and __newindex (whose upvalue 1 is
+// the stamp's FieldTable), or 0.
+int field_of(lua_State* L, int key_index) { return find_field(L, lua_upvalueindex(1), key_index); }
 
 // Cross-fades from what the stamp showed on the previous frame when play() changes clip
 // with `blend_seconds` > 0: the previous frame's clip (the one that dominated it, when it was
@@ -219,28 +221,33 @@ int stamp_play(lua_State* L) {
             return raise_script_error(L, "stamp:play: options must be a table, got %s", type_name(L, 3));
         lua_pushnil(L);
         while (lua_next(L, 3)) {
-            const char* key = lua_type(L, -2) == LUA_TSTRING ? lua_tostring(L, -2) : nullptr;
-            if (!key) return raise_script_error(L, "stamp:play: option names must be strings");
-            if (!std::strcmp(key, "loop") || !std::strcmp(key, "once") || !std::strcmp(key, "pingpong")) {
-                if (!lua_isboolean(L, -1))
-                    return raise_script_error(L, "stamp:play: option %s must be a boolean, got %s", key,
-                                              type_name(L, -1));
-                if (lua_toboolean(L, -1)) {
-                    ++modes;
-                    playback.mode = key[0] == 'l' ? PlayMode::Loop : key[0] == 'o' ? PlayMode::Once : PlayMode::PingPong;
+            if (lua_type(L, -2) != LUA_TSTRING) return raise_script_error(L, "stamp:play: option names must be strings");
+            // Upvalue 1: the options' FieldTable.
+            switch (Option(find_field(L, lua_upvalueindex(1), -2))) {
+                case kLoop:
+                case kOnce:
+                case kPingPong: {
+                    const Option mode = Option(find_field(L, lua_upvalueindex(1), -2));
+                    if (!lua_isboolean(L, -1))
+                        return raise_script_error(L, "stamp:play: option %s must be a boolean, got %s",
+                                                  lua_tostring(L, -2), type_name(L, -1));
+                    if (lua_toboolean(L, -1)) {
+                        ++modes;
+                        playback.mode = mode == kLoop ? PlayMode::Loop : mode == kOnce ? PlayMode::Once : PlayMode::PingPong;
+                    }
+                    break;
                 }
-            } else if (!std::strcmp(key, "speed")) {
-                playback.speed = check_finite_number(L, -1, "stamp:play option speed");
-            } else if (!std::strcmp(key, "offset")) {
-                playback.offset_seconds = check_finite_number(L, -1, "stamp:play option offset");
-            } else if (!std::strcmp(key, "start")) {
-                playback.start_frame = check_finite_number(L, -1, "stamp:play option start");
-            } else if (!std::strcmp(key, "blend")) {
-                blend_seconds = check_finite_number(L, -1, "stamp:play option blend");
-                if (blend_seconds < 0) return raise_script_error(L, "stamp:play: blend must be >= 0 seconds");
-            } else {
-                return raise_script_error(
-                    L, "stamp:play: unknown option '%s' (loop, once, pingpong, speed, offset, start, blend)", key);
+                case kSpeed: playback.speed = check_finite_number(L, -1, "stamp:play option speed"); break;
+                case kOffset: playback.offset_seconds = check_finite_number(L, -1, "stamp:play option offset"); break;
+                case kStart: playback.start_frame = check_finite_number(L, -1, "stamp:play option start"); break;
+                case kBlend:
+                    blend_seconds = check_finite_number(L, -1, "stamp:play option blend");
+                    if (blend_seconds < 0) return raise_script_error(L, "stamp:play: blend must be >= 0 seconds");
+                    break;
+                default:
+                    return raise_script_error(
+                        L, "stamp:play: unknown option '%s' (loop, once, pingpong, speed, offset, start, blend)",
+                        lua_tostring(L, -2));
             }
             lua_pop(L, 1);
         }
@@ -296,7 +303,7 @@ int stamp_index(lua_State* L) {
         case kParams: push_checked_table(L, s, &s->params_ref, false); return 1;
         case kMorph: push_checked_table(L, s, &s->morph_ref, true); return 1;
         case kState: lua_rawgeti(L, LUA_REGISTRYINDEX, s->state_ref); return 1;
-        case kPlay: lua_pushcfunction(L, stamp_play); return 1;
+        case kPlay: lua_pushvalue(L, lua_upvalueindex(2)); return 1;  // stamp_play with its options
         case kHold: lua_pushcfunction(L, stamp_hold); return 1;
         case kOrient: lua_pushcfunction(L, stamp_orient); return 1;
     }
@@ -435,26 +442,24 @@ void register_stamp(LuaSandbox& sandbox) {
     lua_newtable(L);
     const luaL_Reg fns[] = {{"__index", stamp_index}, {"__newindex", stamp_newindex}, {nullptr, nullptr}};
     for (const luaL_Reg* r = fns; r->func; ++r) {
-        lua_createtable(L, 0, int(std::size(kFields)));
-        for (const auto& [name, field] : kFields) {
-            lua_pushinteger(L, field);
-            lua_setfield(L, -2, name);
-        }
-        lua_pushcclosure(L, r->func, 1);
+        push_field_table(L, kFields, std::size(kFields));
+        push_field_table(L, kOptions, std::size(kOptions));
+        lua_pushcclosure(L, stamp_play, 1);
+        lua_pushcclosure(L, r->func, 2);
         lua_setfield(L, -2, r->name);
     }
     lua_pushcfunction(L, stamp_tostring);
     lua_setfield(L, -2, "__tostring");
     lua_pushboolean(L, 0);
     lua_setfield(L, -2, "__metatable");
-    lua_rawsetp(L, LUA_REGISTRYINDEX, &kStampMeta);
+    LuaSandbox::set_cached(L, kStampMetaSlot);
 }
 
 void push_stamp(lua_State* L, StampSlot* slot) {
     auto* ud = static_cast<StampUd*>(lua_newuserdatauv(L, sizeof(StampUd), 1));
     ud->tag = uint32_t(Tag::Stamp);
     ud->slot = slot;
-    lua_rawgetp(L, LUA_REGISTRYINDEX, &kStampMeta);
+    LuaSandbox::push_cached(L, kStampMetaSlot);
     lua_setmetatable(L, -2);
 }
 
