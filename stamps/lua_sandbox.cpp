@@ -270,8 +270,11 @@ LuaSandbox::LuaSandbox(SandboxLimits limits) : m_limits(limits), m_impl(std::mak
     lua_setfield(L, LUA_REGISTRYINDEX, LUA_LOADED_TABLE);
     lua_settop(L, 1);
     // Shaders make many short-lived values (vec3s, option tables): the generational
-    // collector handles those with less work than the incremental one.
-    lua_gc(L, LUA_GCGEN, 0, 0);
+    // collector handles those with less work than the incremental one. A minor collection
+    // when memory has grown 100% since the last major one (Lua's default: 20%): a shader's
+    // live data is small, so a fifth as many minor collections cost little memory, far
+    // below the cap (which still binds: an allocation past it fails whatever the timing).
+    lua_gc(L, LUA_GCGEN, 100, 0);
 }
 
 LuaSandbox::~LuaSandbox() {
