@@ -261,9 +261,13 @@ LuaSandbox::LuaSandbox(SandboxLimits limits) : m_limits(limits), m_impl(std::mak
     }
     lua_pushvalue(L, 3);
     m_library_ref = luaL_ref(L, LUA_REGISTRYINDEX);
-    lua_createtable(L, 0, 1);
+    lua_createtable(L, 0, 2);
     lua_pushvalue(L, 3);
     lua_setfield(L, -2, "__index");
+    // Hidden from scripts: through getmetatable(_ENV).__index a script could write into
+    // the library itself, for the clusters shaded after it in this state to see.
+    lua_pushboolean(L, 0);
+    lua_setfield(L, -2, "__metatable");
     m_env_meta_ref = luaL_ref(L, LUA_REGISTRYINDEX);
     // Unload the package machinery luaL_requiref registered.
     lua_pushnil(L);
@@ -318,9 +322,28 @@ bool LuaSandbox::compile(const std::string& display_path, const std::string& sou
 }
 
 void LuaSandbox::push_environment() {
-    lua_createtable(m_state, 0, 8);
-    lua_rawgeti(m_state, LUA_REGISTRYINDEX, m_env_meta_ref);
-    lua_setmetatable(m_state, -2);
+    lua_State* L = m_state;
+    lua_rawgeti(L, LUA_REGISTRYINDEX, m_library_ref);
+    if (m_library_size == 0) {
+        lua_pushnil(L);
+        while (lua_next(L, -2)) {
+            ++m_library_size;
+            lua_pop(L, 1);
+        }
+    }
+    // The library's values are copied in, so that a script's global reads (clamp, vec3,
+    // fps, ...) find them at once instead of missing here and falling back through the
+    // metatable; the fallback stays, for a name the script assigned nil.
+    lua_createtable(L, 0, m_library_size + 8);
+    lua_pushnil(L);
+    while (lua_next(L, -3)) {
+        lua_pushvalue(L, -2);
+        lua_insert(L, -2);
+        lua_rawset(L, -4);
+    }
+    lua_remove(L, -2);
+    lua_rawgeti(L, LUA_REGISTRYINDEX, m_env_meta_ref);
+    lua_setmetatable(L, -2);
 }
 
 void LuaSandbox::set_chunk_environment(int chunk_index) {

@@ -58,8 +58,9 @@ public:
     /// syntax error pushes nothing and fills `failure`.
     bool compile(const std::string& display_path, const std::string& source, LuaFailure* failure);
 
-    /// Pushes a new, empty global environment: reads fall back to the library, writes stay
-    /// in this table, so scripts cannot change each other's globals.
+    /// Pushes a new global environment: it starts with the library's values (copied in, so
+    /// reads need no fallback) and its reads fall back to the library (for a name assigned
+    /// nil); writes stay in this table, so scripts cannot change each other's globals.
     void push_environment();
 
     /// Makes the environment on top of the stack the globals of the chunk at `chunk_index`
@@ -92,6 +93,7 @@ private:
     std::string m_chunk_name;    ///< its file name, as Lua names it
     int m_library_ref = 0;
     int m_env_meta_ref = 0;
+    int m_library_size = 0;  ///< entries of the library, counted at the first environment
 };
 
 /// Raises a Lua error located at the innermost Lua function on the stack (not at the C

@@ -133,6 +133,10 @@ TEST(ShaderErrors, NoWayOut) {
             {"shaders/bad.lua:4: setmetatable: __gc is not allowed in scripts"});
     run_bad(kHead + "  setmetatable({}, {__mode = 'k'})\nend\n", {"shaders/bad.lua:4: setmetatable: __mode is not allowed"});
     run_bad(kHead + "  getmetatable('').__index.upper = nil\nend\n", {"shaders/bad.lua:4: attempt to index a boolean value"});
+    // The environment's metatable leads to the library: it is hidden too.
+    run_bad(kHead + "  getmetatable(_ENV).__index.clamp = nil\nend\n",
+            {"shaders/bad.lua:4: attempt to index a boolean value"});
+    run_bad(kHead + "  setmetatable(_ENV, nil)\nend\n", {"shaders/bad.lua:4: cannot change a protected metatable"});
     // rawset cannot write into a library, not even through the state pairs() returns.
     for (const char* lib : {"math", "string", "table", "utf8"})
         run_bad(kHead + "  rawset(" + lib + ", 'n', 1)\nend\n", {"shaders/bad.lua:4: bad argument #1 to 'rawset'"});
@@ -207,6 +211,21 @@ TEST(ShaderErrors, MorphAndClipTimeMistakes) {
     run_bad_shape(kHead + "  stamp:play('swim')\n  stamp.clip_time = 'late'\nend\n",
                   {"shaders/bad.lua:5: stamp.clip_time must be"});
     run_bad_shape(kHead + "  stamp:play('swim', {blend = -1})\nend\n", {"shaders/bad.lua:4: stamp:play: blend must be >= 0"});
+}
+
+TEST(ShaderRuntime, LibraryNamesAssignedNilFallBackToTheLibrary) {
+    // A global that shadows a library name is the script's own; assigned nil, the name reads
+    // the library's value again (as when environments started empty), in every cluster.
+    const stamps::InMemoryBrushCatalog brushes = test::test_brushes();
+    const core::Tracks tracks = five_clusters();
+    const std::string text =
+        "local before = clamp(5, 0, 1)\nclamp = function() return 0.25 end\nlocal mine = clamp()\nclamp = nil\n"
+        "function shade(cluster, stamp)\n  stamp.brush = 'fish'\n"
+        "  stamp.opacity = before * mine * clamp(2, 0, 1) * (rawget(_ENV, 'fps') or fps) / 24\nend\n";
+    const stamps::StampSet set =
+        stamps::evaluate_stamps({stamps::ShaderLayer{"fish", {"nil.lua", text}, &tracks, &brushes, {}}});
+    ASSERT_FALSE(set.stamps.empty());
+    for (const stamps::StampInstance& s : set.stamps) EXPECT_EQ(s.opacity, 0.25f) << s.cluster;
 }
 
 TEST(ShaderRuntime, GlobalsDoNotLeakBetweenClusters) {
