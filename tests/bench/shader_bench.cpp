@@ -6,7 +6,7 @@
 // BM_FishShaderCalls/THREADS/SCHOOLING: THREADS worker threads (0: all cores), SCHOOLING 0
 // runs fish.lua with params.schooling = false (the figure of the goal of 3 M calls/s on 2
 // threads), 1 with its default schooling over cluster:neighbours. These synthetic clusters
-// are packed tight (about 35 neighbours within a schooling query, each queried again for its
+// are packed tight (about 25 neighbours within a schooling query, each queried again for its
 // own neighbours), so schooling costs two orders of magnitude more per call; that variant
 // shades 12 frames only (2,578 x 12 calls) to stay short.
 #include <cmath>
