@@ -58,8 +58,9 @@ public:
     /// syntax error pushes nothing and fills `failure`.
     bool compile(const std::string& display_path, const std::string& source, LuaFailure* failure);
 
-    /// Pushes a new, empty global environment: reads fall back to the library, writes stay
-    /// in this table, so scripts cannot change each other's globals.
+    /// Pushes a new global environment: it starts with the library's values (copied in, so
+    /// reads need no fallback) and its reads fall back to the library (for a name assigned
+    /// nil); writes stay in this table, so scripts cannot change each other's globals.
     void push_environment();
 
     /// Makes the environment on top of the stack the globals of the chunk at `chunk_index`
@@ -70,6 +71,15 @@ public:
     /// instruction budget and memory cap; on success leaves `nresults` results, on failure
     /// leaves nothing and fills `failure` with the script's file and line.
     bool call(int nargs, int nresults, LuaFailure* failure);
+
+    /// Values the runtime fetches on nearly every call (the vec3 metatable, ...), by slot
+    /// (0 .. kCachedSlots-1): kept in the registry under an integer reference that the
+    /// state's extra space leads to, which is cheaper to read than a registry key.
+    static constexpr int kCachedSlots = 8;
+    /// Pops the value on top of the stack into `slot`.
+    static void set_cached(lua_State* L, int slot);
+    /// Pushes the value of `slot`.
+    static void push_cached(lua_State* L, int slot);
 
     struct Impl;  ///< allocator and hook bookkeeping, shared with the C callbacks
 
@@ -83,6 +93,7 @@ private:
     std::string m_chunk_name;    ///< its file name, as Lua names it
     int m_library_ref = 0;
     int m_env_meta_ref = 0;
+    int m_library_size = 0;  ///< entries of the library, counted at the first environment
 };
 
 /// Raises a Lua error located at the innermost Lua function on the stack (not at the C
