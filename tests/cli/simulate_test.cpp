@@ -73,6 +73,18 @@ TEST(CliSimulate, BadInputExitsTwoWithOneLine) {
         << r.output;
     EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
 
+    // A moving collider's keys are checked like every other key, before anything is written.
+    test::write_text(dir / "keys.json",
+                     R"({"type": "cloth", "frames": 3, "cloth": {"grid": [5, 5]},
+        "colliders": [{"type": "sphere", "center": [0, 0, 0], "radius": 0.2,
+                       "keys": [{"t": 0}, {"t": 1, "centre": [1, 0, 0]}]}]})");
+    r = test::mstamp_cli("simulate cloth " + (dir / "keys.json") + " --out " + (dir / "k"));
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.output.find("keys.json:/colliders/0/keys/1/centre: unknown key"), std::string::npos)
+        << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+    EXPECT_FALSE(std::filesystem::exists(dir / "k/cloth.0001.ply"));
+
     test::write_text(dir / "zero.json", R"({"type": "cloth", "frames": 0})");
     r = test::mstamp_cli("simulate cloth " + (dir / "zero.json") + " --out " + (dir / "o"));
     EXPECT_EQ(r.code, 2);

@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "tests/test_util.h"
+#include "tools/sim/collider_motion.h"
 #include "tools/sim/fluid_solver.h"
 
 namespace mstamp::sim {
@@ -124,6 +125,85 @@ TEST(SimConfig, BadClothValuesNameTheKey) {
                 "c.json");
         },
         {"c.json:/solver/substeps", "must be in [1"});
+}
+
+TEST(SimConfig, MovingCollidersAreCheckedKeyByKey) {
+    const std::string box = R"({"type": "box", "center": [0.5, 0.5, 0.5], "size": [0.2, 0.2, 0.2]})";
+    auto fluid = [&](const std::string& collider) {
+        return with(kFluid, "\"blocks\": []", "\"colliders\": [" + collider + "]");
+    };
+    const std::string keyed =
+        with(box, "}", R"(, "interpolation": "smooth", "keys": [{"t": 0}, {"t": 1, "center": [0.5, 0.2, 0.5], "axis": [1, 0, 0], "angle": 30}]})");
+    const FluidConfig ok = parse_fluid_config(fluid(keyed), "w.json");
+    ASSERT_EQ(ok.solver.colliders.size(), 1u);
+    ASSERT_TRUE(ok.solver.colliders[0].motion);
+    EXPECT_EQ(ok.solver.colliders[0].motion->keys.size(), 2u);
+    // The first key's centre defaults to the collider's.
+    EXPECT_EQ(ok.solver.colliders[0].motion->keys[0].center, glm::vec3(0.5f));
+    // The default instability threshold covers the collider's speed (0.3 units/s × 1.5).
+    EXPECT_GE(ok.solver.max_speed, 10.0f * 0.45f);
+
+    const std::vector<std::pair<std::string, std::vector<std::string>>> bad = {
+        {with(keyed, "\"t\": 1", "\"t\": 0"), {"w.json:/colliders/0/keys/1/t", "after the previous"}},
+        {with(keyed, "\"angle\": 30", "\"angle\": 30, \"speed\": 2"),
+         {"w.json:/colliders/0/keys/1/speed", "unknown key"}},
+        {with(keyed, "\"smooth\"", "\"cubic\""), {"w.json:/colliders/0/interpolation", "linear or smooth"}},
+        {with(keyed, "[{\"t\": 0}, ", "[{\"center\": [0, 0, 0]}, "), {"w.json:/colliders/0/keys/0/t", "missing"}},
+        {with(box, "}", R"(, "keys": []})"), {"w.json:/colliders/0/keys", "at least one key"}},
+        {R"({"type": "plane", "keys": [{"t": 0}]})", {"w.json:/colliders/0/keys", "only sphere, capsule and box"}},
+        {with(box, "}", R"(, "keys": [{"t": 0}], "attach": {"gltf": "a.glb"}})"),
+         {"w.json:/colliders/0/attach", "not both"}},
+        {with(box, "}", R"(, "attach": {"gltf": "missing.glb", "clip": "c", "node": "n"}})"),
+         {"w.json:/colliders/0/attach/gltf", "no such file"}},
+        {R"({"type": "capsule", "a": [0, 0, 0], "b": [0, 0, 0], "radius": 0.1})", {"w.json:/colliders/0/b", "must differ"}},
+        {R"({"type": "capsule", "a": [0, 0, 0], "b": [0, 1, 0]})", {"w.json:/colliders/0/radius", "missing"}},
+    };
+    for (const auto& [collider, expected] : bad) {
+        try {
+            parse_fluid_config(fluid(collider), "w.json");
+            ADD_FAILURE() << "accepted " << collider;
+        } catch (const Error& e) {
+            for (const std::string& fragment : expected)
+                EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos)
+                    << e.what() << " lacks '" << fragment << "'";
+        }
+    }
+}
+
+TEST(SimConfig, AttachedCollidersNameTheirClipAndNode) {
+    const std::string brushes = std::string(MSTAMP_SOURCE_DIR) + "/scenes/brushes/butterfly.glb";
+    auto fluid = [&](const std::string& attach) {
+        return with(kFluid, "\"blocks\": []",
+                    R"("colliders": [{"type": "sphere", "center": [0, 0, 0], "radius": 0.1, "attach": )" +
+                        attach + "}]");
+    };
+    const FluidConfig ok = parse_fluid_config(
+        fluid(R"({"gltf": ")" + brushes + R"(", "clip": "takeoff", "node": "butterfly", "loop": false})"),
+        "w.json");
+    ASSERT_TRUE(ok.solver.colliders[0].motion);
+    EXPECT_FALSE(ok.solver.colliders[0].motion->is_looping);
+    // The takeoff clip moves the root node up: the sphere follows it.
+    const Collider start = pose_at(ok.solver.colliders[0], 0.0), end = pose_at(ok.solver.colliders[0], 1.0);
+    EXPECT_GT(end.center.y, start.center.y + 1.0f);
+    test::expect_error(
+        [&] {
+            parse_fluid_config(fluid(R"({"gltf": ")" + brushes + R"(", "clip": "fly", "node": "butterfly"})"),
+                               "w.json");
+        },
+        {"w.json:/colliders/0/attach/clip", "no clip 'fly'", "idle"});
+    test::expect_error(
+        [&] {
+            parse_fluid_config(fluid(R"({"gltf": ")" + brushes + R"(", "clip": "idle", "node": "wing"})"),
+                               "w.json");
+        },
+        {"w.json:/colliders/0/attach/node", "no node 'wing'", "wing_left"});
+    test::expect_error(
+        [&] {
+            parse_fluid_config(
+                fluid(R"({"gltf": ")" + brushes + R"(", "clip": "idle", "node": "butterfly", "speed": 1})"),
+                "w.json");
+        },
+        {"w.json:/colliders/0/attach/speed", "unknown key"});
 }
 
 TEST(SimConfig, ScaleTradesResolution) {

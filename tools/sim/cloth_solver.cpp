@@ -127,6 +127,10 @@ void ClothSolver::substep(double dt) {
     const float keep = std::exp(-m_config.solver.damping * dtf);
     const glm::vec3 g = m_config.solver.gravity;
     const double t_next = m_time + dt;
+    // Moving colliders stand where they are at the end of the step; contacts slide relative
+    // to how their surface moved during it.
+    const std::vector<PosedCollider> colliders =
+        pose_colliders(m_config.solver.colliders, m_time, t_next);
     tbb::parallel_for(tbb::blocked_range<size_t>(0, n), [&](const tbb::blocked_range<size_t>& r) {
         for (size_t k = r.begin(); k < r.end(); ++k) {
             m_prev[k] = m_x[k];
@@ -143,8 +147,8 @@ void ClothSolver::substep(double dt) {
                           [&](const tbb::blocked_range<size_t>& r) {
                               for (size_t k = r.begin(); k < r.end(); ++k)
                                   if (m_inv_mass[k] > 0.0f)
-                                      resolve_contacts(m_config.solver.colliders,
-                                                       m_config.thickness, m_prev[k], m_x[k]);
+                                      resolve_contacts(colliders, m_config.thickness,
+                                                       m_prev[k], m_x[k]);
                           });
     }
     for (size_t h = 0; h < m_handle_vertex.size(); ++h) {
@@ -203,7 +207,7 @@ void ClothSolver::substep(double dt) {
                 tbb::blocked_range<size_t>(0, n), [&](const tbb::blocked_range<size_t>& r) {
                     for (size_t k = r.begin(); k < r.end(); ++k) {
                         if (m_inv_mass[k] == 0.0f) continue;
-                        push_out(m_config.solver.colliders, m_config.thickness, m_x[k]);
+                        push_out(colliders, m_config.thickness, m_x[k]);
                     }
                 });
         }

@@ -146,8 +146,7 @@ void FluidSolver::emit(double t_end) {
 }
 
 void FluidSolver::apply_boundaries(glm::vec3& p, const glm::vec3& previous) const {
-    if (!m_config.solver.colliders.empty())
-        resolve_contacts(m_config.solver.colliders, 0.5f * m_config.spacing, previous, p);
+    if (!m_colliders.empty()) resolve_contacts(m_colliders, 0.5f * m_config.spacing, previous, p);
     p = glm::clamp(p, m_lo, m_hi);
 }
 
@@ -159,6 +158,9 @@ void FluidSolver::substep(double dt) {
     m_p.resize(n);
     m_dp.resize(n);
     m_lambda.resize(n);
+    // Moving colliders stand where they are at the end of the step: a particle pushed out of
+    // one takes its surface's normal velocity, and friction acts on the velocity relative to it.
+    m_colliders = pose_colliders(m_config.solver.colliders, m_time, m_time + dt);
     parallel_range(n, [&](size_t i) {
         m_v[i] = (m_v[i] + g * dtf) * keep;
         glm::vec3 p = m_x[i] + m_v[i] * dtf;

@@ -4,12 +4,17 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <glm/gtc/quaternion.hpp>
+#include <map>
 #include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
 #include <set>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/io/gltf_asset.h"
+#include "core/io/gltf_pose.h"
+#include "tools/sim/collider_motion.h"
 
 namespace mstamp::sim {
 namespace {
@@ -24,6 +29,7 @@ class Reader {
         if (!m_json.is_object()) fail_here("expected an object");
     }
 
+    const std::string& file() const { return m_file; }
     std::string at(const std::string& key) const { return m_file + ":" + m_pointer + "/" + key; }
     [[noreturn]] void fail(const std::string& key, const std::string& message) const {
         throw Error(at(key), message);
@@ -156,10 +162,92 @@ void read_type(Reader& root, const std::string& expected) {
         root.fail("type", "is '" + type + "', this command simulates " + expected);
 }
 
-Collider read_collider(Reader& r) {
-    if (!r.has("type")) r.fail("type", "missing (plane, sphere, box or bump)");
+/// Assets loaded for `attach`, shared by the colliders of one config.
+using PoserCache = std::map<std::string, std::shared_ptr<const core::GltfPoser>>;
+
+/// A rotation of `angle` degrees about `axis` (unit).
+glm::quat rotation_degrees(const glm::vec3& axis, double angle) {
+    return glm::angleAxis(float(angle * M_PI / 180.0), axis);
+}
+
+/// The keys of a keyed collider: {"t", "center" (the configured centre), "axis" ([0, 1, 0]),
+/// "angle" (degrees, 0)}, times strictly increasing.
+std::shared_ptr<ColliderMotion> read_keys(Reader& r, const glm::vec3& rest_center) {
+    auto motion = std::make_shared<ColliderMotion>();
+    const std::string interpolation = r.string("interpolation", "linear");
+    if (interpolation == "smooth")
+        motion->interpolation = KeyInterpolation::Smooth;
+    else if (interpolation != "linear")
+        r.fail("interpolation",
+               "unknown interpolation '" + interpolation + "' (expected linear or smooth)");
+    std::vector<Reader> keys = r.array("keys");
+    if (keys.empty()) r.fail("keys", "expected at least one key");
+    for (Reader& k : keys) {
+        ColliderKey key;
+        if (!k.has("t")) k.fail("t", "missing");
+        key.time_seconds = k.non_negative("t", 0.0);
+        if (!motion->keys.empty() && key.time_seconds <= motion->keys.back().time_seconds)
+            k.fail("t", "must be after the previous key's time");
+        key.center = k.vec3("center", rest_center);
+        const glm::vec3 axis = k.direction("axis", glm::vec3(0, 1, 0));
+        key.rotation = rotation_degrees(axis, k.number("angle", 0.0));
+        k.finish();
+        motion->keys.push_back(key);
+    }
+    return motion;
+}
+
+/// An attachment to a glTF node: {"gltf" (path relative to the config), "clip", "node",
+/// "loop" (true), "offset" (seconds of clip time added, 0)}.
+std::shared_ptr<ColliderMotion> read_attach(Reader& parent, PoserCache& posers) {
+    Reader r = parent.object("attach");
+    auto motion = std::make_shared<ColliderMotion>();
+    if (!r.has("gltf")) r.fail("gltf", "missing");
+    const std::string file = r.string("gltf", "");
+    const std::filesystem::path path =
+        std::filesystem::path(r.file()).parent_path() / std::filesystem::path(file);
+    auto& poser = posers[path.string()];
+    if (!poser) {
+        if (!std::filesystem::exists(path)) r.fail("gltf", "no such file '" + path.string() + "'");
+        try {
+            poser = std::make_shared<const core::GltfPoser>(
+                std::make_shared<const core::GltfAsset>(core::load_gltf(path.string())));
+        } catch (const Error& e) {
+            r.fail("gltf", std::string("while loading it: ") + e.what());
+        }
+    }
+    motion->poser = poser;
+    const core::GltfAsset& asset = poser->asset();
+    if (!r.has("clip")) r.fail("clip", "missing (clips: " + asset.clip_list() + ")");
+    const std::string clip = r.string("clip", "");
+    for (size_t a = 0; a < asset.animations.size(); ++a)
+        if (asset.animations[a].name == clip) motion->animation = int(a);
+    if (motion->animation < 0)
+        r.fail("clip", "no clip '" + clip + "' in " + file + " (clips: " + asset.clip_list() + ")");
+    if (!r.has("node")) r.fail("node", "missing");
+    const std::string node = r.string("node", "");
+    std::string names;
+    for (size_t n = 0; n < asset.nodes.size(); ++n) {
+        if (asset.nodes[n].name == node && motion->node < 0) motion->node = int(n);
+        names += (names.empty() ? "" : ", ") + asset.nodes[n].name;
+    }
+    if (motion->node < 0) r.fail("node", "no node '" + node + "' in " + file + " (nodes: " + names + ")");
+    const json* loop = r.find("loop");
+    if (loop) {
+        if (!loop->is_boolean()) r.fail("loop", "expected true or false, got " + loop->dump());
+        motion->is_looping = loop->get<bool>();
+    }
+    motion->clip_offset_seconds = r.number("offset", 0.0);
+    r.finish();
+    return motion;
+}
+
+/// One collider; `fastest` grows to the fastest speed a moving one reaches.
+Collider read_collider(Reader& r, PoserCache& posers, float& fastest) {
+    if (!r.has("type")) r.fail("type", "missing (plane, sphere, capsule, box or bump)");
     const std::string type = r.string("type", "");
     Collider c;
+    float reach = 0.0f;  // how far the shape extends from its centre
     if (type == "plane") {
         c.type = ColliderType::Plane;
         c.center = r.vec3("point", glm::vec3(0.0f));
@@ -168,12 +256,24 @@ Collider read_collider(Reader& r) {
         c.type = ColliderType::Sphere;
         c.center = r.required_vec3("center");
         c.radius = float(r.required_positive("radius"));
+        reach = c.radius;
+    } else if (type == "capsule") {
+        c.type = ColliderType::Capsule;
+        const glm::vec3 a = r.required_vec3("a");
+        const glm::vec3 b = r.required_vec3("b");
+        if (glm::length(b - a) < 1e-6f) r.fail("b", "must differ from a (use a sphere)");
+        c.center = 0.5f * (a + b);
+        c.normal = glm::normalize(b - a);
+        c.half_length = 0.5f * glm::length(b - a);
+        c.radius = float(r.required_positive("radius"));
+        reach = c.half_length + c.radius;
     } else if (type == "box") {
         c.type = ColliderType::Box;
         c.center = r.required_vec3("center");
         const glm::vec3 size = r.required_vec3("size");
         if (!(size.x > 0 && size.y > 0 && size.z > 0)) r.fail("size", "every extent must be > 0");
         c.half_size = 0.5f * size;
+        reach = glm::length(c.half_size);
     } else if (type == "bump") {
         const glm::vec3 base = r.required_vec3("base");
         const float height = float(r.required_positive("height"));
@@ -182,16 +282,34 @@ Collider read_collider(Reader& r) {
         if (std::abs(axis.y) > 1e-4f) r.fail("axis", "must be horizontal (y = 0)");
         c = make_bump(base, height, width, axis);
     } else {
-        r.fail("type",
-               "unknown collider type '" + type + "' (expected plane, sphere, box or bump)");
+        r.fail("type", "unknown collider type '" + type +
+                           "' (expected plane, sphere, capsule, box or bump)");
     }
     c.friction = float(r.non_negative("friction", 0.0));
+    const bool has_keys = r.has("keys"), has_attach = r.has("attach");
+    if (has_keys || has_attach || r.has("interpolation")) {
+        const std::string what = has_attach ? "attach" : has_keys ? "keys" : "interpolation";
+        if (c.type == ColliderType::Plane || c.type == ColliderType::Bump)
+            r.fail(what, "only sphere, capsule and box colliders can move");
+        if (has_keys && has_attach) r.fail("attach", "give keys or attach, not both");
+        if (has_attach && r.has("interpolation"))
+            r.fail("interpolation", "applies to keys only");
+    }
+    if (has_keys || r.has("interpolation")) {
+        c.motion = read_keys(r, c.center);
+        c.center = glm::vec3(0.0f);  // the keys place it
+    } else if (has_attach) {
+        c.motion = read_attach(r, posers);
+        reach += glm::length(c.center);
+    }
+    if (c.motion) fastest = std::max(fastest, c.motion->max_speed(reach));
     r.finish();
     return c;
 }
 
 /// Reads the keys common to both solvers; max_speed stays 0 when absent (the caller derives it).
-void read_common(Reader& root, SolverSettings& s, const std::string& where) {
+/// Returns the fastest speed of a moving collider (0 when none moves).
+float read_common(Reader& root, SolverSettings& s, const std::string& where) {
     s.where = where;
     s.name = root.string("name", stem_of(where));
     if (!root.has("frames")) root.fail("frames", "missing");
@@ -211,7 +329,10 @@ void read_common(Reader& root, SolverSettings& s, const std::string& where) {
     s.max_speed = float(solver.positive("max_speed", 1.0));
     if (!solver.has("max_speed")) s.max_speed = 0.0f;  // filled from the scene's speeds
     solver.finish();
-    for (Reader& c : root.array("colliders")) s.colliders.push_back(read_collider(c));
+    PoserCache posers;
+    float fastest = 0.0f;
+    for (Reader& c : root.array("colliders")) s.colliders.push_back(read_collider(c, posers, fastest));
+    return fastest;
 }
 
 /// A default instability threshold: ten times the fastest speed the scene can reach by
@@ -241,7 +362,7 @@ ClothConfig parse_cloth_config(const std::string& text, const std::string& where
     Reader root(j, where, "");
     read_type(root, "cloth");
     ClothConfig c;
-    read_common(root, c.solver, where);
+    const float collider_speed = read_common(root, c.solver, where);
     Reader cloth = root.object("cloth");
     if (const json* grid = cloth.find("grid")) {
         if (!grid->is_array() || grid->size() != 2 || !(*grid)[0].is_number_integer() ||
@@ -290,7 +411,8 @@ ClothConfig parse_cloth_config(const std::string& text, const std::string& where
     if (c.solver.max_speed == 0.0f) {
         const float extent = glm::length(c.u) + glm::length(c.v) + std::abs(c.corner.y);
         c.solver.max_speed =
-            default_max_speed(c.solver, extent, handle_speed + glm::length(c.velocity));
+            default_max_speed(c.solver, extent,
+                              std::max(handle_speed + glm::length(c.velocity), collider_speed));
     }
     return c;
 }
@@ -300,7 +422,7 @@ FluidConfig parse_fluid_config(const std::string& text, const std::string& where
     Reader root(j, where, "");
     read_type(root, "fluid");
     FluidConfig c;
-    read_common(root, c.solver, where);
+    const float collider_speed = read_common(root, c.solver, where);
     Reader fluid = root.object("fluid");
     if (!fluid.has("spacing")) fluid.fail("spacing", "missing");
     c.spacing = float(fluid.positive("spacing", c.spacing));
@@ -350,7 +472,8 @@ FluidConfig parse_fluid_config(const std::string& text, const std::string& where
     }
     root.finish();
     if (c.solver.max_speed == 0.0f)
-        c.solver.max_speed = default_max_speed(c.solver, extent.y, given_speed);
+        c.solver.max_speed =
+            default_max_speed(c.solver, extent.y, std::max(given_speed, collider_speed));
     return c;
 }
 
