@@ -37,6 +37,14 @@ struct MotionBlurDesc {
 };
 
 /// Everything `mstamp render` needs beyond the layers.
+/// Set geometry that changes every frame: a mesh sequence read at render time (the moving
+/// colliders the input simulation wrote, `render.set` item `{"type": "colliders"}`).
+struct AnimatedSetDesc {
+    std::string pattern;              ///< absolute frame pattern of PLY/OBJ meshes
+    render::MaterialDesc material;
+    std::string where;                ///< "scene.json:/render/set/2"
+};
+
 struct RenderDesc {
     int width = 960;
     int height = 540;
@@ -54,6 +62,8 @@ struct RenderDesc {
     render::MaterialDesc base_material;
     /// Static set geometry (primitives, files and area-light quads) with its materials.
     render::SetDesc set;
+    /// Set geometry read anew for every frame.
+    std::vector<AnimatedSetDesc> animated_set;
     /// Material for brush parts that have none of their own.
     render::MaterialDesc stamp_material;
     AovSet aovs;

@@ -279,13 +279,24 @@ MeshDesc file_mesh(JsonNode& node, const std::string& dir) {
     return m;
 }
 
-void parse_set_item(JsonNode node, const std::string& dir, MaterialTable& materials, render::SetDesc& set,
-                    const MaterialDesc& fallback) {
+void parse_set_item(JsonNode node, const std::string& dir, MaterialTable& materials, RenderDesc& r,
+                    const MaterialDesc& fallback, const std::string& colliders_pattern) {
+    render::SetDesc& set = r.set;
     if (!node.expect_object()) return;
-    const std::string type = node.choice("type", {"plane", "box", "sphere", "bump", "file"}, "plane");
-    if (!node.has("type")) node.error("missing key 'type' (plane, box, sphere, bump or file)");
+    const std::string type =
+        node.choice("type", {"plane", "box", "sphere", "bump", "file", "colliders"}, "plane");
+    if (!node.has("type")) node.error("missing key 'type' (plane, box, sphere, bump, file or colliders)");
     std::optional<MaterialDesc> material = materials.lookup(node, "material", fallback);
     const int index = int(set.materials.size());
+    if (type == "colliders") {
+        // The simulation writes them as it runs: they are looked for when a frame renders.
+        if (colliders_pattern.empty())
+            node.error_at("type", "'colliders' draws the moving colliders of 'input.simulate', and "
+                                  "this scene's input is not simulated");
+        r.animated_set.push_back({colliders_pattern, material.value_or(fallback), node.where()});
+        node.finish();
+        return;
+    }
     if (type == "sphere") {
         render::SphereSetDesc s;
         s.centers.push_back(node.vec3("center", glm::vec3(0.0f)));
@@ -437,7 +448,7 @@ MotionBlurDesc parse_motion_blur(JsonNode node) {
 const std::vector<std::string>& AovSet::names() { return kAovNames; }
 
 RenderDesc parse_render(JsonNode node, const std::string& dir, const std::string& scene_stem,
-                        const std::string& input_type) {
+                        const std::string& input_type, const std::string& colliders_pattern) {
     RenderDesc r;
     r.where = node.where();
     r.base.mode = input_type == "mesh" ? render::BaseMode::Mesh : render::BaseMode::Surface;
@@ -496,7 +507,8 @@ RenderDesc parse_render(JsonNode node, const std::string& dir, const std::string
     if (auto env = node.get("environment")) r.environment = parse_environment(*env, dir);
     if (auto base = node.get("base")) parse_base(*base, materials, r);
     if (auto set = node.get("set"))
-        for (JsonNode item : set->elements()) parse_set_item(item, dir, materials, r.set, ground);
+        for (JsonNode item : set->elements())
+            parse_set_item(item, dir, materials, r, ground, colliders_pattern);
     if (auto stamps = node.get("stamps")) {
         if (stamps->expect_object()) {
             if (auto m = materials.lookup(*stamps, "material", r.stamp_material)) r.stamp_material = *m;

@@ -249,7 +249,11 @@ SceneDesc load_scene(const std::string& path, const std::vector<std::string>& ov
         }
     }
     if (auto render = root.get("render"))
-        scene.render = parse_render(*render, scene.dir, fs::path(path).stem().string(), scene.input.type);
+        scene.render = parse_render(
+            *render, scene.dir, fs::path(path).stem().string(), scene.input.type,
+            scene.input.simulate
+                ? (fs::path(scene.input.simulate->cache) / "colliders.####.ply").string()
+                : std::string());
     root.finish();
     doc.throw_if_errors();
     for (LayerDesc& layer : scene.layers) {

@@ -14,6 +14,8 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/io/frame_pattern.h"
+#include "core/io/frame_reader.h"
+#include "core/mesh_geometry.h"
 #include "render/base_geometry.h"
 #include "render/cryptomatte.h"
 #include "render/film.h"
@@ -288,6 +290,27 @@ render::Image ShotRenderer::render_frame(int frame, core::Sequence& input, Frame
         for (const render::MeshDesc& m : desc.meshes) r.base_triangles += m.triangles.size();
     }
     r.surfacing_seconds = seconds_since(surfacing_start);
+
+    // Set geometry of this frame (the simulation's moving colliders).
+    for (const AnimatedSetDesc& a : rd.animated_set) {
+        const std::string file = core::FramePattern(a.pattern).path(frame);
+        const std::string where = a.where + ": frame " + std::to_string(frame);
+        std::error_code ec;
+        if (!fs::exists(file, ec))
+            throw Error(where, "no such file: " + file +
+                                   " (a simulation cache made before it had moving colliders? "
+                                   "delete the cache folder to simulate again)");
+        core::Frame f = core::read_frame_file(file);
+        f.validate(file);
+        render::MeshDesc m;
+        m.name = a.where;
+        m.positions = std::move(f.positions);
+        m.triangles = std::move(f.triangles);
+        m.normals = f.has_normals() ? std::move(f.normals) : core::vertex_normals(m.positions, m.triangles);
+        m.material = int(desc.materials.size());
+        desc.materials.push_back(a.material);
+        if (!m.triangles.empty()) desc.meshes.push_back(std::move(m));
+    }
 
     // Stamps.
     const auto assembly_start = std::chrono::steady_clock::now();

@@ -37,7 +37,7 @@ TEST(SceneErrors, WrongShapesAndHugeNumbersAreErrorsNotSurprises) {
         "input": {"type": "mesh", "path": ")" + kScenes + R"(demo/wave.####.ply"},
         "layers": [{"name": "b", "cluster": 3, "brushes": {}, "shader": "x.lua"}],
         "render": {"camera": {"position": [0, 1, 3]}, "samples": 1e12, "resolution": [1e12, 18],
-                   "set": [{"type": "file", "scale": 2}]}})");
+                   "set": [{"type": "file", "scale": 2}, {"type": "colliders"}]}})");
     const test::CliResult r = test::mstamp_cli("render " + (dir / "shapes.json"));
     EXPECT_EQ(r.code, 2) << r.output;
     for (const std::string& e : {std::string("shapes.json:/frames: must be an object, got number"),
@@ -45,7 +45,9 @@ TEST(SceneErrors, WrongShapesAndHugeNumbersAreErrorsNotSurprises) {
                                  std::string("shapes.json:/layers/0/shader: must be an object, got string"),
                                  std::string("shapes.json:/render/samples: must be an integer between"),
                                  std::string("shapes.json:/render/resolution: must be two whole numbers"),
-                                 std::string("shapes.json:/render/set/0: missing key 'path'")})
+                                 std::string("shapes.json:/render/set/0: missing key 'path'"),
+                                 std::string("shapes.json:/render/set/1/type: 'colliders' draws the "
+                                             "moving colliders of 'input.simulate'")})
         EXPECT_EQ(count_of(r.output, e), 1u) << e << "\n" << r.output;
     EXPECT_EQ(r.output.find("unknown key 'scale'"), std::string::npos) << r.output;
 }

@@ -1,6 +1,7 @@
 # The demo cloth and fluid simulators behind `mstamp simulate`.
 add_library(mstamp_sim STATIC
     cloth_solver.cpp
+    collider_mesh.cpp
     collider_motion.cpp
     colliders.cpp
     fluid_solver.cpp

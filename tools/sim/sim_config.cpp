@@ -295,9 +295,14 @@ Collider read_collider(Reader& r, PoserCache& posers, float& fastest) {
         if (has_attach && r.has("interpolation"))
             r.fail("interpolation", "applies to keys only");
     }
+    if (r.has("pivot") && !has_keys) r.fail("pivot", "applies to keyed colliders only");
     if (has_keys || r.has("interpolation")) {
-        c.motion = read_keys(r, c.center);
-        c.center = glm::vec3(0.0f);  // the keys place it
+        // The keys place and turn the shape about its pivot (default: its centre), so that
+        // several colliders with the same keys and pivot move as one rigid body.
+        const glm::vec3 pivot = r.vec3("pivot", c.center);
+        c.motion = read_keys(r, pivot);
+        c.center -= pivot;
+        reach += glm::length(c.center);
     } else if (has_attach) {
         c.motion = read_attach(r, posers);
         reach += glm::length(c.center);

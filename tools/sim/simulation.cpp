@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "core/io/ply_io.h"
 #include "tools/sim/cloth_solver.h"
+#include "tools/sim/collider_mesh.h"
 #include "tools/sim/fluid_solver.h"
 
 namespace mstamp::sim {
@@ -29,9 +30,13 @@ RunSummary run(const Config& config, const RunOptions& options, const std::strin
     Solver solver(config);
     RunSummary summary;
     summary.pattern = (std::filesystem::path(options.out_dir) / (stem + ".####.ply")).string();
+    const bool has_moving = has_moving_colliders(config.solver.colliders);
     for (int f = 1; f <= config.solver.frames; ++f) {
         solver.advance_frame();
         const core::Frame frame = solver.output_frame();
+        if (has_moving)
+            core::write_ply(frame_path(options.out_dir, "colliders", f),
+                            moving_collider_mesh(config.solver.colliders, solver.time_seconds(), f));
         core::write_ply(frame_path(options.out_dir, stem, f), frame);
         summary.frames = f;
         summary.points = frame.size();

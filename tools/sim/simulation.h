@@ -25,7 +25,8 @@ struct RunSummary {
 };
 
 /// Simulates config.solver.frames frames and writes DIR/cloth.0001.ply … (positions,
-/// velocities, normals, faces). Throws mstamp::Error when DIR cannot be written (before any
+/// velocities, normals, faces), and when a collider moves DIR/colliders.0001.ply … (the moving
+/// colliders as one mesh per frame, written before the frame it belongs to). Throws mstamp::Error when DIR cannot be written (before any
 /// solving) or the solver goes unstable (frames before the failing one stay on disk, the
 /// failing one is never written).
 RunSummary run_cloth(const ClothConfig& config, const RunOptions& options);
