@@ -7,6 +7,7 @@
 #include <iterator>
 #include <string>
 
+#include "core/io/ply_io.h"
 #include "tests/cli_util.h"
 #include "tests/test_util.h"
 
@@ -51,6 +52,23 @@ TEST(CliSimulate, TinyRunsOfAllScenariosAreReadBackByInfo) {
             EXPECT_NE(r.output.find("age"), std::string::npos) << r.output;
         }
     }
+}
+
+TEST(CliSimulate, MovingCollidersAreWrittenAsMeshesBesideTheFrames) {
+    test::ScratchDir dir;
+    test::CliResult r = test::mstamp_cli("simulate fluid " + kSims + "hand_pond.json --scale 0.2 --frames 3 --out " +
+                                         (dir / "pond"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    for (int f = 1; f <= 3; ++f) {
+        const core::Frame hand = core::read_ply(dir / ("pond/colliders.000" + std::to_string(f) + ".ply"));
+        // The scoop: four boxes of 12 triangles, with normals.
+        EXPECT_EQ(hand.triangles.size(), 48u);
+        EXPECT_TRUE(hand.has_normals());
+    }
+    // A scenario whose colliders stand still writes none.
+    r = test::mstamp_cli("simulate cloth " + kSims + "cloth_drape.json --scale 0.1 --frames 2 --out " + (dir / "drape"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_FALSE(std::filesystem::exists(dir / "drape/colliders.0001.ply"));
 }
 
 TEST(CliSimulate, BadInputExitsTwoWithOneLine) {
