@@ -488,9 +488,87 @@ GltfAsset make_bird() {
     return normalised(a);
 }
 
+namespace {
+
+/// A capsule along +Y (y0 < y1, rounded ends of `radius`) as a body of revolution, turned from
+/// body()'s Z axis onto Y by a rotation (winding kept).
+GltfPrimitive capsule_y(float y0, float y1, float radius, int rings, int sides) {
+    const float length = y1 - y0;
+    GltfPrimitive p = body(y0, y1, rings, sides, [&](float t) {
+        const float z = length * t;
+        const float d = std::max(0.0f, std::max(radius - z, z - (length - radius)));
+        const float r = std::sqrt(std::max(0.0f, radius * radius - d * d));
+        return glm::vec2(r);
+    });
+    for (glm::vec3& v : p.positions) v = {v.x, v.z, -v.y};
+    for (glm::vec3& n : p.normals) n = {n.x, n.z, -n.y};
+    return p;
+}
+
+}  // namespace
+
+GltfAsset make_dancer() {
+    GltfAsset a;
+    a.path = "dancer.glb";
+    // Parts as capsules in their node's space; each node hinges at its joint.
+    a.meshes.push_back({"torso", {capsule_y(-0.1f, 0.57f, 0.15f, 16, 16)}, {}, {}});
+    a.meshes.push_back({"head", {capsule_y(0.0f, 0.24f, 0.11f, 12, 16)}, {}, {}});
+    a.meshes.push_back({"arm", {capsule_y(-0.57f, 0.0f, 0.045f, 12, 10)}, {}, {}});
+    a.meshes.push_back({"leg", {capsule_y(-0.92f, 0.0f, 0.065f, 12, 10)}, {}, {}});
+    for (core::GltfMesh& m : a.meshes) m.primitives[0].material = 0;
+    a.nodes = {node("hips", {0.0f, 0.95f, 0.0f}),        node("torso", {0.0f, 0.05f, 0.0f}, 0),
+               node("head", {0.0f, 0.62f, 0.0f}, 1),      node("arm_left", {-0.21f, 0.47f, 0.0f}, 2),
+               node("arm_right", {0.21f, 0.47f, 0.0f}, 2), node("leg_left", {-0.09f, 0.0f, 0.0f}, 3),
+               node("leg_right", {0.09f, 0.0f, 0.0f}, 3)};
+    a.nodes[0].children = {1, 5, 6};
+    a.nodes[1].children = {2, 3, 4};
+    a.roots = {0};
+    // Arms rest 20° out from the sides (an A pose), so that they hang clear of a garment.
+    const glm::vec3 y(0, 1, 0), z(0, 0, 1);
+    const float rest_arm = deg(20.0f);
+    a.nodes[3].rotation = axis_angle(z, -rest_arm);
+    a.nodes[4].rotation = axis_angle(z, rest_arm);
+
+    // dance (4 s loop): the hips sway side to side every 2 s with a small bounce and a tilt,
+    // the body turns ±30° about the vertical over the 4 s, the chest counter-tilts, and each
+    // arm is raised in turn (right 0.6-1.8 s, left 2.2-3.4 s, up to 120° from the side).
+    GltfAnimation dance;
+    dance.name = "dance";
+    const std::vector<float> times = key_times(4.0f, 97);
+    const float w = 2.0f * kPi / 2.0f;
+    add_vec3(dance, 0, GltfPath::Translation, times, [&](float t) {
+        return glm::vec3(0.06f * std::sin(w * t), 0.95f + 0.015f * std::sin(2.0f * w * t), 0.0f);
+    });
+    add_rotation(dance, 0, times, [&](float t) {
+        return axis_angle(y, deg(30.0f) * std::sin(2.0f * kPi * t / 4.0f)) *
+               axis_angle(z, 0.06f * std::sin(w * t));
+    });
+    add_rotation(dance, 1, times, [&](float t) { return axis_angle(z, -0.1f * std::sin(w * t)); });
+    auto raise = [](float t, float start, float end) {
+        if (t <= start || t >= end) return 0.0f;
+        const float s = std::sin(kPi * (t - start) / (end - start));
+        return s * s;
+    };
+    add_rotation(dance, 3, times, [&](float t) {
+        return axis_angle(z, -(rest_arm + deg(100.0f) * raise(t, 2.2f, 3.4f)));
+    });
+    add_rotation(dance, 4, times, [&](float t) {
+        return axis_angle(z, rest_arm + deg(100.0f) * raise(t, 0.6f, 1.8f));
+    });
+    a.animations.push_back(dance);
+    a.materials.push_back(material("skin", {0.8f, 0.62f, 0.5f, 1.0f}, 0.0f, 0.55f, -1, false));
+    core::finalize_hierarchy(a);
+    a.forward = glm::vec3(0.0f, 0.0f, 1.0f);
+    a.up = glm::vec3(0.0f, 1.0f, 0.0f);
+    core::validate(a);
+    return a;
+}
+
 const std::vector<ShippedBrush>& shipped_brushes() {
-    static const std::vector<ShippedBrush> list = {
-        {"fish.glb", make_fish}, {"butterfly.glb", make_butterfly}, {"bird.glb", make_bird}};
+    static const std::vector<ShippedBrush> list = {{"fish.glb", make_fish},
+                                                   {"butterfly.glb", make_butterfly},
+                                                   {"bird.glb", make_bird},
+                                                   {"dancer.glb", make_dancer}};
     return list;
 }
 

@@ -1,4 +1,4 @@
-// The shipped brushes as glTF assets built from code: fish, butterfly, bird.
+// The shipped brushes as glTF assets built from code: fish, butterfly, bird; and the dancer body.
 #pragma once
 
 #include <string>
@@ -20,6 +20,12 @@ core::GltfAsset make_butterfly();
 /// A bird: body and two hinged wings; clips `flap` (0.5 s loop, body bob as a cubic spline) and
 /// `glide` (2 s loop). Rest radius 1.
 core::GltfAsset make_bird();
+
+/// A dancer at life size (1.75 tall, feet at y = 0, facing +Z; not normalised): node-animated
+/// capsule parts hips → torso → head and arms, hips → legs, and the 4 s looping clip `dance`
+/// (hip sway with a bounce and tilt, a ±30° turn, each arm raised in turn). Not a brush: the
+/// body that `butterfly_shirt`'s shirt is worn on (its colliders attach to these nodes).
+core::GltfAsset make_dancer();
 
 /// The shipped brush files and their builders, in the order make-brushes writes them.
 struct ShippedBrush {

@@ -1,4 +1,4 @@
-// mstamp make-brushes: writes the shipped glTF brushes (fish, butterfly, bird) from code.
+// mstamp make-brushes: writes the shipped glTF brushes (fish, butterfly, bird) and the dancer body from code.
 #include <cstdio>
 
 #include "core/atomic_file.h"
@@ -12,7 +12,7 @@ const char* const kMakeBrushesHelp =
     "usage: mstamp make-brushes --out DIR\n\n"
     "Writes the shipped brushes fish.glb, butterfly.glb and bird.glb (binary glTF 2.0 with\n"
     "skinning or node animation, named clips, a PBR material and a small PNG texture each,\n"
-    "rest radius 1) into DIR. The output is byte-for-byte reproducible; the copies in\n"
+    "rest radius 1) and the dancer body dancer.glb (life size, clip 'dance') into DIR. The output is byte-for-byte reproducible; the copies in\n"
     "scenes/brushes/ were made with: mstamp make-brushes --out scenes/brushes\n";
 
 int run_make_brushes(Args& args) {

@@ -18,7 +18,7 @@ TEST(BrushCli, MakeBrushesReproducesTheShippedFiles) {
     test::ScratchDir dir;
     const test::CliResult r = test::mstamp_cli("make-brushes --out " + dir.path().string());
     ASSERT_EQ(r.code, 0) << r.output;
-    for (const char* f : {"fish.glb", "butterfly.glb", "bird.glb"}) {
+    for (const char* f : {"fish.glb", "butterfly.glb", "bird.glb", "dancer.glb"}) {
         const std::string made = core::read_file(dir / f);
         EXPECT_EQ(made, core::read_file(kBrushes + f)) << f << " differs from scenes/brushes";
         EXPECT_LT(made.size(), 64u * 1024u) << f;
