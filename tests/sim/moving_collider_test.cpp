@@ -17,6 +17,19 @@
 namespace mstamp::sim {
 namespace {
 
+/// Every triangle edge's length now divided by its length in `rest`, worst deviation from 1.
+double worst_edge_strain(const core::Frame& rest, const core::Frame& now) {
+    double worst = 0.0;
+    for (const glm::uvec3& t : rest.triangles)
+        for (int k = 0; k < 3; ++k) {
+            const uint32_t a = t[k], b = t[(k + 1) % 3];
+            const double l0 = glm::length(rest.positions[a] - rest.positions[b]);
+            const double l1 = glm::length(now.positions[a] - now.positions[b]);
+            worst = std::max(worst, std::abs(l1 / l0 - 1.0));
+        }
+    return worst;
+}
+
 TEST(ColliderMotion, KeysInterpolateLinearlyOrSmoothlyAndHoldOutside) {
     ColliderMotion m;
     m.keys = {{1.0, {0, 0, 0}, glm::quat(1, 0, 0, 0)},
@@ -196,6 +209,44 @@ TEST(MovingCollider, PaddleMomentumHasTheSignAndSizeOfItsSweptWater) {
     }
 }
 
+const std::string kSims = std::string(MSTAMP_SOURCE_DIR) + "/scenes/sims/";
+
+TEST(MovingCollider, ShirtWornByTheDancerStaysOutOfItsBodyAndFollowsItsChest) {
+    ClothConfig config = load_cloth_config(kSims + "body_shirt.json");
+    apply_scale(config, 0.3);
+    ASSERT_TRUE(config.tube);
+    ClothSolver solver(config);
+    // A tube: every column joins the next, the last one the first.
+    const core::Frame rest = solver.output_frame();
+    EXPECT_EQ(rest.triangles.size(), size_t(2 * config.grid.x * (config.grid.y - 1)));
+    const std::vector<uint32_t> held = solver.handle_vertices();
+    std::vector<glm::vec3> held_local;
+    for (size_t h = 0; h < held.size(); ++h)
+        held_local.push_back(config.handles[h].follow->frame_at(0.0).apply_inverse(rest.positions[held[h]]));
+    float closest = 1e9f, worst_handle = 0.0f;
+    for (int f = 1; f <= 48; ++f) {
+        solver.advance_frame();
+        const double t = solver.time_seconds();
+        for (const Collider& c : config.solver.colliders) {
+            if (!c.motion) continue;
+            const Collider posed = pose_at(c, t);
+            for (const glm::vec3& p : solver.positions()) {
+                glm::vec3 n;
+                closest = std::min(closest, posed.distance(p, n));
+            }
+        }
+        for (size_t h = 0; h < held.size(); ++h) {
+            const glm::vec3 expected = config.handles[h].follow->frame_at(t).apply(held_local[h]);
+            worst_handle = std::max(worst_handle, glm::length(solver.positions()[held[h]] - expected));
+        }
+    }
+    std::printf("shirt: closest to the body %.5f (thickness %.3f), handles off their node by %.2g\n",
+                double(closest), double(config.thickness), double(worst_handle));
+    EXPECT_GE(closest, 0.0f);
+    EXPECT_LT(worst_handle, 1e-5f);
+    EXPECT_LT(worst_edge_strain(rest, solver.output_frame()), 0.05);
+}
+
 TEST(MovingCollider, SameBytesForOneAndTwoThreads) {
     auto cloth = [](size_t threads) {
         tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
@@ -211,6 +262,15 @@ TEST(MovingCollider, SameBytesForOneAndTwoThreads) {
         return core::encode_ply(solver.output_frame());
     };
     EXPECT_EQ(fluid(1), fluid(2));
+    ClothConfig shirt = load_cloth_config(kSims + "body_shirt.json");
+    apply_scale(shirt, 0.3);
+    auto worn = [&](size_t threads) {
+        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+        ClothSolver solver(shirt);
+        for (int f = 0; f < 20; ++f) solver.advance_frame();
+        return core::encode_ply(solver.output_frame());
+    };
+    EXPECT_EQ(worn(1), worn(2));
 }
 
 }  // namespace

@@ -206,6 +206,46 @@ TEST(SimConfig, AttachedCollidersNameTheirClipAndNode) {
         {"w.json:/colliders/0/attach/speed", "unknown key"});
 }
 
+TEST(SimConfig, TubesAndFollowingHandlesAreChecked) {
+    const std::string tube = R"({"type": "cloth", "frames": 5,
+        "cloth": {"grid": [8, 5], "tube": {"center": [0, 1, 0], "radius": 0.2, "height": 0.5}},
+        "handles": [{"uv": [0, 1]}]})";
+    const ClothConfig ok = parse_cloth_config(tube, "t.json");
+    ASSERT_TRUE(ok.tube);
+    EXPECT_FLOAT_EQ(ok.tube->radius, 0.2f);
+    test::expect_error([&] { parse_cloth_config(with(tube, "[8, 5]", "[7, 5]"), "t.json"); },
+                       {"t.json:/cloth/grid", "even vertex count around"});
+    test::expect_error(
+        [&] { parse_cloth_config(with(tube, "\"grid\"", "\"corner\": [0, 0, 0], \"grid\""), "t.json"); },
+        {"t.json:/cloth/corner", "a tube has no corner"});
+    test::expect_error([&] { parse_cloth_config(with(tube, "\"height\": 0.5", "\"height\": 0.5, \"axis\": [1, 0, 0]"), "t.json"); },
+                       {"t.json:/cloth/tube/axis", "unknown key"});
+    const std::string dancer = std::string(MSTAMP_SOURCE_DIR) + "/scenes/brushes/dancer.glb";
+    test::expect_error(
+        [&] {
+            parse_cloth_config(with(tube, "{\"uv\": [0, 1]}",
+                                    R"({"uv": [0, 1], "amplitude": 1, "follow": {"gltf": ")" + dancer +
+                                        R"(", "clip": "dance", "node": "torso"}})"),
+                               "t.json");
+        },
+        {"t.json:/handles/0/amplitude", "follows a node"});
+    test::expect_error(
+        [&] {
+            parse_cloth_config(with(tube, "{\"uv\": [0, 1]}",
+                                    R"({"uv": [0, 1], "follow": {"gltf": ")" + dancer +
+                                        R"(", "clip": "dance", "node": "neck"}})"),
+                               "t.json");
+        },
+        {"t.json:/handles/0/follow/node", "no node 'neck'", "torso"});
+    // Scaled, a tube keeps an even count around.
+    ClothConfig scaled = ok;
+    apply_scale(scaled, 0.3);
+    EXPECT_EQ(scaled.grid.x, 4);
+    scaled = load_cloth_config(kSims + "body_shirt.json");
+    apply_scale(scaled, 0.3);
+    EXPECT_EQ(scaled.grid.x % 2, 0);
+}
+
 TEST(SimConfig, ScaleTradesResolution) {
     ClothConfig cloth = load_cloth_config(kSims + "cloth_wave.json");
     apply_scale(cloth, 0.1);

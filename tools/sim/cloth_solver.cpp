@@ -9,33 +9,53 @@
 
 #include "core/error.h"
 #include "core/mesh_geometry.h"
+#include "tools/sim/collider_motion.h"
 #include "tools/sim/random.h"
 
 namespace mstamp::sim {
 
 ClothSolver::ClothSolver(const ClothConfig& config)
-    : m_config(config), m_nx(config.grid.x), m_ny(config.grid.y) {
+    : m_config(config), m_nx(config.grid.x), m_ny(config.grid.y), m_wraps(config.tube.has_value()) {
     const size_t n = size_t(m_nx) * size_t(m_ny);
-    const glm::vec3 du = config.u / float(m_nx - 1);
-    const glm::vec3 dv = config.v / float(m_ny - 1);
-    const glm::vec3 sheet_normal = glm::normalize(glm::cross(config.u, config.v));
-    const float spacing = std::min(glm::length(du), glm::length(dv));
     m_x.resize(n);
-    for (int j = 0; j < m_ny; ++j)
-        for (int i = 0; i < m_nx; ++i) {
-            const size_t k = size_t(i) + size_t(m_nx) * size_t(j);
-            m_x[k] =
-                config.corner + du * float(i) + dv * float(j) +
-                sheet_normal * (config.jitter * spacing * signed_unit(config.solver.seed, k, 0));
-        }
+    if (config.tube) {
+        const ClothTube& tube = *config.tube;
+        const float dy = tube.height / float(m_ny - 1);
+        const float around = 2.0f * float(M_PI) * tube.radius / float(m_nx);
+        const float spacing = std::min(dy, around);
+        for (int j = 0; j < m_ny; ++j)
+            for (int i = 0; i < m_nx; ++i) {
+                const size_t k = size_t(i) + size_t(m_nx) * size_t(j);
+                const float theta = 2.0f * float(M_PI) * float(i) / float(m_nx);
+                const glm::vec3 out(std::sin(theta), 0.0f, std::cos(theta));
+                m_x[k] = tube.center + glm::vec3(0.0f, dy * float(j), 0.0f) +
+                         out * (tube.radius + config.jitter * spacing *
+                                                  signed_unit(config.solver.seed, k, 0));
+            }
+    } else {
+        const glm::vec3 du = config.u / float(m_nx - 1);
+        const glm::vec3 dv = config.v / float(m_ny - 1);
+        const glm::vec3 sheet_normal = glm::normalize(glm::cross(config.u, config.v));
+        const float spacing = std::min(glm::length(du), glm::length(dv));
+        for (int j = 0; j < m_ny; ++j)
+            for (int i = 0; i < m_nx; ++i) {
+                const size_t k = size_t(i) + size_t(m_nx) * size_t(j);
+                m_x[k] =
+                    config.corner + du * float(i) + dv * float(j) +
+                    sheet_normal * (config.jitter * spacing * signed_unit(config.solver.seed, k, 0));
+            }
+    }
     m_rest = m_x;
     m_prev = m_x;
     m_v.assign(n, config.velocity);
 
     // Triangles with alternating diagonals, so that the sheet has no preferred shear direction.
+    // A tube's last column joins its first (nx is even, so the alternation carries across).
+    const int columns = m_wraps ? m_nx : m_nx - 1;
     for (int j = 0; j + 1 < m_ny; ++j)
-        for (int i = 0; i + 1 < m_nx; ++i) {
-            const uint32_t a = uint32_t(i + m_nx * j), b = a + 1, c = a + uint32_t(m_nx), d = c + 1;
+        for (int i = 0; i < columns; ++i) {
+            const uint32_t a = uint32_t(i + m_nx * j), b = uint32_t((i + 1) % m_nx + m_nx * j),
+                           c = a + uint32_t(m_nx), d = b + uint32_t(m_nx);
             if ((i + j) % 2 == 0) {
                 m_triangles.push_back({a, b, d});
                 m_triangles.push_back({a, d, c});
@@ -55,7 +75,8 @@ ClothSolver::ClothSolver(const ClothConfig& config)
     m_is_handle.assign(n, 0);
     for (size_t h = 0; h < config.handles.size(); ++h) {
         const glm::vec2 uv = config.handles[h].uv;
-        const int i = int(std::lround(uv.x * float(m_nx - 1)));
+        const int i = m_wraps ? int(std::lround(uv.x * float(m_nx))) % m_nx
+                              : int(std::lround(uv.x * float(m_nx - 1)));
         const int j = int(std::lround(uv.y * float(m_ny - 1)));
         const uint32_t k = uint32_t(i + m_nx * j);
         if (m_is_handle[k])
@@ -65,6 +86,10 @@ ClothSolver::ClothSolver(const ClothConfig& config)
         m_inv_mass[k] = 0.0f;
         m_v[k] = glm::vec3(0.0f);
         m_handle_vertex.push_back(k);
+        // A following handle keeps its place in the node's frame at t = 0.
+        m_handle_rest_local.push_back(config.handles[h].follow
+                                          ? config.handles[h].follow->frame_at(0.0).apply_inverse(m_x[k])
+                                          : glm::vec3(0.0f));
     }
     build_links();
     colour_links();
@@ -72,16 +97,18 @@ ClothSolver::ClothSolver(const ClothConfig& config)
 }
 
 void ClothSolver::build_links() {
+    // Around a tube, column nx is column 0 again.
     auto add = [&](int i0, int j0, int i1, int j1, float compliance) {
-        const uint32_t a = uint32_t(i0 + m_nx * j0), b = uint32_t(i1 + m_nx * j1);
+        const uint32_t a = uint32_t(i0 % m_nx + m_nx * j0), b = uint32_t(i1 % m_nx + m_nx * j1);
         m_links.push_back({a, b, glm::length(m_rest[a] - m_rest[b]), compliance});
     };
     const ClothConfig& c = m_config;
+    const int wrap = m_wraps ? m_nx : 0;
     for (int j = 0; j < m_ny; ++j)
         for (int i = 0; i < m_nx; ++i) {
-            if (i + 1 < m_nx) add(i, j, i + 1, j, c.stretch_compliance);
+            if (i + 1 < m_nx + wrap) add(i, j, i + 1, j, c.stretch_compliance);
             if (j + 1 < m_ny) add(i, j, i, j + 1, c.stretch_compliance);
-            if (i + 1 < m_nx && j + 1 < m_ny) {
+            if (i + 1 < m_nx + wrap && j + 1 < m_ny) {
                 // The diagonal that is a triangle edge keeps its length like the grid edges;
                 // the crossing one resists shear and folds along the other diagonal.
                 const bool main_diagonal_is_edge = (i + j) % 2 == 0;
@@ -90,7 +117,7 @@ void ClothSolver::build_links() {
                 add(i + 1, j, i, j + 1,
                     main_diagonal_is_edge ? c.shear_compliance : c.stretch_compliance);
             }
-            if (i + 2 < m_nx) add(i, j, i + 2, j, c.bend_compliance);
+            if (i + 2 < m_nx + wrap) add(i, j, i + 2, j, c.bend_compliance);
             if (j + 2 < m_ny) add(i, j, i, j + 2, c.bend_compliance);
         }
 }
@@ -153,6 +180,11 @@ void ClothSolver::substep(double dt) {
     }
     for (size_t h = 0; h < m_handle_vertex.size(); ++h) {
         const ClothHandle& handle = m_config.handles[h];
+        if (handle.follow) {
+            const uint32_t k = m_handle_vertex[h];
+            m_x[k] = handle.follow->frame_at(t_next).apply(m_handle_rest_local[h]);
+            continue;
+        }
         const double w = 2.0 * M_PI * double(handle.frequency);
         const double offset =
             std::sin(w * t_next + double(handle.phase)) - std::sin(double(handle.phase));

@@ -1,4 +1,5 @@
-// XPBD cloth: a rectangular sheet with stretch, shear and bending links, handles and obstacles.
+// XPBD cloth: a rectangular sheet or a tube with stretch, shear and bending links, handles and
+// obstacles.
 #pragma once
 
 #include <cstdint>
@@ -54,6 +55,7 @@ class ClothSolver {
 
     ClothConfig m_config;
     int m_nx, m_ny;
+    bool m_wraps;  // a tube: column m_nx − 1 links to column 0
     std::vector<glm::vec3> m_x, m_v, m_prev, m_rest;
     std::vector<float> m_inv_mass;
     std::vector<Link> m_links;  // sorted by colour
@@ -61,6 +63,7 @@ class ClothSolver {
     std::vector<size_t> m_colour_start;  // m_links[m_colour_start[c] .. m_colour_start[c+1])
     std::vector<glm::uvec3> m_triangles;
     std::vector<uint32_t> m_handle_vertex;
+    std::vector<glm::vec3> m_handle_rest_local;  // following handles: the vertex in the node's frame
     std::vector<uint8_t> m_is_handle;
     int m_frame = 0;
     double m_time = 0.0;

@@ -199,8 +199,9 @@ std::shared_ptr<ColliderMotion> read_keys(Reader& r, const glm::vec3& rest_cente
 
 /// An attachment to a glTF node: {"gltf" (path relative to the config), "clip", "node",
 /// "loop" (true), "offset" (seconds of clip time added, 0)}.
-std::shared_ptr<ColliderMotion> read_attach(Reader& parent, PoserCache& posers) {
-    Reader r = parent.object("attach");
+std::shared_ptr<ColliderMotion> read_attach(Reader& parent, PoserCache& posers,
+                                            const std::string& key = "attach") {
+    Reader r = parent.object(key);
     auto motion = std::make_shared<ColliderMotion>();
     if (!r.has("gltf")) r.fail("gltf", "missing");
     const std::string file = r.string("gltf", "");
@@ -378,6 +379,19 @@ ClothConfig parse_cloth_config(const std::string& text, const std::string& where
             cloth.fail("grid", "vertex counts must be in [2, 4096], got " + grid->dump());
         c.grid = {int(nx), int(ny)};
     }
+    if (cloth.has("tube")) {
+        for (const char* key : {"corner", "u", "v"})
+            if (cloth.has(key)) cloth.fail(key, "a tube has no corner, u or v");
+        Reader tube = cloth.object("tube");
+        ClothTube t;
+        t.center = tube.required_vec3("center");
+        t.radius = float(tube.required_positive("radius"));
+        t.height = float(tube.required_positive("height"));
+        tube.finish();
+        if (c.grid.x < 4 || c.grid.x % 2 != 0)
+            cloth.fail("grid", "a tube needs an even vertex count around, at least 4");
+        c.tube = t;
+    }
     c.corner = cloth.vec3("corner", c.corner);
     c.u = cloth.vec3("u", c.u);
     c.v = cloth.vec3("v", c.v);
@@ -391,6 +405,7 @@ ClothConfig parse_cloth_config(const std::string& text, const std::string& where
     c.velocity = cloth.vec3("velocity", c.velocity);
     cloth.finish();
     float handle_speed = 0.0f;
+    PoserCache posers;
     for (Reader& h : root.array("handles")) {
         ClothHandle handle;
         if (const json* j_uv = h.find("uv")) {
@@ -403,6 +418,18 @@ ClothConfig parse_cloth_config(const std::string& text, const std::string& where
         } else {
             h.fail("uv", "missing");
         }
+        if (h.has("follow")) {
+            for (const char* key : {"axis", "amplitude", "frequency", "phase"})
+                if (h.has(key)) h.fail(key, "a handle that follows a node has no sine path");
+            handle.follow = read_attach(h, posers, "follow");
+            // Its speed: the node's, at the distance of the vertex from the node.
+            const glm::vec3 rest = c.tube ? c.tube->center : c.corner;
+            handle_speed = std::max(
+                handle_speed,
+                handle.follow->max_speed(glm::length(rest - handle.follow->frame_at(0.0).translation) +
+                                         glm::length(c.u) + glm::length(c.v) +
+                                         (c.tube ? c.tube->radius + c.tube->height : 0.0f)));
+        }
         handle.axis = h.direction("axis", handle.axis);
         handle.amplitude = float(h.non_negative("amplitude", 0.0));
         handle.frequency = float(h.non_negative("frequency", 0.0));
@@ -414,7 +441,8 @@ ClothConfig parse_cloth_config(const std::string& text, const std::string& where
     }
     root.finish();
     if (c.solver.max_speed == 0.0f) {
-        const float extent = glm::length(c.u) + glm::length(c.v) + std::abs(c.corner.y);
+        const float extent = c.tube ? c.tube->height + c.tube->center.y
+                                    : glm::length(c.u) + glm::length(c.v) + std::abs(c.corner.y);
         c.solver.max_speed =
             default_max_speed(c.solver, extent,
                               std::max(handle_speed + glm::length(c.velocity), collider_speed));
@@ -492,8 +520,14 @@ FluidConfig load_fluid_config(const std::string& path) {
 
 void apply_scale(ClothConfig& config, double scale) {
     MSTAMP_CHECK(scale > 0);
-    for (int a = 0; a < 2; ++a)
+    for (int a = 0; a < 2; ++a) {
+        if (a == 0 && config.tube) {
+            // Around a tube the cells are the vertices (it wraps); their count stays even.
+            config.grid.x = std::max(4, 2 * int(std::lround(double(config.grid.x) * scale / 2.0)));
+            continue;
+        }
         config.grid[a] = std::max(3, int(std::lround(double(config.grid[a] - 1) * scale)) + 1);
+    }
 }
 
 void apply_scale(FluidConfig& config, double scale) {

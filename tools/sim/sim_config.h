@@ -3,6 +3,8 @@
 
 #include <cstdint>
 #include <glm/vec2.hpp>
+#include <memory>
+#include <optional>
 #include <glm/vec3.hpp>
 #include <string>
 #include <vector>
@@ -26,9 +28,14 @@ struct SolverSettings {
     std::vector<Collider> colliders;
 };
 
+struct ColliderMotion;
+
 /// A cloth vertex driven along a path starting where the vertex rests:
 /// rest + axis · amplitude · (sin(2π frequency t + phase) − sin(phase)). Amplitude 0 pins it.
+/// With `follow` (a glTF node's motion) it is carried rigidly by the node instead:
+/// F(t) · F(0)⁻¹ · rest, F the node's frame.
 struct ClothHandle {
+    std::shared_ptr<const ColliderMotion> follow;
     glm::vec2 uv{0.0f};       ///< position on the sheet in [0,1]²; the nearest vertex is held
     glm::vec3 axis{0, 1, 0};  ///< unit direction of the motion
     float amplitude = 0.0f;   ///< scene units
@@ -36,13 +43,23 @@ struct ClothHandle {
     float phase = 0.0f;       ///< radians
 };
 
-/// A rectangular sheet: vertex (i, j) starts at corner + u·i/(nx−1) + v·j/(ny−1).
+/// An open tube (a garment) around the vertical through `center`, from its height up
+/// `height`: vertex (i, j) starts at center + (r sin θ, height · j/(ny−1), r cos θ), θ = 2π i/nx;
+/// the u direction wraps around (u = 1 is u = 0 again).
+struct ClothTube {
+    glm::vec3 center{0.0f};  ///< the middle of the bottom rim
+    float radius = 0.2f;
+    float height = 0.5f;
+};
+
+/// A rectangular sheet: vertex (i, j) starts at corner + u·i/(nx−1) + v·j/(ny−1); or a tube.
 struct ClothConfig {
     SolverSettings solver;
-    glm::ivec2 grid{100, 100};  ///< vertices along u and v (≥ 2 each)
+    glm::ivec2 grid{100, 100};  ///< vertices along u and v (≥ 2 each; a tube: nx even, ≥ 4)
     glm::vec3 corner{0.0f};
     glm::vec3 u{1, 0, 0};
     glm::vec3 v{0, 0, 1};
+    std::optional<ClothTube> tube;  ///< when set, the cloth is this tube (corner, u, v unused)
     float density = 0.2f;  ///< kg per square scene unit
     float stretch_compliance =
         0.0f;  ///< XPBD compliance (m/N) of the triangle edges (0 = inextensible)
@@ -103,7 +120,8 @@ ClothConfig parse_cloth_config(const std::string& text, const std::string& where
 FluidConfig parse_fluid_config(const std::string& text, const std::string& where);
 
 /// Trades resolution for speed: the cloth grid's cell count is multiplied by `scale` per axis
-/// (at least 3 vertices per side); the fluid's spacing is divided by it. `scale` must be > 0.
+/// (at least 3 vertices per side; a tube keeps an even count ≥ 4 around); the fluid's spacing is
+/// divided by it. `scale` must be > 0.
 void apply_scale(ClothConfig& config, double scale);
 void apply_scale(FluidConfig& config, double scale);
 
