@@ -15,6 +15,9 @@ local DROP = 3.0                               -- landing height, in butterfly r
 local TAU = 2 * math.pi
 local BLEND = 0.2                               -- seconds of cross-fade from idle into take-off
 local SIZE = params.size or 1                  -- butterfly radius over cluster radius
+-- A closed garment's normals point out of it: sit on the side they point to even where it
+-- faces down (params.outward = true); otherwise on the upper side of the surface.
+local OUTWARD = params.outward == true
 
 head = SPAWN
 tail = TAKEOFF
@@ -23,10 +26,10 @@ function shade(cluster, stamp)
   stamp.brush = BRUSH
   local leaving = cluster.frame >= cluster.fade_start   -- the patch no longer holds it
   if not leaving then
-    -- Sit on the upper side of the surface when it has normals, else stand upright.
+    -- Sit on the upper (or outer) side of the surface when it has normals, else stand upright.
     local n = cluster.normal
     local up = length(n) > 0.5 and n or WORLD_UP
-    if dot(up, WORLD_UP) < 0 then up = -up end
+    if not OUTWARD and dot(up, WORLD_UP) < 0 then up = -up end
     local radius = cluster.steady_radius      -- held through a dip in grace
     local scale = SIZE * radius / RADIUS
     local to_birth = cluster.frames_to_birth
