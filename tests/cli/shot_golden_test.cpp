@@ -101,6 +101,25 @@ const std::vector<ShotCase>& shots() {
          {8, 24},
          {"/layers/0/cluster/min_points=5"},
          {{"springs", 20, 0, 0, {""}}}},
+        // Butterflies land on the dancer's shirt, idle and take off when the turn speeds it up
+        // (median life 41 measured at this scale).
+        {"butterfly_shirt",
+         {"butterflies"},
+         0.5,
+         72,
+         {30, 66},
+         {"/layers/0/cluster/min_points=4"},
+         {{"butterflies", 30, 0, 0, {"spawn", "idle", "takeoff"}}}},
+        // Fish on the water the hand lifts, until it is poured back (median life 54 measured at
+        // this scale; the frames show the lifted handful and the pour).
+        {"hand_pond",
+         {"fish"},
+         0.4,
+         100,
+         {60, 90},
+         {"/layers/0/cluster/min_points=4", "/render/base/radius=0.09",
+          "/render/base/voxel_size=0.045"},
+         {{"fish", 40, 0, 0, {"swim"}}}},
     };
     return all;
 }
