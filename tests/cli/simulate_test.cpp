@@ -61,8 +61,8 @@ TEST(CliSimulate, MovingCollidersAreWrittenAsMeshesBesideTheFrames) {
     ASSERT_EQ(r.code, 0) << r.output;
     for (int f = 1; f <= 3; ++f) {
         const core::Frame hand = core::read_ply(dir / ("pond/colliders.000" + std::to_string(f) + ".ply"));
-        // The scoop: four boxes of 12 triangles, with normals.
-        EXPECT_EQ(hand.triangles.size(), 48u);
+        // The scoop: five boxes of 12 triangles, with normals.
+        EXPECT_EQ(hand.triangles.size(), 60u);
         EXPECT_TRUE(hand.has_normals());
     }
     // A scenario whose colliders stand still writes none.
