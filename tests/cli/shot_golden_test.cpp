@@ -110,13 +110,13 @@ const std::vector<ShotCase>& shots() {
          {30, 66},
          {"/layers/0/cluster/min_points=4"},
          {{"butterflies", 30, 0, 0, {"spawn", "idle", "takeoff"}}}},
-        // Fish on the water the hand lifts, until it is poured back (median life 54 measured at
-        // this scale; the frames show the lifted handful and the pour).
+        // Fish on the water the hand lifts, until it is poured back (median life 45.5 measured
+        // at this scale; the frames show the lifted handful and the pour).
         {"hand_pond",
          {"fish"},
          0.4,
          100,
-         {60, 90},
+         {60, 98},
          {"/layers/0/cluster/min_points=4", "/render/base/radius=0.09",
           "/render/base/voxel_size=0.045"},
          {{"fish", 40, 0, 0, {"swim"}}}},
