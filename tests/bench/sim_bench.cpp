@@ -63,6 +63,15 @@ BENCHMARK_CAPTURE(BM_Fluid, water_collide, "water_collide")
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();
+// The moving-collider scenarios: a hand scooping a pond, a shirt worn by the dancer.
+BENCHMARK_CAPTURE(BM_Fluid, hand_pond, "hand_pond")
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_Cloth, body_shirt, "body_shirt")
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
 
 }  // namespace
 
