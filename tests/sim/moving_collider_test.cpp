@@ -101,8 +101,9 @@ TEST(MovingCollider, ClothNeverPenetratesASweepingCapsuleBeyondItsThickness) {
             furthest_push = std::max(furthest_push, p.z);
         }
     }
-    std::printf("closest distance to the capsule %.5f (thickness %.3f); curtain pushed to z = %.3f\n",
-                double(closest), double(thickness), double(furthest_push));
+    std::printf(
+        "closest distance to the capsule %.5f (thickness %.3f); curtain pushed to z = %.3f\n",
+        double(closest), double(thickness), double(furthest_push));
     // The surface of the capsule is never crossed: at worst the thickness layer is entered.
     EXPECT_GE(closest, 0.0f);
     // The sweep really met the curtain: it carried the cloth well forward.
@@ -129,8 +130,9 @@ TEST(MovingCollider, FrictionCarriesClothLyingOnAMovingPlatform) {
     };
     // At 1.5 s the platform has moved 0.625; a frictionless one slides out from under the cloth.
     const double carried = mean_x("1.0"), slipping = mean_x("0.0");
-    std::printf("cloth moved %.4f on a rough platform, %.4f on a frictionless one (platform 0.625)\n",
-                carried, slipping);
+    std::printf(
+        "cloth moved %.4f on a rough platform, %.4f on a frictionless one (platform 0.625)\n",
+        carried, slipping);
     EXPECT_NEAR(carried, 0.625, 0.06);
     EXPECT_NEAR(slipping, 0.0, 0.01);
 }
@@ -178,9 +180,9 @@ TEST(MovingCollider, PaddleMomentumHasTheSignAndSizeOfItsSweptWater) {
     // 2c/V times the swept water's momentum.
     const double h = 0.24, width = 0.3, c = std::sqrt(9.81 * h);
     struct Stroke {
-        double momentum;     ///< Σ v_x of the particles (unit mass each)
-        double swept;        ///< swept particles × paddle speed
-        double theory;       ///< linear shallow-water momentum
+        double momentum;  ///< Σ v_x of the particles (unit mass each)
+        double swept;     ///< swept particles × paddle speed
+        double theory;    ///< linear shallow-water momentum
     };
     auto push = [&](float speed) {
         const FluidConfig config = pond_with_paddle(speed, speed > 0 ? -0.3f : 0.3f);
@@ -197,10 +199,11 @@ TEST(MovingCollider, PaddleMomentumHasTheSignAndSizeOfItsSweptWater) {
     };
     for (float speed : {0.8f, -0.8f, 0.4f}) {
         const Stroke s = push(speed);
-        std::printf("paddle at %+.1f units/s: momentum %.1f, swept water × speed %.1f (ratio %.2f), "
-                    "shallow-water theory %.1f (ratio %.2f)\n",
-                    double(speed), s.momentum, s.swept, s.momentum / s.swept, s.theory,
-                    s.momentum / s.theory);
+        std::printf(
+            "paddle at %+.1f units/s: momentum %.1f, swept water × speed %.1f (ratio %.2f), "
+            "shallow-water theory %.1f (ratio %.2f)\n",
+            double(speed), s.momentum, s.swept, s.momentum / s.swept, s.theory,
+            s.momentum / s.theory);
         // The water moves the way the paddle does, a few times the swept water's momentum, as
         // the theory says within its linear approximation (V/c is up to 0.5 here).
         EXPECT_GT(s.momentum / s.swept, 1.0) << speed;
@@ -222,7 +225,8 @@ TEST(MovingCollider, ShirtWornByTheDancerStaysOutOfItsBodyAndFollowsItsChest) {
     const std::vector<uint32_t> held = solver.handle_vertices();
     std::vector<glm::vec3> held_local;
     for (size_t h = 0; h < held.size(); ++h)
-        held_local.push_back(config.handles[h].follow->frame_at(0.0).apply_inverse(rest.positions[held[h]]));
+        held_local.push_back(
+            config.handles[h].follow->frame_at(0.0).apply_inverse(rest.positions[held[h]]));
     float closest = 1e9f, worst_handle = 0.0f;
     for (int f = 1; f <= 48; ++f) {
         solver.advance_frame();
@@ -237,11 +241,13 @@ TEST(MovingCollider, ShirtWornByTheDancerStaysOutOfItsBodyAndFollowsItsChest) {
         }
         for (size_t h = 0; h < held.size(); ++h) {
             const glm::vec3 expected = config.handles[h].follow->frame_at(t).apply(held_local[h]);
-            worst_handle = std::max(worst_handle, glm::length(solver.positions()[held[h]] - expected));
+            worst_handle =
+                std::max(worst_handle, glm::length(solver.positions()[held[h]] - expected));
         }
     }
-    std::printf("shirt: closest to the body %.5f (thickness %.3f), handles off their node by %.2g\n",
-                double(closest), double(config.thickness), double(worst_handle));
+    std::printf(
+        "shirt: closest to the body %.5f (thickness %.3f), handles off their node by %.2g\n",
+        double(closest), double(config.thickness), double(worst_handle));
     EXPECT_GE(closest, 0.0f);
     EXPECT_LT(worst_handle, 1e-5f);
     EXPECT_LT(worst_edge_strain(rest, solver.output_frame()), 0.05);

@@ -23,7 +23,8 @@ void add_box(const Collider& c, core::Frame& out) {
             if (side < 0) std::swap(u, v);
             const glm::vec3 mid = n * c.half_size[axis];
             const uint32_t base = uint32_t(out.positions.size());
-            for (const glm::vec2 s : {glm::vec2(-1, -1), glm::vec2(1, -1), glm::vec2(1, 1), glm::vec2(-1, 1)}) {
+            for (const glm::vec2 s :
+                 {glm::vec2(-1, -1), glm::vec2(1, -1), glm::vec2(1, 1), glm::vec2(-1, 1)}) {
                 out.positions.push_back(c.center + q * (mid + s.x * u + s.y * v));
                 out.normals.push_back(q * n);
             }
@@ -48,8 +49,8 @@ void add_rounded(const glm::vec3& center, const glm::vec3& axis, float half_leng
         const glm::vec3 mid = center + axis * (upper ? half_length : -half_length);
         for (int j = 0; j <= kSides; ++j) {
             const float th = 2.0f * float(M_PI) * float(j) / float(kSides);
-            const glm::vec3 n = std::cos(phi) * (std::cos(th) * e1 + std::sin(th) * e2) +
-                                std::sin(phi) * axis;
+            const glm::vec3 n =
+                std::cos(phi) * (std::cos(th) * e1 + std::sin(th) * e2) + std::sin(phi) * axis;
             out.positions.push_back(mid + radius * n);
             out.normals.push_back(n);
         }

@@ -51,8 +51,10 @@ RigidPose ColliderMotion::frame_at(double time_seconds) const {
 
 float ColliderMotion::max_speed(float reach) const {
     auto step_speed = [reach](const RigidPose& p, const RigidPose& q, double dt) {
-        const float angle = 2.0f * std::acos(std::min(1.0f, std::abs(glm::dot(p.rotation, q.rotation))));
-        return float((double(glm::length(q.translation - p.translation)) + double(angle * reach)) / dt);
+        const float angle =
+            2.0f * std::acos(std::min(1.0f, std::abs(glm::dot(p.rotation, q.rotation))));
+        return float((double(glm::length(q.translation - p.translation)) + double(angle * reach)) /
+                     dt);
     };
     float fastest = 0.0f;
     if (poser) {
@@ -68,7 +70,8 @@ float ColliderMotion::max_speed(float reach) const {
     }
     for (size_t k = 1; k < keys.size(); ++k) {
         RigidPose a{keys[k - 1].center, keys[k - 1].rotation}, b{keys[k].center, keys[k].rotation};
-        fastest = std::max(fastest, step_speed(a, b, keys[k].time_seconds - keys[k - 1].time_seconds));
+        fastest =
+            std::max(fastest, step_speed(a, b, keys[k].time_seconds - keys[k - 1].time_seconds));
     }
     // Smoothstep peaks at 1.5 times the interval's mean speed.
     return interpolation == KeyInterpolation::Smooth ? 1.5f * fastest : fastest;
@@ -81,7 +84,8 @@ Collider pose_at(const Collider& collider, double time_seconds) {
     c.center = frame.apply(collider.center);
     c.rotation = frame.rotation * collider.rotation;
     if (c.type == ColliderType::Box) c.is_rotated = true;
-    if (c.type == ColliderType::Capsule) c.normal = glm::normalize(frame.rotation * collider.normal);
+    if (c.type == ColliderType::Capsule)
+        c.normal = glm::normalize(frame.rotation * collider.normal);
     return c;
 }
 

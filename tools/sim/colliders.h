@@ -19,7 +19,7 @@ struct ColliderMotion;
 /// `radius` of the segment center ± half_length · normal.
 struct Collider {
     ColliderType type = ColliderType::Plane;
-    glm::vec3 center{0.0f};     ///< plane point, sphere/box/capsule centre, bump cylinder axis point
+    glm::vec3 center{0.0f};  ///< plane point, sphere/box/capsule centre, bump cylinder axis point
     glm::vec3 normal{0, 1, 0};  ///< plane normal (unit); bump extrusion axis; capsule axis (unit)
     glm::vec3 half_size{0.0f};  ///< box half extents (in the box's own frame)
     float radius = 0.0f;        ///< sphere, capsule radius; bump cylinder radius
@@ -54,9 +54,9 @@ struct RigidPose {
 
 /// A collider as it stands at the end of a solver step, with how its surface moved during it.
 struct PosedCollider {
-    Collider shape;                 ///< the obstacle at the end of the step (world space)
-    bool is_moving = false;         ///< false: `before` and `after` are unused
-    RigidPose before, after;        ///< the moving frame at the start and the end of the step
+    Collider shape;           ///< the obstacle at the end of the step (world space)
+    bool is_moving = false;   ///< false: `before` and `after` are unused
+    RigidPose before, after;  ///< the moving frame at the start and the end of the step
 
     /// How far the solid's material point now at `p` moved during the step (0 when static).
     glm::vec3 surface_displacement(const glm::vec3& p) const {
@@ -73,10 +73,10 @@ std::vector<PosedCollider> pose_colliders(const std::vector<Collider>& colliders
 /// Result of pushing a point out of the colliders.
 struct Contact {
     bool is_touching = false;
-    float friction = 0.0f;          ///< the largest friction of the colliders touched
-    float depth = 0.0f;             ///< total distance the point was pushed out
-    glm::vec3 normal{0.0f};         ///< normal of the last collider touched
-    glm::vec3 surface_motion{0.0f}; ///< the step's displacement of the last collider touched, at p
+    float friction = 0.0f;           ///< the largest friction of the colliders touched
+    float depth = 0.0f;              ///< total distance the point was pushed out
+    glm::vec3 normal{0.0f};          ///< normal of the last collider touched
+    glm::vec3 surface_motion{0.0f};  ///< the step's displacement of the last collider touched, at p
 };
 
 /// Moves `p` to at least `thickness` outside every collider (in list order, one pass).
