@@ -152,13 +152,13 @@ std::string slurp(const std::string& path) {
 }
 
 // Measured with ShotGolden.DISABLED_SeedToSeedNoise (tests/golden/README.md): re-seeding a
-// 4 spp shot frame gives a beauty relative RMSE of at least 0.091 (butterfly_wave; up to 0.67,
-// springs) and a mean FLIP of at least 0.043 (butterfly_wave; up to 0.076). The thresholds are a
-// tenth of the smallest, rounded down.
+// 4 spp shot frame gives a beauty relative RMSE of at least 0.077 (butterfly_shirt; up to 7.3,
+// hand_pond, whose water sends fireflies) and a mean FLIP of at least 0.036 (butterfly_shirt; up
+// to 0.10, hand_pond). The thresholds are a tenth of the smallest, rounded down.
 test::GoldenTolerances frame_tolerances() {
     test::GoldenTolerances t;
-    t.beauty_relative_rmse = 0.009;
-    t.beauty_flip = 0.004;
+    t.beauty_relative_rmse = 0.007;
+    t.beauty_flip = 0.003;
     return t;
 }
 
