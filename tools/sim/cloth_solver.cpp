@@ -29,8 +29,8 @@ ClothSolver::ClothSolver(const ClothConfig& config)
                 const float theta = 2.0f * float(M_PI) * float(i) / float(m_nx);
                 const glm::vec3 out(std::sin(theta), 0.0f, std::cos(theta));
                 m_x[k] = tube.center + glm::vec3(0.0f, dy * float(j), 0.0f) +
-                         out * (tube.radius + config.jitter * spacing *
-                                                  signed_unit(config.solver.seed, k, 0));
+                         out * (tube.radius +
+                                config.jitter * spacing * signed_unit(config.solver.seed, k, 0));
             }
     } else {
         const glm::vec3 du = config.u / float(m_nx - 1);
@@ -40,9 +40,9 @@ ClothSolver::ClothSolver(const ClothConfig& config)
         for (int j = 0; j < m_ny; ++j)
             for (int i = 0; i < m_nx; ++i) {
                 const size_t k = size_t(i) + size_t(m_nx) * size_t(j);
-                m_x[k] =
-                    config.corner + du * float(i) + dv * float(j) +
-                    sheet_normal * (config.jitter * spacing * signed_unit(config.solver.seed, k, 0));
+                m_x[k] = config.corner + du * float(i) + dv * float(j) +
+                         sheet_normal *
+                             (config.jitter * spacing * signed_unit(config.solver.seed, k, 0));
             }
     }
     m_rest = m_x;
@@ -87,9 +87,9 @@ ClothSolver::ClothSolver(const ClothConfig& config)
         m_v[k] = glm::vec3(0.0f);
         m_handle_vertex.push_back(k);
         // A following handle keeps its place in the node's frame at t = 0.
-        m_handle_rest_local.push_back(config.handles[h].follow
-                                          ? config.handles[h].follow->frame_at(0.0).apply_inverse(m_x[k])
-                                          : glm::vec3(0.0f));
+        m_handle_rest_local.push_back(
+            config.handles[h].follow ? config.handles[h].follow->frame_at(0.0).apply_inverse(m_x[k])
+                                     : glm::vec3(0.0f));
     }
     build_links();
     colour_links();
@@ -170,13 +170,12 @@ void ClothSolver::substep(double dt) {
     if (!m_config.solver.colliders.empty()) {
         // Friction acts on the predicted (inertial) motion only: applied after the constraint
         // solve it would also undo the constraints' corrections and lock stretched edges in.
-        tbb::parallel_for(tbb::blocked_range<size_t>(0, n),
-                          [&](const tbb::blocked_range<size_t>& r) {
-                              for (size_t k = r.begin(); k < r.end(); ++k)
-                                  if (m_inv_mass[k] > 0.0f)
-                                      resolve_contacts(colliders, m_config.thickness,
-                                                       m_prev[k], m_x[k]);
-                          });
+        tbb::parallel_for(
+            tbb::blocked_range<size_t>(0, n), [&](const tbb::blocked_range<size_t>& r) {
+                for (size_t k = r.begin(); k < r.end(); ++k)
+                    if (m_inv_mass[k] > 0.0f)
+                        resolve_contacts(colliders, m_config.thickness, m_prev[k], m_x[k]);
+            });
     }
     for (size_t h = 0; h < m_handle_vertex.size(); ++h) {
         const ClothHandle& handle = m_config.handles[h];
@@ -235,13 +234,13 @@ void ClothSolver::substep(double dt) {
                               });
         }
         if (!m_config.solver.colliders.empty()) {
-            tbb::parallel_for(
-                tbb::blocked_range<size_t>(0, n), [&](const tbb::blocked_range<size_t>& r) {
-                    for (size_t k = r.begin(); k < r.end(); ++k) {
-                        if (m_inv_mass[k] == 0.0f) continue;
-                        push_out(colliders, m_config.thickness, m_x[k]);
-                    }
-                });
+            tbb::parallel_for(tbb::blocked_range<size_t>(0, n),
+                              [&](const tbb::blocked_range<size_t>& r) {
+                                  for (size_t k = r.begin(); k < r.end(); ++k) {
+                                      if (m_inv_mass[k] == 0.0f) continue;
+                                      push_out(colliders, m_config.thickness, m_x[k]);
+                                  }
+                              });
         }
     }
     const float inv_dt = 1.0f / dtf;

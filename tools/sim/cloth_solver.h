@@ -63,7 +63,8 @@ class ClothSolver {
     std::vector<size_t> m_colour_start;  // m_links[m_colour_start[c] .. m_colour_start[c+1])
     std::vector<glm::uvec3> m_triangles;
     std::vector<uint32_t> m_handle_vertex;
-    std::vector<glm::vec3> m_handle_rest_local;  // following handles: the vertex in the node's frame
+    std::vector<glm::vec3>
+        m_handle_rest_local;  // following handles: the vertex in the node's frame
     std::vector<uint8_t> m_is_handle;
     int m_frame = 0;
     double m_time = 0.0;

@@ -64,7 +64,7 @@ class FluidSolver {
     std::vector<float> m_lambda;
     std::vector<double> m_birth_seconds;
     std::vector<int64_t> m_ids;
-    std::vector<double> m_travel;  // per jet: distance its newest disc has moved
+    std::vector<double> m_travel;            // per jet: distance its newest disc has moved
     std::vector<PosedCollider> m_colliders;  // posed for the current substep
     NeighbourGrid m_grid;
     int64_t m_next_id = 0;

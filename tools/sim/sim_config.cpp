@@ -4,9 +4,9 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <glm/geometric.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <map>
-#include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
 #include <set>
 
@@ -232,7 +232,8 @@ std::shared_ptr<ColliderMotion> read_attach(Reader& parent, PoserCache& posers,
         if (asset.nodes[n].name == node && motion->node < 0) motion->node = int(n);
         names += (names.empty() ? "" : ", ") + asset.nodes[n].name;
     }
-    if (motion->node < 0) r.fail("node", "no node '" + node + "' in " + file + " (nodes: " + names + ")");
+    if (motion->node < 0)
+        r.fail("node", "no node '" + node + "' in " + file + " (nodes: " + names + ")");
     const json* loop = r.find("loop");
     if (loop) {
         if (!loop->is_boolean()) r.fail("loop", "expected true or false, got " + loop->dump());
@@ -293,8 +294,7 @@ Collider read_collider(Reader& r, PoserCache& posers, float& fastest) {
         if (c.type == ColliderType::Plane || c.type == ColliderType::Bump)
             r.fail(what, "only sphere, capsule and box colliders can move");
         if (has_keys && has_attach) r.fail("attach", "give keys or attach, not both");
-        if (has_attach && r.has("interpolation"))
-            r.fail("interpolation", "applies to keys only");
+        if (has_attach && r.has("interpolation")) r.fail("interpolation", "applies to keys only");
     }
     if (r.has("pivot") && !has_keys) r.fail("pivot", "applies to keyed colliders only");
     if (has_keys || r.has("interpolation")) {
@@ -337,7 +337,8 @@ float read_common(Reader& root, SolverSettings& s, const std::string& where) {
     solver.finish();
     PoserCache posers;
     float fastest = 0.0f;
-    for (Reader& c : root.array("colliders")) s.colliders.push_back(read_collider(c, posers, fastest));
+    for (Reader& c : root.array("colliders"))
+        s.colliders.push_back(read_collider(c, posers, fastest));
     return fastest;
 }
 
@@ -425,10 +426,10 @@ ClothConfig parse_cloth_config(const std::string& text, const std::string& where
             // Its speed: the node's, at the distance of the vertex from the node.
             const glm::vec3 rest = c.tube ? c.tube->center : c.corner;
             handle_speed = std::max(
-                handle_speed,
-                handle.follow->max_speed(glm::length(rest - handle.follow->frame_at(0.0).translation) +
-                                         glm::length(c.u) + glm::length(c.v) +
-                                         (c.tube ? c.tube->radius + c.tube->height : 0.0f)));
+                handle_speed, handle.follow->max_speed(
+                                  glm::length(rest - handle.follow->frame_at(0.0).translation) +
+                                  glm::length(c.u) + glm::length(c.v) +
+                                  (c.tube ? c.tube->radius + c.tube->height : 0.0f)));
         }
         handle.axis = h.direction("axis", handle.axis);
         handle.amplitude = float(h.non_negative("amplitude", 0.0));
@@ -443,9 +444,8 @@ ClothConfig parse_cloth_config(const std::string& text, const std::string& where
     if (c.solver.max_speed == 0.0f) {
         const float extent = c.tube ? c.tube->height + c.tube->center.y
                                     : glm::length(c.u) + glm::length(c.v) + std::abs(c.corner.y);
-        c.solver.max_speed =
-            default_max_speed(c.solver, extent,
-                              std::max(handle_speed + glm::length(c.velocity), collider_speed));
+        c.solver.max_speed = default_max_speed(
+            c.solver, extent, std::max(handle_speed + glm::length(c.velocity), collider_speed));
     }
     return c;
 }

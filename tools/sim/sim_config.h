@@ -3,9 +3,9 @@
 
 #include <cstdint>
 #include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
 #include <memory>
 #include <optional>
-#include <glm/vec3.hpp>
 #include <string>
 #include <vector>
 
@@ -60,7 +60,7 @@ struct ClothConfig {
     glm::vec3 u{1, 0, 0};
     glm::vec3 v{0, 0, 1};
     std::optional<ClothTube> tube;  ///< when set, the cloth is this tube (corner, u, v unused)
-    float density = 0.2f;  ///< kg per square scene unit
+    float density = 0.2f;           ///< kg per square scene unit
     float stretch_compliance =
         0.0f;  ///< XPBD compliance (m/N) of the triangle edges (0 = inextensible)
     float shear_compliance =

@@ -35,8 +35,9 @@ RunSummary run(const Config& config, const RunOptions& options, const std::strin
         solver.advance_frame();
         const core::Frame frame = solver.output_frame();
         if (has_moving)
-            core::write_ply(frame_path(options.out_dir, "colliders", f),
-                            moving_collider_mesh(config.solver.colliders, solver.time_seconds(), f));
+            core::write_ply(
+                frame_path(options.out_dir, "colliders", f),
+                moving_collider_mesh(config.solver.colliders, solver.time_seconds(), f));
         core::write_ply(frame_path(options.out_dir, stem, f), frame);
         summary.frames = f;
         summary.points = frame.size();

@@ -26,9 +26,9 @@ struct RunSummary {
 
 /// Simulates config.solver.frames frames and writes DIR/cloth.0001.ply … (positions,
 /// velocities, normals, faces), and when a collider moves DIR/colliders.0001.ply … (the moving
-/// colliders as one mesh per frame, written before the frame it belongs to). Throws mstamp::Error when DIR cannot be written (before any
-/// solving) or the solver goes unstable (frames before the failing one stay on disk, the
-/// failing one is never written).
+/// colliders as one mesh per frame, written before the frame it belongs to). Throws mstamp::Error
+/// when DIR cannot be written (before any solving) or the solver goes unstable (frames before the
+/// failing one stay on disk, the failing one is never written).
 RunSummary run_cloth(const ClothConfig& config, const RunOptions& options);
 
 /// The same for a fluid: DIR/water.0001.ply … (positions, velocities, ids, age).
