@@ -511,23 +511,27 @@ GltfAsset make_dancer() {
     GltfAsset a;
     a.path = "dancer.glb";
     // Parts as capsules in their node's space; each node hinges at its joint.
-    a.meshes.push_back({"torso", {capsule_y(-0.1f, 0.57f, 0.15f, 16, 16)}, {}, {}});
-    a.meshes.push_back({"head", {capsule_y(0.0f, 0.24f, 0.11f, 12, 16)}, {}, {}});
+    a.meshes.push_back({"torso", {capsule_y(-0.1f, 0.57f, 0.15f, 14, 14)}, {}, {}});
+    a.meshes.push_back({"head", {capsule_y(0.0f, 0.24f, 0.11f, 10, 14)}, {}, {}});
     a.meshes.push_back({"arm", {capsule_y(-0.57f, 0.0f, 0.045f, 12, 10)}, {}, {}});
     a.meshes.push_back({"leg", {capsule_y(-0.92f, 0.0f, 0.065f, 12, 10)}, {}, {}});
+    // Across the chest from one shoulder joint to the other (turned onto X by its node).
+    a.meshes.push_back({"shoulders", {capsule_y(-0.23f, 0.23f, 0.06f, 8, 10)}, {}, {}});
     for (core::GltfMesh& m : a.meshes) m.primitives[0].material = 0;
-    a.nodes = {node("hips", {0.0f, 0.95f, 0.0f}),        node("torso", {0.0f, 0.05f, 0.0f}, 0),
-               node("head", {0.0f, 0.62f, 0.0f}, 1),      node("arm_left", {-0.21f, 0.47f, 0.0f}, 2),
-               node("arm_right", {0.21f, 0.47f, 0.0f}, 2), node("leg_left", {-0.09f, 0.0f, 0.0f}, 3),
-               node("leg_right", {0.09f, 0.0f, 0.0f}, 3)};
+    a.nodes = {
+        node("hips", {0.0f, 0.95f, 0.0f}),          node("torso", {0.0f, 0.05f, 0.0f}, 0),
+        node("head", {0.0f, 0.62f, 0.0f}, 1),       node("arm_left", {-0.21f, 0.47f, 0.0f}, 2),
+        node("arm_right", {0.21f, 0.47f, 0.0f}, 2), node("leg_left", {-0.09f, 0.0f, 0.0f}, 3),
+        node("leg_right", {0.09f, 0.0f, 0.0f}, 3),  node("shoulders", {0.0f, 0.47f, 0.0f}, 4)};
     a.nodes[0].children = {1, 5, 6};
-    a.nodes[1].children = {2, 3, 4};
+    a.nodes[1].children = {2, 3, 4, 7};
     a.roots = {0};
     // Arms rest 20° out from the sides (an A pose), so that they hang clear of a garment.
     const glm::vec3 y(0, 1, 0), z(0, 0, 1);
     const float rest_arm = deg(20.0f);
     a.nodes[3].rotation = axis_angle(z, -rest_arm);
     a.nodes[4].rotation = axis_angle(z, rest_arm);
+    a.nodes[7].rotation = axis_angle(z, deg(90.0f));
 
     // dance (4 s loop): the hips sway side to side every 2 s with a small bounce and a tilt,
     // the body turns ±30° about the vertical over the 4 s, the chest counter-tilts, and each

@@ -22,9 +22,9 @@ core::GltfAsset make_butterfly();
 core::GltfAsset make_bird();
 
 /// A dancer at life size (1.75 tall, feet at y = 0, facing +Z; not normalised): node-animated
-/// capsule parts hips → torso → head and arms, hips → legs, and the 4 s looping clip `dance`
-/// (hip sway with a bounce and tilt, a ±30° turn, each arm raised in turn). Not a brush: the
-/// body that `butterfly_shirt`'s shirt is worn on (its colliders attach to these nodes).
+/// capsule parts hips → torso → head, shoulders and arms, hips → legs, and the 4 s looping clip
+/// `dance` (hip sway with a bounce and tilt, a ±30° turn, each arm raised in turn). Not a brush:
+/// the body that `butterfly_shirt`'s shirt is worn on (its colliders attach to these nodes).
 core::GltfAsset make_dancer();
 
 /// The shipped brush files and their builders, in the order make-brushes writes them.
