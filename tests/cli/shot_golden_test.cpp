@@ -101,6 +101,25 @@ const std::vector<ShotCase>& shots() {
          {8, 24},
          {"/layers/0/cluster/min_points=5"},
          {{"springs", 20, 0, 0, {""}}}},
+        // Butterflies land on the dancer's shirt, idle and take off when the turn speeds it up
+        // (median life 41 measured at this scale).
+        {"butterfly_shirt",
+         {"butterflies"},
+         0.5,
+         72,
+         {30, 66},
+         {"/layers/0/cluster/min_points=4"},
+         {{"butterflies", 30, 0, 0, {"spawn", "idle", "takeoff"}}}},
+        // Fish on the water the hand lifts, until it is poured back (median life 45.5 measured
+        // at this scale; the frames show the lifted handful and the pour).
+        {"hand_pond",
+         {"fish"},
+         0.4,
+         100,
+         {60, 98},
+         {"/layers/0/cluster/min_points=4", "/render/base/radius=0.09",
+          "/render/base/voxel_size=0.045"},
+         {{"fish", 40, 0, 0, {"swim"}}}},
     };
     return all;
 }
@@ -133,13 +152,13 @@ std::string slurp(const std::string& path) {
 }
 
 // Measured with ShotGolden.DISABLED_SeedToSeedNoise (tests/golden/README.md): re-seeding a
-// 4 spp shot frame gives a beauty relative RMSE of at least 0.091 (butterfly_wave; up to 0.67,
-// springs) and a mean FLIP of at least 0.043 (butterfly_wave; up to 0.076). The thresholds are a
-// tenth of the smallest, rounded down.
+// 4 spp shot frame gives a beauty relative RMSE of at least 0.077 (butterfly_shirt; up to 7.3,
+// hand_pond, whose water sends fireflies) and a mean FLIP of at least 0.036 (butterfly_shirt; up
+// to 0.10, hand_pond). The thresholds are a tenth of the smallest, rounded down.
 test::GoldenTolerances frame_tolerances() {
     test::GoldenTolerances t;
-    t.beauty_relative_rmse = 0.009;
-    t.beauty_flip = 0.004;
+    t.beauty_relative_rmse = 0.007;
+    t.beauty_flip = 0.003;
     return t;
 }
 

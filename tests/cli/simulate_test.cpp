@@ -7,6 +7,7 @@
 #include <iterator>
 #include <string>
 
+#include "core/io/ply_io.h"
 #include "tests/cli_util.h"
 #include "tests/test_util.h"
 
@@ -53,6 +54,23 @@ TEST(CliSimulate, TinyRunsOfAllScenariosAreReadBackByInfo) {
     }
 }
 
+TEST(CliSimulate, MovingCollidersAreWrittenAsMeshesBesideTheFrames) {
+    test::ScratchDir dir;
+    test::CliResult r = test::mstamp_cli("simulate fluid " + kSims + "hand_pond.json --scale 0.2 --frames 3 --out " +
+                                         (dir / "pond"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    for (int f = 1; f <= 3; ++f) {
+        const core::Frame hand = core::read_ply(dir / ("pond/colliders.000" + std::to_string(f) + ".ply"));
+        // The scoop: five boxes of 12 triangles, with normals.
+        EXPECT_EQ(hand.triangles.size(), 60u);
+        EXPECT_TRUE(hand.has_normals());
+    }
+    // A scenario whose colliders stand still writes none.
+    r = test::mstamp_cli("simulate cloth " + kSims + "cloth_drape.json --scale 0.1 --frames 2 --out " + (dir / "drape"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_FALSE(std::filesystem::exists(dir / "drape/colliders.0001.ply"));
+}
+
 TEST(CliSimulate, BadInputExitsTwoWithOneLine) {
     test::ScratchDir dir;
     const std::string wave = kSims + "cloth_wave.json";
@@ -72,6 +90,18 @@ TEST(CliSimulate, BadInputExitsTwoWithOneLine) {
     EXPECT_NE(r.output.find("neg.json:/fluid/spacing: must be > 0, got -0.02"), std::string::npos)
         << r.output;
     EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+
+    // A moving collider's keys are checked like every other key, before anything is written.
+    test::write_text(dir / "keys.json",
+                     R"({"type": "cloth", "frames": 3, "cloth": {"grid": [5, 5]},
+        "colliders": [{"type": "sphere", "center": [0, 0, 0], "radius": 0.2,
+                       "keys": [{"t": 0}, {"t": 1, "centre": [1, 0, 0]}]}]})");
+    r = test::mstamp_cli("simulate cloth " + (dir / "keys.json") + " --out " + (dir / "k"));
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.output.find("keys.json:/colliders/0/keys/1/centre: unknown key"), std::string::npos)
+        << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+    EXPECT_FALSE(std::filesystem::exists(dir / "k/cloth.0001.ply"));
 
     test::write_text(dir / "zero.json", R"({"type": "cloth", "frames": 0})");
     r = test::mstamp_cli("simulate cloth " + (dir / "zero.json") + " --out " + (dir / "o"));
