@@ -11,26 +11,16 @@
 
 #include "core/error.h"
 #include "core/io/ply_io.h"
+#include "tests/sim/sim_test_util.h"
 #include "tests/test_util.h"
 #include "tools/sim/simulation.h"
 
 namespace mstamp::sim {
 namespace {
 
-const std::string kSims = std::string(MSTAMP_SOURCE_DIR) + "/scenes/sims/";
+using test::kSims;
 
-/// Every triangle edge's length now divided by its length in `rest`, worst deviation from 1.
-double worst_edge_strain(const core::Frame& rest, const core::Frame& now) {
-    double worst = 0.0;
-    for (const glm::uvec3& t : rest.triangles)
-        for (int k = 0; k < 3; ++k) {
-            const uint32_t a = t[k], b = t[(k + 1) % 3];
-            const double l0 = glm::length(rest.positions[a] - rest.positions[b]);
-            const double l1 = glm::length(now.positions[a] - now.positions[b]);
-            worst = std::max(worst, std::abs(l1 / l0 - 1.0));
-        }
-    return worst;
-}
+using test::worst_edge_strain;
 
 TEST(ClothSolver, DrapeKeepsEdgeLengthsAndNeverEntersTheSphere) {
     ClothConfig config = load_cloth_config(kSims + "cloth_drape.json");

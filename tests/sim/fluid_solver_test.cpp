@@ -10,12 +10,13 @@
 
 #include "core/error.h"
 #include "core/io/ply_io.h"
+#include "tests/sim/sim_test_util.h"
 #include "tests/test_util.h"
 
 namespace mstamp::sim {
 namespace {
 
-const std::string kSims = std::string(MSTAMP_SOURCE_DIR) + "/scenes/sims/";
+using test::kSims;
 
 /// A column of water in the left part of a closed box (the classic dam break).
 FluidConfig dam_break(int substeps) {

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "tests/sim/sim_test_util.h"
 #include "tests/test_util.h"
 #include "tools/sim/collider_motion.h"
 #include "tools/sim/fluid_solver.h"
@@ -14,7 +15,7 @@
 namespace mstamp::sim {
 namespace {
 
-const std::string kSims = std::string(MSTAMP_SOURCE_DIR) + "/scenes/sims/";
+using test::kSims;
 
 const char* const kFluid = R"({"type": "fluid", "frames": 10, "fps": 24, "seed": 1,
     "fluid": {"spacing": 0.05}, "domain": {"min": [0, 0, 0], "max": [1, 1, 1]}, "blocks": []})";
