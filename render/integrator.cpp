@@ -167,8 +167,8 @@ PathResult trace_path(const Scene& scene, const vec2& raster, Sampler& sampler) 
                     const float tmax = std::isinf(ls.distance) ? ls.distance
                                                                : glm::length(sp.p + ls.wi * ls.distance - origin) * (1.0f - 1e-4f);
                     ++result.rays;
-                    const float tr = scene.transmittance(Ray{origin, ls.wi, 0.0f, tmax, time});
-                    if (tr > 0) {
+                    const vec3 tr = scene.transmittance(Ray{origin, ls.wi, 0.0f, tmax, time});
+                    if (max_component(tr) > 0) {
                         const float w = ls.is_delta ? 1.0f : power_heuristic(ls.pdf, bsdf.pdf(wo_local, wi_local));
                         L += beta * f * ls.radiance * (tr * w / ls.pdf);
                     }

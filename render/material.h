@@ -25,6 +25,7 @@ public:
     bool is_emissive() const { return m_is_emissive; }
     bool is_dielectric() const { return m_desc.type == MaterialDesc::Type::Dielectric; }
     bool has_transparency() const { return m_desc.opacity < 1 || m_has_alpha_texture; }
+    float ior() const { return m_desc.ior; }
     const vec3& absorption() const { return m_desc.absorption; }
     bool has_absorption() const { return max_component(m_desc.absorption) > 0; }
     const std::string& name() const { return m_desc.name; }

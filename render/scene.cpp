@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "render/embree_device.h"
+#include "render/microfacet.h"
 
 namespace mstamp::render {
 
@@ -39,6 +40,7 @@ Scene::Scene(SceneDesc desc, std::vector<std::shared_ptr<const Prototype>> share
         m_materials.push_back(std::make_shared<const Material>(m_desc.materials[i], m_textures,
                                                          named("materials", i, m_desc.materials[i].name)));
         if (m_materials.back()->has_transparency()) m_has_transparency = true;
+        if (rs.transparent_shadows && m_materials.back()->is_dielectric()) m_has_transparency = true;
     }
 
     // World geometry, emissive triangles become area lights.
@@ -211,22 +213,38 @@ void Scene::fill(const RayHit& hit, const Ray& ray, SurfacePoint& sp) const {
     sp.ns = ns;
 }
 
-float Scene::transmittance(const Ray& ray) const {
-    if (!m_has_transparency) return m_rays->occluded(ray) ? 0.0f : 1.0f;
+vec3 Scene::transmittance(const Ray& ray) const {
+    if (!m_has_transparency) return vec3(m_rays->occluded(ray) ? 0.0f : 1.0f);
+    const bool through_dielectrics = m_desc.settings.transparent_shadows;
+    const float speed = glm::length(ray.direction);  // world length per unit of t
+    const vec3 dir = ray.direction / speed;
     Ray r = ray;
-    float t = 1;
+    vec3 t(1.0f);
+    float entered = 0;  // where the ray last went into a dielectric (its origin: maybe inside one)
     for (int crossings = 0; crossings < 64; ++crossings) {
         SurfacePoint sp;
         if (!intersect(r, sp)) return t;
-        const float op = sp.material->opacity(sp.uv) * sp.opacity;
-        if (op >= 1) return 0;
-        t *= 1.0f - op;
-        if (t <= 0) return 0;
+        const Material& m = *sp.material;
+        if (through_dielectrics && m.is_dielectric()) {
+            // Cosine to the outward normal: positive entering through the front face.
+            const float cos_i = -glm::dot(dir, sp.ng);
+            t *= 1.0f - fresnel_dielectric(cos_i, m.ior());
+            if (cos_i > 0) {
+                entered = sp.t;
+            } else if (m.has_absorption()) {
+                t *= glm::exp(-m.absorption() * ((sp.t - entered) * speed));
+            }
+        } else {
+            const float op = m.opacity(sp.uv) * sp.opacity;
+            if (op >= 1) return vec3(0.0f);
+            t *= 1.0f - op;
+        }
+        if (max_component(t) <= 0) return vec3(0.0f);
         // Continue past the hit along the same segment.
         r.tmin = sp.t * (1.0f + 1e-5f) + 1e-6f;
         if (r.tmin >= r.tmax) return t;
     }
-    return 0;
+    return vec3(0.0f);
 }
 
 }  // namespace mstamp::render

@@ -128,6 +128,8 @@ struct RenderSettings {
     bool show_progress = false; ///< progress bar on stderr when it is a terminal
     int frame = 0;              ///< written to the metadata
     bool cryptomatte = false;   ///< keep ranked id coverage per pixel (Film::stamp_coverage)
+    /// Shadow rays pass through dielectrics (Scene::transmittance) instead of stopping there.
+    bool transparent_shadows = false;
 };
 
 /// A whole scene for one frame.

@@ -52,6 +52,7 @@ struct RenderDesc {
     int samples = 64;
     float noise_target = 0;  ///< adaptive sampling's relative error target (0: off)
     int min_samples = 0;     ///< adaptive sampling's first pass (0: max(8, samples / 16))
+    bool transparent_shadows = false;  ///< shadow rays pass through dielectrics
     uint32_t seed = 1;
     int max_depth = 8;
     float clamp = 0;

@@ -470,6 +470,7 @@ RenderDesc parse_render(JsonNode node, const std::string& dir, const std::string
     if (r.samples < 1 || r.samples > kMaxSamples)
         node.error_at("samples", "must be in [1, " + std::to_string(kMaxSamples) + "]");
     r.noise_target = float(positive(node, "noise_target", 0.0, true));
+    r.transparent_shadows = node.boolean("transparent_shadows", false);
     r.min_samples = node.integer("min_samples", 0);
     if (r.min_samples < 0 || r.min_samples > r.samples)
         node.error_at("min_samples", "must be in [0, samples] (0 is max(8, samples / 16))");

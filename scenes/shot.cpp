@@ -265,6 +265,7 @@ render::Image ShotRenderer::render_frame(int frame, core::Sequence& input, Frame
     desc.settings.samples = rd.samples;
     desc.settings.noise_target = rd.noise_target;
     desc.settings.min_samples = rd.min_samples;
+    desc.settings.transparent_shadows = rd.transparent_shadows;
     desc.settings.seed = rd.seed;
     desc.settings.max_depth = rd.max_depth;
     desc.settings.clamp = rd.clamp;
