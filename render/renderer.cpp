@@ -55,15 +55,16 @@ struct PixelSums {
 /// The error of a pixel is relative to its intensity, or to this where it is darker.
 constexpr double kIntensityFloor = 0.05;
 
+/// A pixel's mean intensity (the RGB mean of its finite samples).
+double intensity(const PixelSums& p) {
+    return p.finite > 0 ? double(p.sum.x + p.sum.y + p.sum.z) / (3.0 * p.finite) : 0.0;
+}
+
 /// The variance of a pixel's mean intensity, from its samples' sample variance.
 double variance_of_mean(const PixelSums& p) {
     if (p.finite < 2) return std::numeric_limits<double>::infinity();
-    const double n = p.finite, mean = double(p.sum.x + p.sum.y + p.sum.z) / (3.0 * n);
+    const double n = p.finite, mean = intensity(p);
     return std::max(0.0, (p.sum_sq - n * mean * mean) / (n - 1)) / n;
-}
-
-double intensity(const PixelSums& p) {
-    return p.finite > 0 ? double(p.sum.x + p.sum.y + p.sum.z) / (3.0 * p.finite) : 0.0;
 }
 
 }  // namespace
@@ -141,7 +142,7 @@ void render(const Scene& scene, Film& film, RenderStats* stats) {
                             if (is_finite(r.radiance)) {
                                 px.sum += r.radiance;
                                 ++px.finite;
-                                const double v = (double(r.radiance.x) + r.radiance.y + r.radiance.z) / 3.0;
+                                const double v = (double(r.radiance.x) + double(r.radiance.y) + double(r.radiance.z)) / 3.0;
                                 px.sum_sq += v * v;
                             } else {
                                 ++tile_nans;
@@ -209,7 +210,7 @@ void render(const Scene& scene, Film& film, RenderStats* stats) {
                         e2 += error2[size_t(dy) * size_t(s.width) + size_t(dx)];
                         ++k;
                     }
-                active[p] = std::sqrt(e2 / k) > s.noise_target;
+                active[p] = std::sqrt(e2 / k) > double(s.noise_target);
                 if (active[p]) any = true;
             }
         });

@@ -241,7 +241,6 @@ ShotRenderer::ShotRenderer(const SceneDesc& scene, const std::vector<std::unique
     m_render = *scene.render;
     if (m_options.samples) m_render.samples = *m_options.samples;
     if (m_options.noise_target) m_render.noise_target = *m_options.noise_target;
-    if (m_render.min_samples > m_render.samples) m_render.min_samples = m_render.samples;
     if (m_options.resolution) std::tie(m_render.width, m_render.height) = *m_options.resolution;
     m_brushes = collect_brushes(scene, brushes);
     m_texture_decoder = render::make_texture_decoder(m_render.display);

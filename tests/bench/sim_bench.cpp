@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
 
 #include "tools/sim/sim_config.h"
 #include "tools/sim/simulation.h"
@@ -46,32 +47,22 @@ void BM_Fluid(benchmark::State& state, const char* name) {
     run_scenario(state, config, mstamp::sim::run_fluid);
 }
 
-// One run each: a demo scenario takes tens of seconds; the figure to watch is < 120 s.
-BENCHMARK_CAPTURE(BM_Cloth, cloth_wave, "cloth_wave")
-    ->Iterations(1)
-    ->Unit(benchmark::kSecond)
-    ->UseRealTime();
-BENCHMARK_CAPTURE(BM_Cloth, cloth_drape, "cloth_drape")
-    ->Iterations(1)
-    ->Unit(benchmark::kSecond)
-    ->UseRealTime();
-BENCHMARK_CAPTURE(BM_Fluid, water_bump, "water_bump")
-    ->Iterations(1)
-    ->Unit(benchmark::kSecond)
-    ->UseRealTime();
-BENCHMARK_CAPTURE(BM_Fluid, water_collide, "water_collide")
-    ->Iterations(1)
-    ->Unit(benchmark::kSecond)
-    ->UseRealTime();
-// The moving-collider scenarios: a hand scooping a pond, a shirt worn by the dancer.
-BENCHMARK_CAPTURE(BM_Fluid, hand_pond, "hand_pond")
-    ->Iterations(1)
-    ->Unit(benchmark::kSecond)
-    ->UseRealTime();
-BENCHMARK_CAPTURE(BM_Cloth, body_shirt, "body_shirt")
-    ->Iterations(1)
-    ->Unit(benchmark::kSecond)
-    ->UseRealTime();
+// One run each: a demo scenario takes tens of seconds; the figure to watch is < 120 s. The last
+// two are the moving-collider scenarios: a hand scooping a pond, a shirt worn by the dancer.
+const bool registered = [] {
+    const std::pair<const char*, bool> scenarios[] = {{"cloth_wave", true},  {"cloth_drape", true},
+                                                      {"water_bump", false}, {"water_collide", false},
+                                                      {"hand_pond", false},  {"body_shirt", true}};
+    for (const auto& [name, cloth] : scenarios)
+        benchmark::RegisterBenchmark((std::string(cloth ? "BM_Cloth/" : "BM_Fluid/") + name).c_str(),
+                                     [n = std::string(name), cloth](benchmark::State& state) {
+                                         cloth ? BM_Cloth(state, n.c_str()) : BM_Fluid(state, n.c_str());
+                                     })
+            ->Iterations(1)
+            ->Unit(benchmark::kSecond)
+            ->UseRealTime();
+    return true;
+}();
 
 }  // namespace
 

@@ -49,7 +49,7 @@ TEST(Adaptive, EveryPixelIsTheFixedRenderAtItsOwnCount) {
     EXPECT_EQ(counts.size(), 5u) << "every pass count occurs at this target";
     // The samples taken are what the film says.
     double total = 0;
-    for (float n : adaptive.spp) total += n;
+    for (float n : adaptive.spp) total += double(n);
     EXPECT_EQ(double(stats.paths), total);
     EXPECT_GE(stats.passes, 2);
 }
@@ -60,7 +60,7 @@ double relative_rmse(const Film& film, const Film& ref) {
     double e = 0;
     for (size_t i = 0; i < film.spp.size(); ++i)
         for (size_t c = 0; c < 3; ++c) {
-            const double r = ref.rgba[4 * i + c], d = (film.rgba[4 * i + c] - r) / std::max(r, 0.05);
+            const double r = ref.rgba[4 * i + c], d = (double(film.rgba[4 * i + c]) - r) / std::max(r, 0.05);
             e += d * d;
         }
     return std::sqrt(e / double(3 * film.spp.size()));
@@ -68,7 +68,7 @@ double relative_rmse(const Film& film, const Film& ref) {
 
 double mean_spp(const Film& film) {
     double mean = 0;
-    for (float n : film.spp) mean += n / double(film.spp.size());
+    for (float n : film.spp) mean += double(n) / double(film.spp.size());
     return mean;
 }
 
