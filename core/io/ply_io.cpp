@@ -487,6 +487,19 @@ void read_faces(BodyReader& body, const Element& e, Frame& frame, const std::str
 }
 
 void skip_element(BodyReader& body, const Element& e, const std::string& where) {
+    // A row with no properties takes no bytes: any count of them is skipped at once (looping
+    // over a count of 10^11 would not end).
+    if (e.properties.empty()) return;
+    // Binary rows of scalars have one size: skip them all in one step.
+    if (body.is_binary() &&
+        std::none_of(e.properties.begin(), e.properties.end(), [](const Property& p) { return p.is_list; })) {
+        size_t row_bytes = 0;
+        for (const Property& p : e.properties) row_bytes += type_size(p.type);
+        if (body.remaining_bytes() / row_bytes < e.count)
+            throw_truncated(where, e, body.remaining_bytes() / row_bytes);
+        body.take(size_t(e.count) * row_bytes);
+        return;
+    }
     for (uint64_t r = 0; r < e.count; ++r)
         for (const Property& p : e.properties) {
             if (!p.is_list) {

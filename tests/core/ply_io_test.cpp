@@ -299,6 +299,30 @@ TEST_P(PlyBinary, NoVerticesIsAnEmptyFrame) {
                        {"short.ply", "header declares 2 vertices"});
 }
 
+// Found by the ply fuzzer in CI: an unknown element of 44,444,444,444 rows with no properties
+// was skipped one empty row at a time and never finished.
+TEST_P(PlyBinary, UnknownElementsAreSkippedWholeOrReportedShort) {
+    const std::string format = GetParam() ? "binary_big_endian" : "binary_little_endian";
+    const std::string vertex =
+        "element vertex 1\nproperty float x\nproperty float y\nproperty float z\n";
+    const std::string body(12, '\0');
+    const Frame empty_rows = parse_ply("ply\nformat " + format + " 1.0\n" + vertex +
+                                           "element fece 44444444444\nend_header\n" + body,
+                                       "fece.ply");
+    EXPECT_EQ(empty_rows.size(), 1u);
+    // Rows of scalars before the vertices are skipped in one step; the vertices after them read.
+    const Frame skipped = parse_ply("ply\nformat " + format + " 1.0\nelement note 3\n"
+                                    "property uchar a\nproperty short b\n" + vertex +
+                                    "end_header\n" + std::string(9, '\x7f') + body,
+                                    "note.ply");
+    EXPECT_EQ(skipped.size(), 1u);
+    test::expect_error([&] { parse_ply("ply\nformat " + format + " 1.0\n" + vertex +
+                                           "element note 44444444444\nproperty uchar a\n"
+                                           "end_header\n" + body + "abc",
+                                       "note.ply"); },
+                       {"note.ply", "header declares 44444444444 notes, file ends after 3"});
+}
+
 INSTANTIATE_TEST_SUITE_P(ByteOrders, PlyBinary, ::testing::Values(false, true));
 
 TEST(Ply, NonFiniteFaceCountOrIndexIsAnError) {
