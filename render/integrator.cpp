@@ -14,12 +14,6 @@ constexpr int kMaxTransparentCrossings = 64;
 // their sample sequences).
 constexpr uint32_t kTimeDimension = 1u << 21;
 
-// Ray origin pushed off the surface on the side of `dir` to avoid self-intersection.
-vec3 offset_origin(const vec3& p, const vec3& ng, const vec3& dir) {
-    const float eps = 1e-4f * (1.0f + max_component(glm::abs(p)));
-    return p + (glm::dot(dir, ng) > 0 ? eps : -eps) * ng;
-}
-
 // Radiance arriving along an escaping direction from the environment and every sun disk,
 // weighted against light sampling unless the previous bounce could not sample lights.
 vec3 escaped_radiance(const Scene& scene, const vec3& dir, bool use_mis, float bsdf_pdf) {
@@ -104,7 +98,7 @@ PathResult trace_path(const Scene& scene, const vec2& raster, Sampler& sampler) 
             sampler.set_dimension(kOpacityDimensionBase + uint32_t(crossings));
             if (sampler.get_1d() >= opacity && crossings < kMaxTransparentCrossings) {
                 ++crossings;
-                ray.origin = offset_origin(sp.p, sp.ng, ray.direction);
+                ray.origin = offset_ray_origin(sp.p, sp.error, sp.ng, ray.direction);
                 continue;
             }
         }
@@ -163,7 +157,7 @@ PathResult trace_path(const Scene& scene, const vec2& raster, Sampler& sampler) 
             if ((glm::dot(ls.wi, ng) > 0) == (wi_local.z > 0)) {
                 const vec3 f = bsdf.eval(wo_local, wi_local) * std::abs(wi_local.z);
                 if (max_component(f) > 0) {
-                    const vec3 origin = offset_origin(sp.p, ng, ls.wi);
+                    const vec3 origin = offset_ray_origin(sp.p, sp.error, ng, ls.wi);
                     const float tmax = std::isinf(ls.distance) ? ls.distance
                                                                : glm::length(sp.p + ls.wi * ls.distance - origin) * (1.0f - 1e-4f);
                     ++result.rays;
@@ -186,7 +180,7 @@ PathResult trace_path(const Scene& scene, const vec2& raster, Sampler& sampler) 
         specular_bounce = bs.is_delta;
         prev_pdf = bs.pdf;
         prev_p = sp.p;
-        ray = Ray{offset_origin(sp.p, ng, wi), wi, 0.0f, std::numeric_limits<float>::infinity(), time};
+        ray = Ray{offset_ray_origin(sp.p, sp.error, ng, wi), wi, 0.0f, std::numeric_limits<float>::infinity(), time};
         ++depth;
 
         if (depth >= settings.rr_depth) {

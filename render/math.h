@@ -1,8 +1,12 @@
-// Small vector helpers shared by the renderer: frames, sampling warps and MIS weights.
+// Small vector helpers shared by the renderer: frames, sampling warps, MIS weights and ray
+// offsets.
 #pragma once
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <cmath>
+#include <limits>
 
 #include <glm/geometric.hpp>
 #include <glm/vec2.hpp>
@@ -96,6 +100,39 @@ inline float power_heuristic(float f, float g) {
     if (std::isinf(f)) return 1.0f;
     const float f2 = f * f, g2 = g * g;
     return f2 + g2 > 0 ? f2 / (f2 + g2) : 0.0f;
+}
+
+/// γ(n) = nε / (1 − nε), ε = 2⁻²⁴: the relative error bound of n chained float operations
+/// (Higham; pbrt-v4 §6.8).
+inline constexpr float float_error_gamma(int n) {
+    constexpr float eps = 0.5f * std::numeric_limits<float>::epsilon();
+    return float(n) * eps / (1.0f - float(n) * eps);
+}
+
+/// The next float above `v` (finite `v`), without a call to libm's nextafter.
+inline float next_float_up(float v) {
+    if (v == 0) return std::numeric_limits<float>::denorm_min();
+    const uint32_t bits = std::bit_cast<uint32_t>(v);
+    return std::bit_cast<float>(v > 0 ? bits + 1 : bits - 1);
+}
+inline float next_float_down(float v) { return -next_float_up(-v); }
+
+/// A ray origin for leaving a surface point `p` towards `w`: pushed along the geometric normal
+/// `n` (either side) just past `error`, the componentwise bound on |p − the true surface
+/// point|, then rounded one float further away (pbrt-v4's OffsetRayOrigin). The push is the
+/// point's own rounding error, relative to its coordinates: about 4e-4 at 1000 units from the
+/// origin, not a fixed fraction of the distance. `kMinRayOffset` keeps a point whose error
+/// bound is 0 (a vertex on an axis plane through the origin) off its own surface.
+inline constexpr float kMinRayOffset = 1e-6f;
+inline vec3 offset_ray_origin(const vec3& p, const vec3& error, const vec3& n, const vec3& w) {
+    const float d = std::max(kMinRayOffset, glm::dot(glm::abs(n), error));
+    const vec3 offset = glm::dot(w, n) < 0 ? -d * n : d * n;
+    vec3 po = p + offset;
+    for (int c = 0; c < 3; ++c) {
+        if (offset[c] > 0) po[c] = next_float_up(po[c]);
+        else if (offset[c] < 0) po[c] = next_float_down(po[c]);
+    }
+    return po;
 }
 
 }  // namespace mstamp::render

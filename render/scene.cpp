@@ -14,6 +14,12 @@ namespace mstamp::render {
 
 namespace {
 
+// m·v and m·(p, 1), written out so that they inline (glm's operator* stays a call here).
+vec3 mul(const glm::mat3& m, const vec3& v) { return m[0] * v.x + m[1] * v.y + m[2] * v.z; }
+vec3 transform_point(const glm::mat4& m, const vec3& p) {
+    return vec3(m[0]) * p.x + vec3(m[1]) * p.y + vec3(m[2]) * p.z + vec3(m[3]);
+}
+
 std::string named(const std::string& kind, size_t i, const std::string& name) {
     return kind + "/" + std::to_string(i) + (name.empty() ? "" : " (" + name + ")");
 }
@@ -125,10 +131,21 @@ Scene::Scene(SceneDesc desc, std::vector<std::shared_ptr<const Prototype>> share
             close = same_hemisphere(open, decompose_trs(inst.transform_close, where + " (shutter close)"));
             m_has_motion_blur = true;
         }
+        const glm::mat4 to_object = glm::inverse(inst.transform);
+        auto abs3 = [](const glm::mat4& m) {
+            glm::mat3 a(m);
+            for (int c = 0; c < 3; ++c) a[c] = glm::abs(a[c]);
+            return a;
+        };
+        const float g3 = float_error_gamma(3);
         InstanceRecord rec{m_prototypes[size_t(inst.prototype)].get(),
                            inst.transform,
-                           glm::inverse(inst.transform),
+                           to_object,
                            glm::inverseTranspose(linear),
+                           abs3(inst.transform),
+                           abs3(inst.transform) * abs3(to_object),
+                           g3 * glm::abs(vec3(inst.transform[3])) +
+                               (2.0f * g3) * (abs3(inst.transform) * glm::abs(vec3(to_object[3]))),
                            inst.stamp_id,
                            inst.cluster_id,
                            inst.brush_id,
@@ -150,6 +167,18 @@ Scene::Scene(SceneDesc desc, std::vector<std::shared_ptr<const Prototype>> share
 
 Scene::~Scene() = default;
 
+// The bound of a point on an instance, in the world: its object-space bound carried through
+// the transform (pbrt-v3's bound for an affine transform), plus the error Embree makes taking
+// the next ray's origin back into the prototype's space with its own float inverse (so
+// counted twice), carried out again:
+//   |M|·((γ₃+1)·e + γ₃·|p|) + γ₃·|T|  +  2γ₃·(|M|·|M⁻¹|·|p_world| + |M|·|T⁻¹|).
+vec3 Scene::instance_point_error(const InstanceRecord& inst, const vec3& p_object, const vec3& error_object,
+                                 const vec3& p_world) {
+    const float g3 = float_error_gamma(3);
+    return mul(inst.abs_linear, (g3 + 1.0f) * error_object + g3 * glm::abs(p_object)) + inst.abs_translation_error +
+           (2.0f * g3) * mul(inst.abs_round_trip, glm::abs(p_world));
+}
+
 bool Scene::intersect(const Ray& ray, SurfacePoint& sp) const {
     RayHit hit;
     if (!m_rays->intersect(ray, hit)) return false;
@@ -169,6 +198,8 @@ void Scene::fill(const RayHit& hit, const Ray& ray, SurfacePoint& sp) const {
     }
     sp.t = hit.t;
     sp.p = ray.origin + hit.t * ray.direction;
+    // Bound on the parametric point's error: rounding in o + t·d and in the t Embree found.
+    sp.error = float_error_gamma(32) * (glm::abs(ray.origin) + glm::abs(hit.t * ray.direction));
     sp.material = rec.material;
     sp.stamp_id = inst ? inst->stamp_id : -1;
     sp.cluster_id = inst ? inst->cluster_id : -1;
@@ -177,6 +208,7 @@ void Scene::fill(const RayHit& hit, const Ray& ray, SurfacePoint& sp) const {
     sp.opacity = inst ? inst->opacity : 1.0f;
     sp.light_index = kNoId;
     vec3 ng, ns;
+    vec3 on_surface, on_surface_error;  // the hit rebuilt on the surface, in object space
     if (rec.mesh) {
         const MeshDesc& m = *rec.mesh;
         const glm::uvec3 tri = m.triangles[hit.primitive];
@@ -184,6 +216,21 @@ void Scene::fill(const RayHit& hit, const Ray& ray, SurfacePoint& sp) const {
         // Embree's Ng is cross(p1 - p0, p2 - p0) (counter-clockwise front), in object space.
         ng = hit.ng;
         ns = m.normals.empty() ? ng : b0 * m.normals[tri.x] + b1 * m.normals[tri.y] + b2 * m.normals[tri.z];
+        // The point rebuilt from the barycentrics lies on the triangle to within its rounding
+        // (pbrt-v4's bound), however far the ray travelled; a moving mesh's corners are
+        // interpolated to the ray's time as Embree does.
+        vec3 q[3], q_error(0.0f);
+        for (int k = 0; k < 3; ++k) {
+            q[k] = m.positions[tri[k]];
+            if (!m.positions_close.empty()) {
+                const vec3 close = m.positions_close[tri[k]];
+                q_error += float_error_gamma(3) * (glm::abs(q[k]) + glm::abs(close));
+                q[k] = (1.0f - ray.time) * q[k] + ray.time * close;
+            }
+        }
+        on_surface = b0 * q[0] + b1 * q[1] + b2 * q[2];
+        on_surface_error =
+            float_error_gamma(7) * (glm::abs(b0 * q[0]) + glm::abs(b1 * q[1]) + glm::abs(b2 * q[2])) + q_error;
         sp.uv = m.uvs.empty() ? vec2(b1, b2) : b0 * m.uvs[tri.x] + b1 * m.uvs[tri.y] + b2 * m.uvs[tri.z];
         if (rec.light_offset != kNoId) sp.light_index = rec.light_offset + hit.primitive;
     } else {
@@ -193,9 +240,23 @@ void Scene::fill(const RayHit& hit, const Ray& ray, SurfacePoint& sp) const {
             p_object = vec3(glm::inverse(interpolate_trs(inst->open, inst->close, ray.time)) * glm::vec4(sp.p, 1.0f));
         else if (inst)
             p_object = vec3(inst->to_object * glm::vec4(sp.p, 1.0f));
-        const vec3 d = glm::normalize(p_object - s.centers[hit.primitive]);
+        const vec3 c = s.centers[hit.primitive];
+        const vec3 d = glm::normalize(p_object - c);
         ng = ns = d;
         sp.uv = EnvironmentLight::direction_to_uv(d);
+        // Projected back onto the sphere: its error no longer depends on the ray's length.
+        const float radius = s.radii[hit.primitive];
+        on_surface = c + radius * d;
+        on_surface_error = float_error_gamma(6) * (glm::abs(c) + glm::abs(radius * d));
+    }
+    // In the world (an instance's moving transform is Embree's own: its hits keep the
+    // parametric point).
+    if (!inst) {
+        sp.p = on_surface;
+        sp.error = on_surface_error;
+    } else if (!inst->has_motion_blur) {
+        sp.p = transform_point(inst->to_world, on_surface);
+        sp.error = instance_point_error(*inst, on_surface, on_surface_error, sp.p);
     }
     if (inst && inst->has_motion_blur) {
         const glm::mat3 to_world = glm::inverseTranspose(glm::mat3(interpolate_trs(inst->open, inst->close, ray.time)));
@@ -220,7 +281,8 @@ vec3 Scene::transmittance(const Ray& ray) const {
     const vec3 dir = ray.direction / speed;
     Ray r = ray;
     vec3 t(1.0f);
-    float entered = 0;  // where the ray last went into a dielectric (its origin: maybe inside one)
+    float travelled = 0;  // t from the first origin to the current one
+    float entered = 0;    // where the ray last went into a dielectric (its origin: maybe inside one)
     for (int crossings = 0; crossings < 64; ++crossings) {
         SurfacePoint sp;
         if (!intersect(r, sp)) return t;
@@ -230,9 +292,9 @@ vec3 Scene::transmittance(const Ray& ray) const {
             const float cos_i = -glm::dot(dir, sp.ng);
             t *= 1.0f - fresnel_dielectric(cos_i, m.ior());
             if (cos_i > 0) {
-                entered = sp.t;
+                entered = travelled + sp.t;
             } else if (m.has_absorption()) {
-                t *= glm::exp(-m.absorption() * ((sp.t - entered) * speed));
+                t *= glm::exp(-m.absorption() * ((travelled + sp.t - entered) * speed));
             }
         } else {
             const float op = m.opacity(sp.uv) * sp.opacity;
@@ -240,9 +302,12 @@ vec3 Scene::transmittance(const Ray& ray) const {
             t *= 1.0f - op;
         }
         if (max_component(t) <= 0) return vec3(0.0f);
-        // Continue past the hit along the same segment.
-        r.tmin = sp.t * (1.0f + 1e-5f) + 1e-6f;
-        if (r.tmin >= r.tmax) return t;
+        // Continue past the hit, from just beyond it, for what is left of the segment.
+        travelled += sp.t;
+        r.origin = offset_ray_origin(sp.p, sp.error, sp.ng, r.direction);
+        r.tmin = 0;
+        r.tmax -= sp.t;
+        if (r.tmax <= 0) return t;
     }
     return vec3(0.0f);
 }

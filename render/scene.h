@@ -20,6 +20,7 @@ namespace mstamp::render {
 /// agree with the vertex normals when given); `ns` the unit shading normal on the same side.
 struct SurfacePoint {
     vec3 p{0.0f};
+    vec3 error{0.0f};  ///< componentwise bound on |p − the true surface point| (float rounding)
     vec3 ng{0.0f, 0.0f, 1.0f};
     vec3 ns{0.0f, 0.0f, 1.0f};
     vec2 uv{0.0f};
@@ -80,6 +81,11 @@ private:
         glm::mat4 to_world;
         glm::mat4 to_object;
         glm::mat3 normal_to_world;
+        // For the error bound of points on it (instance_point_error): |to_world| by element,
+        // |to_world|·|to_object|, and the translations' share.
+        glm::mat3 abs_linear;
+        glm::mat3 abs_round_trip;
+        vec3 abs_translation_error;
         int stamp_id, cluster_id, brush_id;
         vec3 tint;
         float opacity;
@@ -88,6 +94,8 @@ private:
     };
 
     void fill(const RayHit& hit, const Ray& ray, SurfacePoint& sp) const;
+    static vec3 instance_point_error(const InstanceRecord& inst, const vec3& p_object, const vec3& error_object,
+                                     const vec3& p_world);
 
     SceneDesc m_desc;
     TextureCache m_textures;
