@@ -1,5 +1,6 @@
 // The path tracer: BSDF sampling and light sampling combined by the power heuristic,
-// Beer–Lambert absorption inside dielectrics, stochastic opacity, Russian roulette.
+// Beer–Lambert absorption along every segment inside dielectrics (a medium stack),
+// stochastic opacity, Russian roulette.
 #include "render/integrator.h"
 
 namespace mstamp::render {
@@ -75,22 +76,23 @@ PathResult trace_path(const Scene& scene, const vec2& raster, Sampler& sampler) 
     int crossings = 0;
     const float select = scene.light_count() > 0 ? 1.0f / float(scene.light_count()) : 0.0f;
 
+    MediumStack media;  // the dielectrics the path is inside (the camera is in none)
+
     while (true) {
         SurfacePoint sp;
         ++result.rays;
-        if (!scene.intersect(ray, sp)) {
-            L += beta * escaped_radiance(scene, ray.direction, depth > 0 && !specular_bounce, prev_pdf);
+        const bool hit = scene.intersect(ray, sp);
+        // The segment just travelled is absorbed by the medium it crossed; a path lost to
+        // infinity inside an absorbing one brings nothing back.
+        beta *= media.attenuation(hit ? sp.t : std::numeric_limits<float>::infinity());
+        if (!hit) {
+            if (max_component(beta) > 0)
+                L += beta * escaped_radiance(scene, ray.direction, depth > 0 && !specular_bounce, prev_pdf);
             break;
         }
         const vec3 wo = -ray.direction;
         const Material& material = *sp.material;
         const bool is_front = glm::dot(wo, sp.ng) > 0;
-
-        // The segment just travelled was inside a dielectric when we reach its back side.
-        if (material.has_absorption() && !is_front) {
-            const vec3 a = material.absorption() * sp.t;
-            beta *= vec3(std::exp(-a.x), std::exp(-a.y), std::exp(-a.z));
-        }
 
         // Stochastic transparency: pass through without counting a bounce.
         const float opacity = material.opacity(sp.uv) * sp.opacity;
@@ -161,7 +163,7 @@ PathResult trace_path(const Scene& scene, const vec2& raster, Sampler& sampler) 
                     const float tmax = std::isinf(ls.distance) ? ls.distance
                                                                : glm::length(sp.p + ls.wi * ls.distance - origin) * (1.0f - 1e-4f);
                     ++result.rays;
-                    const vec3 tr = scene.transmittance(Ray{origin, ls.wi, 0.0f, tmax, time});
+                    const vec3 tr = scene.transmittance(Ray{origin, ls.wi, 0.0f, tmax, time}, media);
                     if (max_component(tr) > 0) {
                         const float w = ls.is_delta ? 1.0f : power_heuristic(ls.pdf, bsdf.pdf(wo_local, wi_local));
                         L += beta * f * ls.radiance * (tr * w / ls.pdf);
@@ -177,6 +179,11 @@ PathResult trace_path(const Scene& scene, const vec2& raster, Sampler& sampler) 
         if ((glm::dot(wi, ng) > 0) != (bs.wi.z > 0)) break;
         beta *= bs.f * (std::abs(bs.wi.z) / bs.pdf);
         if (max_component(beta) <= 0) break;
+        // Through a dielectric's surface: into it from its front, out of it from its back.
+        if (material.is_dielectric() && (glm::dot(wi, sp.ng) > 0) != is_front) {
+            if (is_front) media.enter(&material);
+            else media.leave(&material);
+        }
         specular_bounce = bs.is_delta;
         prev_pdf = bs.pdf;
         prev_p = sp.p;

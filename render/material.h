@@ -1,6 +1,7 @@
 // Materials resolved for rendering: textures looked up, BSDF built at a surface point.
 #pragma once
 
+#include <cmath>
 #include <string>
 
 #include "render/bsdf.h"
@@ -37,6 +38,42 @@ private:
     const Texture* m_emission = nullptr;
     bool m_is_emissive = false;
     bool m_has_alpha_texture = false;
+};
+
+/// The dielectrics a path is inside, innermost last (a fish in water in a glass tank): the
+/// innermost one's absorption applies along every segment travelled. Entering a dielectric
+/// through its front face pushes it, leaving it through its back face takes it off wherever it
+/// is (surfaces need not nest perfectly); leaving one never entered changes nothing. Four
+/// levels; a fifth is not recorded.
+class MediumStack {
+public:
+    const Material* inner() const { return m_size > 0 ? m_media[m_size - 1] : nullptr; }
+    void enter(const Material* m) {
+        if (m_size < kDepth) m_media[m_size++] = m;
+    }
+    void leave(const Material* m) {
+        for (int i = m_size - 1; i >= 0; --i)
+            if (m_media[i] == m) {
+                for (int j = i; j + 1 < m_size; ++j) m_media[j] = m_media[j + 1];
+                --m_size;
+                return;
+            }
+    }
+    /// exp(−absorption × distance) of the innermost medium (1 outside any): an infinite
+    /// distance through an absorbing channel gives 0.
+    vec3 attenuation(float distance) const {
+        const Material* m = inner();
+        if (!m || !m->has_absorption()) return vec3(1.0f);
+        vec3 a(1.0f);
+        for (int c = 0; c < 3; ++c)
+            if (m->absorption()[c] > 0) a[c] = std::exp(-m->absorption()[c] * distance);
+        return a;
+    }
+
+private:
+    static constexpr int kDepth = 4;
+    const Material* m_media[kDepth] = {};
+    int m_size = 0;
 };
 
 }  // namespace mstamp::render

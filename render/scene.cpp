@@ -274,28 +274,27 @@ void Scene::fill(const RayHit& hit, const Ray& ray, SurfacePoint& sp) const {
     sp.ns = ns;
 }
 
-vec3 Scene::transmittance(const Ray& ray) const {
-    if (!m_has_transparency) return vec3(m_rays->occluded(ray) ? 0.0f : 1.0f);
+vec3 Scene::transmittance(const Ray& ray, const MediumStack& media) const {
+    const Material* inner = media.inner();
+    if (!m_has_transparency && !(inner && inner->has_absorption()))
+        return vec3(m_rays->occluded(ray) ? 0.0f : 1.0f);
     const bool through_dielectrics = m_desc.settings.transparent_shadows;
     const float speed = glm::length(ray.direction);  // world length per unit of t
     const vec3 dir = ray.direction / speed;
+    MediumStack inside = media;
     Ray r = ray;
     vec3 t(1.0f);
-    float travelled = 0;  // t from the first origin to the current one
-    float entered = 0;    // where the ray last went into a dielectric (its origin: maybe inside one)
     for (int crossings = 0; crossings < 64; ++crossings) {
         SurfacePoint sp;
-        if (!intersect(r, sp)) return t;
+        if (!intersect(r, sp)) return t * inside.attenuation((r.tmax - r.tmin) * speed);
+        t *= inside.attenuation(sp.t * speed);
         const Material& m = *sp.material;
         if (through_dielectrics && m.is_dielectric()) {
             // Cosine to the outward normal: positive entering through the front face.
             const float cos_i = -glm::dot(dir, sp.ng);
             t *= 1.0f - fresnel_dielectric(cos_i, m.ior());
-            if (cos_i > 0) {
-                entered = travelled + sp.t;
-            } else if (m.has_absorption()) {
-                t *= glm::exp(-m.absorption() * ((travelled + sp.t - entered) * speed));
-            }
+            if (cos_i > 0) inside.enter(&m);
+            else inside.leave(&m);
         } else {
             const float op = m.opacity(sp.uv) * sp.opacity;
             if (op >= 1) return vec3(0.0f);
@@ -303,7 +302,6 @@ vec3 Scene::transmittance(const Ray& ray) const {
         }
         if (max_component(t) <= 0) return vec3(0.0f);
         // Continue past the hit, from just beyond it, for what is left of the segment.
-        travelled += sp.t;
         r.origin = offset_ray_origin(sp.p, sp.error, sp.ng, r.direction);
         r.tmin = 0;
         r.tmax -= sp.t;

@@ -51,14 +51,12 @@ public:
 
     /// Closest surface along `ray`.
     bool intersect(const Ray& ray, SurfacePoint& sp) const;
-    /// Fraction of light passing the segment: 0 or 1, or in between through partly opaque surfaces.
-    /// What reaches the end of a shadow ray: 0 where something opaque is in the way; partly
-    /// transparent surfaces let (1 − opacity) through; with settings.transparent_shadows a
-    /// dielectric lets its Fresnel transmission through at each crossing (the ray goes on
-    /// straight, without refracting) and absorbs along each segment inside it
-    /// (exp(−absorption × length), from the front-face crossing that entered it, or from the
-    /// ray's origin, to the back-face crossing that leaves it).
-    vec3 transmittance(const Ray& ray) const;
+    /// What reaches the end of a shadow ray leaving from inside `media`: 0 where something
+    /// opaque is in the way; partly transparent surfaces let (1 − opacity) through; with
+    /// settings.transparent_shadows a dielectric lets its Fresnel transmission through at each
+    /// crossing (the ray goes on straight, without refracting) and is entered or left as a
+    /// medium. Along every segment the innermost medium absorbs, exp(−absorption × length).
+    vec3 transmittance(const Ray& ray, const MediumStack& media = {}) const;
     bool has_transparency() const { return m_has_transparency; }
     /// True when an instance or a mesh moves over the shutter: rays then carry a time.
     bool has_motion_blur() const { return m_has_motion_blur; }

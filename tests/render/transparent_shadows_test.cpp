@@ -1,11 +1,13 @@
-// Transparent shadows (RenderSettings::transparent_shadows): what a shadow ray through a
-// dielectric slab carries, against Fresnel's and Beer–Lambert's closed forms.
+// Transparent shadows (RenderSettings::transparent_shadows) and media: what a shadow ray
+// through a dielectric slab carries, against Fresnel's and Beer–Lambert's closed forms, the
+// medium stack, and absorption along every segment of a path inside water.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "render/embree_scene.h"
 #include "render/microfacet.h"
+#include "render/renderer.h"
 #include "render/scene.h"
 #include "tests/render/test_scenes.h"
 
@@ -32,6 +34,15 @@ SceneDesc slab(bool transparent_shadows) {
     return s;
 }
 
+/// The media of a point inside the slab's water (its material, found by a ray at the slab).
+MediumStack in_water(const Scene& scene) {
+    SurfacePoint sp;
+    EXPECT_TRUE(scene.intersect(Ray{{0, 0, 2}, {0, 0, -1}, 0, 10, 0}, sp));
+    MediumStack media;
+    media.enter(sp.material);
+    return media;
+}
+
 float normal_reflectance() {
     const float r = (kIor - 1.0f) / (kIor + 1.0f);
     return r * r;
@@ -49,7 +60,10 @@ TEST(TransparentShadows, ThroughASlabFresnelTwiceAndAbsorptionAlongItsThickness)
     // A direction that is not unit length measures the same world distance.
     expect_near(scene.transmittance(Ray{{0.2f, 0.1f, 2}, {0, 0, -4}, 0, 2.5f, 0}), t * t * glm::exp(-kAbsorption));
     // From inside (a floor under water): the half slab to the surface, one crossing.
-    expect_near(scene.transmittance(Ray{{0, 0, 0}, {0, 0, 1}, 0, 10, 0}), t * glm::exp(-0.5f * kAbsorption));
+    expect_near(scene.transmittance(Ray{{0, 0, 0}, {0, 0, 1}, 0, 10, 0}, in_water(scene)),
+                t * glm::exp(-0.5f * kAbsorption));
+    // The same ray not told it starts in the water: only the crossing.
+    expect_near(scene.transmittance(Ray{{0, 0, 0}, {0, 0, 1}, 0, 10, 0}), glm::vec3(t));
     // Stopping before the slab: nothing in the way.
     expect_near(scene.transmittance(Ray{{0, 0, 2}, {0, 0, -1}, 0, 1, 0}), glm::vec3(1.0f));
     // Oblique: Fresnel at that angle in and out (the ray goes on straight, it does not bend),
@@ -64,6 +78,92 @@ TEST(TransparentShadows, OffADielectricBlocksTheShadowRay) {
     const Scene scene(slab(false));
     expect_near(scene.transmittance(Ray{{0.2f, 0.1f, 2}, {0, 0, -1}, 0, 10, 0}), glm::vec3(0.0f));
     expect_near(scene.transmittance(Ray{{0, 0, 2}, {0, 0, -1}, 0, 1, 0}), glm::vec3(1.0f));
+}
+
+TEST(MediumStack, InnermostLastLeavingWhereverItIs) {
+    const Scene scene(slab(true));
+    const MediumStack water = in_water(scene);
+    const Material* w = water.inner();
+    ASSERT_NE(w, nullptr);
+    MediumStack m;
+    EXPECT_EQ(m.inner(), nullptr);
+    expect_near(m.attenuation(std::numeric_limits<float>::infinity()), glm::vec3(1.0f));
+    m.enter(w);
+    expect_near(m.attenuation(2.0f), glm::exp(-2.0f * kAbsorption));
+    expect_near(m.attenuation(std::numeric_limits<float>::infinity()), glm::vec3(0.0f));
+    const Material* other = reinterpret_cast<const Material*>(&scene);  // only compared, never read
+    m.enter(other);
+    EXPECT_EQ(m.inner(), other);
+    m.leave(w);  // not the innermost: still taken off
+    EXPECT_EQ(m.inner(), other);
+    m.leave(w);  // not inside it any more: nothing changes
+    EXPECT_EQ(m.inner(), other);
+    m.leave(other);
+    EXPECT_EQ(m.inner(), nullptr);
+    for (int i = 0; i < 6; ++i) m.enter(w);  // four recorded
+    for (int i = 0; i < 4; ++i) m.leave(w);
+    EXPECT_EQ(m.inner(), nullptr);
+}
+
+// A clear glass block inside the water: a shadow ray from under it to the surface is absorbed
+// along the water only, with Fresnel at the four crossings.
+TEST(TransparentShadows, AbsorptionOnlyInTheInnermostMedium) {
+    SceneDesc s = slab(true);
+    MaterialDesc glass;
+    glass.name = "glass";
+    glass.type = MaterialDesc::Type::Dielectric;
+    glass.ior = 1.5f;
+    s.materials.push_back(glass);
+    s.meshes.push_back(test::quad_mesh({-0.5f, -0.5f, 0.3f}, {1, 0, 0}, {0, 1, 0}, 1));  // top, +z
+    s.meshes.push_back(test::quad_mesh({-0.5f, -0.5f, 0.1f}, {0, 1, 0}, {1, 0, 0}, 1));  // bottom, -z
+    const Scene scene(std::move(s));
+    const float glass_in = 1.0f - fresnel_dielectric(1.0f, 1.5f), glass_out = 1.0f - fresnel_dielectric(-1.0f, 1.5f);
+    const float water_out = 1.0f - fresnel_dielectric(-1.0f, kIor);
+    // From z = -0.4 up: 0.5 of water, 0.2 of glass, 0.2 of water.
+    expect_near(scene.transmittance(Ray{{0, 0, -0.4f}, {0, 0, 1}, 0, 10, 0}, in_water(scene)),
+                glass_in * glass_out * water_out * glm::exp(-0.7f * kAbsorption));
+    // Beside the block: 0.9 of water.
+    expect_near(scene.transmittance(Ray{{0.8f, 0, -0.4f}, {0, 0, 1}, 0, 10, 0}, in_water(scene)),
+                water_out * glm::exp(-0.9f * kAbsorption));
+}
+
+// A white floor half a unit under still water, seen from straight above and lit by a sun
+// straight above: light goes down through the water and comes back up, so the floor's red
+// (absorbed) against its green (not) is exp(−2·σ·0.5). Absorbing only the way up gave
+// exp(−σ·0.5). Paths stop at the floor's direct light (max_depth 2), so nothing else enters.
+TEST(Media, AnObjectInsideWaterIsAbsorbedOnTheWayInAndOut) {
+    const float sigma = std::log(2.0f) / 0.5f;  // half the red left after 0.5
+    SceneDesc s;
+    MaterialDesc water;
+    water.name = "water";
+    water.type = MaterialDesc::Type::Dielectric;
+    water.ior = kIor;
+    water.roughness = 0;  // smooth: no glossy sun highlight on the surface
+    water.absorption = {sigma, 0, 0};
+    s.materials = {water, test::lambert(glm::vec3(0.8f), "floor")};
+    s.meshes.push_back(test::quad_mesh({-5, -5, 0.5f}, {10, 0, 0}, {0, 10, 0}, 0));   // surface, +z
+    s.meshes.push_back(test::quad_mesh({-5, -5, -0.5f}, {0, 10, 0}, {10, 0, 0}, 0));  // bottom, -z
+    s.meshes.push_back(test::quad_mesh({-5, -5, 0}, {10, 0, 0}, {0, 10, 0}, 1));       // the floor
+    SunDesc sun;
+    sun.direction = {0, 0, -1};
+    sun.angular_diameter_degrees = 0;
+    s.suns = {sun};
+    s.camera.position = {0, 0, 3};
+    s.camera.look_at = {0, 0, 0};
+    s.camera.up = {0, 1, 0};
+    s.camera.fov_degrees = 6;
+    s.settings.width = s.settings.height = 8;
+    s.settings.samples = 32;
+    s.settings.max_depth = 2;
+    s.settings.transparent_shadows = true;
+    const Film film = render(Scene(std::move(s)));
+    double red = 0, green = 0;
+    for (size_t i = 0; i < film.rgba.size(); i += 4) {
+        red += double(film.rgba[i]);
+        green += double(film.rgba[i + 1]);
+    }
+    ASSERT_GT(green, 0);
+    EXPECT_NEAR(red / green, 0.25, 0.005);
 }
 
 }  // namespace
