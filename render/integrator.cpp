@@ -34,7 +34,7 @@ vec3 escaped_radiance(const Scene& scene, const vec3& dir, bool use_mis, float b
 }
 
 // Chooses one light uniformly and samples it.
-bool sample_light(const Scene& scene, const vec3& p, float u_select, const vec2& u, LightSample& ls) {
+bool sample_light(const Scene& scene, const vec3& p, float time, float u_select, const vec2& u, LightSample& ls) {
     const int n = scene.light_count();
     if (n == 0) return false;
     int i = std::min(n - 1, int(u_select * float(n)));
@@ -44,7 +44,7 @@ bool sample_light(const Scene& scene, const vec3& p, float u_select, const vec2&
         ok = scene.suns()[size_t(i)].sample(u, ls);
     } else {
         i -= int(scene.suns().size());
-        if (!scene.area_lights().is_empty() && i == 0) ok = scene.area_lights().sample(p, u_reuse, u, ls);
+        if (!scene.area_lights().is_empty() && i == 0) ok = scene.area_lights().sample(p, time, u_reuse, u, ls);
         else ok = scene.environment().sample(u, ls);
     }
     if (!ok) return false;
@@ -120,7 +120,7 @@ PathResult trace_path(const Scene& scene, const vec2& raster, Sampler& sampler) 
             if (depth == 0 || specular_bounce || sp.light_index == kNoId) {
                 L += beta * le;
             } else {
-                const float light_pdf = select * scene.area_lights().pdf(sp.light_index, prev_p, sp.p);
+                const float light_pdf = select * scene.area_lights().pdf(sp.light_index, prev_p, sp.p, time);
                 L += beta * le * power_heuristic(prev_pdf, light_pdf);
             }
         }
@@ -153,7 +153,7 @@ PathResult trace_path(const Scene& scene, const vec2& raster, Sampler& sampler) 
 
         // Next-event estimation.
         LightSample ls;
-        if (!bsdf.is_delta() && sample_light(scene, sp.p, u_light_select, u_light, ls)) {
+        if (!bsdf.is_delta() && sample_light(scene, sp.p, time, u_light_select, u_light, ls)) {
             const vec3 wi_local = frame.to_local(ls.wi);
             // Geometric and shading hemispheres must agree, or shading normals leak light.
             if ((glm::dot(ls.wi, ng) > 0) == (wi_local.z > 0)) {

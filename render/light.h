@@ -3,10 +3,12 @@
 
 #include <limits>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "render/distribution.h"
 #include "render/math.h"
+#include "render/motion.h"
 #include "render/scene_desc.h"
 #include "render/texture.h"
 
@@ -24,26 +26,45 @@ struct LightSample {
     bool is_delta = false;
 };
 
-/// One emitting triangle in world space.
+/// One emitting triangle. Its corners are in world space at shutter open (`p*`), and at
+/// shutter close (`c*`) when it deforms; on an instance that moves they are in the
+/// prototype's space and `motion` indexes the instance's shutter transforms.
 struct EmissiveTriangle {
     vec3 p0, p1, p2;
+    vec3 c0{0.0f}, c1{0.0f}, c2{0.0f};
+    bool deforms = false;
+    int motion = -1;
     vec2 uv0, uv1, uv2;
-    vec3 normal;  ///< unit; the emitting side
-    float area;
+    vec3 normal;  ///< unit; the emitting side (at shutter open)
+    float side = 1;  ///< the emitting side: +1 along cross(p1 − p0, p2 − p0) in the world, −1 against
+    float area;   ///< at shutter open
+    float opacity = 1;  ///< the instance's: a ray stops on it (and sees its light) this often
     const Material* material;
 };
 
-/// All emissive triangles as one light, sampled by area × emitted luminance.
+/// All emissive triangles as one light, sampled by area × emitted luminance (at shutter open:
+/// the choice of triangle is fixed, its point is found at the ray's time).
 class AreaLights {
 public:
-    explicit AreaLights(std::vector<EmissiveTriangle> triangles);
+    /// `motions` are the shutter-open and -close transforms the triangles' `motion` index.
+    explicit AreaLights(std::vector<EmissiveTriangle> triangles,
+                        std::vector<std::pair<TrsTransform, TrsTransform>> motions = {});
     bool is_empty() const { return m_triangles.empty(); }
-    bool sample(const vec3& p, float u_select, const vec2& u, LightSample& out) const;
-    /// Solid-angle density at `p` of sampling point `x` on triangle `index`.
-    float pdf(size_t index, const vec3& p, const vec3& x) const;
+    bool sample(const vec3& p, float time, float u_select, const vec2& u, LightSample& out) const;
+    /// Solid-angle density at `p` of sampling point `x` on triangle `index` at `time`.
+    float pdf(size_t index, const vec3& p, const vec3& x, float time) const;
+    size_t size() const { return m_triangles.size(); }
 
 private:
+    struct Placed {
+        vec3 p0, p1, p2, normal;
+        float area;
+    };
+    /// The triangle's corners, unit normal and area in the world at `time`.
+    Placed place(const EmissiveTriangle& t, float time) const;
+
     std::vector<EmissiveTriangle> m_triangles;
+    std::vector<std::pair<TrsTransform, TrsTransform>> m_motions;
     Distribution1D m_distribution;
 };
 

@@ -93,6 +93,12 @@ Prototype::Prototype(PrototypeDesc desc, std::vector<std::shared_ptr<const Mater
         list.spheres.push_back(&s);
         m_bytes += s.centers.size() * (sizeof(glm::vec3) + sizeof(float) + kBvhBytesPerPrimitive);
     }
+    uint32_t emitters = 0;
+    for (size_t i = 0; i < m_desc.meshes.size(); ++i) {
+        const bool emits = m_geometry_materials[i]->is_emissive();
+        m_first_emitter.push_back(emits ? emitters : kNoId);
+        if (emits) emitters += uint32_t(m_desc.meshes[i].triangles.size());
+    }
     for (const MeshDesc& m : m_desc.meshes)
         if (!m.positions_close.empty()) m_has_motion_blur = true;
     for (const Material* m : m_geometry_materials)

@@ -45,6 +45,11 @@ public:
         return geometry < m_desc.meshes.size() ? nullptr : &m_desc.spheres[geometry - m_desc.meshes.size()];
     }
     const Material* material(uint32_t geometry) const { return m_geometry_materials[geometry]; }
+    /// Where mesh `geometry`'s triangles start among the prototype's emissive triangles (its
+    /// emissive meshes' triangles in mesh order), or kNoId when it does not emit.
+    uint32_t first_emitter(uint32_t geometry) const {
+        return geometry < m_first_emitter.size() ? m_first_emitter[geometry] : kNoId;
+    }
     bool has_transparency() const { return m_has_transparency; }
     /// True when a mesh moves over the shutter (has positions_close).
     bool has_motion_blur() const { return m_has_motion_blur; }
@@ -56,6 +61,7 @@ private:
     PrototypeDesc m_desc;
     std::vector<std::shared_ptr<const Material>> m_materials;
     std::vector<const Material*> m_geometry_materials;
+    std::vector<uint32_t> m_first_emitter;  // per mesh
     std::unique_ptr<EmbreePrototype> m_rays;
     size_t m_bytes = 0;
     bool m_has_transparency = false;

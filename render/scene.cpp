@@ -20,6 +20,46 @@ vec3 transform_point(const glm::mat4& m, const vec3& p) {
     return vec3(m[0]) * p.x + vec3(m[1]) * p.y + vec3(m[2]) * p.z + vec3(m[3]);
 }
 
+// Appends the emitting triangles of `m`: corners in the world through `to_world`, or kept in
+// the prototype's space for an instance that moves (`motion` then names its transforms);
+// normal and area always in the world at shutter open, the emitting side where the vertex
+// normals point (a mirroring transform keeps it).
+void add_emitters(const MeshDesc& m, const Material* material, const glm::mat4& to_world, bool keep_object_space,
+                  int motion, float opacity, std::vector<EmissiveTriangle>& out) {
+    const bool mirrored = glm::determinant(glm::mat3(to_world)) < 0;
+    for (const glm::uvec3& t : m.triangles) {
+        EmissiveTriangle e;
+        const vec3 q0 = m.positions[t.x], q1 = m.positions[t.y], q2 = m.positions[t.z];
+        const vec3 w0 = transform_point(to_world, q0), w1 = transform_point(to_world, q1),
+                   w2 = transform_point(to_world, q2);
+        auto corner = [&](const std::vector<vec3>& v, uint32_t k) {
+            return keep_object_space ? v[k] : transform_point(to_world, v[k]);
+        };
+        e.p0 = corner(m.positions, t.x);
+        e.p1 = corner(m.positions, t.y);
+        e.p2 = corner(m.positions, t.z);
+        if (!m.positions_close.empty()) {
+            e.deforms = true;
+            e.c0 = corner(m.positions_close, t.x);
+            e.c1 = corner(m.positions_close, t.y);
+            e.c2 = corner(m.positions_close, t.z);
+        }
+        e.motion = motion;
+        e.uv0 = m.uvs.empty() ? vec2(0.0f) : m.uvs[t.x];
+        e.uv1 = m.uvs.empty() ? vec2(0.0f) : m.uvs[t.y];
+        e.uv2 = m.uvs.empty() ? vec2(0.0f) : m.uvs[t.z];
+        const bool against_normals =
+            !m.normals.empty() && glm::dot(glm::cross(q1 - q0, q2 - q0), m.normals[t.x] + m.normals[t.y] + m.normals[t.z]) < 0;
+        e.side = against_normals != mirrored ? -1.0f : 1.0f;
+        const vec3 c = glm::cross(w1 - w0, w2 - w0);
+        e.area = 0.5f * glm::length(c);
+        e.normal = e.area > 0 ? e.side * c / (2.0f * e.area) : vec3(0, 0, 1);
+        e.opacity = opacity;
+        e.material = material;
+        out.push_back(e);
+    }
+}
+
 std::string named(const std::string& kind, size_t i, const std::string& name) {
     return kind + "/" + std::to_string(i) + (name.empty() ? "" : " (" + name + ")");
 }
@@ -52,6 +92,7 @@ Scene::Scene(SceneDesc desc, std::vector<std::shared_ptr<const Prototype>> share
     // World geometry, emissive triangles become area lights.
     GeometryList world;
     std::vector<EmissiveTriangle> emitters;
+    std::vector<std::pair<TrsTransform, TrsTransform>> emitter_motions;
     for (size_t i = 0; i < m_desc.meshes.size(); ++i) {
         const MeshDesc& m = m_desc.meshes[i];
         validate_mesh(m, m_materials.size(), named("meshes", i, m.name));
@@ -60,22 +101,7 @@ Scene::Scene(SceneDesc desc, std::vector<std::shared_ptr<const Prototype>> share
         rec.material = m_materials[size_t(m.material)].get();
         if (rec.material->is_emissive()) {
             rec.light_offset = uint32_t(emitters.size());
-            for (const glm::uvec3& t : m.triangles) {
-                EmissiveTriangle e;
-                e.p0 = m.positions[t.x];
-                e.p1 = m.positions[t.y];
-                e.p2 = m.positions[t.z];
-                e.uv0 = m.uvs.empty() ? vec2(0.0f) : m.uvs[t.x];
-                e.uv1 = m.uvs.empty() ? vec2(0.0f) : m.uvs[t.y];
-                e.uv2 = m.uvs.empty() ? vec2(0.0f) : m.uvs[t.z];
-                const vec3 c = glm::cross(e.p1 - e.p0, e.p2 - e.p0);
-                e.area = 0.5f * glm::length(c);
-                e.normal = e.area > 0 ? c / (2.0f * e.area) : vec3(0, 0, 1);
-                if (!m.normals.empty() && glm::dot(e.normal, m.normals[t.x] + m.normals[t.y] + m.normals[t.z]) < 0)
-                    e.normal = -e.normal;
-                e.material = rec.material;
-                emitters.push_back(e);
-            }
+            add_emitters(m, rec.material, glm::mat4(1.0f), false, -1, 1.0f, emitters);
         }
         m_world.push_back(rec);
         world.meshes.push_back(&m);
@@ -154,12 +180,25 @@ Scene::Scene(SceneDesc desc, std::vector<std::shared_ptr<const Prototype>> share
                            inst.has_motion_blur,
                            open,
                            close};
+        // Its emissive meshes join the area lights (at the ray's time when it moves).
+        const Prototype& proto = *rec.prototype;
+        for (uint32_t g = 0; g < proto.desc().meshes.size(); ++g) {
+            const Material* material = proto.material(g);
+            if (!material->is_emissive()) continue;
+            if (rec.light_offset == kNoId) {
+                rec.light_offset = uint32_t(emitters.size());
+                if (inst.has_motion_blur) emitter_motions.emplace_back(open, close);
+            }
+            const int motion = inst.has_motion_blur ? int(emitter_motions.size()) - 1 : -1;
+            add_emitters(proto.desc().meshes[g], material, inst.transform, inst.has_motion_blur, motion, inst.opacity,
+                         emitters);
+        }
         m_instances.push_back(rec);
     }
 
     for (size_t i = 0; i < m_desc.suns.size(); ++i) m_suns.emplace_back(m_desc.suns[i], "suns/" + std::to_string(i));
     m_environment = std::make_unique<EnvironmentLight>(m_desc.environment, "environment");
-    m_area_lights = std::make_unique<AreaLights>(std::move(emitters));
+    m_area_lights = std::make_unique<AreaLights>(std::move(emitters), std::move(emitter_motions));
     m_light_count = int(m_suns.size()) + (m_area_lights->is_empty() ? 0 : 1) + (m_environment->is_black() ? 0 : 1);
 
     m_rays = std::make_unique<EmbreeScene>(shared_embree_device(), world, prototypes, m_desc.instances);
@@ -233,6 +272,10 @@ void Scene::fill(const RayHit& hit, const Ray& ray, SurfacePoint& sp) const {
             float_error_gamma(7) * (glm::abs(b0 * q[0]) + glm::abs(b1 * q[1]) + glm::abs(b2 * q[2])) + q_error;
         sp.uv = m.uvs.empty() ? vec2(b1, b2) : b0 * m.uvs[tri.x] + b1 * m.uvs[tri.y] + b2 * m.uvs[tri.z];
         if (rec.light_offset != kNoId) sp.light_index = rec.light_offset + hit.primitive;
+        if (inst && inst->light_offset != kNoId) {
+            const uint32_t first = inst->prototype->first_emitter(hit.geometry);
+            if (first != kNoId) sp.light_index = inst->light_offset + first + hit.primitive;
+        }
     } else {
         const SphereSetDesc& s = *rec.spheres;
         vec3 p_object = sp.p;

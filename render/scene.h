@@ -89,6 +89,7 @@ private:
         float opacity;
         bool has_motion_blur;
         TrsTransform open, close;  // when has_motion_blur
+        uint32_t light_offset = kNoId;  // its first triangle in the area lights, if it emits
     };
 
     void fill(const RayHit& hit, const Ray& ray, SurfacePoint& sp) const;

@@ -125,6 +125,7 @@ add_executable(render_tests
     render/adaptive_test.cpp
     render/transparent_shadows_test.cpp
     render/ray_offset_test.cpp
+    render/instance_lights_test.cpp
     render/errors_test.cpp
     render/sampler_test.cpp
     render/shot_frame_test.cpp
