@@ -236,9 +236,6 @@ void Scene::fill(const RayHit& hit, const Ray& ray, SurfacePoint& sp) const {
         rec = m_world[hit.geometry];
     }
     sp.t = hit.t;
-    sp.p = ray.origin + hit.t * ray.direction;
-    // Bound on the parametric point's error: rounding in o + t·d and in the t Embree found.
-    sp.error = float_error_gamma(32) * (glm::abs(ray.origin) + glm::abs(hit.t * ray.direction));
     sp.material = rec.material;
     sp.stamp_id = inst ? inst->stamp_id : -1;
     sp.cluster_id = inst ? inst->cluster_id : -1;
@@ -278,11 +275,12 @@ void Scene::fill(const RayHit& hit, const Ray& ray, SurfacePoint& sp) const {
         }
     } else {
         const SphereSetDesc& s = *rec.spheres;
-        vec3 p_object = sp.p;
+        const vec3 p_world = ray.origin + hit.t * ray.direction;
+        vec3 p_object = p_world;
         if (inst && inst->has_motion_blur)
-            p_object = vec3(glm::inverse(interpolate_trs(inst->open, inst->close, ray.time)) * glm::vec4(sp.p, 1.0f));
+            p_object = vec3(glm::inverse(interpolate_trs(inst->open, inst->close, ray.time)) * glm::vec4(p_world, 1.0f));
         else if (inst)
-            p_object = vec3(inst->to_object * glm::vec4(sp.p, 1.0f));
+            p_object = vec3(inst->to_object * glm::vec4(p_world, 1.0f));
         const vec3 c = s.centers[hit.primitive];
         const vec3 d = glm::normalize(p_object - c);
         ng = ns = d;
@@ -292,14 +290,17 @@ void Scene::fill(const RayHit& hit, const Ray& ray, SurfacePoint& sp) const {
         on_surface = c + radius * d;
         on_surface_error = float_error_gamma(6) * (glm::abs(c) + glm::abs(radius * d));
     }
-    // In the world (an instance's moving transform is Embree's own: its hits keep the
-    // parametric point).
+    // In the world. An instance's moving transform is Embree's own: its hits keep the
+    // parametric point, with the rounding in o + t·d and in the t Embree found.
     if (!inst) {
         sp.p = on_surface;
         sp.error = on_surface_error;
     } else if (!inst->has_motion_blur) {
         sp.p = transform_point(inst->to_world, on_surface);
         sp.error = instance_point_error(*inst, on_surface, on_surface_error, sp.p);
+    } else {
+        sp.p = ray.origin + hit.t * ray.direction;
+        sp.error = float_error_gamma(32) * (glm::abs(ray.origin) + glm::abs(hit.t * ray.direction));
     }
     if (inst && inst->has_motion_blur) {
         const glm::mat3 to_world = glm::inverseTranspose(glm::mat3(interpolate_trs(inst->open, inst->close, ray.time)));
