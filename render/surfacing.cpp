@@ -1,5 +1,6 @@
-// Particles → narrow-band level set (ParticlesToLevelSet) → optional Gaussian smoothing →
-// volumeToMesh with adaptivity → triangles with smooth normals.
+// Particles → narrow-band level set (ParticlesToLevelSet's spheres, or rasterizeSmoothSpheres'
+// averaged spheres) → optional Gaussian smoothing → volumeToMesh with adaptivity → triangles
+// with smooth normals.
 #include "render/surfacing.h"
 
 #include <chrono>
@@ -8,6 +9,8 @@
 #include <string>
 
 #include <openvdb/openvdb.h>
+#include <openvdb/points/PointConversion.h>
+#include <openvdb/points/PointRasterizeSDF.h>
 #include <openvdb/tools/Filter.h>
 #include <openvdb/tools/ParticlesToLevelSet.h>
 #include <openvdb/tools/VolumeToMesh.h>
@@ -58,6 +61,12 @@ void validate(const std::vector<glm::vec3>& positions, const SurfacingSettings& 
         throw Error(where, "smoothing iterations must be in [0, 100], got " + std::to_string(s.smoothing_iterations));
     if (!(s.adaptivity >= 0 && s.adaptivity <= 1))
         throw Error(where, "adaptivity must be in [0, 1], got " + std::to_string(s.adaptivity));
+    if (!(std::isfinite(s.search_radius) && s.search_radius >= 0))
+        throw Error(where, "search radius must be finite and >= 0 (0: twice the particle radius), got " +
+                               std::to_string(s.search_radius));
+    if (s.search_radius > 0 && s.search_radius < s.particle_radius)
+        throw Error(where, "search radius " + std::to_string(s.search_radius) + " is under the particle radius " +
+                               std::to_string(s.particle_radius));
     if (!(s.half_width_voxels >= 2 && s.half_width_voxels <= 64))
         throw Error(where, "narrow-band half width must be in [2, 64] voxels");
     // Coordinates beyond about 2^30 voxels overflow OpenVDB's integer coordinates.
@@ -70,6 +79,26 @@ void validate(const std::vector<glm::vec3>& positions, const SurfacingSettings& 
             throw Error(where, "particle " + std::to_string(i) + " position " + vec_str(p) +
                                    " is too far out for voxels of " + std::to_string(s.voxel_size));
     }
+}
+
+// Zhu & Bridson's averaged spheres over the particles, in a level set of the settings' voxels.
+// The particles go into a point grid of cells about the search radius (its lookups stay
+// within a cell's neighbours).
+openvdb::FloatGrid::Ptr smooth_spheres(const std::vector<glm::vec3>& positions, const SurfacingSettings& s) {
+    const double search = s.search_radius > 0 ? double(s.search_radius) : 2.0 * double(s.particle_radius);
+    std::vector<openvdb::Vec3R> points(positions.size());
+    for (size_t i = 0; i < positions.size(); ++i)
+        points[i] = openvdb::Vec3R(double(positions[i].x), double(positions[i].y), double(positions[i].z));
+    const openvdb::math::Transform::Ptr cells = openvdb::math::Transform::createLinearTransform(search);
+    const openvdb::points::PointDataGrid::Ptr grid =
+        openvdb::points::createPointDataGrid<openvdb::points::NullCodec, openvdb::points::PointDataGrid>(points,
+                                                                                                       *cells);
+    const openvdb::math::Transform::Ptr voxels = openvdb::math::Transform::createLinearTransform(double(s.voxel_size));
+    openvdb::FloatGrid::Ptr sdf = openvdb::points::rasterizeSmoothSpheres<openvdb::points::PointDataGrid,
+                                                                           openvdb::FloatGrid>(
+        *grid, double(s.particle_radius), search, double(s.half_width_voxels), voxels);
+    sdf->setGridClass(openvdb::GRID_LEVEL_SET);
+    return sdf;
 }
 
 // Six times the signed volume enclosed by the triangles (positive for outward faces).
@@ -94,9 +123,12 @@ MeshDesc surface_particles(const std::vector<glm::vec3>& positions, const Surfac
     mesh.material = material;
     size_t active = 0;
     if (!positions.empty()) {
-        openvdb::FloatGrid::Ptr grid =
-            openvdb::createLevelSet<openvdb::FloatGrid>(double(settings.voxel_size), double(settings.half_width_voxels));
-        {
+        openvdb::FloatGrid::Ptr grid;
+        if (settings.method == SurfacingSettings::Method::Smooth) {
+            grid = smooth_spheres(positions, settings);
+        } else {
+            grid = openvdb::createLevelSet<openvdb::FloatGrid>(double(settings.voxel_size),
+                                                               double(settings.half_width_voxels));
             openvdb::tools::ParticlesToLevelSet<openvdb::FloatGrid> raster(*grid);
             raster.setRmin(1.5);
             raster.rasterizeSpheres(ParticleList(positions), double(settings.particle_radius));

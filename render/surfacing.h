@@ -13,6 +13,14 @@ namespace mstamp::render {
 /// How particles become a surface. `particle_radius` and `voxel_size` are world units; a
 /// particle must span at least 1.5 voxels (OpenVDB's rasteriser skips smaller spheres).
 struct SurfacingSettings {
+    /// Spheres: the union of one sphere per particle (ParticlesToLevelSet), bumpy where
+    /// particles are sparse. Smooth: Zhu & Bridson's averaged spheres (2005), the distance at
+    /// each voxel to a sphere of `particle_radius` around the kernel-weighted mean of the
+    /// particles within `search_radius` (OpenVDB's rasterizeSmoothSpheres): neighbours blend
+    /// into one surface, sheets stay sheets, a lone particle is still its sphere.
+    enum class Method { Spheres, Smooth };
+    Method method = Method::Spheres;
+    float search_radius = 0;  ///< Smooth: kernel support in world units (0: 2 × particle_radius)
     float particle_radius = 0.05f;
     float voxel_size = 0.02f;
     int smoothing_iterations = 0;  ///< Gaussian filter passes over the level set (0: none)

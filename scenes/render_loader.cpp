@@ -402,6 +402,14 @@ void parse_base(JsonNode node, MaterialTable& materials, RenderDesc& r) {
     if (s.smoothing_iterations < 0) node.error_at("smoothing", "must be >= 0");
     s.adaptivity = float(node.number("adaptivity", s.adaptivity));
     if (s.adaptivity < 0 || s.adaptivity > 1) node.error_at("adaptivity", "must be in [0, 1]");
+    const std::string surfacing = node.choice(
+        "surfacing", {"spheres", "smooth"}, s.method == render::SurfacingSettings::Method::Smooth ? "smooth" : "spheres");
+    s.method = surfacing == "smooth" ? render::SurfacingSettings::Method::Smooth : render::SurfacingSettings::Method::Spheres;
+    if (node.has("search_radius")) {
+        s.search_radius = float(positive(node, "search_radius", s.search_radius));
+        if (s.search_radius < s.particle_radius)
+            node.error_at("search_radius", "must be at least the radius (" + std::to_string(s.particle_radius) + ")");
+    }
     if (r.base.mode == render::BaseMode::Surface && s.voxel_size > 0 && s.particle_radius < 1.5f * s.voxel_size)
         node.error_at("radius", "must span at least 1.5 voxels (voxel_size " + std::to_string(s.voxel_size) + ")");
     node.finish();

@@ -49,6 +49,7 @@ void BM_SurfaceFluidFrame(benchmark::State& state) {
     s.particle_radius = 0.03f;  // 1.5 × the spacing
     s.voxel_size = 0.015f;      // demo resolution: 2 voxels per radius
     s.smoothing_iterations = int(state.range(0));
+    s.method = state.range(1) ? SurfacingSettings::Method::Smooth : SurfacingSettings::Method::Spheres;
     s.adaptivity = 0.2f;
     SurfacingStats stats;
     for (auto _ : state) {
@@ -59,7 +60,13 @@ void BM_SurfaceFluidFrame(benchmark::State& state) {
     state.counters["triangles"] = double(stats.triangles);
     state.counters["voxels"] = double(stats.active_voxels);
 }
-BENCHMARK(BM_SurfaceFluidFrame)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+// Arguments: Gaussian passes, then the method (0 spheres, 1 Zhu-Bridson averaged spheres).
+BENCHMARK(BM_SurfaceFluidFrame)
+    ->Args({0, 0})
+    ->Args({1, 0})
+    ->Args({0, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // 2,500 fish in 40 phases of their swim clip over a ground plane, camera looking at them.
 struct ShotFixture {

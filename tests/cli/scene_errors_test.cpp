@@ -302,5 +302,20 @@ TEST(SceneErrors, AdaptiveSamplingSettingsAreChecked) {
     EXPECT_NE(r.output.find("mstamp:noise_target"), std::string::npos) << r.output;
 }
 
+TEST(SceneErrors, SurfacingSettingsAreChecked) {
+    test::ScratchDir dir;
+    const std::string layer = R"("cluster": {"radius": 0.2, "tolerance": 0.3, "max_velocity": 3},
+        "brushes": {"spring": {"procedural": "spring"}}, "shader": {"path": ")" + kScenes + R"(shaders/spring.lua"})";
+    test::write_text(dir / "a.json",
+                     scene_text("{\"start\": 1, \"end\": 2}", layer,
+                                R"("base": {"mode": "surface", "radius": 0.05, "surfacing": "smoth", "search_radius": 0.02})"));
+    const test::CliResult r = test::mstamp_cli("render " + (dir / "a.json") + " --out " + (dir / "frames"));
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_EQ(count_of(r.output, "a.json:/render/base/surfacing: unknown value 'smoth' (did you mean 'smooth'?)"), 1u)
+        << r.output;
+    EXPECT_EQ(count_of(r.output, "a.json:/render/base/search_radius: must be at least the radius"), 1u) << r.output;
+    EXPECT_FALSE(std::filesystem::exists(dir / "frames")) << r.output;
+}
+
 }  // namespace
 }  // namespace mstamp

@@ -96,6 +96,80 @@ TEST(Surfacing, SmoothingAndAdaptivityKeepTheBall) {
     EXPECT_EQ(b.outward, smooth.positions.size());
 }
 
+SurfacingSettings smooth_settings() {
+    SurfacingSettings s;
+    s.method = SurfacingSettings::Method::Smooth;
+    s.particle_radius = 0.05f;
+    s.voxel_size = 0.02f;
+    return s;
+}
+
+TEST(SmoothSurfacing, DenseBallIsAClosedSphereInsideTheUnionOfSpheres) {
+    const glm::vec3 c(0.3f, -0.2f, 1.0f);
+    const float R = 0.4f;
+    const MeshDesc m = surface_particles(ball(c, R, 0.025f), smooth_settings(), 0, "ball");
+    ASSERT_GT(m.triangles.size(), 1000u);
+    EXPECT_TRUE(is_closed_and_oriented(m));
+    const BallCheck b = check_ball(m, c);
+    EXPECT_EQ(b.outward, m.positions.size());
+    // The averaged position sits inside the boundary particles: the surface lies between the
+    // ball and the union of spheres around it.
+    EXPECT_GT(b.mean_distance, double(R));
+    EXPECT_LT(b.mean_distance, double(R + 0.05f));
+}
+
+TEST(SmoothSurfacing, ALoneParticleIsItsSphere) {
+    const glm::vec3 c(0.1f, 0.2f, 0.3f);
+    const MeshDesc m = surface_particles({c}, smooth_settings(), 0, "one");
+    ASSERT_GT(m.triangles.size(), 20u);
+    EXPECT_TRUE(is_closed_and_oriented(m));
+    EXPECT_NEAR(check_ball(m, c).mean_distance, 0.05, 0.5 * 0.02);
+}
+
+// A sheet of particles 1.5 radii apart, two layers thick: the union of spheres has a bump over
+// every particle; the averaged spheres are flat to a fraction of that.
+TEST(SmoothSurfacing, ASparseSheetStaysASheetWithoutItsBumps) {
+    const float h = 0.075f;
+    std::vector<glm::vec3> sheet;
+    for (int i = 0; i < 24; ++i)
+        for (int j = 0; j < 24; ++j)
+            for (int k = 0; k < 2; ++k) sheet.push_back({float(i) * h, float(j) * h, float(k) * h});
+    auto top_roughness = [&](const SurfacingSettings& s) {
+        const MeshDesc m = surface_particles(sheet, s, 0, "sheet");
+        EXPECT_TRUE(is_closed_and_oriented(m));
+        // Heights of the top face away from the edges.
+        double sum = 0, sum2 = 0;
+        size_t n = 0;
+        for (size_t v = 0; v < m.positions.size(); ++v) {
+            const glm::vec3 p = m.positions[v];
+            if (m.normals[v].z < 0.5f || p.z < 0.5f * h || p.x < 4 * h || p.x > 19 * h || p.y < 4 * h || p.y > 19 * h)
+                continue;
+            sum += double(p.z);
+            sum2 += double(p.z) * double(p.z);
+            ++n;
+        }
+        EXPECT_GT(n, 100u);
+        const double mean = sum / double(n);
+        return std::sqrt(std::max(0.0, sum2 / double(n) - mean * mean));
+    };
+    SurfacingSettings spheres = smooth_settings();
+    spheres.method = SurfacingSettings::Method::Spheres;
+    const double bumpy = top_roughness(spheres), smooth = top_roughness(smooth_settings());
+    EXPECT_GT(bumpy, 0.01);  // the bumps of the union: 2 cm RMS on 5 cm spheres (0.1 mm smooth)
+    EXPECT_LT(smooth, 0.25 * bumpy) << "spheres " << bumpy << ", smooth " << smooth;
+}
+
+TEST(SmoothSurfacing, SearchRadiusUnderTheParticleRadiusIsAnError) {
+    SurfacingSettings s = smooth_settings();
+    s.search_radius = 0.04f;
+    try {
+        surface_particles({glm::vec3(0.0f)}, s, 0, "water.0003.ply");
+        FAIL() << "no error";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("water.0003.ply: search radius"), std::string::npos) << e.what();
+    }
+}
+
 TEST(Surfacing, NoParticlesGiveAnEmptyMesh) {
     const MeshDesc m = surface_particles({}, SurfacingSettings{}, 0, "empty");
     EXPECT_TRUE(m.positions.empty());
