@@ -36,6 +36,14 @@ target_link_libraries(mstamp_render
     PUBLIC mstamp_core mstamp_stamps glm::glm
     PRIVATE mstamp_warnings embree TBB::tbb PkgConfig::OCIO OpenVDB::openvdb ${CMAKE_DL_LIBS})
 
+# Under UBSan, one third-party false positive: TBB's concurrent_hash_map iterator (inlined here
+# through OpenVDB's point grids, whose trees register their accessors in one) casts its tagged
+# sentinel pointers (0x3) to nodes, which the alignment check reports as each point index tree
+# is destroyed. Only that check, only in this file; the rest of UBSan stays on.
+if(MSTAMP_SANITIZE MATCHES "undefined")
+    set_source_files_properties(surfacing.cpp PROPERTIES COMPILE_OPTIONS "-fno-sanitize=alignment")
+endif()
+
 # OpenImageIO as a module beside libmstamp_render.so, loaded on the first image read or write
 # (render/image_backend.h): its ~260 libraries would otherwise load with every command.
 add_library(mstamp_oiio MODULE oiio_image_io.cpp)
