@@ -19,8 +19,8 @@ AreaLights::AreaLights(std::vector<EmissiveTriangle> triangles,
 }
 
 AreaLights::Placed AreaLights::place(const EmissiveTriangle& t, float time) const {
-    if (!t.deforms && t.motion < 0) return {t.p0, t.p1, t.p2, t.normal, t.area};
     Placed out{t.p0, t.p1, t.p2, t.normal, t.area};
+    if (!t.deforms && t.motion < 0) return out;
     if (t.deforms) {
         out.p0 = (1.0f - time) * t.p0 + time * t.c0;
         out.p1 = (1.0f - time) * t.p1 + time * t.c1;

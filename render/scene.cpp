@@ -21,11 +21,12 @@ vec3 transform_point(const glm::mat4& m, const vec3& p) {
 }
 
 // Appends the emitting triangles of `m`: corners in the world through `to_world`, or kept in
-// the prototype's space for an instance that moves (`motion` then names its transforms);
+// the prototype's space for an instance that moves (`motion` >= 0 names its transforms);
 // normal and area always in the world at shutter open, the emitting side where the vertex
 // normals point (a mirroring transform keeps it).
-void add_emitters(const MeshDesc& m, const Material* material, const glm::mat4& to_world, bool keep_object_space,
-                  int motion, float opacity, std::vector<EmissiveTriangle>& out) {
+void add_emitters(const MeshDesc& m, const Material* material, const glm::mat4& to_world, int motion, float opacity,
+                  std::vector<EmissiveTriangle>& out) {
+    const bool keep_object_space = motion >= 0;
     const bool mirrored = glm::determinant(glm::mat3(to_world)) < 0;
     for (const glm::uvec3& t : m.triangles) {
         EmissiveTriangle e;
@@ -101,7 +102,7 @@ Scene::Scene(SceneDesc desc, std::vector<std::shared_ptr<const Prototype>> share
         rec.material = m_materials[size_t(m.material)].get();
         if (rec.material->is_emissive()) {
             rec.light_offset = uint32_t(emitters.size());
-            add_emitters(m, rec.material, glm::mat4(1.0f), false, -1, 1.0f, emitters);
+            add_emitters(m, rec.material, glm::mat4(1.0f), -1, 1.0f, emitters);
         }
         m_world.push_back(rec);
         world.meshes.push_back(&m);
@@ -164,14 +165,15 @@ Scene::Scene(SceneDesc desc, std::vector<std::shared_ptr<const Prototype>> share
             return a;
         };
         const float g3 = float_error_gamma(3);
+        const glm::mat3 abs_linear = abs3(inst.transform);
         InstanceRecord rec{m_prototypes[size_t(inst.prototype)].get(),
                            inst.transform,
                            to_object,
                            glm::inverseTranspose(linear),
-                           abs3(inst.transform),
-                           abs3(inst.transform) * abs3(to_object),
+                           abs_linear,
+                           abs_linear * abs3(to_object),
                            g3 * glm::abs(vec3(inst.transform[3])) +
-                               (2.0f * g3) * (abs3(inst.transform) * glm::abs(vec3(to_object[3]))),
+                               (2.0f * g3) * (abs_linear * glm::abs(vec3(to_object[3]))),
                            inst.stamp_id,
                            inst.cluster_id,
                            inst.brush_id,
@@ -190,8 +192,7 @@ Scene::Scene(SceneDesc desc, std::vector<std::shared_ptr<const Prototype>> share
                 if (inst.has_motion_blur) emitter_motions.emplace_back(open, close);
             }
             const int motion = inst.has_motion_blur ? int(emitter_motions.size()) - 1 : -1;
-            add_emitters(proto.desc().meshes[g], material, inst.transform, inst.has_motion_blur, motion, inst.opacity,
-                         emitters);
+            add_emitters(proto.desc().meshes[g], material, inst.transform, motion, inst.opacity, emitters);
         }
         m_instances.push_back(rec);
     }
