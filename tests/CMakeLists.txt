@@ -60,6 +60,7 @@ gtest_discover_tests(stamps_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} 
 add_executable(sim_tests
     sim/cloth_solver_test.cpp
     sim/fluid_solver_test.cpp
+    sim/garment_test.cpp
     sim/moving_collider_test.cpp
     sim/neighbour_grid_test.cpp
     sim/sim_config_test.cpp

@@ -101,15 +101,16 @@ const std::vector<ShotCase>& shots() {
          {8, 24},
          {"/layers/0/cluster/min_points=5"},
          {{"springs", 20, 0, 0, {""}}}},
-        // Butterflies land on the dancer's shirt, idle and take off when the turn speeds it up
-        // (median life 41 measured at this scale).
+        // Butterflies land on the dancer's shirt, idle and take off when the turn or a raised
+        // arm speeds it up (median life 25.5 measured at this scale over these 72 frames; the
+        // coarser shirt swings more than the shipped one, whose median is 78 over 120).
         {"butterfly_shirt",
          {"butterflies"},
          0.5,
          72,
          {30, 66},
          {"/layers/0/cluster/min_points=4"},
-         {{"butterflies", 30, 0, 0, {"spawn", "idle", "takeoff"}}}},
+         {{"butterflies", 18, 0, 0, {"spawn", "idle", "takeoff"}}}},
         // Fish on the water the hand lifts, until it is poured back (median life 45.5 measured
         // at this scale; the frames show the lifted handful and the pour).
         {"hand_pond",

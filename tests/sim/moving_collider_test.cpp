@@ -207,18 +207,18 @@ using test::kSims;
 TEST(MovingCollider, ShirtWornByTheDancerStaysOutOfItsBodyAndFollowsItsChest) {
     ClothConfig config = load_cloth_config(kSims + "body_shirt.json");
     apply_scale(config, 0.3);
-    ASSERT_TRUE(config.tube);
+    ASSERT_TRUE(config.shirt);
     ClothSolver solver(config);
-    // A tube: every column joins the next, the last one the first.
     const core::Frame rest = solver.output_frame();
-    EXPECT_EQ(rest.triangles.size(), size_t(2 * config.grid.x * (config.grid.y - 1)));
     const std::vector<uint32_t> held = solver.handle_vertices();
     std::vector<glm::vec3> held_local;
     for (size_t h = 0; h < held.size(); ++h)
         held_local.push_back(
             config.handles[h].follow->frame_at(0.0).apply_inverse(rest.positions[held[h]]));
-    float closest = 1e9f, worst_handle = 0.0f;
-    for (int f = 1; f <= 48; ++f) {
+    float closest = 1e9f, worst_handle = 0.0f, sway = 0.0f;
+    const RigidPose chest_rest = config.handles[0].follow->frame_at(0.0);
+    // Through both arm raises (right 0.6-1.8 s, left 2.2-3.4 s).
+    for (int f = 1; f <= 96; ++f) {
         solver.advance_frame();
         const double t = solver.time_seconds();
         for (const Collider& c : config.solver.colliders) {
@@ -229,6 +229,13 @@ TEST(MovingCollider, ShirtWornByTheDancerStaysOutOfItsBodyAndFollowsItsChest) {
                 closest = std::min(closest, posed.distance(p, n));
             }
         }
+        // How far the hem has swung from where the chest would have carried it rigidly.
+        const RigidPose chest = config.handles[0].follow->frame_at(t);
+        for (int i = 0; i < config.grid.x; ++i) {
+            const uint32_t k = uint32_t(i);  // the hem is the body's row 0, its first vertices
+            sway = std::max(sway, glm::length(chest.apply_inverse(solver.positions()[k]) -
+                                              chest_rest.apply_inverse(rest.positions[k])));
+        }
         for (size_t h = 0; h < held.size(); ++h) {
             const glm::vec3 expected = config.handles[h].follow->frame_at(t).apply(held_local[h]);
             worst_handle =
@@ -236,8 +243,10 @@ TEST(MovingCollider, ShirtWornByTheDancerStaysOutOfItsBodyAndFollowsItsChest) {
         }
     }
     std::printf(
-        "shirt: closest to the body %.5f (thickness %.3f), handles off their node by %.2g\n",
-        double(closest), double(config.thickness), double(worst_handle));
+        "shirt: closest to the body %.5f (thickness %.3f), handles off their node by %.2g, hem "
+        "swings up to %.3f from the chest's frame\n",
+        double(closest), double(config.thickness), double(worst_handle), double(sway));
+    EXPECT_GT(sway, 0.03f);  // it hangs and swings; it is not carried rigidly
     EXPECT_GE(closest, 0.0f);
     EXPECT_LT(worst_handle, 1e-5f);
     EXPECT_LT(worst_edge_strain(rest, solver.output_frame()), 0.05);

@@ -5,6 +5,7 @@ add_library(mstamp_sim STATIC
     collider_motion.cpp
     colliders.cpp
     fluid_solver.cpp
+    garment.cpp
     neighbour_grid.cpp
     sim_config.cpp
     simulation.cpp

@@ -4,21 +4,29 @@
 #include <tbb/parallel_for.h>
 
 #include <cmath>
+#include <map>
+#include <utility>
 #include <glm/geometric.hpp>
 #include <string>
 
 #include "core/error.h"
 #include "core/mesh_geometry.h"
 #include "tools/sim/collider_motion.h"
+#include "tools/sim/garment.h"
 #include "tools/sim/random.h"
 
 namespace mstamp::sim {
 
 ClothSolver::ClothSolver(const ClothConfig& config)
-    : m_config(config), m_nx(config.grid.x), m_ny(config.grid.y), m_wraps(config.tube.has_value()) {
-    const size_t n = size_t(m_nx) * size_t(m_ny);
-    m_x.resize(n);
-    if (config.tube) {
+    : m_config(config), m_nx(config.grid.x), m_ny(config.grid.y), m_wraps(config.tube.has_value() || config.shirt.has_value()) {
+    m_x.resize(size_t(m_nx) * size_t(m_ny));
+    if (config.shirt) {
+        GarmentMesh shirt = build_shirt(*config.shirt, m_nx, m_ny, config.jitter,
+                                        config.solver.seed, config.solver.where + ":/cloth/shirt");
+        m_x = std::move(shirt.positions);
+        m_triangles = std::move(shirt.triangles);
+        m_body_vertex = std::move(shirt.body_vertex);
+    } else if (config.tube) {
         const ClothTube& tube = *config.tube;
         const float dy = tube.height / float(m_ny - 1);
         const float around = 2.0f * float(M_PI) * tube.radius / float(m_nx);
@@ -45,6 +53,7 @@ ClothSolver::ClothSolver(const ClothConfig& config)
                              (config.jitter * spacing * signed_unit(config.solver.seed, k, 0));
             }
     }
+    const size_t n = m_x.size();
     m_rest = m_x;
     m_prev = m_x;
     m_v.assign(n, config.velocity);
@@ -52,7 +61,7 @@ ClothSolver::ClothSolver(const ClothConfig& config)
     // Triangles with alternating diagonals, so that the sheet has no preferred shear direction.
     // A tube's last column joins its first (nx is even, so the alternation carries across).
     const int columns = m_wraps ? m_nx : m_nx - 1;
-    for (int j = 0; j + 1 < m_ny; ++j)
+    for (int j = 0; j + 1 < m_ny && !config.shirt; ++j)
         for (int i = 0; i < columns; ++i) {
             const uint32_t a = uint32_t(i + m_nx * j), b = uint32_t((i + 1) % m_nx + m_nx * j),
                            c = a + uint32_t(m_nx), d = b + uint32_t(m_nx);
@@ -78,7 +87,14 @@ ClothSolver::ClothSolver(const ClothConfig& config)
         const int i = m_wraps ? int(std::lround(uv.x * float(m_nx))) % m_nx
                               : int(std::lround(uv.x * float(m_nx - 1)));
         const int j = int(std::lround(uv.y * float(m_ny - 1)));
-        const uint32_t k = uint32_t(i + m_nx * j);
+        uint32_t k = uint32_t(i + m_nx * j);
+        if (config.shirt) {
+            // On a shirt (u, v) is on the body's grid, whose armholes have no vertices.
+            if (m_body_vertex[k] < 0)
+                throw Error(config.solver.where + ":/handles/" + std::to_string(h) + "/uv",
+                            "lies in an armhole of the shirt");
+            k = uint32_t(m_body_vertex[k]);
+        }
         if (m_is_handle[k])
             throw Error(config.solver.where + ":/handles/" + std::to_string(h) + "/uv",
                         "holds the same vertex as an earlier handle at this resolution");
@@ -91,7 +107,10 @@ ClothSolver::ClothSolver(const ClothConfig& config)
             config.handles[h].follow ? config.handles[h].follow->frame_at(0.0).apply_inverse(m_x[k])
                                      : glm::vec3(0.0f));
     }
-    build_links();
+    if (config.shirt)
+        build_links_from_triangles();
+    else
+        build_links();
     colour_links();
     m_lambda.assign(m_links.size(), 0.0f);
 }
@@ -120,6 +139,28 @@ void ClothSolver::build_links() {
             if (i + 2 < m_nx + wrap) add(i, j, i + 2, j, c.bend_compliance);
             if (j + 2 < m_ny) add(i, j, i, j + 2, c.bend_compliance);
         }
+}
+
+void ClothSolver::build_links_from_triangles() {
+    // Every edge keeps its length. Across each edge shared by two triangles, a link joins the
+    // two vertices opposite it: where they are about as far apart as the edge is long (the
+    // other diagonal of a quad) it resists shear; where farther (across a row or a column) it
+    // resists bending. On a grid this gives the same kinds of links as build_links().
+    const ClothConfig& c = m_config;
+    std::map<std::pair<uint32_t, uint32_t>, std::vector<uint32_t>> opposite;
+    for (const glm::uvec3& t : m_triangles)
+        for (int e = 0; e < 3; ++e) {
+            const uint32_t a = t[e], b = t[(e + 1) % 3];
+            opposite[{std::min(a, b), std::max(a, b)}].push_back(t[(e + 2) % 3]);
+        }
+    for (const auto& [edge, across] : opposite) {
+        const float edge_length = glm::length(m_rest[edge.first] - m_rest[edge.second]);
+        m_links.push_back({edge.first, edge.second, edge_length, c.stretch_compliance});
+        if (across.size() != 2) continue;
+        const float rest = glm::length(m_rest[across[0]] - m_rest[across[1]]);
+        m_links.push_back({std::min(across[0], across[1]), std::max(across[0], across[1]), rest,
+                           rest < 1.5f * edge_length ? c.shear_compliance : c.bend_compliance});
+    }
 }
 
 void ClothSolver::colour_links() {

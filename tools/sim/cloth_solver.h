@@ -1,4 +1,4 @@
-// XPBD cloth: a rectangular sheet or a tube with stretch, shear and bending links, handles and
+// XPBD cloth: a rectangular sheet, a tube or a shirt with stretch, shear and bending links, handles and
 // obstacles.
 #pragma once
 
@@ -49,6 +49,7 @@ class ClothSolver {
     };
 
     void build_links();
+    void build_links_from_triangles();
     void colour_links();
     void substep(double dt);
     void check_stability() const;
@@ -66,6 +67,7 @@ class ClothSolver {
     std::vector<glm::vec3>
         m_handle_rest_local;  // following handles: the vertex in the node's frame
     std::vector<uint8_t> m_is_handle;
+    std::vector<int32_t> m_body_vertex;  // a shirt: body grid vertex → vertex, −1 in an armhole
     int m_frame = 0;
     double m_time = 0.0;
 };

@@ -380,6 +380,44 @@ ClothConfig parse_cloth_config(const std::string& text, const std::string& where
             cloth.fail("grid", "vertex counts must be in [2, 4096], got " + grid->dump());
         c.grid = {int(nx), int(ny)};
     }
+    if (cloth.has("shirt")) {
+        for (const char* key : {"corner", "u", "v", "tube"})
+            if (cloth.has(key)) cloth.fail(key, "a shirt has no corner, u, v or tube");
+        Reader shirt = cloth.object("shirt");
+        ClothShirt s;
+        s.center = shirt.required_vec3("center");
+        const json* radius = shirt.find("radius");
+        if (!radius) shirt.fail("radius", "missing");
+        if (!radius->is_array() || radius->size() != 2 || !(*radius)[0].is_number() ||
+            !(*radius)[1].is_number() || !((*radius)[0].get<double>() > 0) ||
+            !((*radius)[1].get<double>() > 0))
+            shirt.fail("radius", "expected [half width, half depth] > 0, got " + radius->dump());
+        s.radius = {(*radius)[0].get<float>(), (*radius)[1].get<float>()};
+        s.height = float(shirt.required_positive("height"));
+        s.shoulder = float(shirt.positive("shoulder", s.radius.x));
+        if (s.shoulder < s.radius.x)
+            shirt.fail("shoulder", "must be at least the half width " +
+                                       std::to_string(s.radius.x));
+        s.neck = float(shirt.positive("neck", 0.6 * double(std::min(s.radius.x, s.radius.y))));
+        if (s.neck >= std::min(s.radius.x, s.radius.y))
+            shirt.fail("neck", "must be less than the body's half width and half depth");
+        s.yoke = float(shirt.positive("yoke", s.yoke));
+        s.armhole = float(shirt.positive("armhole", 0.3 * double(s.height)));
+        if (s.armhole >= s.height) shirt.fail("armhole", "must be less than the height");
+        Reader sleeve = shirt.object("sleeve");
+        s.sleeve_length = float(sleeve.required_positive("length"));
+        s.sleeve_radius = float(sleeve.required_positive("radius"));
+        if (s.sleeve_radius >= s.radius.y)
+            sleeve.fail("radius", "must be less than the body's half depth");
+        s.sleeve_angle = float(sleeve.non_negative("angle", s.sleeve_angle));
+        if (s.sleeve_angle > 90.0f) sleeve.fail("angle", "must be in [0, 90] degrees");
+        sleeve.finish();
+        shirt.finish();
+        if (c.grid.x < 8 || c.grid.x % 2 != 0)
+            cloth.fail("grid", "a shirt needs an even vertex count around, at least 8");
+        if (c.grid.y < 6) cloth.fail("grid", "a shirt needs at least 6 rows");
+        c.shirt = s;
+    }
     if (cloth.has("tube")) {
         for (const char* key : {"corner", "u", "v"})
             if (cloth.has(key)) cloth.fail(key, "a tube has no corner, u or v");
@@ -424,12 +462,14 @@ ClothConfig parse_cloth_config(const std::string& text, const std::string& where
                 if (h.has(key)) h.fail(key, "a handle that follows a node has no sine path");
             handle.follow = read_attach(h, posers, "follow");
             // Its speed: the node's, at the distance of the vertex from the node.
-            const glm::vec3 rest = c.tube ? c.tube->center : c.corner;
+            const glm::vec3 rest = c.tube ? c.tube->center : c.shirt ? c.shirt->center : c.corner;
+            const float size = c.tube    ? c.tube->radius + c.tube->height
+                               : c.shirt ? c.shirt->shoulder + c.shirt->height + c.shirt->yoke
+                                         : 0.0f;
             handle_speed = std::max(
                 handle_speed, handle.follow->max_speed(
                                   glm::length(rest - handle.follow->frame_at(0.0).translation) +
-                                  glm::length(c.u) + glm::length(c.v) +
-                                  (c.tube ? c.tube->radius + c.tube->height : 0.0f)));
+                                  glm::length(c.u) + glm::length(c.v) + size));
         }
         handle.axis = h.direction("axis", handle.axis);
         handle.amplitude = float(h.non_negative("amplitude", 0.0));
@@ -442,8 +482,10 @@ ClothConfig parse_cloth_config(const std::string& text, const std::string& where
     }
     root.finish();
     if (c.solver.max_speed == 0.0f) {
-        const float extent = c.tube ? c.tube->height + c.tube->center.y
-                                    : glm::length(c.u) + glm::length(c.v) + std::abs(c.corner.y);
+        const float extent =
+            c.tube    ? c.tube->height + c.tube->center.y
+            : c.shirt ? c.shirt->height + c.shirt->yoke + c.shirt->center.y
+                      : glm::length(c.u) + glm::length(c.v) + std::abs(c.corner.y);
         c.solver.max_speed = default_max_speed(
             c.solver, extent, std::max(handle_speed + glm::length(c.velocity), collider_speed));
     }
@@ -521,9 +563,14 @@ FluidConfig load_fluid_config(const std::string& path) {
 void apply_scale(ClothConfig& config, double scale) {
     MSTAMP_CHECK(scale > 0);
     for (int a = 0; a < 2; ++a) {
-        if (a == 0 && config.tube) {
+        if (a == 0 && (config.tube || config.shirt)) {
             // Around a tube the cells are the vertices (it wraps); their count stays even.
-            config.grid.x = std::max(4, 2 * int(std::lround(double(config.grid.x) * scale / 2.0)));
+            config.grid.x = std::max(config.shirt ? 8 : 4,
+                                     2 * int(std::lround(double(config.grid.x) * scale / 2.0)));
+            continue;
+        }
+        if (a == 1 && config.shirt) {
+            config.grid.y = std::max(6, int(std::lround(double(config.grid.y - 1) * scale)) + 1);
             continue;
         }
         config.grid[a] = std::max(3, int(std::lround(double(config.grid[a] - 1) * scale)) + 1);

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "tools/sim/colliders.h"
+#include "tools/sim/garment.h"
 
 namespace mstamp::sim {
 
@@ -60,6 +61,9 @@ struct ClothConfig {
     glm::vec3 u{1, 0, 0};
     glm::vec3 v{0, 0, 1};
     std::optional<ClothTube> tube;  ///< when set, the cloth is this tube (corner, u, v unused)
+    /// When set, the cloth is this shirt: grid is its vertices around and rows from hem to neck
+    /// (corner, u, v unused; handles' uv lie on the body's grid, u around, v up).
+    std::optional<ClothShirt> shirt;
     float density = 0.2f;           ///< kg per square scene unit
     float stretch_compliance =
         0.0f;  ///< XPBD compliance (m/N) of the triangle edges (0 = inextensible)
