@@ -1,5 +1,6 @@
 // The path tracer: BSDF sampling and light sampling combined by the power heuristic,
 // Beer–Lambert absorption along every segment inside dielectrics (a medium stack),
+// light seen straight through dielectrics (transparent shadows) counted once,
 // stochastic opacity, Russian roulette.
 #include "render/integrator.h"
 
@@ -77,16 +78,32 @@ PathResult trace_path(const Scene& scene, const vec2& raster, Sampler& sampler) 
     const float select = scene.light_count() > 0 ? 1.0f / float(scene.light_count()) : 0.0f;
 
     MediumStack media;  // the dielectrics the path is inside (the camera is in none)
+    // With transparent shadows a vertex's light sample counts the light that reaches it
+    // straight through dielectrics; the path that refracts through them instead would count
+    // the same light again. `chain`: since its last vertex on another surface the path has
+    // crossed dielectrics only by refraction; `seen_through`: it has crossed at least one so.
+    // Light such a path reaches (an escape, a sampled emitter, a refracted light sample) was
+    // counted at that vertex, and is not counted again.
+    bool chain = false, seen_through = false;
 
     while (true) {
         SurfacePoint sp;
         ++result.rays;
         const bool hit = scene.intersect(ray, sp);
+        if (hit && chain && !seen_through && sp.material->is_dielectric() && max_component(beta) > 0) {
+            // The BSDF's half of the straight-through light sample: the sampled direction
+            // followed straight on through the dielectrics, as a shadow ray is, to the sky and
+            // the suns, weighted against light sampling. (Area lights seen through a
+            // dielectric are left to light sampling alone.)
+            ++result.rays;
+            const vec3 tr = scene.transmittance(Ray{ray.origin, ray.direction, 0.0f, std::numeric_limits<float>::infinity(), time}, media);
+            if (max_component(tr) > 0) L += beta * tr * escaped_radiance(scene, ray.direction, !specular_bounce, prev_pdf);
+        }
         // The segment just travelled is absorbed by the medium it crossed; a path lost to
         // infinity inside an absorbing one brings nothing back.
         beta *= media.attenuation(hit ? sp.t : std::numeric_limits<float>::infinity());
         if (!hit) {
-            if (max_component(beta) > 0)
+            if (max_component(beta) > 0 && !seen_through)
                 L += beta * escaped_radiance(scene, ray.direction, depth > 0 && !specular_bounce, prev_pdf);
             break;
         }
@@ -115,7 +132,7 @@ PathResult trace_path(const Scene& scene, const vec2& raster, Sampler& sampler) 
             result.brush_id = sp.brush_id;
         }
 
-        if (material.is_emissive() && is_front) {
+        if (material.is_emissive() && is_front && !(seen_through && sp.light_index != kNoId)) {
             const vec3 le = material.emission(sp.uv);
             if (depth == 0 || specular_bounce || sp.light_index == kNoId) {
                 L += beta * le;
@@ -155,17 +172,23 @@ PathResult trace_path(const Scene& scene, const vec2& raster, Sampler& sampler) 
         LightSample ls;
         if (!bsdf.is_delta() && sample_light(scene, sp.p, time, u_light_select, u_light, ls)) {
             const vec3 wi_local = frame.to_local(ls.wi);
+            const bool refracted_light = chain && wi_local.z * wo_local.z < 0;
             // Geometric and shading hemispheres must agree, or shading normals leak light.
-            if ((glm::dot(ls.wi, ng) > 0) == (wi_local.z > 0)) {
+            if ((glm::dot(ls.wi, ng) > 0) == (wi_local.z > 0) && !refracted_light) {
                 const vec3 f = bsdf.eval(wo_local, wi_local) * std::abs(wi_local.z);
                 if (max_component(f) > 0) {
                     const vec3 origin = offset_ray_origin(sp.p, sp.error, ng, ls.wi);
                     const float tmax = std::isinf(ls.distance) ? ls.distance
                                                                : glm::length(sp.p + ls.wi * ls.distance - origin) * (1.0f - 1e-4f);
                     ++result.rays;
-                    const vec3 tr = scene.transmittance(Ray{origin, ls.wi, 0.0f, tmax, time}, media);
+                    bool through_dielectric = false;
+                    const vec3 tr = scene.transmittance(Ray{origin, ls.wi, 0.0f, tmax, time}, media, &through_dielectric);
                     if (max_component(tr) > 0) {
-                        const float w = ls.is_delta ? 1.0f : power_heuristic(ls.pdf, bsdf.pdf(wo_local, wi_local));
+                        // An area light seen straight through a dielectric has no BSDF-sampled
+                        // counterpart (that path refracts and is not counted): weight 1. The
+                        // sky and the suns have one (above).
+                        const bool alone = through_dielectric && !std::isinf(ls.distance);
+                        const float w = ls.is_delta || alone ? 1.0f : power_heuristic(ls.pdf, bsdf.pdf(wo_local, wi_local));
                         L += beta * f * ls.radiance * (tr * w / ls.pdf);
                     }
                 }
@@ -183,6 +206,14 @@ PathResult trace_path(const Scene& scene, const vec2& raster, Sampler& sampler) 
         if (material.is_dielectric() && (glm::dot(wi, sp.ng) > 0) != is_front) {
             if (is_front) media.enter(&material);
             else media.leave(&material);
+        }
+        if (!material.is_dielectric()) {
+            chain = settings.transparent_shadows && !bsdf.is_delta();
+            seen_through = false;
+        } else if (!bs.is_transmission) {
+            chain = seen_through = false;
+        } else {
+            seen_through = chain;
         }
         specular_bounce = bs.is_delta;
         prev_pdf = bs.pdf;

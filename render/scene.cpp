@@ -319,7 +319,8 @@ void Scene::fill(const RayHit& hit, const Ray& ray, SurfacePoint& sp) const {
     sp.ns = ns;
 }
 
-vec3 Scene::transmittance(const Ray& ray, const MediumStack& media) const {
+vec3 Scene::transmittance(const Ray& ray, const MediumStack& media, bool* through_dielectric) const {
+    if (through_dielectric) *through_dielectric = false;
     const Material* inner = media.inner();
     if (!m_has_transparency && !(inner && inner->has_absorption()))
         return vec3(m_rays->occluded(ray) ? 0.0f : 1.0f);
@@ -338,6 +339,7 @@ vec3 Scene::transmittance(const Ray& ray, const MediumStack& media) const {
             // Cosine to the outward normal: positive entering through the front face.
             const float cos_i = -glm::dot(dir, sp.ng);
             t *= 1.0f - fresnel_dielectric(cos_i, m.ior());
+            if (through_dielectric) *through_dielectric = true;
             if (cos_i > 0) inside.enter(&m);
             else inside.leave(&m);
         } else {

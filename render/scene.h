@@ -56,7 +56,9 @@ public:
     /// settings.transparent_shadows a dielectric lets its Fresnel transmission through at each
     /// crossing (the ray goes on straight, without refracting) and is entered or left as a
     /// medium. Along every segment the innermost medium absorbs, exp(−absorption × length).
-    vec3 transmittance(const Ray& ray, const MediumStack& media = {}) const;
+    /// `through_dielectric`, when given, says whether the ray crossed a dielectric so.
+    vec3 transmittance(const Ray& ray, const MediumStack& media = {},
+                       bool* through_dielectric = nullptr) const;
     bool has_transparency() const { return m_has_transparency; }
     /// True when an instance or a mesh moves over the shutter: rays then carry a time.
     bool has_motion_blur() const { return m_has_motion_blur; }

@@ -166,5 +166,62 @@ TEST(Media, AnObjectInsideWaterIsAbsorbedOnTheWayInAndOut) {
     EXPECT_NEAR(red / green, 0.25, 0.005);
 }
 
+/// Unpolarised Fresnel reflectance of light inside water (index n) meeting its surface at angle
+/// θ from the normal, on its way out: 1 beyond the critical angle.
+double reflectance_leaving_water(double theta, double n) {
+    const double sin_t = n * std::sin(theta);
+    if (sin_t >= 1) return 1;
+    const double ci = std::cos(theta), ct = std::sqrt(1 - sin_t * sin_t);
+    const double rs = (n * ci - ct) / (n * ci + ct), rp = (ci - n * ct) / (ci + n * ct);
+    return 0.5 * (rs * rs + rp * rp);
+}
+
+// A grey floor under still water in a uniform sky, seen from straight above. With transparent
+// shadows the floor's light sample sees the sky straight through the surface: its irradiance is
+// E = 2πK ∫ (1 − R(θ)) cos θ sin θ dθ, R the reflectance from inside (1 past the critical
+// angle); the camera sees R₀K reflected and, refracted in and out, (1 − R₀)/n² · ρ/π · E. The
+// floor's bounce that refracts out through the surface reaches the same sky: counted again, as
+// it was before, the pixel came out 0.290 against 0.166. Paths end at depth 3, past the bounce
+// off the surface's underside, so nothing else enters.
+TEST(TransparentShadows, SkySeenThroughWaterIsCountedOnce) {
+    const double rho = 0.5, sky = 1.0, n = kIor;
+    SceneDesc s;
+    MaterialDesc water;
+    water.name = "water";
+    water.type = MaterialDesc::Type::Dielectric;
+    water.ior = kIor;
+    water.roughness = 0;
+    s.materials = {water, test::lambert(glm::vec3(float(rho)), "floor")};
+    s.meshes.push_back(test::quad_mesh({-50, -50, 0.5f}, {100, 0, 0}, {0, 100, 0}, 0));   // surface, +z
+    s.meshes.push_back(test::quad_mesh({-50, -50, -0.5f}, {0, 100, 0}, {100, 0, 0}, 0));  // bottom, -z
+    s.meshes.push_back(test::quad_mesh({-50, -50, 0}, {100, 0, 0}, {0, 100, 0}, 1));       // the floor
+    s.environment.type = EnvironmentDesc::Type::Constant;
+    s.environment.color = glm::vec3(float(sky));
+    s.camera.position = {0, 0, 3};
+    s.camera.look_at = {0, 0, 0};
+    s.camera.up = {0, 1, 0};
+    s.camera.fov_degrees = 2;
+    s.settings.width = s.settings.height = 8;
+    s.settings.samples = 256;
+    s.settings.max_depth = 3;
+    s.settings.transparent_shadows = true;
+    const Film film = render(Scene(std::move(s)));
+    double mean = 0;
+    for (size_t i = 0; i < film.rgba.size(); i += 4) mean += double(film.rgba[i + 1]);
+    mean /= double(film.rgba.size() / 4);
+
+    double irradiance = 0;
+    const int steps = 20000;
+    for (int k = 0; k < steps; ++k) {
+        const double theta = (k + 0.5) * (M_PI / 2) / steps;
+        irradiance += (1 - reflectance_leaving_water(theta, n)) * std::cos(theta) * std::sin(theta);
+    }
+    irradiance *= 2 * M_PI * sky * (M_PI / 2) / steps;
+    const double r0 = std::pow((n - 1) / (n + 1), 2);
+    const double expected = r0 * sky + (1 - r0) / (n * n) * rho / M_PI * irradiance;
+    std::printf("floor under water: %.4f, expected %.4f\n", mean, expected);
+    EXPECT_NEAR(mean / expected, 1.0, 0.02);
+}
+
 }  // namespace
 }  // namespace mstamp::render
