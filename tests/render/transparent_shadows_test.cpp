@@ -127,35 +127,44 @@ TEST(TransparentShadows, AbsorptionOnlyInTheInnermostMedium) {
                 water_out * glm::exp(-0.9f * kAbsorption));
 }
 
+/// A floor (material 1, grey `albedo`) at z = 0 inside still water (material 0) between
+/// z = -0.5 and z = 0.5, `half_size` wide each way, seen from (0, 0, 3) straight down through
+/// `fov_degrees`; transparent shadows on, no light yet.
+SceneDesc floor_under_water(float half_size, float albedo, const glm::vec3& absorption, float fov_degrees) {
+    SceneDesc s;
+    MaterialDesc water;
+    water.name = "water";
+    water.type = MaterialDesc::Type::Dielectric;
+    water.ior = kIor;
+    water.roughness = 0;  // smooth: no glossy highlight on the surface
+    water.absorption = absorption;
+    s.materials = {water, test::lambert(glm::vec3(albedo), "floor")};
+    const float w = 2 * half_size;
+    s.meshes.push_back(test::quad_mesh({-half_size, -half_size, 0.5f}, {w, 0, 0}, {0, w, 0}, 0));   // surface, +z
+    s.meshes.push_back(test::quad_mesh({-half_size, -half_size, -0.5f}, {0, w, 0}, {w, 0, 0}, 0));  // bottom, -z
+    s.meshes.push_back(test::quad_mesh({-half_size, -half_size, 0}, {w, 0, 0}, {0, w, 0}, 1));       // the floor
+    s.camera.position = {0, 0, 3};
+    s.camera.look_at = {0, 0, 0};
+    s.camera.up = {0, 1, 0};
+    s.camera.fov_degrees = fov_degrees;
+    s.settings.width = s.settings.height = 8;
+    s.settings.transparent_shadows = true;
+    return s;
+}
+
 // A white floor half a unit under still water, seen from straight above and lit by a sun
 // straight above: light goes down through the water and comes back up, so the floor's red
 // (absorbed) against its green (not) is exp(−2·σ·0.5). Absorbing only the way up gave
 // exp(−σ·0.5). Paths stop at the floor's direct light (max_depth 2), so nothing else enters.
 TEST(Media, AnObjectInsideWaterIsAbsorbedOnTheWayInAndOut) {
     const float sigma = std::log(2.0f) / 0.5f;  // half the red left after 0.5
-    SceneDesc s;
-    MaterialDesc water;
-    water.name = "water";
-    water.type = MaterialDesc::Type::Dielectric;
-    water.ior = kIor;
-    water.roughness = 0;  // smooth: no glossy sun highlight on the surface
-    water.absorption = {sigma, 0, 0};
-    s.materials = {water, test::lambert(glm::vec3(0.8f), "floor")};
-    s.meshes.push_back(test::quad_mesh({-5, -5, 0.5f}, {10, 0, 0}, {0, 10, 0}, 0));   // surface, +z
-    s.meshes.push_back(test::quad_mesh({-5, -5, -0.5f}, {0, 10, 0}, {10, 0, 0}, 0));  // bottom, -z
-    s.meshes.push_back(test::quad_mesh({-5, -5, 0}, {10, 0, 0}, {0, 10, 0}, 1));       // the floor
+    SceneDesc s = floor_under_water(5, 0.8f, {sigma, 0, 0}, 6);
     SunDesc sun;
     sun.direction = {0, 0, -1};
     sun.angular_diameter_degrees = 0;
     s.suns = {sun};
-    s.camera.position = {0, 0, 3};
-    s.camera.look_at = {0, 0, 0};
-    s.camera.up = {0, 1, 0};
-    s.camera.fov_degrees = 6;
-    s.settings.width = s.settings.height = 8;
     s.settings.samples = 32;
     s.settings.max_depth = 2;
-    s.settings.transparent_shadows = true;
     const Film film = render(Scene(std::move(s)));
     double red = 0, green = 0;
     for (size_t i = 0; i < film.rgba.size(); i += 4) {
@@ -185,26 +194,11 @@ double reflectance_leaving_water(double theta, double n) {
 // off the surface's underside, so nothing else enters.
 TEST(TransparentShadows, SkySeenThroughWaterIsCountedOnce) {
     const double rho = 0.5, sky = 1.0, n = kIor;
-    SceneDesc s;
-    MaterialDesc water;
-    water.name = "water";
-    water.type = MaterialDesc::Type::Dielectric;
-    water.ior = kIor;
-    water.roughness = 0;
-    s.materials = {water, test::lambert(glm::vec3(float(rho)), "floor")};
-    s.meshes.push_back(test::quad_mesh({-50, -50, 0.5f}, {100, 0, 0}, {0, 100, 0}, 0));   // surface, +z
-    s.meshes.push_back(test::quad_mesh({-50, -50, -0.5f}, {0, 100, 0}, {100, 0, 0}, 0));  // bottom, -z
-    s.meshes.push_back(test::quad_mesh({-50, -50, 0}, {100, 0, 0}, {0, 100, 0}, 1));       // the floor
+    SceneDesc s = floor_under_water(50, float(rho), glm::vec3(0.0f), 2);
     s.environment.type = EnvironmentDesc::Type::Constant;
     s.environment.color = glm::vec3(float(sky));
-    s.camera.position = {0, 0, 3};
-    s.camera.look_at = {0, 0, 0};
-    s.camera.up = {0, 1, 0};
-    s.camera.fov_degrees = 2;
-    s.settings.width = s.settings.height = 8;
     s.settings.samples = 256;
     s.settings.max_depth = 3;
-    s.settings.transparent_shadows = true;
     const Film film = render(Scene(std::move(s)));
     double mean = 0;
     for (size_t i = 0; i < film.rgba.size(); i += 4) mean += double(film.rgba[i + 1]);
