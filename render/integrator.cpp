@@ -168,6 +168,12 @@ PathResult trace_path(const Scene& scene, const vec2& raster, Sampler& sampler) 
         const vec2 u_light = sampler.get_2d();
         const vec2 u_bsdf = sampler.get_2d();
 
+        // The last vertex (the next would be past max_depth): its light sample is its only
+        // estimate of direct light (weight 1) and no ray is cast past it just to find the
+        // emission a light sample already counts. Not where the BSDF is a delta (light
+        // sampling cannot see through it) or light sampling misses an emitter.
+        const bool last = depth + 1 >= settings.max_depth && !bsdf.is_delta() && scene.lights_cover_emitters();
+
         // Next-event estimation.
         LightSample ls;
         if (!bsdf.is_delta() && sample_light(scene, sp.p, time, u_light_select, u_light, ls)) {
@@ -188,12 +194,14 @@ PathResult trace_path(const Scene& scene, const vec2& raster, Sampler& sampler) 
                         // counterpart (that path refracts and is not counted): weight 1. The
                         // sky and the suns have one (above).
                         const bool alone = through_dielectric && !std::isinf(ls.distance);
-                        const float w = ls.is_delta || alone ? 1.0f : power_heuristic(ls.pdf, bsdf.pdf(wo_local, wi_local));
+                        const float w = ls.is_delta || alone || last ? 1.0f : power_heuristic(ls.pdf, bsdf.pdf(wo_local, wi_local));
                         L += beta * f * ls.radiance * (tr * w / ls.pdf);
                     }
                 }
             }
         }
+
+        if (last) break;
 
         // Continue the path by sampling the BSDF.
         BsdfSample bs;

@@ -113,6 +113,7 @@ Scene::Scene(SceneDesc desc, std::vector<std::shared_ptr<const Prototype>> share
         GeometryRecord rec;
         rec.spheres = &s;
         rec.material = m_materials[size_t(s.material)].get();
+        if (rec.material->is_emissive()) m_lights_cover_emitters = false;  // spheres are not light-sampled
         m_world.push_back(rec);
         world.spheres.push_back(&s);
     }

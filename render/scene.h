@@ -60,6 +60,9 @@ public:
     vec3 transmittance(const Ray& ray, const MediumStack& media = {},
                        bool* through_dielectric = nullptr) const;
     bool has_transparency() const { return m_has_transparency; }
+    /// True when light sampling knows every emitter (the sky, the suns and every emissive
+    /// triangle; emissive spheres are only found by rays).
+    bool lights_cover_emitters() const { return m_lights_cover_emitters; }
     /// True when an instance or a mesh moves over the shutter: rays then carry a time.
     bool has_motion_blur() const { return m_has_motion_blur; }
 
@@ -111,6 +114,7 @@ private:
     std::unique_ptr<EnvironmentLight> m_environment;
     int m_light_count = 0;
     bool m_has_transparency = false;
+    bool m_lights_cover_emitters = true;
     bool m_has_motion_blur = false;
 };
 

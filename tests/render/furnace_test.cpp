@@ -154,12 +154,18 @@ TEST(Environment, ImportanceSampledSkyMatchesQuadrature) {
             integral += double(luminance(scene.environment().radiance(d))) * std::cos(t) * std::sin(t) *
                         (kPiD / 2 / nt) * (2 * kPiD / np);
         }
-    const Film film = render(scene);
+    RenderStats stats;
+    const Film film = render(scene, &stats);
     double mean = 0;
     for (size_t i = 0; i < film.rgba.size(); i += 4)
         mean += double(luminance(vec3(film.rgba[i], film.rgba[i + 1], film.rgba[i + 2])));
     mean /= double(film.rgba.size() / 4);
     EXPECT_NEAR(mean, 0.5 / kPiD * integral, 0.01 * 0.5 / kPiD * integral);
+    // The floor is the last vertex (max_depth 1): its light sample, at full weight, is all of
+    // its light, and no ray goes past it: a camera ray and at most one shadow ray per path
+    // (none for a sample under the horizon). Casting the next ray made it 3 per path at least.
+    EXPECT_LE(stats.rays, 2 * stats.paths);
+    EXPECT_GT(stats.rays, stats.paths);
 }
 
 TEST(Environment, SampleDensityMatchesPdfAndIntegratesToOne) {
