@@ -216,7 +216,7 @@ PathResult trace_path(const Scene& scene, const vec2& raster, Sampler& sampler) 
             else media.leave(&material);
         }
         if (!material.is_dielectric()) {
-            chain = settings.transparent_shadows && !bsdf.is_delta();
+            chain = settings.transparent_shadows;  // (only dielectrics have delta lobes)
             seen_through = false;
         } else if (!bs.is_transmission) {
             chain = seen_through = false;

@@ -19,7 +19,6 @@ namespace mstamp::sim {
 
 ClothSolver::ClothSolver(const ClothConfig& config)
     : m_config(config), m_nx(config.grid.x), m_ny(config.grid.y), m_wraps(config.tube.has_value() || config.shirt.has_value()) {
-    m_x.resize(size_t(m_nx) * size_t(m_ny));
     if (config.shirt) {
         GarmentMesh shirt = build_shirt(*config.shirt, m_nx, m_ny, config.jitter,
                                         config.solver.seed, config.solver.where + ":/cloth/shirt");
@@ -27,6 +26,7 @@ ClothSolver::ClothSolver(const ClothConfig& config)
         m_triangles = std::move(shirt.triangles);
         m_body_vertex = std::move(shirt.body_vertex);
     } else if (config.tube) {
+        m_x.resize(size_t(m_nx) * size_t(m_ny));
         const ClothTube& tube = *config.tube;
         const float dy = tube.height / float(m_ny - 1);
         const float around = 2.0f * float(M_PI) * tube.radius / float(m_nx);
@@ -41,6 +41,7 @@ ClothSolver::ClothSolver(const ClothConfig& config)
                                 config.jitter * spacing * signed_unit(config.solver.seed, k, 0));
             }
     } else {
+        m_x.resize(size_t(m_nx) * size_t(m_ny));
         const glm::vec3 du = config.u / float(m_nx - 1);
         const glm::vec3 dv = config.v / float(m_ny - 1);
         const glm::vec3 sheet_normal = glm::normalize(glm::cross(config.u, config.v));
@@ -60,6 +61,7 @@ ClothSolver::ClothSolver(const ClothConfig& config)
 
     // Triangles with alternating diagonals, so that the sheet has no preferred shear direction.
     // A tube's last column joins its first (nx is even, so the alternation carries across).
+    // (A shirt's triangles came with its mesh.)
     const int columns = m_wraps ? m_nx : m_nx - 1;
     for (int j = 0; j + 1 < m_ny && !config.shirt; ++j)
         for (int i = 0; i < columns; ++i) {

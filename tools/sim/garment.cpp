@@ -38,10 +38,12 @@ void add_quad(std::vector<glm::uvec3>& out, uint32_t p, uint32_t q, uint32_t r, 
     }
 }
 
-bool has_directed_edge(const std::vector<glm::uvec3>& triangles, uint32_t from, uint32_t to) {
-    for (const glm::uvec3& t : triangles)
+/// Whether a triangle of [first, last) runs along the edge from → to.
+bool has_directed_edge(const glm::uvec3* first, const glm::uvec3* last, uint32_t from,
+                       uint32_t to) {
+    for (const glm::uvec3* t = first; t != last; ++t)
         for (int e = 0; e < 3; ++e)
-            if (t[e] == from && t[(e + 1) % 3] == to) return true;
+            if ((*t)[e] == from && (*t)[(e + 1) % 3] == to) return true;
     return false;
 }
 
@@ -101,11 +103,15 @@ GarmentMesh build_shirt(const ClothShirt& shirt, int around, int rows, float jit
     mesh.rows = rows;
     std::vector<glm::vec3> outward;
     mesh.body_vertex.assign(size_t(around) * size_t(rows), -1);
-    auto inside_hole = [&](int i, int j) {
-        if (j <= row_armpit || j >= row_shoulder) return false;
+    // A cell cut out by an armhole; a vertex goes with the cells when all four around it go.
+    auto in_hole_cell = [&](int i, int j) {
+        if (j < row_armpit || j >= row_shoulder) return false;
         for (const Hole& h : holes)
-            if (i > h.first_column && i < h.first_column + hole_columns) return true;
+            if (i >= h.first_column && i < h.first_column + hole_columns) return true;
         return false;
+    };
+    auto inside_hole = [&](int i, int j) {
+        return in_hole_cell(i - 1, j - 1) && in_hole_cell(i, j);
     };
     for (int j = 0; j < rows; ++j)
         for (int i = 0; i < around; ++i) {
@@ -122,12 +128,6 @@ GarmentMesh build_shirt(const ClothShirt& shirt, int around, int rows, float jit
         const int32_t k = mesh.body_vertex[size_t((i % around) + around * j)];
         MSTAMP_CHECK(k >= 0);
         return uint32_t(k);
-    };
-    auto in_hole_cell = [&](int i, int j) {
-        if (j < row_armpit || j >= row_shoulder) return false;
-        for (const Hole& h : holes)
-            if (i >= h.first_column && i < h.first_column + hole_columns) return true;
-        return false;
     };
     // The body's quads, wound outwards like the tube's (θ then up), diagonals alternating.
     for (int j = 0; j + 1 < rows; ++j)
@@ -203,12 +203,11 @@ GarmentMesh build_shirt(const ClothShirt& shirt, int around, int rows, float jit
         }
         // The sleeve's first quads share the armhole's edges with the body; wound consistently,
         // each shared edge runs one way in the body and the other way in the sleeve.
-        const std::vector<glm::uvec3> body_part(mesh.triangles.begin(),
-                                                mesh.triangles.begin() + long(body_triangles));
-        const bool body_runs_forward = has_directed_edge(body_part, loop[0], loop[1]);
-        const std::vector<glm::uvec3> sleeve_part(mesh.triangles.begin() + long(first_triangle),
-                                                  mesh.triangles.end());
-        if (body_runs_forward == has_directed_edge(sleeve_part, loop[0], loop[1]))
+        const glm::uvec3* all = mesh.triangles.data();
+        const bool body_runs_forward =
+            has_directed_edge(all, all + body_triangles, loop[0], loop[1]);
+        if (body_runs_forward ==
+            has_directed_edge(all + first_triangle, all + mesh.triangles.size(), loop[0], loop[1]))
             for (size_t t = first_triangle; t < mesh.triangles.size(); ++t)
                 std::swap(mesh.triangles[t].y, mesh.triangles[t].z);
     }

@@ -564,7 +564,7 @@ void apply_scale(ClothConfig& config, double scale) {
     MSTAMP_CHECK(scale > 0);
     for (int a = 0; a < 2; ++a) {
         if (a == 0 && (config.tube || config.shirt)) {
-            // Around a tube the cells are the vertices (it wraps); their count stays even.
+            // Around a tube or a shirt the cells are the vertices (it wraps); their count stays even.
             config.grid.x = std::max(config.shirt ? 8 : 4,
                                      2 * int(std::lround(double(config.grid.x) * scale / 2.0)));
             continue;
