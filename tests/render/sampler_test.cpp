@@ -28,6 +28,34 @@ TEST(Sampler, DependsOnlyOnSeedPixelSampleAndDimension) {
     EXPECT_NE(c.get_1d(), a0);
 }
 
+// Burley's construction written out as its paper does: shuffle the index by an Owen scramble
+// keyed per (pixel, dimension), take Sobol dimensions 0 and 1 of the shuffled index and Owen
+// scramble each with its own key. The sampler reaches the same values with fewer bit
+// reversals (it keeps the index reversed and reads dimension 1 through reversed tables).
+TEST(Sampler, EqualsBurleysConstructionWrittenOut) {
+    auto reference = [](uint32_t seed, int x, int y, uint32_t i, uint32_t dim) {
+        const uint32_t pixel = hash_combine(hash_combine(seed, uint32_t(x)), uint32_t(y) * 0x2545f491u + 1u);
+        const uint32_t key = hash_combine(pixel, dim);
+        const uint32_t index = owen_scramble(i, key);
+        auto unit = [](uint32_t v) { return float(v >> 8) * 0x1p-24f; };
+        return vec2(unit(owen_scramble(sobol_sample(index, 0), hash_combine(key, 0x68bc21ebu))),
+                    unit(owen_scramble(sobol_sample(index, 1), hash_combine(key, 0x02e5be93u))));
+    };
+    uint32_t state = 12345;
+    auto next = [&] { return state = state * 1664525u + 1013904223u; };
+    for (int n = 0; n < 20000; ++n) {
+        const uint32_t seed = next(), i = n < 10000 ? uint32_t(n) : next(), dim = next() % 64;
+        const int x = int(next() % 4096), y = int(next() % 4096);
+        Sampler s(seed);
+        s.start(x, y, i);
+        s.set_dimension(dim);
+        const vec2 want = reference(seed, x, y, i, dim);
+        ASSERT_EQ(s.get_2d_at(dim), want) << "seed " << seed << " index " << i << " dimension " << dim;
+        ASSERT_EQ(s.get_1d(), want.x) << "seed " << seed << " index " << i << " dimension " << dim;
+        ASSERT_EQ(s.get_2d(), reference(seed, x, y, i, dim + 1));
+    }
+}
+
 TEST(Sampler, TwoDimensionsFormAStratifiedNet) {
     // The first 2^k samples of one pixel fall one per cell of every 2^i × 2^(k-i) grid
     // (a (0, k, 2)-net), after Owen scrambling and shuffling.
