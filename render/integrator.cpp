@@ -159,24 +159,29 @@ PathResult trace_path(const Scene& scene, const vec2& raster, Sampler& sampler) 
         const ShadingFrame frame(ns);
         const vec3 wo_local = frame.to_local(wo);
 
-        // Fixed dimensions per bounce: (light choice, lobe choice), light point, BSDF direction,
-        // and Russian roulette (drawn only when it applies).
-        const uint32_t bounce_dimension = kCameraDimensions + kDimensionsPerBounce * uint32_t(depth);
-        sampler.set_dimension(bounce_dimension);
-        const vec2 u_choice = sampler.get_2d();
-        const float u_light_select = u_choice.x, u_lobe = u_choice.y;
-        const vec2 u_light = sampler.get_2d();
-        const vec2 u_bsdf = sampler.get_2d();
-
         // The last vertex (the next would be past max_depth): its light sample is its only
         // estimate of direct light (weight 1) and no ray is cast past it just to find the
         // emission a light sample already counts. Not where the BSDF is a delta (light
         // sampling cannot see through it) or light sampling misses an emitter.
         const bool last = depth + 1 >= settings.max_depth && !bsdf.is_delta() && scene.lights_cover_emitters();
 
+        // Fixed dimensions per bounce: (light choice, lobe choice), light point, BSDF direction,
+        // and Russian roulette. Each is drawn only where this vertex reads it (a number drawn
+        // is the same either way: its dimension is fixed), so a Lambert surface lit by one
+        // sun pays for no choice, a zero-size sun for no light point, the last vertex for no
+        // direction.
+        const uint32_t bounce_dimension = kCameraDimensions + kDimensionsPerBounce * uint32_t(depth);
+        const bool light_sampled = !bsdf.is_delta() && scene.light_count() > 0;
+        const bool choice_used = (light_sampled && scene.light_choice_is_used()) ||
+                                 (!last && bsdf.kind() != Bsdf::Kind::Lambert);
+        const vec2 u_choice = choice_used ? sampler.get_2d_at(bounce_dimension) : vec2(0.0f);
+        const float u_light_select = u_choice.x, u_lobe = u_choice.y;
+        const vec2 u_light = light_sampled && scene.light_point_is_used() ? sampler.get_2d_at(bounce_dimension + 2) : vec2(0.0f);
+        const vec2 u_bsdf = last ? vec2(0.0f) : sampler.get_2d_at(bounce_dimension + 4);
+
         // Next-event estimation.
         LightSample ls;
-        if (!bsdf.is_delta() && sample_light(scene, sp.p, time, u_light_select, u_light, ls)) {
+        if (light_sampled && sample_light(scene, sp.p, time, u_light_select, u_light, ls)) {
             const vec3 wi_local = frame.to_local(ls.wi);
             const bool refracted_light = chain && wi_local.z * wo_local.z < 0;
             // Geometric and shading hemispheres must agree, or shading normals leak light.

@@ -1,6 +1,7 @@
 // Scene validation and assembly, and surface reconstruction at ray hits.
 #include "render/scene.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <glm/gtc/matrix_inverse.hpp>
@@ -202,6 +203,8 @@ Scene::Scene(SceneDesc desc, std::vector<std::shared_ptr<const Prototype>> share
     m_environment = std::make_unique<EnvironmentLight>(m_desc.environment, "environment");
     m_area_lights = std::make_unique<AreaLights>(std::move(emitters), std::move(emitter_motions));
     m_light_count = int(m_suns.size()) + (m_area_lights->is_empty() ? 0 : 1) + (m_environment->is_black() ? 0 : 1);
+    m_light_point_is_used = !m_area_lights->is_empty() || !m_environment->is_black() ||
+                            std::any_of(m_suns.begin(), m_suns.end(), [](const SunLight& s) { return !s.is_delta(); });
 
     m_rays = std::make_unique<EmbreeScene>(shared_embree_device(), world, prototypes, m_desc.instances);
 }

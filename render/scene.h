@@ -71,6 +71,11 @@ public:
     const EnvironmentLight& environment() const { return *m_environment; }
     /// Number of lights chosen between uniformly by next-event estimation (area set, suns, env).
     int light_count() const { return m_light_count; }
+    /// True when next-event estimation reads its light-choice number: more than one light,
+    /// or area lights (the choice's remainder picks their triangle).
+    bool light_choice_is_used() const { return m_light_count > 1 || !m_area_lights->is_empty(); }
+    /// True when a light sample reads its 2D point: some light is not a sun of zero size.
+    bool light_point_is_used() const { return m_light_point_is_used; }
 
 private:
     struct GeometryRecord {
@@ -115,6 +120,7 @@ private:
     int m_light_count = 0;
     bool m_has_transparency = false;
     bool m_lights_cover_emitters = true;
+    bool m_light_point_is_used = false;
     bool m_has_motion_blur = false;
 };
 
