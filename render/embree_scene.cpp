@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "render/embree_device.h"
 #include "render/motion.h"
+#include "render/ray_log.h"
 
 namespace mstamp::render {
 
@@ -160,6 +161,7 @@ uint32_t instance_index(uint32_t inst, uint32_t first_instance) {
 }  // namespace
 
 bool EmbreeScene::intersect(const Ray& ray, RayHit& hit) const {
+    if (m_log) [[unlikely]] m_log->add(ray, false);
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     RTCRayHit rh;
@@ -178,6 +180,7 @@ bool EmbreeScene::intersect(const Ray& ray, RayHit& hit) const {
 }
 
 bool EmbreeScene::occluded(const Ray& ray) const {
+    if (m_log) [[unlikely]] m_log->add(ray, true);
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     RTCRay r;

@@ -61,6 +61,8 @@ private:
     std::unique_ptr<Impl> m_impl;
 };
 
+struct RayLog;  // render/ray_log.h
+
 /// A committed Embree scene: world geometry plus one instance geometry per InstanceDesc, whose
 /// `prototype` indexes `prototypes` (built before, kept alive by the caller while this scene
 /// lives); the top level is built at low quality as a dynamic scene. Data must be validated
@@ -87,9 +89,15 @@ public:
     vec3 bounds_min() const;
     vec3 bounds_max() const;
 
+    /// For benchmarks: while a log is set, every ray intersect() and occluded() trace is
+    /// recorded into it, so that Embree alone can be timed casting exactly the renderer's
+    /// rays. Set it only while no query runs; nullptr stops recording.
+    void set_ray_log(RayLog* log) const { m_log = log; }
+
 private:
     struct Impl;
     std::unique_ptr<Impl> m_impl;
+    mutable RayLog* m_log = nullptr;
 };
 
 }  // namespace mstamp::render

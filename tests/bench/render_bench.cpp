@@ -1,6 +1,7 @@
 // Renderer throughput against Embree alone on the same scene and rays, and the plane-and-sphere
 // scene of DESIGN.md's reference command (compare with Embree's tutorial `pathtracer`, see
 // tests/bench/render_vs_embree.sh).
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <memory>
@@ -11,6 +12,7 @@
 #include <tbb/parallel_for.h>
 
 #include "render/embree_scene.h"
+#include "render/ray_log.h"
 #include "render/renderer.h"
 #include "render/scene.h"
 #include "tests/render/test_scenes.h"
@@ -148,6 +150,43 @@ void BM_EmbreeOnly_MillionTriangles(benchmark::State& state) {
     report(state, rays, paths);
 }
 
+// Embree alone casting exactly the renderer's rays: one frame of BM_Renderer_MillionTriangles
+// is recorded (EmbreeScene::set_ray_log), then replayed through the same calls the renderer
+// makes (rtcIntersect1 for path rays, rtcOccluded1 for shadow rays), each thread's sequence
+// whole and in order, in chunks over the same threads. Rays and Mrays/s count alike on both
+// sides, so the two frame times compare directly (issue 18's ≥ 0.75× target).
+void BM_EmbreeSameRays_MillionTriangles(benchmark::State& state) {
+    const Scene& scene = million_scene();
+    const EmbreeScene& rt = scene.rays();
+    static const std::vector<RayLog::Entry> log = [&] {
+        RayLog recorder;
+        rt.set_ray_log(&recorder);
+        Film film;
+        render(scene, film, nullptr);
+        rt.set_ray_log(nullptr);
+        return recorder.rays();
+    }();
+    uint64_t rays = 0;
+    constexpr size_t kChunk = 4096;
+    for (auto _ : state) {
+        std::atomic<uint64_t> hits{0};
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, (log.size() + kChunk - 1) / kChunk, 1),
+                          [&](const tbb::blocked_range<size_t>& chunks) {
+                              uint64_t local = 0;
+                              for (size_t c = chunks.begin(); c != chunks.end(); ++c)
+                                  for (size_t i = c * kChunk, end = std::min(log.size(), i + kChunk); i < end; ++i) {
+                                      const RayLog::Entry& e = log[i];
+                                      RayHit hit;
+                                      local += e.shadow ? rt.occluded(e.ray) : rt.intersect(e.ray, hit);
+                                  }
+                              hits += local;
+                          });
+        benchmark::DoNotOptimize(hits.load());
+        rays += log.size();
+    }
+    report(state, rays, 0);
+}
+
 // Ray sets for the intersect1 / packet / stream comparison: coherent primary rays in 4 × 2
 // pixel blocks (packet order), and incoherent diffuse bounce rays from their hits.
 struct RaySets {
@@ -218,8 +257,20 @@ void BM_Bounce_StreamIncoherent(benchmark::State& state) {
     cast_in_parallel(state, ray_sets().bounce, [](const Ray* r, RayHit* h, size_t n) { rt().intersect_stream(r, h, n, false); });
 }
 
+// Arg 0: the plane-and-sphere scene; 1: the same with one small half-transparent quad out of
+// the way (behind the camera, under the plane), which makes every shadow ray account for
+// transparency (Scene::transmittance) although none ever meets it.
 void BM_Renderer_PlaneAndSphere512(benchmark::State& state) {
-    static const Scene scene(plane_and_sphere_scene());
+    static const Scene plain(plane_and_sphere_scene());
+    static const Scene with_transparency([] {
+        SceneDesc s = plane_and_sphere_scene();
+        MaterialDesc veil = test::lambert(glm::vec3(0.5f), "veil");
+        veil.opacity = 0.5f;
+        s.materials.push_back(veil);
+        s.meshes.push_back(test::quad_mesh({0, -5, -10}, {0, 0, 1}, {1, 0, 0}, 1, 1));
+        return s;
+    }());
+    const Scene& scene = state.range(0) ? with_transparency : plain;
     uint64_t rays = 0, paths = 0;
     Film film;
     for (auto _ : state) {
@@ -235,13 +286,14 @@ void BM_Renderer_PlaneAndSphere512(benchmark::State& state) {
 
 BENCHMARK(BM_Renderer_MillionTriangles)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 BENCHMARK(BM_EmbreeOnly_MillionTriangles)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(BM_EmbreeSameRays_MillionTriangles)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 BENCHMARK(BM_Primary_Intersect1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Primary_Packet8)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Primary_StreamCoherent)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Bounce_Intersect1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Bounce_Packet8)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Bounce_StreamIncoherent)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_Renderer_PlaneAndSphere512)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Renderer_PlaneAndSphere512)->ArgName("transparent")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace mstamp::render
