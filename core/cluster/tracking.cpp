@@ -61,16 +61,16 @@ V swap_halves(V v) {
 #endif
 }
 
-/// The nearest predicted centre within `rmax2`: the first choice of every point, four
-/// centres at a time without branches. Each lane keeps its first minimum (lowest index) and
-/// the lanes are reduced by (distance, index), so the result is the scalar (d2, index) minimum.
-Choice first_choice(const CentreGrid& grid, const glm::vec3& x, float rmax2) {
+/// The nearest predicted centre within rmax²: the first choice of every point, four centres
+/// at a time without branches. `above` is the smallest float above rmax² (the caller finds it
+/// once per frame). Each lane keeps its first minimum (lowest index) and the lanes are reduced
+/// by (distance, index), so the result is the scalar (d2, index) minimum.
+Choice first_choice(const CentreGrid& grid, const glm::vec3& x, float above) {
     static_assert(CentreGrid::kLanes == 4);
     const CentreGrid::Cell cell = grid.near(x);
     const float inf = std::numeric_limits<float>::infinity();
-    // Each lane starts at the smallest float above rmax2, so "closer than the lane's best"
-    // alone also means "within rmax2"; a lane that never takes keeps index -1.
-    const float above = std::nextafter(rmax2, inf);
+    // Each lane starts at `above`, so "closer than the lane's best" alone also means "within
+    // rmax²"; a lane that never takes keeps index -1.
     Lanes4f best_d2 = {above, above, above, above};
     Lanes4i best = {-1, -1, -1, -1};
     const Lanes4f px = {x.x, x.x, x.x, x.x}, py = {x.y, x.y, x.y, x.y}, pz = {x.z, x.z, x.z, x.z};
@@ -316,6 +316,7 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame,
     m_grid.rebuild(predicted, grid_rmax);
     const CentreGrid& grid = m_grid;
     const float rmax2 = float(grid_rmax * grid_rmax);
+    const float rmax2_above = std::nextafter(rmax2, std::numeric_limits<float>::infinity());
     std::vector<Choice> tried(sel.size());    // the cluster each point proposed to last
     std::vector<uint32_t> first(sel.size());  // the cluster each point proposed to first
     // Most clusters keep every first proposer: their sums, taken in point order while the
@@ -344,7 +345,7 @@ std::vector<int32_t> SpaceTimeClustering::add_frame(const Frame& frame,
     // search settles most points and the filtered one runs only for the others.
     auto first_proposal = [&](size_t j) {
         const glm::vec3& x = frame.positions[sel[j]];
-        const Choice nearest = first_choice(grid, x, rmax2);
+        const Choice nearest = first_choice(grid, x, rmax2_above);
         if (!filtered || nearest.cluster == UINT32_MAX || fits(j)(nearest)) return nearest;
         return filtered_choice(grid, x, rmax2, nullptr, fits(j));
     };
