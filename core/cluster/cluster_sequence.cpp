@@ -116,9 +116,15 @@ Tracks cluster_sequence(Sequence& seq, const ClusterJob& job, ClusterSummary* su
             p.averaged.frame = p.table.frame;
             p.averaged.time_seconds = p.table.time_seconds;
             p.averaged.point_count = p.table.point_count;
+            // Only a score script reads the table later: without one, its columns move.
             for (const std::string& n : averaged)
-                if (const Attribute* c = p.table.find(n)) p.averaged.columns.push_back(*c);
-            if (!job.scorer) p.table.columns.clear();  // only a score script reads it later
+                for (Attribute& c : p.table.columns) {
+                    if (c.name != n) continue;
+                    if (job.scorer) p.averaged.columns.push_back(c);
+                    else p.averaged.columns.push_back(std::move(c));
+                    break;
+                }
+            if (!job.scorer) p.table.columns.clear();
         } catch (const Error& e) {
             if (e.where().find(where) != std::string::npos) throw;
             rethrow_with_context(e, where);
