@@ -91,4 +91,30 @@ private:
     std::thread m_thread;
 };
 
+/// Items a consumer is done with, kept for a producer (on another thread, say a ReadAhead's)
+/// to refill: their memory is reused, their values never read. At most `capacity` are kept;
+/// take() gives a new T when none is.
+template <typename T>
+class Recycler {
+public:
+    explicit Recycler(size_t capacity) : m_capacity(capacity) {}
+
+    void give(T item) {
+        std::lock_guard lock(m_mutex);
+        if (m_items.size() < m_capacity) m_items.push_back(std::move(item));
+    }
+    T take() {
+        std::lock_guard lock(m_mutex);
+        if (m_items.empty()) return T{};
+        T item = std::move(m_items.back());
+        m_items.pop_back();
+        return item;
+    }
+
+private:
+    size_t m_capacity;
+    std::mutex m_mutex;
+    std::deque<T> m_items;
+};
+
 }  // namespace mstamp::core

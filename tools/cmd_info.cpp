@@ -76,11 +76,13 @@ int info_sequence(const std::string& path) {
     };
     core::Bounds bounds;
     core::Frame first;
-    // Frames are read a few ahead on another thread while this one sums up the last.
+    // Frames are read a few ahead on another thread while this one sums up the last; each
+    // goes back to be refilled once summed up.
+    core::Recycler<core::Frame> spent(2);
     core::ReadAhead<core::Frame> frames(seq.first_frame(), seq.last_frame(), 2,
-                                        [&seq](int f) { return seq.read_raw(f); });
+                                        [&](int f) { return seq.read_raw(f, spent.take()); });
     for (int f = seq.first_frame(); f <= seq.last_frame(); ++f) {
-        const core::Frame frame = frames.next();
+        core::Frame frame = frames.next();
         if (f == seq.first_frame()) first = frame;
         min_points = std::min(min_points, frame.size());
         max_points = std::max(max_points, frame.size());
@@ -107,6 +109,7 @@ int info_sequence(const std::string& path) {
             for (float v : a.values) r.add(double(v));
             merge(a.name, r);
         }
+        spent.give(std::move(frame));
     }
     std::printf("%s\n", path.c_str());
     if (seq.frame_count() > 1)

@@ -84,9 +84,12 @@ Tracks cluster_sequence(Sequence& seq, const ClusterJob& job, ClusterSummary* su
     // keeps for itself: the score script (shader state), hysteresis and clustering.
     std::optional<FeatureExtractor> extractor;
     std::vector<std::string> averaged;
+    // Frames clustered already go back to the reading thread, whose reader refills their
+    // memory instead of allocating and zeroing a frame's worth of fresh pages each time.
+    Recycler<Frame> spent(2);
     auto prepare = [&](int f) {
         PreparedFrame p;
-        p.frame = seq.frame(f);
+        p.frame = seq.frame(f, spent.take());
         const Frame& frame = p.frame;
         const std::string where = seq.where(f);
         if (job.params.max_velocity_spread && !seq.has_velocities(f))
@@ -164,6 +167,7 @@ Tracks cluster_sequence(Sequence& seq, const ClusterJob& job, ClusterSummary* su
             ply.int_channels.push_back({"cluster", std::move(labels)});
             write_ply(labels_path(job.labels_dir, f), out, ply);
         }
+        spent.give(std::move(p.frame));
         progress.advance();
     }
     progress.finish();

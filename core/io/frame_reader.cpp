@@ -24,9 +24,9 @@ bool is_frame_file(const std::string& path) {
     return ext == ".ply" || ext == ".obj" || ext == ".vdb";
 }
 
-Frame read_frame_file(const std::string& path) {
+Frame read_frame_file(const std::string& path, Frame reuse) {
     const std::string ext = lower_extension(path);
-    if (ext == ".ply") return read_ply(path);
+    if (ext == ".ply") return read_ply(path, std::move(reuse));
     if (ext == ".obj") return read_obj(path);
     if (ext == ".vdb") return read_vdb_points(path);
     throw Error(path, "unknown file type '" + ext + "' (expected .ply, .obj or .vdb)");

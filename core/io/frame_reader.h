@@ -8,8 +8,9 @@
 namespace mstamp::core {
 
 /// Reads a .ply, .obj or .vdb file into a frame (frame number left 0). Throws mstamp::Error
-/// naming the file for an unknown extension or malformed content.
-Frame read_frame_file(const std::string& path);
+/// naming the file for an unknown extension or malformed content. `reuse`: as read_ply's
+/// (other formats let it go).
+Frame read_frame_file(const std::string& path, Frame reuse = {});
 
 /// Whether `path` has an extension `read_frame_file` understands.
 bool is_frame_file(const std::string& path);

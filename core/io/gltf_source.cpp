@@ -33,7 +33,7 @@ class GltfSource final : public FrameSource {
     int first_frame() const override { return 1; }
     int last_frame() const override { return m_last; }
     std::vector<int> missing_frames() const override { return {}; }
-    Frame read(int frame) const override {
+    Frame read(int frame, Frame /*reuse: a pose is new memory*/) const override {
         const double t = std::clamp((frame - 1) / m_fps, 0.0, m_duration);
         Mesh mesh = m_poser.pose(m_animation, t);
         Frame f;

@@ -337,7 +337,16 @@ void copy_rows(const char* rows, size_t row_bytes, size_t n, const std::vector<C
     }
 }
 
-void read_vertices(BodyReader& body, const Element& e, Frame& frame, const std::string& where) {
+/// Gives `dest` the memory of `spare` at `n` values: values a spare of n or more holds are
+/// kept, not zeroed (the caller overwrites every one), only a shorter spare's tail is.
+template <typename T>
+void take_memory(std::vector<T>& dest, std::vector<T>& spare, size_t n) {
+    dest = std::move(spare);
+    dest.resize(n);
+}
+
+/// `spare`: a frame whose channels' memory the new ones take (see read_ply's `reuse`).
+void read_vertices(BodyReader& body, const Element& e, Frame& frame, Frame& spare, const std::string& where) {
     std::vector<int> slot(e.properties.size(), -1);
     auto find = [&](const char* name) -> int {
         for (size_t i = 0; i < e.properties.size(); ++i)
@@ -364,6 +373,8 @@ void read_vertices(BodyReader& body, const Element& e, Frame& frame, const std::
         attr_of[i] = frame.attributes.size();
         frame.attributes.push_back({e.properties[i].name, {}});
     }
+    // Every value below is written before the frame is returned (or the read throws), so the
+    // spare's stale values never show.
 
     // Guard against counts the file cannot hold before allocating: a binary vertex needs its
     // row bytes, an ascii one at least one byte.
@@ -372,11 +383,14 @@ void read_vertices(BodyReader& body, const Element& e, Frame& frame, const std::
     if (body.is_binary() && body.remaining_bytes() / row_bytes < e.count)
         throw_truncated(where, e, body.remaining_bytes() / row_bytes);
     const size_t n = size_t(std::min<uint64_t>(e.count, body.remaining_bytes()));
-    frame.positions.resize(n);
-    if (has_v) frame.velocities.resize(n);
-    if (has_n) frame.normals.resize(n);
-    if (iid >= 0) frame.ids.resize(n);
-    for (Attribute& a : frame.attributes) a.values.resize(n);
+    take_memory(frame.positions, spare.positions, n);
+    if (has_v) take_memory(frame.velocities, spare.velocities, n);
+    if (has_n) take_memory(frame.normals, spare.normals, n);
+    if (iid >= 0) take_memory(frame.ids, spare.ids, n);
+    for (size_t k = 0; k < frame.attributes.size(); ++k) {
+        std::vector<float> none;
+        take_memory(frame.attributes[k].values, k < spare.attributes.size() ? spare.attributes[k].values : none, n);
+    }
     // No rows: nothing to copy (and no column pointers into empty vectors to offset).
     if (n == 0) {
         if (e.count > 0) throw_truncated(where, e, 0);
@@ -444,7 +458,7 @@ void read_vertices(BodyReader& body, const Element& e, Frame& frame, const std::
     if (n < e.count) throw_truncated(where, e, n);
 }
 
-void read_faces(BodyReader& body, const Element& e, Frame& frame, const std::string& where) {
+void read_faces(BodyReader& body, const Element& e, Frame& frame, Frame& spare, const std::string& where) {
     int list_index = -1;
     for (size_t i = 0; i < e.properties.size(); ++i) {
         const Property& p = e.properties[i];
@@ -454,6 +468,10 @@ void read_faces(BodyReader& body, const Element& e, Frame& frame, const std::str
         }
     }
     if (list_index < 0 && e.count > 0) throw Error(where, "face element has no vertex_indices list");
+    if (frame.triangles.empty()) {
+        frame.triangles = std::move(spare.triangles);
+        frame.triangles.clear();  // keeps the memory: triangles are appended
+    }
     frame.triangles.reserve(size_t(std::min<uint64_t>(e.count, body.remaining_bytes())) * 2);
     std::vector<uint32_t> poly;
     for (uint64_t f = 0; f < e.count; ++f) {
@@ -522,7 +540,7 @@ void put(std::string& out, T v) {
     out.append(buf, sizeof(T));
 }
 
-Frame parse_ply_view(std::string_view bytes, const std::string& where) {
+Frame parse_ply_view(std::string_view bytes, const std::string& where, Frame spare) {
     const Header h = parse_header(bytes, where);
     Frame frame;
     BodyReader body(bytes, h, where);
@@ -530,10 +548,10 @@ Frame parse_ply_view(std::string_view bytes, const std::string& where) {
     for (const Element& e : h.elements) {
         if (e.name == "vertex") {
             if (saw_vertex) throw Error(where, "more than one vertex element");
-            read_vertices(body, e, frame, where);
+            read_vertices(body, e, frame, spare, where);
             saw_vertex = true;
         } else if (e.name == "face") {
-            read_faces(body, e, frame, where);
+            read_faces(body, e, frame, spare, where);
         } else {
             skip_element(body, e, where);
         }
@@ -546,13 +564,13 @@ Frame parse_ply_view(std::string_view bytes, const std::string& where) {
 }  // namespace
 
 Frame parse_ply(const std::string& bytes, const std::string& where) {
-    return parse_ply_view(bytes, where);
+    return parse_ply_view(bytes, where, {});
 }
 
-Frame read_ply(const std::string& path) {
+Frame read_ply(const std::string& path, Frame reuse) {
     // One buffer per thread, reused frame after frame: no allocation, no page faults.
     thread_local std::vector<char> buffer;
-    return parse_ply_view(read_file_into(path, buffer), path);
+    return parse_ply_view(read_file_into(path, buffer), path, std::move(reuse));
 }
 
 std::string encode_ply(const Frame& frame, const PlyWriteOptions& options) {

@@ -16,7 +16,10 @@ enum class PlyFormat { Ascii, BinaryLittleEndian, BinaryBigEndian };
 /// float attribute. Faces (`vertex_indices` or `vertex_index` lists) are triangulated as fans.
 /// Other elements are skipped. Throws mstamp::Error naming the file on any malformed input,
 /// including a header that declares more data than the file holds.
-Frame read_ply(const std::string& path);
+/// `reuse` is a frame no longer needed whose memory the new frame takes over (its values are
+/// overwritten, never read): a sequence read frame after frame then neither allocates nor
+/// zeroes its channels again.
+Frame read_ply(const std::string& path, Frame reuse = {});
 
 /// Parses PLY content already in memory; `where` names it in errors.
 Frame parse_ply(const std::string& bytes, const std::string& where);

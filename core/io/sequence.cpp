@@ -45,13 +45,13 @@ public:
             if (!std::binary_search(m_present.begin(), m_present.end(), f)) missing.push_back(f);
         return missing;
     }
-    Frame read(int frame) const override {
-        if (!m_pattern.is_sequence()) return read_frame_file(m_pattern.pattern());
+    Frame read(int frame, Frame reuse) const override {
+        if (!m_pattern.is_sequence()) return read_frame_file(m_pattern.pattern(), std::move(reuse));
         const std::string path = m_pattern.path(frame);
         if (!std::binary_search(m_present.begin(), m_present.end(), frame))
             throw Error(path, "frame " + std::to_string(frame) + " is missing from the sequence " +
                                   m_pattern.pattern());
-        return read_frame_file(path);
+        return read_frame_file(path, std::move(reuse));
     }
     std::string where(int frame) const override { return m_pattern.path(frame); }
 
@@ -92,11 +92,11 @@ Sequence::~Sequence() = default;
 
 std::vector<int> Sequence::missing_frames() const { return m_source->missing_frames(); }
 
-Frame Sequence::read_raw(int frame) const {
+Frame Sequence::read_raw(int frame, Frame reuse) const {
     if (frame < m_first || frame > m_last)
         throw Error(m_source->where(frame), "frame " + std::to_string(frame) + " is outside the range " +
                                                 std::to_string(m_first) + "-" + std::to_string(m_last));
-    Frame f = m_source->read(frame);
+    Frame f = m_source->read(frame, std::move(reuse));
     f.frame = frame;
     return f;
 }
@@ -114,11 +114,11 @@ const Frame& Sequence::raw(int frame) {
     return keep(frame, read_raw(frame));
 }
 
-Frame Sequence::frame(int frame) {
+Frame Sequence::frame(int frame, Frame reuse) {
     if (!m_cache.count(frame)) {
         // A frame that carries its velocities needs no neighbours: hand it over without a copy
         // in the cache (a neighbour without velocities reads it again should it need it).
-        Frame read = read_raw(frame);
+        Frame read = read_raw(frame, std::move(reuse));
         if (read.has_velocities()) return read;
         keep(frame, std::move(read));
     }

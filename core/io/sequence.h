@@ -19,8 +19,9 @@ public:
     virtual int last_frame() const = 0;
     /// Frames inside [first, last] that cannot be read (gaps in a pattern).
     virtual std::vector<int> missing_frames() const = 0;
-    /// The frame as stored; velocities may be absent.
-    virtual Frame read(int frame) const = 0;
+    /// The frame as stored; velocities may be absent. `reuse`: a frame no longer needed whose
+    /// memory the source may refill (as read_ply's), or an empty one.
+    virtual Frame read(int frame, Frame reuse) const = 0;
     /// How to name a frame in messages (its file path).
     virtual std::string where(int frame) const = 0;
 };
@@ -55,13 +56,15 @@ public:
     std::string where(int frame) const { return m_source->where(frame); }
 
     /// The frame with velocities present. Throws mstamp::Error naming the file when the
-    /// frame is missing or malformed. Sequential access reads each file once.
-    Frame frame(int frame);
+    /// frame is missing or malformed. Sequential access reads each file once. `reuse`: a frame
+    /// no longer needed whose memory a frame read from its file takes over (as read_ply's).
+    Frame frame(int frame, Frame reuse = {});
     /// The frame as stored, without derived velocities.
     const Frame& raw(int frame);
     /// The frame as stored, read afresh and not cached: for one pass over the frames (which
-    /// may run on another thread than the one that uses the sequence otherwise).
-    Frame read_raw(int frame) const;
+    /// may run on another thread than the one that uses the sequence otherwise). `reuse`: as
+    /// frame()'s.
+    Frame read_raw(int frame, Frame reuse = {}) const;
     /// Whether frame() gives real velocities for `frame`: stored, or derivable from a
     /// neighbouring frame whose points correspond (by id, or by index at equal counts).
     bool has_velocities(int frame);

@@ -64,10 +64,13 @@ std::string obj_text(const core::Frame& frame) {
     return text;
 }
 
-void read_file_bench(benchmark::State& state, const TempFile& file) {
+/// With `reuse`, each read refills the previous frame's memory (as `mstamp cluster` and
+/// `mstamp info` do with the frames they are done with) instead of allocating and zeroing.
+void read_file_bench(benchmark::State& state, const TempFile& file, bool reuse = false) {
     size_t points = 0;
+    core::Frame frame;
     for (auto _ : state) {
-        const core::Frame frame = core::read_frame_file(file.path());
+        frame = core::read_frame_file(file.path(), reuse ? std::move(frame) : core::Frame{});
         points = frame.size();
         benchmark::DoNotOptimize(frame.positions.data());
     }
@@ -78,7 +81,7 @@ void read_file_bench(benchmark::State& state, const TempFile& file) {
 
 void BM_ReadPlyBinaryLittleEndian(benchmark::State& state) {
     static const TempFile file("le.ply", core::encode_ply(water_fish_frame()));
-    read_file_bench(state, file);
+    read_file_bench(state, file, state.range(0) != 0);
 }
 void BM_ReadPlyBinaryBigEndian(benchmark::State& state) {
     static const TempFile file("be.ply", core::encode_ply(water_fish_frame(), {core::PlyFormat::BinaryBigEndian, {}}));
@@ -93,7 +96,7 @@ void BM_ReadObj(benchmark::State& state) {
     read_file_bench(state, file);
 }
 
-BENCHMARK(BM_ReadPlyBinaryLittleEndian)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ReadPlyBinaryLittleEndian)->ArgName("reuse")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReadPlyBinaryBigEndian)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReadPlyAscii)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReadObj)->Unit(benchmark::kMillisecond);

@@ -70,6 +70,53 @@ TEST(Ply, WriteAndReadFileWithIntChannel) {
     EXPECT_EQ(c->values, (std::vector<float>{0, 0, 1, 1, -1, 2, 2}));
 }
 
+// read_ply's `reuse` hands a spent frame's memory to the new one: whatever the spare held
+// (more or fewer points, channels the new file lacks, other attributes, triangles), the frame
+// read equals a fresh read of the same file, channel for channel.
+TEST(Ply, ReusingASpentFrameReadsTheSameFrame) {
+    test::ScratchDir dir;
+    std::vector<Frame> shapes;
+    shapes.push_back(sample_frame(true));
+    Frame bare;  // positions only
+    bare.positions = {{1, 2, 3}, {4, 5, 6}, {7, 8, 9}};
+    shapes.push_back(bare);
+    Frame other;  // more points, velocities and an attribute of another name
+    for (int i = 0; i < 12; ++i) {
+        other.positions.push_back({float(i), -float(i), 0.25f});
+        other.velocities.push_back({0.5f, float(i * i), 1.0f});
+    }
+    std::vector<float> foo(12);
+    for (int i = 0; i < 12; ++i) foo[size_t(i)] = 10.0f + float(i);
+    other.set_attribute("foo", foo);
+    shapes.push_back(other);
+    shapes.push_back(Frame{});  // no vertices
+    auto expect_identical = [](const Frame& a, const Frame& b, const std::string& what) {
+        EXPECT_EQ(a.positions, b.positions) << what;
+        EXPECT_EQ(a.velocities, b.velocities) << what;
+        EXPECT_EQ(a.normals, b.normals) << what;
+        EXPECT_EQ(a.ids, b.ids) << what;
+        ASSERT_EQ(a.attributes.size(), b.attributes.size()) << what;
+        for (size_t k = 0; k < a.attributes.size(); ++k) {
+            EXPECT_EQ(a.attributes[k].name, b.attributes[k].name) << what;
+            EXPECT_EQ(a.attributes[k].values, b.attributes[k].values) << what;
+        }
+        EXPECT_EQ(a.triangles, b.triangles) << what;
+    };
+    for (PlyFormat format : {PlyFormat::Ascii, PlyFormat::BinaryLittleEndian, PlyFormat::BinaryBigEndian}) {
+        std::vector<std::string> paths;
+        for (size_t i = 0; i < shapes.size(); ++i) {
+            paths.push_back(dir / ("shape" + std::to_string(i) + ".ply"));
+            write_ply(paths.back(), shapes[i], {format, {}});
+        }
+        for (size_t target = 0; target < paths.size(); ++target)
+            for (size_t spare = 0; spare < paths.size(); ++spare) {
+                const std::string what = "format " + std::to_string(int(format)) + ", shape " +
+                                         std::to_string(target) + " into shape " + std::to_string(spare);
+                expect_identical(read_ply(paths[target], read_ply(paths[spare])), read_ply(paths[target]), what);
+            }
+    }
+}
+
 TEST(Ply, AsciiAndBinaryAgree) {
     const Frame f = sample_frame(true);
     PlyWriteOptions ascii{PlyFormat::Ascii, {}};

@@ -77,5 +77,33 @@ TEST(ReadAhead, StopsCleanlyWhenTheConsumerLeavesEarly) {
     EXPECT_LT(made.load(), 10);
 }
 
+TEST(Recycler, KeepsUpToItsCapacityAndGivesNewItemsWhenEmpty) {
+    Recycler<std::vector<int>> spent(2);
+    EXPECT_TRUE(spent.take().empty());
+    for (int i = 1; i <= 3; ++i) spent.give(std::vector<int>(size_t(i), i));
+    // The third was let go: the two kept come back, last given first, then new ones.
+    EXPECT_EQ(spent.take(), std::vector<int>(2, 2));
+    EXPECT_EQ(spent.take(), std::vector<int>(1, 1));
+    EXPECT_TRUE(spent.take().empty());
+}
+
+// The way cluster_sequence and `mstamp info` use it: the consumer gives back what it is done
+// with while the producer thread takes; every item arrives, in order, and values never leak.
+TEST(Recycler, FeedsAReadAheadProducer) {
+    Recycler<std::vector<int>> spent(2);
+    {
+        ReadAhead<std::vector<int>> ahead(0, 199, 2, [&](int i) {
+            std::vector<int> v = spent.take();
+            v.assign(size_t(i % 7) + 1, i);
+            return v;
+        });
+        for (int i = 0; i < 200; ++i) {
+            std::vector<int> v = ahead.next();
+            ASSERT_EQ(v, std::vector<int>(size_t(i % 7) + 1, i));
+            spent.give(std::move(v));
+        }
+    }
+}
+
 }  // namespace
 }  // namespace mstamp::core
