@@ -2,6 +2,7 @@
 #include "core/features.h"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <glm/geometric.hpp>
 
@@ -62,11 +63,32 @@ std::vector<float> FeatureExtractor::ages(const Frame& frame) {
         std::fill(out.begin(), out.end(), float(frame.frame - m_first_frame));
         return out;
     }
-    for (size_t i = 0; i < frame.size(); ++i) {
-        const int birth = m_id_birth.try_emplace(frame.ids[i], frame.frame).first->second;
-        out[i] = float(frame.frame - birth);
-    }
+    for (size_t i = 0; i < frame.size(); ++i) out[i] = float(frame.frame - birth_of(frame.ids[i], frame.frame));
     return out;
+}
+
+namespace {
+constexpr int kUnseen = std::numeric_limits<int>::min();
+}  // namespace
+
+int FeatureExtractor::birth_of(int64_t id, int frame) {
+    const bool in_dense = id >= 0 && uint64_t(id) < m_dense_birth.size();
+    if (in_dense && m_dense_birth[size_t(id)] != kUnseen) return m_dense_birth[size_t(id)];
+    if (!m_id_birth.empty())
+        if (auto it = m_id_birth.find(id); it != m_id_birth.end()) return it->second;
+    // A new id. The vector grows to cover it while it stays within a few times the ids seen,
+    // so memory follows the ids, not the largest one.
+    ++m_ids_seen;
+    const uint64_t bound = 4 * uint64_t(m_ids_seen) + 4096;
+    if (id >= 0 && uint64_t(id) < bound) {
+        if (!in_dense)
+            m_dense_birth.resize(size_t(std::min<uint64_t>(bound, std::max<uint64_t>(uint64_t(id) + 1, 2 * m_dense_birth.size()))),
+                                 kUnseen);
+        m_dense_birth[size_t(id)] = frame;
+    } else {
+        m_id_birth.emplace(id, frame);
+    }
+    return frame;
 }
 
 void FeatureExtractor::add_column(FeatureTable& table, const Frame& frame, const std::string& name,

@@ -67,14 +67,20 @@ class FeatureExtractor {
                     const std::string& where);
     const std::vector<glm::vec3>& normals(const Frame& frame);
     std::vector<float> ages(const Frame& frame);
+    /// The frame `id` was first fed in, recording `frame` for a new id.
+    int birth_of(int64_t id, int frame);
 
     double m_fps;
     std::vector<std::string> m_names;
     bool m_has_fed = false;
     int m_last_frame = 0;
     int m_first_frame = 0;
-    // id -> first frame it was fed in; holds every id seen so far (12 bytes and a node each).
+    // id -> first frame it was fed in, for every id seen so far: ids from 0 up to a few times
+    // the number seen (simulators number their particles densely) in a vector indexed by id,
+    // any other in the map. An id in the map stays there.
+    std::vector<int> m_dense_birth;  // kUnseen where no id was seen
     std::unordered_map<int64_t, int> m_id_birth;
+    size_t m_ids_seen = 0;
     // Normals computed for the frame being extracted (meshes without normals).
     std::vector<glm::vec3> m_normals;
     bool m_normals_ready = false;

@@ -51,6 +51,20 @@ TEST(Features, ParticleColumns) {
     EXPECT_EQ(t.find("temperature")->values, (std::vector<float>{300, 310, 320}));
 }
 
+// Dense ids live in a vector, others (negative, huge, far past the ids seen so far) in a map;
+// an id first kept in the map keeps its birth once the vector has grown past it.
+TEST(Features, AgeOfSparseNegativeAndHugeIdsAlike) {
+    FeatureExtractor fx(24.0, {"age"});
+    EXPECT_EQ(fx.extract(particles(1, {100000, -5, int64_t(1) << 40, 0})).find("age")->values,
+              (std::vector<float>{0, 0, 0, 0}));
+    std::vector<int64_t> many;
+    for (int64_t i = 0; i < 60000; ++i) many.push_back(i);  // grows the vector past 100000
+    fx.extract(particles(2, many));
+    // 100001 is new and grows the vector past 100000, which the map holds.
+    EXPECT_EQ(fx.extract(particles(5, {100001, 100000, -5, int64_t(1) << 40, 0, 59999})).find("age")->values,
+              (std::vector<float>{0, 4, 4, 4, 4, 3}));
+}
+
 TEST(Features, AgeCountsFramesSinceAnIdFirstAppeared) {
     FeatureExtractor fx(24.0, {"age"});
     EXPECT_EQ(fx.extract(particles(10, {1, 2})).find("age")->values, (std::vector<float>{0, 0}));
