@@ -6,6 +6,7 @@ add_library(mstamp_core
     frame.cpp
     mesh.cpp
     mesh_geometry.cpp
+    module_loader.cpp
     progress.cpp
     selection.cpp
     temporal_selection.cpp
@@ -35,6 +36,14 @@ target_include_directories(mstamp_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mstamp_core
     PUBLIC glm::glm
     PUBLIC nlohmann_json::nlohmann_json
-    PRIVATE mstamp_warnings TBB::tbb OpenVDB::openvdb)
+    PRIVATE mstamp_warnings TBB::tbb ${CMAKE_DL_LIBS})
 # tinygltf includes stb_image.h unqualified; only core/gltf_*.cpp include it.
 target_include_directories(mstamp_core PRIVATE /usr/include/stb)
+
+# OpenVDB as a module beside libmstamp_core.so, loaded on the first .vdb file read
+# (core/io/vdb_backend.h): its start-up relocations would otherwise cost every command.
+add_library(mstamp_vdb MODULE io/vdb_module.cpp)
+target_include_directories(mstamp_vdb PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(mstamp_vdb PRIVATE mstamp_core mstamp_warnings glm::glm OpenVDB::openvdb)
+# It links mstamp_core, so mstamp_core cannot depend on it: the executables that read .vdb
+# files do (tools/, tests/).

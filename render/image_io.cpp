@@ -1,8 +1,6 @@
 // OpenImageIO-backed image reading and EXR/PNG writing.
 #include "render/image_io.h"
 
-#include <dlfcn.h>
-
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -12,6 +10,7 @@
 #include <memory>
 
 #include "core/error.h"
+#include "core/module_loader.h"
 #include "render/display.h"
 #include "render/image_backend.h"
 
@@ -39,16 +38,9 @@ namespace {
 /// The OpenImageIO module, loaded on first use from beside this library (libmstamp_render.so).
 const ImageBackend& backend() {
     static const ImageBackend* const loaded = [] {
-        Dl_info self{};
-        if (!dladdr(reinterpret_cast<const void*>(&srgb_to_linear), &self) || !self.dli_fname)
-            throw Error("image I/O", "cannot find the folder of libmstamp_render");
-        const fs::path module = fs::path(self.dli_fname).parent_path() / "libmstamp_oiio.so";
-        void* handle = dlopen(module.c_str(), RTLD_NOW | RTLD_LOCAL);
-        if (!handle) throw Error(module.string(), std::string("cannot load the image module: ") + dlerror());
         using Entry = const ImageBackend* (*)();
-        const auto entry = reinterpret_cast<Entry>(dlsym(handle, "mstamp_image_backend"));
-        if (!entry) throw Error(module.string(), "no mstamp_image_backend in the image module");
-        return entry();
+        return reinterpret_cast<Entry>(core::module_entry(reinterpret_cast<const void*>(&srgb_to_linear),
+                                                          "libmstamp_oiio.so", "mstamp_image_backend", "image"))();
     }();
     return *loaded;
 }

@@ -1,46 +1,20 @@
-// Particles → narrow-band level set (ParticlesToLevelSet's spheres, or rasterizeSmoothSpheres'
-// averaged spheres) → optional Gaussian smoothing → volumeToMesh with adaptivity → triangles
-// with smooth normals.
+// Fluid surfacing: settings checked here, the level set and its mesh made by the OpenVDB
+// module (render/surfacing_module.cpp, loaded on the first surfacing), then faces oriented
+// outward and smooth normals.
 #include "render/surfacing.h"
 
 #include <chrono>
 #include <cmath>
-#include <mutex>
 #include <string>
-
-#include <openvdb/openvdb.h>
-#include <openvdb/points/PointConversion.h>
-#include <openvdb/points/PointRasterizeSDF.h>
-#include <openvdb/tools/Filter.h>
-#include <openvdb/tools/ParticlesToLevelSet.h>
-#include <openvdb/tools/VolumeToMesh.h>
 
 #include "core/error.h"
 #include "core/mesh_geometry.h"
+#include "core/module_loader.h"
+#include "render/surfacing_backend.h"
 
 namespace mstamp::render {
 
 namespace {
-
-// The particle list interface ParticlesToLevelSet reads (positions only: the radius is fixed).
-class ParticleList {
-public:
-    using PosType = openvdb::Vec3R;
-    explicit ParticleList(const std::vector<glm::vec3>& positions) : m_positions(positions) {}
-    size_t size() const { return m_positions.size(); }
-    void getPos(size_t n, openvdb::Vec3R& xyz) const {
-        const glm::vec3& p = m_positions[n];
-        xyz = openvdb::Vec3R(double(p.x), double(p.y), double(p.z));
-    }
-
-private:
-    const std::vector<glm::vec3>& m_positions;
-};
-
-void initialize_openvdb_once() {
-    static std::once_flag once;
-    std::call_once(once, [] { openvdb::initialize(); });
-}
 
 std::string vec_str(const glm::vec3& v) {
     char buf[96];
@@ -81,26 +55,6 @@ void validate(const std::vector<glm::vec3>& positions, const SurfacingSettings& 
     }
 }
 
-// Zhu & Bridson's averaged spheres over the particles, in a level set of the settings' voxels.
-// The particles go into a point grid of cells about the search radius (its lookups stay
-// within a cell's neighbours).
-openvdb::FloatGrid::Ptr smooth_spheres(const std::vector<glm::vec3>& positions, const SurfacingSettings& s) {
-    const double search = s.search_radius > 0 ? double(s.search_radius) : 2.0 * double(s.particle_radius);
-    std::vector<openvdb::Vec3R> points(positions.size());
-    for (size_t i = 0; i < positions.size(); ++i)
-        points[i] = openvdb::Vec3R(double(positions[i].x), double(positions[i].y), double(positions[i].z));
-    const openvdb::math::Transform::Ptr cells = openvdb::math::Transform::createLinearTransform(search);
-    const openvdb::points::PointDataGrid::Ptr grid =
-        openvdb::points::createPointDataGrid<openvdb::points::NullCodec, openvdb::points::PointDataGrid>(points,
-                                                                                                       *cells);
-    const openvdb::math::Transform::Ptr voxels = openvdb::math::Transform::createLinearTransform(double(s.voxel_size));
-    openvdb::FloatGrid::Ptr sdf = openvdb::points::rasterizeSmoothSpheres<openvdb::points::PointDataGrid,
-                                                                           openvdb::FloatGrid>(
-        *grid, double(s.particle_radius), search, double(s.half_width_voxels), voxels);
-    sdf->setGridClass(openvdb::GRID_LEVEL_SET);
-    return sdf;
-}
-
 // Six times the signed volume enclosed by the triangles (positive for outward faces).
 double signed_volume6(const std::vector<glm::vec3>& p, const std::vector<glm::uvec3>& tris) {
     double v = 0;
@@ -111,50 +65,28 @@ double signed_volume6(const std::vector<glm::vec3>& p, const std::vector<glm::uv
     return v;
 }
 
+const SurfacingBackend& backend() {
+    static const SurfacingBackend* const loaded = [] {
+        using Entry = const SurfacingBackend* (*)();
+        return reinterpret_cast<Entry>(core::module_entry(reinterpret_cast<const void*>(&signed_volume6),
+                                                          "libmstamp_surfacing.so", "mstamp_surfacing_backend",
+                                                          "surfacing"))();
+    }();
+    return *loaded;
+}
+
 }  // namespace
 
 MeshDesc surface_particles(const std::vector<glm::vec3>& positions, const SurfacingSettings& settings,
                            int material, const std::string& where, SurfacingStats* stats) {
     const auto start = std::chrono::steady_clock::now();
     validate(positions, settings, where);
-    initialize_openvdb_once();
     MeshDesc mesh;
     mesh.name = "surface";
     mesh.material = material;
     size_t active = 0;
     if (!positions.empty()) {
-        openvdb::FloatGrid::Ptr grid;
-        if (settings.method == SurfacingSettings::Method::Smooth) {
-            grid = smooth_spheres(positions, settings);
-        } else {
-            grid = openvdb::createLevelSet<openvdb::FloatGrid>(double(settings.voxel_size),
-                                                               double(settings.half_width_voxels));
-            openvdb::tools::ParticlesToLevelSet<openvdb::FloatGrid> raster(*grid);
-            raster.setRmin(1.5);
-            raster.rasterizeSpheres(ParticleList(positions), double(settings.particle_radius));
-            raster.finalize(true);
-        }
-        if (settings.smoothing_iterations > 0) {
-            // A plain Gaussian over the narrow band, without LevelSetFilter's re-normalisation
-            // after every pass (which costs seconds per frame): near the zero crossing the
-            // filtered field is still close to a distance, which is all meshing needs.
-            openvdb::tools::Filter<openvdb::FloatGrid> filter(*grid);
-            filter.gaussian(1, settings.smoothing_iterations);
-        }
-        active = size_t(grid->activeVoxelCount());
-
-        std::vector<openvdb::Vec3s> points;
-        std::vector<openvdb::Vec3I> triangles;
-        std::vector<openvdb::Vec4I> quads;
-        openvdb::tools::volumeToMesh(*grid, points, triangles, quads, 0.0, double(settings.adaptivity));
-        mesh.positions.resize(points.size());
-        for (size_t i = 0; i < points.size(); ++i) mesh.positions[i] = glm::vec3(points[i].x(), points[i].y(), points[i].z());
-        mesh.triangles.reserve(triangles.size() + 2 * quads.size());
-        for (const openvdb::Vec3I& t : triangles) mesh.triangles.emplace_back(t.x(), t.y(), t.z());
-        for (const openvdb::Vec4I& q : quads) {
-            mesh.triangles.emplace_back(q[0], q[1], q[2]);
-            mesh.triangles.emplace_back(q[0], q[2], q[3]);
-        }
+        backend().mesh(positions, settings, mesh.positions, mesh.triangles, active);
         // volumeToMesh orders the corners one way for every face: make them counter-clockwise
         // seen from outside (the level set is negative inside, so the enclosed volume is > 0).
         if (signed_volume6(mesh.positions, mesh.triangles) < 0)

@@ -10,3 +10,5 @@ target_include_directories(mstamp_scenes PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mstamp_scenes
     PUBLIC mstamp_render mstamp_stamps mstamp_core
     PRIVATE mstamp_warnings)
+# Scenes read frame files, .vdb ones through OpenVDB's module (core/io/vdb_backend.h).
+add_dependencies(mstamp_scenes mstamp_vdb)

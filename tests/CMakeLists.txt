@@ -31,8 +31,10 @@ add_executable(core_tests
     core/velocity_clustering_test.cpp
     core/screen_radius_test.cpp
     core/track_stats_test.cpp
+    core/module_loader_test.cpp
 )
 target_link_libraries(core_tests PRIVATE mstamp_core mstamp_warnings GTest::gtest_main OpenVDB::openvdb)
+add_dependencies(core_tests mstamp_vdb)
 target_compile_definitions(core_tests PRIVATE MSTAMP_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(core_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60
     ${MSTAMP_TEST_PROPERTIES})

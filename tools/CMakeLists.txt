@@ -22,3 +22,6 @@ add_executable(mstamp
     slurm.cpp
 )
 target_link_libraries(mstamp PRIVATE mstamp_scenes mstamp_render mstamp_stamps mstamp_sim mstamp_core mstamp_warnings TBB::tbb)
+
+# .vdb frames are read through OpenVDB's module (core/io/vdb_backend.h).
+add_dependencies(mstamp mstamp_vdb)
