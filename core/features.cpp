@@ -2,8 +2,8 @@
 #include "core/features.h"
 
 #include <algorithm>
-#include <limits>
 #include <cmath>
+#include <limits>
 #include <glm/geometric.hpp>
 
 #include "core/error.h"

@@ -563,8 +563,8 @@ Frame parse_ply_view(std::string_view bytes, const std::string& where, Frame spa
 
 }  // namespace
 
-Frame parse_ply(const std::string& bytes, const std::string& where) {
-    return parse_ply_view(bytes, where, {});
+Frame parse_ply(const std::string& bytes, const std::string& where, Frame reuse) {
+    return parse_ply_view(bytes, where, std::move(reuse));
 }
 
 Frame read_ply(const std::string& path, Frame reuse) {

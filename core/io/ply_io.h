@@ -21,8 +21,8 @@ enum class PlyFormat { Ascii, BinaryLittleEndian, BinaryBigEndian };
 /// zeroes its channels again.
 Frame read_ply(const std::string& path, Frame reuse = {});
 
-/// Parses PLY content already in memory; `where` names it in errors.
-Frame parse_ply(const std::string& bytes, const std::string& where);
+/// Parses PLY content already in memory; `where` names it in errors; `reuse` as read_ply's.
+Frame parse_ply(const std::string& bytes, const std::string& where, Frame reuse = {});
 
 /// An extra int property written per vertex (e.g. a cluster label).
 struct PlyIntChannel {
