@@ -56,22 +56,23 @@ openvdb::GridPtrVecPtr read_grids(const std::string& path) {
 /// What a point attribute becomes in the frame.
 enum class Target { Skip, Position, Velocity, Normal, Id, Scalar, Vector };
 
-/// Reads one leaf's values of a scalar attribute as floats, whatever its stored type and codec.
-template <typename T>
-bool read_scalar(const vp::AttributeArray& array, std::vector<float>& out, size_t base) {
+/// Reads one leaf's values of a scalar attribute stored as T (any codec) into `out` from
+/// `base` on, converted to Out (float for scalars, int64 for ids); false when it is not a T.
+template <typename T, typename Out>
+bool read_as(const vp::AttributeArray& array, std::vector<Out>& out, size_t base) {
     if (!array.hasValueType<T>()) return false;
     vp::AttributeHandle<T> handle(array);
-    for (openvdb::Index i = 0; i < handle.size(); ++i) out[base + i] = float(handle.get(i));
+    for (openvdb::Index i = 0; i < handle.size(); ++i) out[base + i] = Out(handle.get(i));
     return true;
 }
 
 bool read_any_scalar(const vp::AttributeArray& array, std::vector<float>& out, size_t base) {
-    return read_scalar<float>(array, out, base) || read_scalar<double>(array, out, base) ||
-           read_scalar<int32_t>(array, out, base) || read_scalar<int64_t>(array, out, base) ||
-           read_scalar<int16_t>(array, out, base) || read_scalar<int8_t>(array, out, base) ||
-           read_scalar<uint8_t>(array, out, base) || read_scalar<uint16_t>(array, out, base) ||
-           read_scalar<uint32_t>(array, out, base) || read_scalar<uint64_t>(array, out, base) ||
-           read_scalar<bool>(array, out, base);
+    return read_as<float>(array, out, base) || read_as<double>(array, out, base) ||
+           read_as<int32_t>(array, out, base) || read_as<int64_t>(array, out, base) ||
+           read_as<int16_t>(array, out, base) || read_as<int8_t>(array, out, base) ||
+           read_as<uint8_t>(array, out, base) || read_as<uint16_t>(array, out, base) ||
+           read_as<uint32_t>(array, out, base) || read_as<uint64_t>(array, out, base) ||
+           read_as<bool>(array, out, base);
 }
 
 bool is_integer_type(const vp::AttributeArray& a) {
@@ -85,19 +86,11 @@ bool is_scalar_type(const vp::AttributeArray& a) {
            is_integer_type(a);
 }
 
-template <typename T>
-bool read_ids(const vp::AttributeArray& array, std::vector<int64_t>& out, size_t base) {
-    if (!array.hasValueType<T>()) return false;
-    vp::AttributeHandle<T> handle(array);
-    for (openvdb::Index i = 0; i < handle.size(); ++i) out[base + i] = int64_t(handle.get(i));
-    return true;
-}
-
 void read_any_ids(const vp::AttributeArray& array, std::vector<int64_t>& out, size_t base) {
-    (void)(read_ids<int64_t>(array, out, base) || read_ids<int32_t>(array, out, base) ||
-           read_ids<int16_t>(array, out, base) || read_ids<int8_t>(array, out, base) ||
-           read_ids<uint64_t>(array, out, base) || read_ids<uint32_t>(array, out, base) ||
-           read_ids<uint16_t>(array, out, base) || read_ids<uint8_t>(array, out, base));
+    (void)(read_as<int64_t>(array, out, base) || read_as<int32_t>(array, out, base) ||
+           read_as<int16_t>(array, out, base) || read_as<int8_t>(array, out, base) ||
+           read_as<uint64_t>(array, out, base) || read_as<uint32_t>(array, out, base) ||
+           read_as<uint16_t>(array, out, base) || read_as<uint8_t>(array, out, base));
 }
 
 bool is_vector_type(const vp::AttributeArray& a) {
