@@ -13,10 +13,9 @@ namespace mstamp::core {
 
 namespace {
 
-std::vector<float> component(const std::vector<glm::vec3>& v, int k) {
-    std::vector<float> out(v.size());
+void component(const std::vector<glm::vec3>& v, int k, std::vector<float>& out) {
+    out.resize(v.size());
     for (size_t i = 0; i < v.size(); ++i) out[i] = v[i][k];
-    return out;
 }
 
 int axis_of(std::string_view name) { return name.back() - 'x'; }
@@ -57,14 +56,13 @@ const std::vector<glm::vec3>& FeatureExtractor::normals(const Frame& frame) {
     return m_normals;
 }
 
-std::vector<float> FeatureExtractor::ages(const Frame& frame) {
-    std::vector<float> out(frame.size());
+void FeatureExtractor::ages(const Frame& frame, std::vector<float>& out) {
     if (!frame.has_ids()) {
-        std::fill(out.begin(), out.end(), float(frame.frame - m_first_frame));
-        return out;
+        out.assign(frame.size(), float(frame.frame - m_first_frame));
+        return;
     }
+    out.resize(frame.size());
     for (size_t i = 0; i < frame.size(); ++i) out[i] = float(frame.frame - birth_of(frame.ids[i], frame.frame));
-    return out;
 }
 
 namespace {
@@ -99,28 +97,34 @@ void FeatureExtractor::add_column(FeatureTable& table, const Frame& frame, const
             throw Error(where, "feature '" + name + "' needs velocities and the frame has none");
     };
     // Attributes shadow standard names (an `age` attribute is the age).
+    // The column's memory: a spent table's when one was given (every value is overwritten).
+    std::vector<float> values;
+    if (!m_spare.empty()) {
+        values = std::move(m_spare.back());
+        m_spare.pop_back();
+    }
     if (const Attribute* a = frame.attribute(name)) {
-        table.columns.push_back(*a);
+        values.assign(a->values.begin(), a->values.end());
+        table.columns.push_back({name, std::move(values)});
         return;
     }
-    std::vector<float> values;
     if (name == "P.x" || name == "P.y" || name == "P.z") {
-        values = component(frame.positions, axis_of(name));
+        component(frame.positions, axis_of(name), values);
     } else if (name == "V.x" || name == "V.y" || name == "V.z") {
         require_velocities();
-        values = component(frame.velocities, axis_of(name));
+        component(frame.velocities, axis_of(name), values);
     } else if (name == "speed") {
         require_velocities();
         values.resize(n);
         for (size_t i = 0; i < n; ++i) values[i] = glm::length(frame.velocities[i]);
     } else if (name == "N.x" || name == "N.y" || name == "N.z") {
-        values = component(normals(frame), axis_of(name));
+        component(normals(frame), axis_of(name), values);
     } else if (name == "frame") {
         values.assign(n, float(frame.frame));
     } else if (name == "time") {
         values.assign(n, float(double(frame.frame) / m_fps));
     } else if (name == "age") {
-        values = ages(frame);
+        ages(frame, values);
     } else if (name == "curvature") {
         if (!frame.is_mesh())
             throw Error(where, "feature 'curvature' needs a mesh and the frame has no faces");
@@ -135,7 +139,7 @@ void FeatureExtractor::add_column(FeatureTable& table, const Frame& frame, const
     table.columns.push_back({name, std::move(values)});
 }
 
-FeatureTable FeatureExtractor::extract(const Frame& frame, const std::string& where) {
+FeatureTable FeatureExtractor::extract(const Frame& frame, const std::string& where, FeatureTable reuse) {
     if (m_has_fed && frame.frame < m_last_frame)
         throw Error(where, "frame " + std::to_string(frame.frame) + " fed after frame " +
                                std::to_string(m_last_frame) + ": features need frames in order");
@@ -144,6 +148,8 @@ FeatureTable FeatureExtractor::extract(const Frame& frame, const std::string& wh
     m_last_frame = frame.frame;
     m_normals_ready = false;
     m_normals.clear();
+    m_spare.clear();
+    for (Attribute& c : reuse.columns) m_spare.push_back(std::move(c.values));
 
     FeatureTable table;
     table.frame = frame.frame;
@@ -168,6 +174,7 @@ FeatureTable FeatureExtractor::extract(const Frame& frame, const std::string& wh
     }
     m_normals.clear();
     m_normals.shrink_to_fit();
+    m_spare.clear();
     return table;
 }
 

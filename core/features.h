@@ -56,8 +56,10 @@ class FeatureExtractor {
     /// The feature table of `frame`. `where` names the frame in errors (its file). Throws
     /// mstamp::Error when a requested feature is neither standard nor an attribute of the frame,
     /// when `curvature` is asked of a frame without triangles, when velocities are asked of a
-    /// frame without them, or when frames come out of order.
-    FeatureTable extract(const Frame& frame, const std::string& where = "");
+    /// frame without them, or when frames come out of order. `reuse`: a table no longer needed
+    /// whose columns' memory the new columns take (their values are never read), so a stream
+    /// of frames allocates no new columns.
+    FeatureTable extract(const Frame& frame, const std::string& where = "", FeatureTable reuse = {});
 
     /// The requested names (empty: all).
     const std::vector<std::string>& names() const { return m_names; }
@@ -66,7 +68,7 @@ class FeatureExtractor {
     void add_column(FeatureTable& table, const Frame& frame, const std::string& name,
                     const std::string& where);
     const std::vector<glm::vec3>& normals(const Frame& frame);
-    std::vector<float> ages(const Frame& frame);
+    void ages(const Frame& frame, std::vector<float>& out);
     /// The frame `id` was first fed in, recording `frame` for a new id.
     int birth_of(int64_t id, int frame);
 
@@ -84,6 +86,8 @@ class FeatureExtractor {
     // Normals computed for the frame being extracted (meshes without normals).
     std::vector<glm::vec3> m_normals;
     bool m_normals_ready = false;
+    // The column memory of the table given to extract() to reuse.
+    std::vector<std::vector<float>> m_spare;
 };
 
 }  // namespace mstamp::core

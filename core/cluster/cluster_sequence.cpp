@@ -87,6 +87,8 @@ Tracks cluster_sequence(Sequence& seq, const ClusterJob& job, ClusterSummary* su
     // Frames clustered already go back to the reading thread, whose reader refills their
     // memory instead of allocating and zeroing a frame's worth of fresh pages each time.
     Recycler<Frame> spent(2);
+    // Likewise the feature columns, once clustering has read them.
+    Recycler<FeatureTable> spent_tables(2);
     auto prepare = [&](int f) {
         PreparedFrame p;
         p.frame = seq.frame(f, spent.take());
@@ -111,7 +113,7 @@ Tracks cluster_sequence(Sequence& seq, const ClusterJob& job, ClusterSummary* su
             extractor.emplace(seq.fps(), names);
         }
         try {
-            p.table = extractor->extract(frame, where);
+            p.table = extractor->extract(frame, where, spent_tables.take());
             if (job.rule) {
                 p.mask = evaluate_rule(*job.rule, p.table);
                 if (job.exit_rule) p.exit = evaluate_rule(*job.exit_rule, p.table);
@@ -168,6 +170,8 @@ Tracks cluster_sequence(Sequence& seq, const ClusterJob& job, ClusterSummary* su
             write_ply(labels_path(job.labels_dir, f), out, ply);
         }
         spent.give(std::move(p.frame));
+        for (Attribute& c : p.table.columns) p.averaged.columns.push_back(std::move(c));
+        spent_tables.give(std::move(p.averaged));
         progress.advance();
     }
     progress.finish();

@@ -65,6 +65,33 @@ TEST(Features, AgeOfSparseNegativeAndHugeIdsAlike) {
               (std::vector<float>{0, 4, 4, 4, 4, 3}));
 }
 
+// A spent table's columns lend their memory, never their values: the same columns as
+// without one, whether the spent columns are longer, shorter or fewer than the new ones,
+// and the memory of a column long enough is the one used.
+TEST(Features, ReusingASpentTableGivesTheSameColumns) {
+    const std::vector<std::string> names = {"speed", "age", "P.y", "frame", "temperature", "V.x"};
+    Frame big = particles(3, {4, 5, 6, 7, 8});
+    big.set_attribute("temperature", {1, 2, 3, 4, 5});
+    Frame small = particles(4, {5, 9});
+    small.set_attribute("temperature", {7, 8});
+    FeatureExtractor fresh(24.0, names), reusing(24.0, names);
+    int frame = 3;
+    for (const Frame* f : {&big, &small, &big}) {
+        Frame g = *f;
+        g.frame = frame++;
+        const FeatureTable expected = fresh.extract(g);
+        FeatureTable spent;
+        for (int k = 0; k < (f == &small ? 6 : 3); ++k)  // all six columns, or only three
+            spent.columns.push_back({"stale", std::vector<float>(f == &small ? 9 : 2, -1.0f)});
+        const float* long_enough = spent.columns.back().values.data();
+        const FeatureTable got = reusing.extract(g, "", std::move(spent));
+        ASSERT_EQ(column_names(got), column_names(expected));
+        for (size_t c = 0; c < got.columns.size(); ++c)
+            EXPECT_EQ(got.columns[c].values, expected.columns[c].values) << got.columns[c].name;
+        if (f == &small) EXPECT_EQ(got.columns.front().values.data(), long_enough);
+    }
+}
+
 TEST(Features, AgeCountsFramesSinceAnIdFirstAppeared) {
     FeatureExtractor fx(24.0, {"age"});
     EXPECT_EQ(fx.extract(particles(10, {1, 2})).find("age")->values, (std::vector<float>{0, 0}));
