@@ -4,9 +4,14 @@
 #include <charconv>
 #include <climits>
 #include <cmath>
+#include <condition_variable>
+#include <deque>
 #include <map>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <thread>
+#include <type_traits>
 
 #include <glm/geometric.hpp>
 
@@ -44,17 +49,20 @@ class Writer {
         }
         m_out += '"';
     }
-    template <typename T>
-    void number(T v, const std::string& what) {
+    // `what` names the value in an error: a string, or a function making one (built only
+    // when the value cannot be written).
+    template <typename T, typename What>
+    void number(T v, const What& what) {
         if (!std::isfinite(v))
-            throw Error(what, "value is not finite and cannot be written as JSON");
+            throw Error(describe(what), "value is not finite and cannot be written as JSON");
         if (v == T(0)) v = T(0);  // no "-0"
         char buf[40];
         const auto r = std::to_chars(buf, buf + sizeof buf, v);
         m_out.append(buf, r.ptr);
     }
     void integer(long long v) { m_out += std::to_string(v); }
-    void vec3(const glm::vec3& v, const std::string& what) {
+    template <typename What>
+    void vec3(const glm::vec3& v, const What& what) {
         m_out += '[';
         for (int i = 0; i < 3; ++i) {
             if (i) m_out += ", ";
@@ -64,6 +72,12 @@ class Writer {
     }
 
   private:
+    template <typename What>
+    static std::string describe(const What& what) {
+        if constexpr (std::is_invocable_v<What>) return what();
+        else return std::string(what);
+    }
+
     std::string& m_out;
 };
 
@@ -205,7 +219,8 @@ ClusterSample read_sample(const Json& j, const std::string& where, const std::st
 
 }  // namespace
 
-std::string encode_tracks(const Tracks& tracks) {
+void encode_tracks_in_pieces(const Tracks& tracks, size_t piece_bytes,
+                             const std::function<void(std::string&)>& emit) {
     std::string out;
     Writer w(out);
     w.raw("{\"format\": ");
@@ -276,8 +291,7 @@ std::string encode_tracks(const Tracks& tracks) {
         w.raw(",\n   \"samples\": [");
         for (size_t i = 0; i < t.samples.size(); ++i) {
             const ClusterSample& s = t.samples[i];
-            const std::string what =
-                "cluster " + std::to_string(t.id) + " frame " + std::to_string(s.frame);
+            auto what = [&] { return "cluster " + std::to_string(t.id) + " frame " + std::to_string(s.frame); };
             w.raw(i ? ",\n    {\"frame\": " : "\n    {\"frame\": ");
             w.integer(s.frame);
             w.raw(", \"center\": ");
@@ -309,19 +323,99 @@ std::string encode_tracks(const Tracks& tracks) {
                 if (f) w.raw(", ");
                 w.string(tracks.feature_names[f]);
                 w.raw(": ");
-                w.number(s.features[f], what + " feature " + tracks.feature_names[f]);
+                w.number(s.features[f], [&] { return what() + " feature " + tracks.feature_names[f]; });
             }
             w.raw("}}");
         }
         w.raw("]}");
+        if (piece_bytes > 0 && out.size() >= piece_bytes) {
+            emit(out);
+            out.clear();
+        }
     }
     w.raw(tracks.clusters.empty() ? "]}\n" : "\n ]}\n");
-    return out;
+    emit(out);
 }
 
+std::string encode_tracks(const Tracks& tracks) {
+    std::string text;
+    encode_tracks_in_pieces(tracks, 0, [&](std::string& piece) { text = std::move(piece); });
+    return text;
+}
+
+namespace {
+
+/// Writes pieces of text to a stream on a thread of its own, in order, while the caller makes
+/// the next ones: at most two wait, and written pieces' buffers go back to the caller.
+class PieceWriter {
+  public:
+    explicit PieceWriter(std::ostream& os) : m_os(os), m_thread([this] { run(); }) {}
+    PieceWriter(const PieceWriter&) = delete;
+    PieceWriter& operator=(const PieceWriter&) = delete;
+    ~PieceWriter() { finish(); }
+
+    /// Takes `piece`'s text, leaving it an empty buffer (one already written, when there is).
+    void write(std::string& piece) {
+        std::unique_lock lock(m_mutex);
+        m_changed.wait(lock, [&] { return m_queue.size() < 2; });
+        m_queue.push_back(std::move(piece));
+        piece.clear();
+        if (!m_spare.empty()) {
+            piece = std::move(m_spare.back());
+            m_spare.pop_back();
+        }
+        lock.unlock();
+        m_changed.notify_all();
+    }
+    /// Writes what is queued and stops the thread (the stream's state tells of failures).
+    void finish() {
+        {
+            std::lock_guard lock(m_mutex);
+            m_done = true;
+        }
+        m_changed.notify_all();
+        if (m_thread.joinable()) m_thread.join();
+    }
+
+  private:
+    void run() {
+        std::unique_lock lock(m_mutex);
+        while (true) {
+            m_changed.wait(lock, [&] { return m_done || !m_queue.empty(); });
+            if (m_queue.empty()) return;
+            std::string piece = std::move(m_queue.front());
+            m_queue.pop_front();
+            lock.unlock();
+            m_changed.notify_all();
+            if (m_os) m_os.write(piece.data(), std::streamsize(piece.size()));
+            piece.clear();
+            lock.lock();
+            m_spare.push_back(std::move(piece));
+        }
+    }
+
+    std::ostream& m_os;
+    std::mutex m_mutex;
+    std::condition_variable m_changed;
+    std::deque<std::string> m_queue;
+    std::vector<std::string> m_spare;
+    bool m_done = false;
+    std::thread m_thread;  // last: started once the members above exist
+};
+
+}  // namespace
+
 void write_tracks(const std::string& path, const Tracks& tracks) {
-    const std::string text = encode_tracks(tracks);
-    write_file_atomically(path, [&](std::ostream& os) { os << text; });
+    // The text goes out in pieces of about 1 MB, each written on another thread while the
+    // next is encoded: writing (the kernel's copy into new page-cache pages) and encoding
+    // overlap, and no buffer grows to the whole text. A value that cannot be written stops
+    // the encoding, and write_file_atomically removes the partial file.
+    constexpr size_t kPieceBytes = size_t(1) << 20;
+    write_file_atomically(path, [&](std::ostream& os) {
+        PieceWriter writer(os);
+        encode_tracks_in_pieces(tracks, kPieceBytes, [&](std::string& piece) { writer.write(piece); });
+        writer.finish();
+    });
 }
 
 Tracks parse_tracks(const std::string& text, const std::string& where) {

@@ -1,6 +1,8 @@
 // Reading and writing cluster tracks as mstamp.tracks/1 JSON.
 #pragma once
 
+#include <cstddef>
+#include <functional>
 #include <string>
 
 #include "core/tracks.h"
@@ -13,7 +15,15 @@ namespace mstamp::core {
 /// cluster and frame when a value is not finite (JSON cannot hold it).
 std::string encode_tracks(const Tracks& tracks);
 
-/// Writes encode_tracks(tracks) to `path` atomically.
+/// encode_tracks's text in pieces, in order: `emit` gets each piece (and may take its text,
+/// leaving any buffer), ending at a cluster's end once `piece_bytes` have gathered, the rest
+/// last; with `piece_bytes` 0 the whole text at once. Throws as encode_tracks does, after the
+/// pieces before the bad value.
+void encode_tracks_in_pieces(const Tracks& tracks, size_t piece_bytes,
+                             const std::function<void(std::string&)>& emit);
+
+/// Writes encode_tracks(tracks) to `path` atomically: a value that cannot be written leaves
+/// no file. Encoding and writing overlap (the writing on another thread).
 void write_tracks(const std::string& path, const Tracks& tracks);
 
 /// Parses mstamp.tracks/1 text; `where` names it in errors. Every key is checked: a missing,

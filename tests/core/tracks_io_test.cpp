@@ -3,6 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <limits>
+
+#include "core/atomic_file.h"
+
 #include "tests/test_util.h"
 
 namespace mstamp {
@@ -163,6 +168,62 @@ TEST(TracksIo, GraceSamplesRoundTripAndMayHoldNoPoint) {
     explicit_false.replace(explicit_false.find("\"count\": 414"), 12,
                            "\"grace\": false, \"count\": 414");
     EXPECT_EQ(core::encode_tracks(core::parse_tracks(explicit_false, "t.json")), text);
+}
+
+// Many clusters: the text of a few MB that write_tracks sends out in pieces.
+core::Tracks many_tracks(int clusters) {
+    core::Tracks t = sample_tracks();
+    const core::ClusterTrack first = t.clusters[0];
+    t.clusters.clear();
+    for (int id = 0; id < clusters; ++id) {
+        core::ClusterTrack c = first;
+        c.id = id;
+        for (core::ClusterSample& s : c.samples) s.center.x += float(id);
+        t.clusters.push_back(c);
+    }
+    return t;
+}
+
+// Pieces end at clusters' ends once enough text has gathered, and join to the whole text.
+TEST(TracksIo, PiecesJoinToTheWholeText) {
+    const core::Tracks t = many_tracks(50);
+    const std::string whole = core::encode_tracks(t);
+    for (size_t piece_bytes : {size_t(1), size_t(1000), size_t(1) << 20}) {
+        std::vector<std::string> pieces;
+        core::encode_tracks_in_pieces(t, piece_bytes, [&](std::string& piece) { pieces.push_back(piece); });
+        std::string joined;
+        for (const std::string& p : pieces) joined += p;
+        EXPECT_EQ(joined, whole) << piece_bytes;
+        // One piece per cluster and the closing text; about two clusters (940 bytes each) a
+        // piece; the whole text.
+        if (piece_bytes == 1) EXPECT_EQ(pieces.size(), 51u);
+        if (piece_bytes == 1000) EXPECT_EQ(pieces.size(), 26u);
+        if (piece_bytes == size_t(1) << 20) EXPECT_EQ(pieces.size(), 1u);
+        for (size_t i = 0; i + 1 < pieces.size(); ++i) {
+            EXPECT_GE(pieces[i].size(), piece_bytes);
+            EXPECT_LT(pieces[i].size(), piece_bytes + 1200);  // sent once the size is reached (the header, one cluster)
+            EXPECT_EQ(pieces[i].substr(pieces[i].size() - 4), "}}]}") << i;  // a sample's, then its cluster's end
+        }
+    }
+}
+
+// A file of several pieces holds exactly the text; a value that cannot be written, even in a
+// late piece after earlier ones went out, leaves no file (and no temporary one) behind.
+TEST(TracksIo, WriteTracksInPiecesIsWholeOrNothing) {
+    const test::ScratchDir dir;
+    core::Tracks t = many_tracks(20000);
+    const std::string whole = core::encode_tracks(t);
+    ASSERT_GT(whole.size(), size_t(3) << 20);
+    core::write_tracks(dir / "tracks.json", t);
+    EXPECT_EQ(core::read_file(dir / "tracks.json"), whole);
+
+    t.clusters[19000].samples[1].radius = std::numeric_limits<float>::infinity();
+    test::expect_error([&] { core::write_tracks(dir / "bad.json", t); },
+                       {"cluster 19000 frame 2", "not finite"});
+    EXPECT_FALSE(std::filesystem::exists(dir / "bad.json"));
+    size_t files = 0;
+    for (const auto& e : std::filesystem::directory_iterator(dir.path())) files += e.is_regular_file();
+    EXPECT_EQ(files, 1u);  // tracks.json alone
 }
 
 TEST(TracksIo, NonFiniteValuesAreRefused) {
