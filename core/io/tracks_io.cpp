@@ -4,16 +4,16 @@
 #include <charconv>
 #include <climits>
 #include <cmath>
-#include <condition_variable>
-#include <deque>
+#include <exception>
 #include <map>
-#include <mutex>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <set>
-#include <thread>
+#include <string_view>
 #include <type_traits>
 
 #include <glm/geometric.hpp>
+#include <tbb/parallel_pipeline.h>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -32,7 +32,7 @@ class Writer {
   public:
     explicit Writer(std::string& out) : m_out(out) {}
 
-    void raw(const char* s) { m_out += s; }
+    void raw(std::string_view s) { m_out.append(s); }
     void string(const std::string& s) {
         m_out += '"';
         for (char c : s) {
@@ -60,7 +60,11 @@ class Writer {
         const auto r = std::to_chars(buf, buf + sizeof buf, v);
         m_out.append(buf, r.ptr);
     }
-    void integer(long long v) { m_out += std::to_string(v); }
+    void integer(long long v) {
+        char buf[24];
+        const auto r = std::to_chars(buf, buf + sizeof buf, v);
+        m_out.append(buf, r.ptr);
+    }
     template <typename What>
     void vec3(const glm::vec3& v, const What& what) {
         m_out += '[';
@@ -219,10 +223,10 @@ ClusterSample read_sample(const Json& j, const std::string& where, const std::st
 
 }  // namespace
 
-void encode_tracks_in_pieces(const Tracks& tracks, size_t piece_bytes,
-                             const std::function<void(std::string&)>& emit) {
-    std::string out;
-    Writer w(out);
+namespace {
+
+// The text before the first cluster.
+void encode_head(const Tracks& tracks, Writer& w) {
     w.raw("{\"format\": ");
     w.string(kFormat);
     w.raw(", \"fps\": ");
@@ -270,151 +274,139 @@ void encode_tracks_in_pieces(const Tracks& tracks, size_t piece_bytes,
         w.raw("]}");
     }
     w.raw("},\n \"clusters\": [");
-    for (size_t c = 0; c < tracks.clusters.size(); ++c) {
-        const ClusterTrack& t = tracks.clusters[c];
-        w.raw(c ? ",\n  {\"id\": " : "\n  {\"id\": ");
-        w.integer(t.id);
-        w.raw(", \"birth\": ");
-        w.integer(t.birth);
-        w.raw(", \"death\": ");
-        w.integer(t.death);
-        w.raw(", \"split_from\": ");
-        if (t.split_from)
-            w.integer(*t.split_from);
-        else
-            w.raw("null");
-        w.raw(", \"merge_into\": ");
-        if (t.merge_into)
-            w.integer(*t.merge_into);
-        else
-            w.raw("null");
-        w.raw(",\n   \"samples\": [");
-        for (size_t i = 0; i < t.samples.size(); ++i) {
-            const ClusterSample& s = t.samples[i];
-            auto what = [&] { return "cluster " + std::to_string(t.id) + " frame " + std::to_string(s.frame); };
-            w.raw(i ? ",\n    {\"frame\": " : "\n    {\"frame\": ");
-            w.integer(s.frame);
-            w.raw(", \"center\": ");
-            w.vec3(s.center, what);
-            w.raw(", \"radius\": ");
-            w.number(s.radius, what);
-            w.raw(", \"velocity\": ");
-            w.vec3(s.velocity, what);
-            w.raw(", \"point_velocity\": ");
-            w.vec3(s.point_velocity, what);
-            w.raw(", \"cluster_velocity\": ");
-            w.vec3(s.cluster_velocity, what);
-            w.raw(", \"normal\": ");
-            w.vec3(s.normal, what);
-            if (s.grace) w.raw(", \"grace\": true");
-            w.raw(", \"count\": ");
-            w.integer(s.count);
-            w.raw(", \"trajectory_curvature\": ");
-            w.number(s.trajectory_curvature, what);
-            if (tracks.params.screen) {
-                w.raw(", \"depth\": ");
-                w.number(s.depth, what);
-                w.raw(", \"screen_radius\": ");
-                w.number(s.screen_radius, what);
-            }
-            w.raw(", \"features\": {");
-            MSTAMP_CHECK(s.features.size() == tracks.feature_names.size());
-            for (size_t f = 0; f < s.features.size(); ++f) {
-                if (f) w.raw(", ");
-                w.string(tracks.feature_names[f]);
-                w.raw(": ");
-                w.number(s.features[f], [&] { return what() + " feature " + tracks.feature_names[f]; });
-            }
-            w.raw("}}");
+}
+
+// Cluster c's text (with the separator before it).
+void encode_cluster(const Tracks& tracks, size_t c, Writer& w) {
+    const ClusterTrack& t = tracks.clusters[c];
+    w.raw(c ? ",\n  {\"id\": " : "\n  {\"id\": ");
+    w.integer(t.id);
+    w.raw(", \"birth\": ");
+    w.integer(t.birth);
+    w.raw(", \"death\": ");
+    w.integer(t.death);
+    w.raw(", \"split_from\": ");
+    if (t.split_from)
+        w.integer(*t.split_from);
+    else
+        w.raw("null");
+    w.raw(", \"merge_into\": ");
+    if (t.merge_into)
+        w.integer(*t.merge_into);
+    else
+        w.raw("null");
+    w.raw(",\n   \"samples\": [");
+    for (size_t i = 0; i < t.samples.size(); ++i) {
+        const ClusterSample& s = t.samples[i];
+        auto what = [&] { return "cluster " + std::to_string(t.id) + " frame " + std::to_string(s.frame); };
+        w.raw(i ? ",\n    {\"frame\": " : "\n    {\"frame\": ");
+        w.integer(s.frame);
+        w.raw(", \"center\": ");
+        w.vec3(s.center, what);
+        w.raw(", \"radius\": ");
+        w.number(s.radius, what);
+        w.raw(", \"velocity\": ");
+        w.vec3(s.velocity, what);
+        w.raw(", \"point_velocity\": ");
+        w.vec3(s.point_velocity, what);
+        w.raw(", \"cluster_velocity\": ");
+        w.vec3(s.cluster_velocity, what);
+        w.raw(", \"normal\": ");
+        w.vec3(s.normal, what);
+        if (s.grace) w.raw(", \"grace\": true");
+        w.raw(", \"count\": ");
+        w.integer(s.count);
+        w.raw(", \"trajectory_curvature\": ");
+        w.number(s.trajectory_curvature, what);
+        if (tracks.params.screen) {
+            w.raw(", \"depth\": ");
+            w.number(s.depth, what);
+            w.raw(", \"screen_radius\": ");
+            w.number(s.screen_radius, what);
         }
-        w.raw("]}");
-        if (piece_bytes > 0 && out.size() >= piece_bytes) {
-            emit(out);
-            out.clear();
+        w.raw(", \"features\": {");
+        MSTAMP_CHECK(s.features.size() == tracks.feature_names.size());
+        for (size_t f = 0; f < s.features.size(); ++f) {
+            if (f) w.raw(", ");
+            w.string(tracks.feature_names[f]);
+            w.raw(": ");
+            w.number(s.features[f], [&] { return what() + " feature " + tracks.feature_names[f]; });
         }
+        w.raw("}}");
     }
-    w.raw(tracks.clusters.empty() ? "]}\n" : "\n ]}\n");
-    emit(out);
+    w.raw("]}");
+}
+
+// Clusters are encoded in runs of about this many samples (some 300 kB of text).
+constexpr size_t kRunSamples = 1024;
+
+}  // namespace
+
+void encode_tracks_in_pieces(const Tracks& tracks, const std::function<void(std::string_view)>& emit) {
+    std::string head;
+    Writer hw(head);
+    encode_head(tracks, hw);
+    emit(head);
+    // Runs of whole clusters, cut by sample count alone (so the same for any thread count),
+    // encoded in parallel and emitted in order. A run that meets a value JSON cannot hold
+    // keeps the error, and the first such run in order throws it once the runs before it
+    // are out: the same error whatever the threads.
+    struct Run {
+        size_t begin = 0, end = 0;
+        std::string text;
+        std::exception_ptr error;
+    };
+    size_t next = 0;
+    tbb::parallel_pipeline(
+        8,
+        tbb::make_filter<void, std::shared_ptr<Run>>(
+            tbb::filter_mode::serial_in_order,
+            [&](tbb::flow_control& fc) -> std::shared_ptr<Run> {
+                if (next == tracks.clusters.size()) {
+                    fc.stop();
+                    return nullptr;
+                }
+                auto run = std::make_shared<Run>();
+                run->begin = next;
+                size_t samples = 0;
+                while (next < tracks.clusters.size() && samples < kRunSamples)
+                    samples += tracks.clusters[next++].samples.size() + 1;
+                run->end = next;
+                return run;
+            }) &
+            tbb::make_filter<std::shared_ptr<Run>, std::shared_ptr<Run>>(
+                tbb::filter_mode::parallel,
+                [&](std::shared_ptr<Run> run) {
+                    Writer w(run->text);
+                    try {
+                        for (size_t c = run->begin; c < run->end; ++c) encode_cluster(tracks, c, w);
+                    } catch (...) {
+                        run->error = std::current_exception();
+                    }
+                    return run;
+                }) &
+            tbb::make_filter<std::shared_ptr<Run>, void>(
+                tbb::filter_mode::serial_in_order, [&](std::shared_ptr<Run> run) {
+                    if (run->error) std::rethrow_exception(run->error);
+                    emit(run->text);
+                }));
+    emit(tracks.clusters.empty() ? "]}\n" : "\n ]}\n");
 }
 
 std::string encode_tracks(const Tracks& tracks) {
     std::string text;
-    encode_tracks_in_pieces(tracks, 0, [&](std::string& piece) { text = std::move(piece); });
+    encode_tracks_in_pieces(tracks, [&](std::string_view piece) { text.append(piece); });
     return text;
 }
 
-namespace {
-
-/// Writes pieces of text to a stream on a thread of its own, in order, while the caller makes
-/// the next ones: at most two wait, and written pieces' buffers go back to the caller.
-class PieceWriter {
-  public:
-    explicit PieceWriter(std::ostream& os) : m_os(os), m_thread([this] { run(); }) {}
-    PieceWriter(const PieceWriter&) = delete;
-    PieceWriter& operator=(const PieceWriter&) = delete;
-    ~PieceWriter() { finish(); }
-
-    /// Takes `piece`'s text, leaving it an empty buffer (one already written, when there is).
-    void write(std::string& piece) {
-        std::unique_lock lock(m_mutex);
-        m_changed.wait(lock, [&] { return m_queue.size() < 2; });
-        m_queue.push_back(std::move(piece));
-        piece.clear();
-        if (!m_spare.empty()) {
-            piece = std::move(m_spare.back());
-            m_spare.pop_back();
-        }
-        lock.unlock();
-        m_changed.notify_all();
-    }
-    /// Writes what is queued and stops the thread (the stream's state tells of failures).
-    void finish() {
-        {
-            std::lock_guard lock(m_mutex);
-            m_done = true;
-        }
-        m_changed.notify_all();
-        if (m_thread.joinable()) m_thread.join();
-    }
-
-  private:
-    void run() {
-        std::unique_lock lock(m_mutex);
-        while (true) {
-            m_changed.wait(lock, [&] { return m_done || !m_queue.empty(); });
-            if (m_queue.empty()) return;
-            std::string piece = std::move(m_queue.front());
-            m_queue.pop_front();
-            lock.unlock();
-            m_changed.notify_all();
-            if (m_os) m_os.write(piece.data(), std::streamsize(piece.size()));
-            piece.clear();
-            lock.lock();
-            m_spare.push_back(std::move(piece));
-        }
-    }
-
-    std::ostream& m_os;
-    std::mutex m_mutex;
-    std::condition_variable m_changed;
-    std::deque<std::string> m_queue;
-    std::vector<std::string> m_spare;
-    bool m_done = false;
-    std::thread m_thread;  // last: started once the members above exist
-};
-
-}  // namespace
-
 void write_tracks(const std::string& path, const Tracks& tracks) {
-    // The text goes out in pieces of about 1 MB, each written on another thread while the
-    // next is encoded: writing (the kernel's copy into new page-cache pages) and encoding
-    // overlap, and no buffer grows to the whole text. A value that cannot be written stops
-    // the encoding, and write_file_atomically removes the partial file.
-    constexpr size_t kPieceBytes = size_t(1) << 20;
+    // Pieces go out as they are made: writing (the kernel's copy into new page-cache pages)
+    // overlaps the encoding of later runs, and no buffer grows to the whole text. A value that
+    // cannot be written stops it, and write_file_atomically removes the partial file.
     write_file_atomically(path, [&](std::ostream& os) {
-        PieceWriter writer(os);
-        encode_tracks_in_pieces(tracks, kPieceBytes, [&](std::string& piece) { writer.write(piece); });
-        writer.finish();
+        encode_tracks_in_pieces(tracks, [&](std::string_view piece) {
+            os.write(piece.data(), std::streamsize(piece.size()));
+        });
     });
 }
 

@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <functional>
 #include <string>
+#include <string_view>
 
 #include "core/tracks.h"
 
@@ -15,15 +16,15 @@ namespace mstamp::core {
 /// cluster and frame when a value is not finite (JSON cannot hold it).
 std::string encode_tracks(const Tracks& tracks);
 
-/// encode_tracks's text in pieces, in order: `emit` gets each piece (and may take its text,
-/// leaving any buffer), ending at a cluster's end once `piece_bytes` have gathered, the rest
-/// last; with `piece_bytes` 0 the whole text at once. Throws as encode_tracks does, after the
-/// pieces before the bad value.
-void encode_tracks_in_pieces(const Tracks& tracks, size_t piece_bytes,
-                             const std::function<void(std::string&)>& emit);
+/// encode_tracks's text in pieces, in order: the head, runs of whole clusters (of about a
+/// thousand samples, cut by sample count alone), the closing. Runs are encoded in parallel
+/// (TBB); the pieces are the same for any thread count, and `emit` is called for one at a
+/// time. Throws as encode_tracks does, for the first bad value in order, after emitting the
+/// pieces before it.
+void encode_tracks_in_pieces(const Tracks& tracks, const std::function<void(std::string_view)>& emit);
 
 /// Writes encode_tracks(tracks) to `path` atomically: a value that cannot be written leaves
-/// no file. Encoding and writing overlap (the writing on another thread).
+/// no file. Pieces are written as they are made, while later ones are encoded.
 void write_tracks(const std::string& path, const Tracks& tracks);
 
 /// Parses mstamp.tracks/1 text; `where` names it in errors. Every key is checked: a missing,

@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <limits>
 
+#include <tbb/global_control.h>
+
 #include "core/atomic_file.h"
 
 #include "tests/test_util.h"
@@ -184,27 +186,27 @@ core::Tracks many_tracks(int clusters) {
     return t;
 }
 
-// Pieces end at clusters' ends once enough text has gathered, and join to the whole text.
+// Pieces are the head, runs of whole clusters and the closing, and join to the whole text;
+// the same pieces at 1 and 2 threads.
 TEST(TracksIo, PiecesJoinToTheWholeText) {
-    const core::Tracks t = many_tracks(50);
+    const core::Tracks t = many_tracks(2000);  // 3 samples (4 counted) each: runs of 256 clusters
     const std::string whole = core::encode_tracks(t);
-    for (size_t piece_bytes : {size_t(1), size_t(1000), size_t(1) << 20}) {
+    std::vector<std::vector<std::string>> by_threads;
+    for (int threads : {1, 2}) {
+        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
         std::vector<std::string> pieces;
-        core::encode_tracks_in_pieces(t, piece_bytes, [&](std::string& piece) { pieces.push_back(piece); });
+        core::encode_tracks_in_pieces(t, [&](std::string_view piece) { pieces.emplace_back(piece); });
+        ASSERT_EQ(pieces.size(), 2u + 8u) << threads;  // 2000 clusters in 8 runs
         std::string joined;
         for (const std::string& p : pieces) joined += p;
-        EXPECT_EQ(joined, whole) << piece_bytes;
-        // One piece per cluster and the closing text; about two clusters (940 bytes each) a
-        // piece; the whole text.
-        if (piece_bytes == 1) EXPECT_EQ(pieces.size(), 51u);
-        if (piece_bytes == 1000) EXPECT_EQ(pieces.size(), 26u);
-        if (piece_bytes == size_t(1) << 20) EXPECT_EQ(pieces.size(), 1u);
-        for (size_t i = 0; i + 1 < pieces.size(); ++i) {
-            EXPECT_GE(pieces[i].size(), piece_bytes);
-            EXPECT_LT(pieces[i].size(), piece_bytes + 1200);  // sent once the size is reached (the header, one cluster)
-            EXPECT_EQ(pieces[i].substr(pieces[i].size() - 4), "}}]}") << i;  // a sample's, then its cluster's end
-        }
+        EXPECT_EQ(joined, whole);
+        EXPECT_EQ(pieces.front().substr(pieces.front().size() - 13), "\"clusters\": [");
+        for (size_t i = 1; i + 1 < pieces.size(); ++i)
+            EXPECT_EQ(pieces[i].substr(pieces[i].size() - 4), "}}]}") << i;  // a cluster's end
+        EXPECT_EQ(pieces.back(), "\n ]}\n");
+        by_threads.push_back(pieces);
     }
+    EXPECT_EQ(by_threads[0], by_threads[1]);
 }
 
 // A file of several pieces holds exactly the text; a value that cannot be written, even in a
@@ -217,9 +219,15 @@ TEST(TracksIo, WriteTracksInPiecesIsWholeOrNothing) {
     core::write_tracks(dir / "tracks.json", t);
     EXPECT_EQ(core::read_file(dir / "tracks.json"), whole);
 
+    // Two bad values in different runs: the first in order is the one named, at any
+    // thread count.
     t.clusters[19000].samples[1].radius = std::numeric_limits<float>::infinity();
-    test::expect_error([&] { core::write_tracks(dir / "bad.json", t); },
-                       {"cluster 19000 frame 2", "not finite"});
+    t.clusters[19900].samples[0].features[0] = std::nanf("");
+    for (int threads : {1, 2}) {
+        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
+        test::expect_error([&] { core::write_tracks(dir / "bad.json", t); },
+                           {"cluster 19000 frame 2", "not finite"});
+    }
     EXPECT_FALSE(std::filesystem::exists(dir / "bad.json"));
     size_t files = 0;
     for (const auto& e : std::filesystem::directory_iterator(dir.path())) files += e.is_regular_file();
