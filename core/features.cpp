@@ -96,13 +96,13 @@ void FeatureExtractor::add_column(FeatureTable& table, const Frame& frame, const
         if (n > 0 && !frame.has_velocities())
             throw Error(where, "feature '" + name + "' needs velocities and the frame has none");
     };
-    // Attributes shadow standard names (an `age` attribute is the age).
     // The column's memory: a spent table's when one was given (every value is overwritten).
     std::vector<float> values;
     if (!m_spare.empty()) {
         values = std::move(m_spare.back());
         m_spare.pop_back();
     }
+    // Attributes shadow standard names (an `age` attribute is the age).
     if (const Attribute* a = frame.attribute(name)) {
         values.assign(a->values.begin(), a->values.end());
         table.columns.push_back({name, std::move(values)});
