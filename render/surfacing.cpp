@@ -3,9 +3,17 @@
 // outward and smooth normals.
 #include "render/surfacing.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <string>
+#include <utility>
+#include <vector>
+
+#include <glm/geometric.hpp>
+#include <glm/vec3.hpp>
+#include <tbb/parallel_for.h>
 
 #include "core/error.h"
 #include "core/mesh_geometry.h"
@@ -41,6 +49,8 @@ void validate(const std::vector<glm::vec3>& positions, const SurfacingSettings& 
     if (s.search_radius > 0 && s.search_radius < s.particle_radius)
         throw Error(where, "search radius " + std::to_string(s.search_radius) + " is under the particle radius " +
                                std::to_string(s.particle_radius));
+    if (s.min_neighbours < 0 || s.min_neighbours > 1000)
+        throw Error(where, "min_neighbours must be in [0, 1000], got " + std::to_string(s.min_neighbours));
     if (!(s.half_width_voxels >= 2 && s.half_width_voxels <= 64))
         throw Error(where, "narrow-band half width must be in [2, 64] voxels");
     // Coordinates beyond about 2^30 voxels overflow OpenVDB's integer coordinates.
@@ -65,6 +75,52 @@ double signed_volume6(const std::vector<glm::vec3>& p, const std::vector<glm::uv
     return v;
 }
 
+// The particles with at least `min_neighbours` others within `reach`, in their order: a grid
+// of cells `reach` wide, each particle's count stopping once it is reached.
+std::vector<glm::vec3> without_spray(const std::vector<glm::vec3>& positions, float reach, int min_neighbours) {
+    const double inv = 1.0 / double(reach);
+    auto cell_of = [&](const glm::vec3& p) {
+        return glm::i64vec3(int64_t(std::floor(double(p.x) * inv)), int64_t(std::floor(double(p.y) * inv)),
+                            int64_t(std::floor(double(p.z) * inv)));
+    };
+    auto key = [](const glm::i64vec3& c) {
+        const uint64_t m = (uint64_t(1) << 21) - 1;
+        return ((uint64_t(c.x) & m) << 42) | ((uint64_t(c.y) & m) << 21) | (uint64_t(c.z) & m);
+    };
+    std::vector<std::pair<uint64_t, uint32_t>> keyed(positions.size());
+    for (size_t i = 0; i < positions.size(); ++i) keyed[i] = {key(cell_of(positions[i])), uint32_t(i)};
+    std::sort(keyed.begin(), keyed.end());
+    auto cell_range = [&](uint64_t k) {
+        const auto lo = std::lower_bound(keyed.begin(), keyed.end(), std::make_pair(k, uint32_t(0)));
+        auto hi = lo;
+        while (hi != keyed.end() && hi->first == k) ++hi;
+        return std::make_pair(lo, hi);
+    };
+    const float reach2 = reach * reach;
+    std::vector<uint8_t> keep(positions.size(), 0);
+    tbb::parallel_for(size_t(0), positions.size(), [&](size_t i) {
+        const glm::vec3 p = positions[i];
+        const glm::i64vec3 c = cell_of(p);
+        int found = 0;
+        for (int dx = -1; dx <= 1 && found < min_neighbours; ++dx)
+            for (int dy = -1; dy <= 1 && found < min_neighbours; ++dy)
+                for (int dz = -1; dz <= 1 && found < min_neighbours; ++dz) {
+                    const auto [lo, hi] = cell_range(key(c + glm::i64vec3(dx, dy, dz)));
+                    for (auto it = lo; it != hi && found < min_neighbours; ++it) {
+                        if (it->second == i) continue;
+                        const glm::vec3 d = positions[it->second] - p;
+                        if (glm::dot(d, d) <= reach2) ++found;
+                    }
+                }
+        keep[i] = found >= min_neighbours;
+    });
+    std::vector<glm::vec3> kept;
+    kept.reserve(positions.size());
+    for (size_t i = 0; i < positions.size(); ++i)
+        if (keep[i]) kept.push_back(positions[i]);
+    return kept;
+}
+
 const SurfacingBackend& backend() {
     static const SurfacingBackend* const loaded = [] {
         using Entry = const SurfacingBackend* (*)();
@@ -85,8 +141,12 @@ MeshDesc surface_particles(const std::vector<glm::vec3>& positions, const Surfac
     mesh.name = "surface";
     mesh.material = material;
     size_t active = 0;
-    if (!positions.empty()) {
-        backend().mesh(positions, settings, mesh.positions, mesh.triangles, active);
+    const float reach = settings.search_radius > 0 ? settings.search_radius : 2.0f * settings.particle_radius;
+    const std::vector<glm::vec3> filtered =
+        settings.min_neighbours > 0 ? without_spray(positions, reach, settings.min_neighbours) : std::vector<glm::vec3>();
+    const std::vector<glm::vec3>& surfaced = settings.min_neighbours > 0 ? filtered : positions;
+    if (!surfaced.empty()) {
+        backend().mesh(surfaced, settings, mesh.positions, mesh.triangles, active);
         // volumeToMesh orders the corners one way for every face: make them counter-clockwise
         // seen from outside (the level set is negative inside, so the enclosed volume is > 0).
         if (signed_volume6(mesh.positions, mesh.triangles) < 0)
@@ -98,6 +158,7 @@ MeshDesc surface_particles(const std::vector<glm::vec3>& positions, const Surfac
     }
     if (stats) {
         stats->particles = positions.size();
+        stats->spray = positions.size() - surfaced.size();
         stats->active_voxels = active;
         stats->triangles = mesh.triangles.size();
         stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

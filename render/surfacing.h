@@ -26,11 +26,15 @@ struct SurfacingSettings {
     int smoothing_iterations = 0;  ///< Gaussian filter passes over the level set (0: none)
     float adaptivity = 0.0f;       ///< volumeToMesh adaptivity in [0, 1]: 0 is a uniform mesh
     float half_width_voxels = 3;   ///< narrow-band half width (>= 2)
+    /// Spray: a particle with fewer than this many others within the search radius (0:
+    /// 2 × particle_radius) is left out of the surface (0: every particle counts).
+    int min_neighbours = 0;
 };
 
 /// What a surfacing did.
 struct SurfacingStats {
     size_t particles = 0;
+    size_t spray = 0;  ///< particles left out as spray (min_neighbours)
     size_t active_voxels = 0;
     size_t triangles = 0;
     double seconds = 0;

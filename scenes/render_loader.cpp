@@ -410,6 +410,8 @@ void parse_base(JsonNode node, MaterialTable& materials, RenderDesc& r) {
         if (s.search_radius < s.particle_radius)
             node.error_at("search_radius", "must be at least the radius (" + std::to_string(s.particle_radius) + ")");
     }
+    s.min_neighbours = node.integer("min_neighbours", s.min_neighbours);
+    if (s.min_neighbours < 0 || s.min_neighbours > 1000) node.error_at("min_neighbours", "must be in [0, 1000]");
     if (r.base.mode == render::BaseMode::Surface && s.voxel_size > 0 && s.particle_radius < 1.5f * s.voxel_size)
         node.error_at("radius", "must span at least 1.5 voxels (voxel_size " + std::to_string(s.voxel_size) + ")");
     node.finish();

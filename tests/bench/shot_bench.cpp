@@ -51,6 +51,7 @@ void BM_SurfaceFluidFrame(benchmark::State& state) {
     s.smoothing_iterations = int(state.range(0));
     s.method = state.range(1) ? SurfacingSettings::Method::Smooth : SurfacingSettings::Method::Spheres;
     s.adaptivity = 0.2f;
+    s.min_neighbours = int(state.range(2));
     SurfacingStats stats;
     for (auto _ : state) {
         const MeshDesc m = surface_particles(particles, s, 0, "fluid", &stats);
@@ -59,12 +60,15 @@ void BM_SurfaceFluidFrame(benchmark::State& state) {
     state.counters["particles"] = double(stats.particles);
     state.counters["triangles"] = double(stats.triangles);
     state.counters["voxels"] = double(stats.active_voxels);
+    state.counters["spray"] = double(stats.spray);
 }
-// Arguments: Gaussian passes, then the method (0 spheres, 1 Zhu-Bridson averaged spheres).
+// Arguments: Gaussian passes, the method (0 spheres, 1 Zhu-Bridson averaged spheres), and
+// min_neighbours (particles with fewer neighbours are left out as spray; 0 keeps all).
 BENCHMARK(BM_SurfaceFluidFrame)
-    ->Args({0, 0})
-    ->Args({1, 0})
-    ->Args({0, 1})
+    ->Args({0, 0, 0})
+    ->Args({1, 0, 0})
+    ->Args({0, 1, 0})
+    ->Args({1, 1, 3})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

@@ -308,12 +308,14 @@ TEST(SceneErrors, SurfacingSettingsAreChecked) {
         "brushes": {"spring": {"procedural": "spring"}}, "shader": {"path": ")" + kScenes + R"(shaders/spring.lua"})";
     test::write_text(dir / "a.json",
                      scene_text("{\"start\": 1, \"end\": 2}", layer,
-                                R"("base": {"mode": "surface", "radius": 0.05, "surfacing": "smoth", "search_radius": 0.02})"));
+                                R"("base": {"mode": "surface", "radius": 0.05, "surfacing": "smoth", "search_radius": 0.02,
+                                             "min_neighbours": -2})"));
     const test::CliResult r = test::mstamp_cli("render " + (dir / "a.json") + " --out " + (dir / "frames"));
     EXPECT_EQ(r.code, 2) << r.output;
     EXPECT_EQ(count_of(r.output, "a.json:/render/base/surfacing: unknown value 'smoth' (did you mean 'smooth'?)"), 1u)
         << r.output;
     EXPECT_EQ(count_of(r.output, "a.json:/render/base/search_radius: must be at least the radius"), 1u) << r.output;
+    EXPECT_EQ(count_of(r.output, "a.json:/render/base/min_neighbours: must be in [0, 1000]"), 1u) << r.output;
     EXPECT_FALSE(std::filesystem::exists(dir / "frames")) << r.output;
 }
 

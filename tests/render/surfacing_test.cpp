@@ -170,6 +170,55 @@ TEST(SmoothSurfacing, SearchRadiusUnderTheParticleRadiusIsAnError) {
     }
 }
 
+// Spray: particles with fewer than min_neighbours others within the search radius are left
+// out. A dense ball keeps its surface; three lone drops (one a pair, each with one neighbour)
+// and a small clump of three are dropped at 3, the clump kept at 2, everything at 0.
+TEST(SmoothSurfacing, SprayUnderMinNeighboursIsLeftOut) {
+    const glm::vec3 c(0.0f, 0.0f, 0.0f);
+    std::vector<glm::vec3> p = ball(c, 0.3f, 0.025f);
+    const size_t ball_points = p.size();
+    p.push_back({2.0f, 0.0f, 0.0f});                                  // alone
+    p.push_back({0.0f, 2.0f, 0.0f});                                  // a pair, 0.06 apart
+    p.push_back({0.0f, 2.06f, 0.0f});
+    for (int k = 0; k < 3; ++k) p.push_back({0.0f, 0.0f, 2.0f + 0.04f * float(k)});  // a clump of 3
+    auto far_vertices = [](const MeshDesc& m) {
+        size_t n = 0;
+        for (const glm::vec3& v : m.positions) n += glm::length(v) > 1.0f;
+        return n;
+    };
+    SurfacingSettings s = smooth_settings();  // search radius 0.1
+    SurfacingStats stats;
+    const MeshDesc all = surface_particles(p, s, 0, "spray", &stats);
+    EXPECT_EQ(stats.spray, 0u);
+    EXPECT_GT(far_vertices(all), 0u);
+
+    s.min_neighbours = 3;
+    const MeshDesc three = surface_particles(p, s, 0, "spray", &stats);
+    EXPECT_EQ(stats.particles, p.size());
+    EXPECT_EQ(stats.spray, 6u);  // the lone drop, the pair and the clump (two neighbours each at most)
+    EXPECT_EQ(far_vertices(three), 0u);
+    EXPECT_TRUE(is_closed_and_oriented(three));
+    const BallCheck b = check_ball(three, c);
+    EXPECT_EQ(b.outward, three.positions.size());
+    // The ball is the ball without the spray: the same mesh as surfacing it alone.
+    const MeshDesc alone = surface_particles(std::vector<glm::vec3>(p.begin(), p.begin() + ptrdiff_t(ball_points)),
+                                             s, 0, "ball");
+    EXPECT_EQ(three.positions, alone.positions);
+    EXPECT_EQ(three.triangles, alone.triangles);
+
+    s.min_neighbours = 2;
+    surface_particles(p, s, 0, "spray", &stats);
+    EXPECT_EQ(stats.spray, 3u);  // the lone drop and the pair; the clump's points have two each
+
+    s.min_neighbours = -1;
+    try {
+        surface_particles(p, s, 0, "water.0003.ply");
+        ADD_FAILURE() << "a negative min_neighbours was taken";
+    } catch (const Error& e) {
+        EXPECT_EQ(std::string(e.what()), "water.0003.ply: min_neighbours must be in [0, 1000], got -1");
+    }
+}
+
 TEST(Surfacing, NoParticlesGiveAnEmptyMesh) {
     const MeshDesc m = surface_particles({}, SurfacingSettings{}, 0, "empty");
     EXPECT_TRUE(m.positions.empty());
