@@ -1,6 +1,7 @@
 // mstamp.tracks/1 JSON: a deterministic writer and a validating reader.
 #include "core/io/tracks_io.h"
 
+#include <atomic>
 #include <charconv>
 #include <climits>
 #include <cmath>
@@ -349,20 +350,23 @@ void encode_tracks_in_pieces(const Tracks& tracks, const std::function<void(std:
     emit(head);
     // Runs of whole clusters, cut by sample count alone (so the same for any thread count),
     // encoded in parallel and emitted in order. A run that meets a value JSON cannot hold
-    // keeps the error, and the first such run in order throws it once the runs before it
-    // are out: the same error whatever the threads.
+    // keeps the error; the first such run in order stops the emitting and the making of runs,
+    // and its error is thrown once the pipeline is done: the same error whatever the threads.
+    // (Nothing is thrown inside the pipeline: TBB would drop the runs in flight unfreed.)
     struct Run {
         size_t begin = 0, end = 0;
         std::string text;
         std::exception_ptr error;
     };
     size_t next = 0;
+    std::atomic<bool> failed{false};
+    std::exception_ptr first_error;
     tbb::parallel_pipeline(
         8,
         tbb::make_filter<void, std::shared_ptr<Run>>(
             tbb::filter_mode::serial_in_order,
             [&](tbb::flow_control& fc) -> std::shared_ptr<Run> {
-                if (next == tracks.clusters.size()) {
+                if (next == tracks.clusters.size() || failed.load(std::memory_order_relaxed)) {
                     fc.stop();
                     return nullptr;
                 }
@@ -377,8 +381,8 @@ void encode_tracks_in_pieces(const Tracks& tracks, const std::function<void(std:
             tbb::make_filter<std::shared_ptr<Run>, std::shared_ptr<Run>>(
                 tbb::filter_mode::parallel,
                 [&](std::shared_ptr<Run> run) {
-                    Writer w(run->text);
                     try {
+                        Writer w(run->text);
                         for (size_t c = run->begin; c < run->end; ++c) encode_cluster(tracks, c, w);
                     } catch (...) {
                         run->error = std::current_exception();
@@ -387,9 +391,16 @@ void encode_tracks_in_pieces(const Tracks& tracks, const std::function<void(std:
                 }) &
             tbb::make_filter<std::shared_ptr<Run>, void>(
                 tbb::filter_mode::serial_in_order, [&](std::shared_ptr<Run> run) {
-                    if (run->error) std::rethrow_exception(run->error);
-                    emit(run->text);
+                    if (failed.load(std::memory_order_relaxed)) return;
+                    try {
+                        if (run->error) std::rethrow_exception(run->error);
+                        emit(run->text);
+                    } catch (...) {
+                        first_error = std::current_exception();
+                        failed.store(true, std::memory_order_relaxed);
+                    }
                 }));
+    if (first_error) std::rethrow_exception(first_error);
     emit(tracks.clusters.empty() ? "]}\n" : "\n ]}\n");
 }
 
