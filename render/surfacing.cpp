@@ -101,17 +101,17 @@ std::vector<glm::vec3> without_spray(const std::vector<glm::vec3>& positions, fl
     tbb::parallel_for(size_t(0), positions.size(), [&](size_t i) {
         const glm::vec3 p = positions[i];
         const glm::i64vec3 c = cell_of(p);
+        // The home cell first: a particle inside the water finds its neighbours there.
         int found = 0;
-        for (int dx = -1; dx <= 1 && found < min_neighbours; ++dx)
-            for (int dy = -1; dy <= 1 && found < min_neighbours; ++dy)
-                for (int dz = -1; dz <= 1 && found < min_neighbours; ++dz) {
-                    const auto [lo, hi] = cell_range(key(c + glm::i64vec3(dx, dy, dz)));
-                    for (auto it = lo; it != hi && found < min_neighbours; ++it) {
-                        if (it->second == i) continue;
-                        const glm::vec3 d = positions[it->second] - p;
-                        if (glm::dot(d, d) <= reach2) ++found;
-                    }
-                }
+        for (int k = 0; k < 27 && found < min_neighbours; ++k) {
+            const int o = (k + 13) % 27;  // 13 is the offset (0, 0, 0)
+            const auto [lo, hi] = cell_range(key(c + glm::i64vec3(o / 9 - 1, o / 3 % 3 - 1, o % 3 - 1)));
+            for (auto it = lo; it != hi && found < min_neighbours; ++it) {
+                if (it->second == i) continue;
+                const glm::vec3 d = positions[it->second] - p;
+                if (glm::dot(d, d) <= reach2) ++found;
+            }
+        }
         keep[i] = found >= min_neighbours;
     });
     std::vector<glm::vec3> kept;

@@ -68,6 +68,8 @@ BENCHMARK(BM_SurfaceFluidFrame)
     ->Args({0, 0, 0})
     ->Args({1, 0, 0})
     ->Args({0, 1, 0})
+    ->Args({0, 1, 3})
+    ->Args({1, 1, 0})
     ->Args({1, 1, 3})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
