@@ -141,9 +141,9 @@ MeshDesc surface_particles(const std::vector<glm::vec3>& positions, const Surfac
     mesh.name = "surface";
     mesh.material = material;
     size_t active = 0;
-    const float reach = settings.search_radius > 0 ? settings.search_radius : 2.0f * settings.particle_radius;
-    const std::vector<glm::vec3> filtered =
-        settings.min_neighbours > 0 ? without_spray(positions, reach, settings.min_neighbours) : std::vector<glm::vec3>();
+    std::vector<glm::vec3> filtered;
+    if (settings.min_neighbours > 0)
+        filtered = without_spray(positions, settings.effective_search_radius(), settings.min_neighbours);
     const std::vector<glm::vec3>& surfaced = settings.min_neighbours > 0 ? filtered : positions;
     if (!surfaced.empty()) {
         backend().mesh(surfaced, settings, mesh.positions, mesh.triangles, active);

@@ -20,7 +20,7 @@ struct SurfacingSettings {
     /// into one surface, sheets stay sheets, a lone particle is still its sphere.
     enum class Method { Spheres, Smooth };
     Method method = Method::Spheres;
-    float search_radius = 0;  ///< Smooth: kernel support in world units (0: 2 × particle_radius)
+    float search_radius = 0;  ///< Smooth's kernel support and the spray filter's reach, world units (0: 2 × particle_radius)
     float particle_radius = 0.05f;
     float voxel_size = 0.02f;
     int smoothing_iterations = 0;  ///< Gaussian filter passes over the level set (0: none)
@@ -29,6 +29,9 @@ struct SurfacingSettings {
     /// Spray: a particle with fewer than this many others within the search radius (0:
     /// 2 × particle_radius) is left out of the surface (0: every particle counts).
     int min_neighbours = 0;
+
+    /// search_radius, or its default of 2 × particle_radius.
+    float effective_search_radius() const { return search_radius > 0 ? search_radius : 2.0f * particle_radius; }
 };
 
 /// What a surfacing did.

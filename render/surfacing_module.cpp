@@ -41,7 +41,7 @@ void initialize_openvdb_once() {
 // The particles go into a point grid of cells about the search radius (its lookups stay
 // within a cell's neighbours).
 openvdb::FloatGrid::Ptr smooth_spheres(const std::vector<glm::vec3>& positions, const SurfacingSettings& s) {
-    const double search = s.search_radius > 0 ? double(s.search_radius) : 2.0 * double(s.particle_radius);
+    const double search = double(s.effective_search_radius());  // (2 × r is exact in float)
     std::vector<openvdb::Vec3R> points(positions.size());
     for (size_t i = 0; i < positions.size(); ++i)
         points[i] = openvdb::Vec3R(double(positions[i].x), double(positions[i].y), double(positions[i].z));
